@@ -1,0 +1,5 @@
+add_executable(swan_cli main.cpp)
+set_target_properties(swan_cli PROPERTIES OUTPUT_NAME swan)
+target_link_libraries(swan_cli PRIVATE swan::io swan::sim swan::wrist CLI11::CLI11 nlohmann_json::nlohmann_json swan_warnings)
+target_include_directories(swan_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+install(TARGETS swan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

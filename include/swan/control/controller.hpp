@@ -1,0 +1,41 @@
+#pragma once
+/// The controller interface the simulator drives. A controller sees SensorData only (it never
+/// includes swan::plant) and is ticked at two rates: the vehicle loops (guidance, attitude, speed,
+/// torque balance) and the servo loops (allocation, motor PIDs).
+#include "swan/common/signals.hpp"
+#include "swan/common/types.hpp"
+
+namespace swan {
+
+/// Mission outcome reported by a controller.
+enum class MissionState { kRunning, kComplete, kFailed };
+
+/// Internal references a controller exposes for telemetry (NaN-free; 0 when unused).
+struct ControlTelemetry {
+  double heading_ref{0.0};    ///< φ* [rad]
+  double pitch_ref{0.0};      ///< ψ* [rad]
+  double speed_ref{0.0};      ///< v* [m/s]
+  double thrust_ref{0.0};     ///< T* [N]
+  double delta_d_ref{0.0};    ///< δd* after limits [rad]
+  double delta_r_ref{0.0};    ///< δr* after limits [rad]
+  double duct_angle_ref{0.0}; ///< σ* [rad]
+  double duct_rate_ref{0.0};  ///< σ̇* [rad/s]
+  Vec3 theta_ref{Vec3::Zero()};  ///< θ_i* [rad]
+  double cross_track{0.0};    ///< guidance cross-track error [m] (signed)
+  int leg{0};                 ///< index of the mission leg/segment being flown
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// Called once with the first sensor sample, before any tick.
+  virtual void Start(const SensorData& s) = 0;
+  /// Outer loops, at the vehicle rate.
+  virtual void TickVehicle(const SensorData& s) = 0;
+  /// Inner loops, at the servo rate; writes the actuator command.
+  virtual void TickServo(const SensorData& s, ActuatorCommand& out) = 0;
+  virtual const ControlTelemetry& telemetry() const = 0;
+  virtual MissionState mission_state() const { return MissionState::kRunning; }
+};
+
+}  // namespace swan

@@ -1,0 +1,174 @@
+#pragma once
+/// Coaxial 3-RRR spherical parallel wrist (math.md §3; conventions in docs/conventions.md).
+///
+/// Frames: the wrist frame {s} has z_s = x_b (hull axis, forward), x_s = y_b, y_s = z_b.
+/// Joint angles θ_i are measured about z_s from x_s, right-handed, absolute and multi-turn.
+/// Motor coordinates q_i = θ_i − θ_i^home. R_sp is the platform (moving frame) orientation in {s};
+/// the thrust axis is t_s = R_sp e_z.
+#include <array>
+#include <span>
+
+#include "swan/common/angles.hpp"
+#include "swan/common/params.hpp"
+#include "swan/common/types.hpp"
+
+namespace swan {
+
+enum class TiltLimitKind { kCone, kBox };
+inline constexpr std::array<EnumName<TiltLimitKind>, 2> kTiltLimitNames{{
+    {TiltLimitKind::kCone, "cone"}, {TiltLimitKind::kBox, "box"}}};
+
+/// User-facing wrist geometry and limits (YAML block `wrist`). Angles in radians.
+struct WristParams {
+  double alpha1{kPi / 4};     ///< proximal arc u→w_i [rad]
+  double alpha2{kPi / 2};     ///< distal arc w_i→v_i [rad]
+  double eta0{0.0};           ///< azimuth of leg 1 on the platform [rad]
+  int branch{+1};             ///< IK branch s ∈ {+1, −1}, the same for all legs
+  TiltLimitKind limit{TiltLimitKind::kCone};
+  double tilt_max{DegToRad(35.0)};     ///< cone limit ε_max [rad]
+  double delta_d_max{DegToRad(25.0)};  ///< box limit on δd [rad]
+  double delta_r_max{DegToRad(25.0)};  ///< box limit on δr [rad]
+
+
+  template <class V>
+  void Visit(V& v) {
+    v.Angle("alpha1_deg", alpha1, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "proximal link arc α1 (u to w_i)", .source = "math.md §9"});
+    v.Angle("alpha2_deg", alpha2, {.unit = "deg", .bounds = {0, 180, true, true}, .doc = "distal link arc α2 (w_i to v_i)", .source = "math.md §9"});
+    v.Angle("eta0_deg", eta0, {.unit = "deg", .bounds = {-180, 180}, .doc = "azimuth of leg 1 on the platform", .source = "math.md §9"});
+    v.Field("branch", branch, {.bounds = {-1, 1}, .doc = "IK working-mode branch s, +1 or -1", .source = "math.md §3.3"});
+    v.Enum("limit", limit, std::span<const EnumName<TiltLimitKind>>(kTiltLimitNames), {.doc = "which tilt limit applies: cone (|tilt| <= tilt_max) or box (|delta_d|, |delta_r| each limited)", .source = "math.md §1.4"});
+    v.Angle("tilt_max_deg", tilt_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "cone limit on the thrust-axis tilt", .source = "math.md §9"});
+    v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "box limit on delta_d", .source = "paper"});
+    v.Angle("delta_r_max_deg", delta_r_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "box limit on delta_r", .source = "paper"});
+  }
+};
+
+/// Validated, immutable wrist model. Build() throws ConfigError (keys under `key_prefix`) when the
+/// geometry is unusable: legs that cannot reach the home pose, tilt limits beyond the full-torsion
+/// workspace, a branch other than ±1.
+class WristModel {
+ public:
+  static WristModel Build(const WristParams& p, const char* key_prefix = "wrist");
+  const WristParams& params() const { return p_; }
+  double sin_a1() const { return sin_a1_; }
+  double cos_a1() const { return cos_a1_; }
+  double cos_a2() const { return cos_a2_; }
+  const Vec3& theta_home() const { return theta_home_; }    ///< θ_i^home [rad]
+  const std::array<Vec3, 3>& v0() const { return v0_; }    ///< platform joint axes at home, in platform frame
+  const std::array<double, 3>& eta() const { return eta_; }
+  double tilt_workspace() const { return tilt_workspace_; }  ///< largest tilt reachable at all torsions [rad]
+
+ private:
+  WristParams p_;
+  double sin_a1_{}, cos_a1_{}, cos_a2_{};
+  std::array<double, 3> eta_{};
+  std::array<Vec3, 3> v0_{};
+  Vec3 theta_home_{Vec3::Zero()};
+  double tilt_workspace_{};
+};
+
+// ---- thrust-direction parametrisations (math.md §1.4, §3.2) ----------------------------------
+
+/// Deflections of the thrust axis from the hull axis (paper eq. 1) [rad].
+struct Deflection {
+  double delta_d{0.0};  ///< in the vertical plane
+  double delta_r{0.0};  ///< in the horizontal plane
+};
+/// Tilt ε from the hull axis and azimuth a about it, in {s} [rad].
+struct TiltAzimuth {
+  double tilt{0.0};
+  double azimuth{0.0};
+};
+TiltAzimuth ToTiltAzimuth(const Deflection& d);
+Deflection ToDeflection(const TiltAzimuth& ta);
+/// Thrust direction in body axes, t_b = (cos δd cos δr, sin δd, cos δd sin δr).
+Vec3 ThrustAxisBody(const Deflection& d);
+/// Deflections of a unit thrust axis given in body axes.
+Deflection DeflectionFromAxisBody(const Vec3& t_b);
+/// Tilt-and-torsion orientation Rz(a) Ry(ε) Rz(σ − a) (Bonev–Gosselin).
+Mat3 TiltTorsion(double azimuth, double tilt, double torsion);
+/// Inverse of TiltTorsion: (a, ε, σ), with a = 0 when sin ε < 1e-9.
+struct TiltTorsionAngles {
+  double azimuth{0.0};
+  double tilt{0.0};
+  double torsion{0.0};
+};
+TiltTorsionAngles ToTiltTorsion(const Mat3& R_sp);
+
+enum class LimitStatus {
+  kInside,   ///< request inside the limit, used as is
+  kClamped,  ///< request beyond the user limit (cone or box), brought back onto it
+};
+/// Applies the model's cone or box limit. Cone: ε scaled back along the same azimuth.
+Deflection ApplyTiltLimit(const WristModel& m, const Deflection& request, LimitStatus* status);
+
+// ---- inverse kinematics (math.md §3.3, §3.4) -------------------------------------------------
+
+enum class IkStatus {
+  kOk,           ///< every leg reachable at the requested orientation
+  kScaledBack,   ///< unreachable or too close to a singularity: tilt shrunk along its azimuth
+  kUnreachable,  ///< nothing reachable even at zero tilt (cannot happen for a built model)
+};
+
+struct IkResult {
+  Vec3 theta{Vec3::Zero()};  ///< absolute multi-turn joint angles [rad]
+  IkStatus status{IkStatus::kOk};
+  double tilt{0.0};          ///< tilt actually used [rad] (differs from the request when scaled back)
+};
+
+/// Closed-form IK of one platform orientation R_sp. With prev_theta the result is unwrapped to the
+/// representative nearest prev_theta (per leg). Never returns NaN: an unreachable orientation is
+/// scaled back in tilt along its azimuth (bisection) and flagged.
+IkResult SolveIk(const WristModel& m, const Mat3& R_sp, const Vec3* prev_theta = nullptr);
+
+/// The exact three-term command (math.md §3.4, D2): thrust direction as deflections in the
+/// roll-free frame, duct angle σ and body roll ϑ →
+///   θ_i = θ_i^IK(Tilt(a_L − σ, ε)) + σ − ϑ    (roll term dropped when roll = 0)
+/// The tilt limit of the model is NOT applied here (call ApplyTiltLimit first).
+IkResult SolveThrustIk(const WristModel& m, const Deflection& d, double duct_angle, double roll,
+                       const Vec3* prev_theta = nullptr);
+
+// ---- forward kinematics (math.md §3.7) -------------------------------------------------------
+
+enum class FkStatus {
+  kOk,              ///< converged in the working mode
+  kRecovered,       ///< the warm/cold Newton failed, the continuation fallback found the solution
+  kNotConverged,    ///< no solution in the working mode (fault)
+};
+
+struct FkResult {
+  Mat3 R_sp{Mat3::Identity()};  ///< platform orientation in {s}
+  Deflection deflection{};      ///< thrust-axis deflections (δd, δr) [rad]
+  double duct_angle{0.0};       ///< duct (torsion) angle σ [rad], multi-turn consistent with θ
+  double residual{0.0};         ///< max |g_i| at the solution
+  int iterations{0};
+  FkStatus status{FkStatus::kOk};
+};
+
+/// Newton FK with optional warm start, working-mode check (rejects the α2 = 90° twin) and the
+/// continuation fallback.
+FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess = nullptr);
+
+// ---- differential kinematics and statics (math.md §3.5, §3.6) --------------------------------
+
+/// J_thetadot_omega = B⁻¹ A: joint rates for a platform angular velocity ω (in {s}, relative to
+/// the hull). Precondition: not at a serial singularity (B_ii ≠ 0).
+Mat3 CalcJacobian(const WristModel& m, const Vec3& theta, const Mat3& R_sp);
+
+/// Joint torques τ = J⁻ᵀ m_s that deliver the platform moment m_s (in {s}) with massless legs.
+Vec3 CalcJointTorques(const WristModel& m, const Vec3& theta, const Mat3& R_sp, const Vec3& m_s);
+
+struct SingularityMeasures {
+  double serial{0.0};     ///< z1 = min_i |B_ii| / sin α1 (0 at the workspace boundary)
+  double parallel{0.0};   ///< z2 = |det[â1 â2 â3]| (0 at a parallel singularity)
+  double inv_cond{0.0};   ///< 1/κ₂(J)
+};
+SingularityMeasures CalcSingularity(const WristModel& m, const Vec3& theta, const Mat3& R_sp);
+
+/// True when every leg can reach R_sp (|C_i| ≤ ρ_i, ρ_i > 0).
+bool IsReachable(const WristModel& m, const Mat3& R_sp);
+
+/// Leg vectors (math.md §3.1), exposed for tests and diagnostics.
+Vec3 ProximalAxis(const WristModel& m, double theta);  ///< w_i(θ) in {s}
+
+}  // namespace swan

@@ -1,0 +1,2 @@
+// Translation unit anchor for swan::control; real sources replace it.
+namespace swan {}

@@ -1,0 +1,3 @@
+swan_add_library(plant
+  SOURCES plant.cpp
+  PUBLIC_DEPS swan::wrist)

@@ -1,0 +1,2 @@
+// Translation unit anchor for swan::plant; real sources replace it.
+namespace swan {}

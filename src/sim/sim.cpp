@@ -1,0 +1,2 @@
+// Translation unit anchor for swan::sim; real sources replace it.
+namespace swan {}

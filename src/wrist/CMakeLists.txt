@@ -1,0 +1,3 @@
+swan_add_library(wrist
+  SOURCES wrist.cpp
+  PUBLIC_DEPS swan::common)

@@ -1,0 +1,1 @@
+swan_add_test(common_test SOURCES rotation_test.cpp LIBS swan::common)

@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "swan/common/angles.hpp"
+#include "swan/common/rotation.hpp"
+
+namespace swan {
+namespace {
+
+TEST(Rotation, BodyXAxisMatchesHeadingAndPitchFormula) {
+  // math.md §1.3: x_b = (cos φ cos ψ, sin ψ, −sin φ cos ψ).
+  const double phi = 0.7, psi = -0.3, th = 0.4;
+  const Vec3 x_b = RotationFromEuler({phi, psi, th}).col(0);
+  EXPECT_NEAR(x_b.x(), std::cos(phi) * std::cos(psi), 1e-15);
+  EXPECT_NEAR(x_b.y(), std::sin(psi), 1e-15);
+  EXPECT_NEAR(x_b.z(), -std::sin(phi) * std::cos(psi), 1e-15);
+}
+
+TEST(Rotation, EulerRoundTripsOverRandomAttitudes) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> a(-3.1, 3.1), b(-1.5, 1.5);
+  for (int k = 0; k < 1000; ++k) {
+    const EulerAngles e{a(rng), b(rng), a(rng)};
+    const EulerAngles r = EulerFromRotation(RotationFromEuler(e));
+    EXPECT_NEAR(WrapPi(r.heading - e.heading), 0.0, 1e-12);
+    EXPECT_NEAR(r.pitch, e.pitch, 1e-12);
+    EXPECT_NEAR(WrapPi(r.roll - e.roll), 0.0, 1e-12);
+  }
+}
+
+TEST(Rotation, ExpSo3MatchesAngleAxisAndIsExactNearZero) {
+  const Vec3 v(0.3, -0.2, 0.9);
+  const Mat3 ref = Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+  EXPECT_LT((ExpSo3(v) - ref).norm(), 1e-14);
+  const Vec3 tiny(1e-9, -2e-9, 3e-9);
+  EXPECT_LT((ExpSo3(tiny) - (Mat3::Identity() + Skew(tiny))).norm(), 1e-16);
+}
+
+TEST(Angles, WrapPiStaysInHalfOpenInterval) {
+  EXPECT_DOUBLE_EQ(WrapPi(kPi), kPi);
+  EXPECT_DOUBLE_EQ(WrapPi(-kPi), kPi);
+  EXPECT_NEAR(WrapPi(3 * kPi + 0.1), -kPi + 0.1, 1e-12);
+  EXPECT_NEAR(UnwrapNear(0.1, 4 * kPi), 4 * kPi + 0.1, 1e-12);
+  EXPECT_NEAR(WrapTwoPi(-0.1), kTwoPi - 0.1, 1e-12);
+}
+
+}  // namespace
+}  // namespace swan
