@@ -1,3 +1,3 @@
 swan_add_library(plant
-  SOURCES plant.cpp
+  SOURCES plant_model.cpp plant_step.cpp
   PUBLIC_DEPS swan::wrist)

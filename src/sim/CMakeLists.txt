@@ -1,3 +1,3 @@
 swan_add_library(sim
-  SOURCES sim.cpp
+  SOURCES scenario.cpp simulation.cpp metrics.cpp
   PUBLIC_DEPS swan::plant swan::control)

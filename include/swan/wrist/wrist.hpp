@@ -7,6 +7,7 @@
 /// the thrust axis is t_s = R_sp e_z.
 #include <array>
 #include <span>
+#include <string_view>
 
 #include "swan/common/angles.hpp"
 #include "swan/common/params.hpp"
@@ -57,6 +58,16 @@ class WristModel {
   const std::array<Vec3, 3>& v0() const { return v0_; }    ///< platform joint axes at home, in platform frame
   const std::array<double, 3>& eta() const { return eta_; }
   double tilt_workspace() const { return tilt_workspace_; }  ///< largest tilt reachable at all torsions [rad]
+  /// Largest tilt at which every torsion meets the singularity policy (kWristMinIndex,
+  /// kWristMinInvCond), ≤ tilt_workspace() [rad]. The active tilt limit never exceeds it.
+  double tilt_usable() const { return tilt_usable_; }
+  /// Largest tilt reachable at SOME torsion [rad]; FK rejects solutions tilted beyond it.
+  double tilt_reach_max() const { return tilt_reach_max_; }
+  /// Largest tilt the active user limit allows (cone: tilt_max; box: the corner tilt) [rad].
+  double tilt_limit() const { return tilt_limit_; }
+  /// Signs of B_ii and det A at home; FK accepts only solutions with the same signs.
+  double home_b_sign() const { return home_b_sign_; }
+  double home_det_sign() const { return home_det_sign_; }
 
  private:
   WristParams p_;
@@ -65,7 +76,18 @@ class WristModel {
   std::array<Vec3, 3> v0_{};
   Vec3 theta_home_{Vec3::Zero()};
   double tilt_workspace_{};
+  double tilt_usable_{};
+  double tilt_reach_max_{};
+  double tilt_limit_{};
+  double home_b_sign_{-1.0};
+  double home_det_sign_{-1.0};
 };
+
+/// Singularity policy (math.md §3.6 [proposed]). SolveIk scales the tilt back when z1 or z2 drop
+/// below kWristMinIndex; Build refuses tilt limits where any index breaks the policy.
+inline constexpr double kWristMinIndex = 0.2;     ///< refuse below: min(z1, z2)
+inline constexpr double kWristMinInvCond = 0.15;  ///< refuse below: 1/κ
+inline constexpr double kWristWarnInvCond = 0.25; ///< warn below: 1/κ (for telemetry)
 
 // ---- thrust-direction parametrisations (math.md §1.4, §3.2) ----------------------------------
 
@@ -119,14 +141,27 @@ struct IkResult {
 /// Closed-form IK of one platform orientation R_sp. With prev_theta the result is unwrapped to the
 /// representative nearest prev_theta (per leg). Never returns NaN: an unreachable orientation is
 /// scaled back in tilt along its azimuth (bisection) and flagged.
+/// Without prev_theta each θ_i is the representative in θ_i^home + (−π, π].
+/// kUnreachable is also returned for a non-finite R_sp (θ is then θ_home or *prev_theta).
 IkResult SolveIk(const WristModel& m, const Mat3& R_sp, const Vec3* prev_theta = nullptr);
 
 /// The exact three-term command (math.md §3.4, D2): thrust direction as deflections in the
 /// roll-free frame, duct angle σ and body roll ϑ →
 ///   θ_i = θ_i^IK(Tilt(a_L − σ, ε)) + σ − ϑ    (roll term dropped when roll = 0)
 /// The tilt limit of the model is NOT applied here (call ApplyTiltLimit first).
+/// Without prev_theta the orientation term is taken near θ^home, so θ is multi-turn through the
+/// duct angle σ alone (σ is never wrapped). The platform orientation this commands, in {s}, is
+/// Rz(−ϑ)·Tilt(a_L, ε)·Rz(σ) (see ThrustIkOrientation): FK reports the duct angle σ − ϑ.
 IkResult SolveThrustIk(const WristModel& m, const Deflection& d, double duct_angle, double roll,
                        const Vec3* prev_theta = nullptr);
+
+/// Platform orientation R_sp commanded by SolveThrustIk for the tilt actually used.
+Mat3 ThrustIkOrientation(const Deflection& d, double tilt_used, double duct_angle, double roll);
+
+/// Motor coordinates q = θ − θ^home [rad].
+inline Vec3 MotorCoordinates(const WristModel& m, const Vec3& theta) { return theta - m.theta_home(); }
+
+std::string_view ToString(IkStatus s);  ///< "ok", "scaled_back", "unreachable"
 
 // ---- forward kinematics (math.md §3.7) -------------------------------------------------------
 
@@ -147,7 +182,21 @@ struct FkResult {
 
 /// Newton FK with optional warm start, working-mode check (rejects the α2 = 90° twin) and the
 /// continuation fallback.
+/// Order of attempts: warm start from *R_guess (if given), cold start from Rz(c̄) (c̄ the joints'
+/// common mode), then continuation from the home pose (status kRecovered). The duct angle is
+/// multi-turn: σ = c̄ + wrap_π(σ(R) − c̄) with c̄ = q_1 + mean(wrap_π(q − q_1)), so adding c to all
+/// θ_i adds exactly c to σ (math.md §3.4 lemma; see docs/wrist.md). On kNotConverged R_sp is the
+/// start guess and residual tells how far it is from closing; never NaN for finite θ.
 FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess = nullptr);
+
+/// The FK working-mode test (math.md §3.7): signs of every B_ii and of det A equal those at home and
+/// the tilt is at most tilt_reach_max() (+1°). Does not check the closure residual.
+bool IsWorkingMode(const WristModel& m, const Vec3& theta, const Mat3& R_sp);
+
+/// Closure residuals g_i = w_i(θ_i)·R_sp v_i⁰ − cos α2 (math.md §3.1).
+Vec3 ClosureResidual(const WristModel& m, const Vec3& theta, const Mat3& R_sp);
+
+std::string_view ToString(FkStatus s);  ///< "ok", "recovered", "not_converged"
 
 // ---- differential kinematics and statics (math.md §3.5, §3.6) --------------------------------
 
@@ -170,5 +219,6 @@ bool IsReachable(const WristModel& m, const Mat3& R_sp);
 
 /// Leg vectors (math.md §3.1), exposed for tests and diagnostics.
 Vec3 ProximalAxis(const WristModel& m, double theta);  ///< w_i(θ) in {s}
+Vec3 DistalAxis(const WristModel& m, int leg, const Mat3& R_sp);  ///< v_i = R_sp v_i⁰ in {s}, leg 0..2
 
 }  // namespace swan

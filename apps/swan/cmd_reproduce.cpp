@@ -1,0 +1,313 @@
+// `swan reproduce [--out DIR]`: every experiment of the paper from the built-in presets, each
+// claim of the paper next to SWAN's measured value, reproduction.json, and the HTML report.
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "swan/common/angles.hpp"
+#include "swan/common/error.hpp"
+#include "swan/io/output.hpp"
+#include "swan/io/presets.hpp"
+#include "swan/io/run_output.hpp"
+#include "swan/io/scenario_io.hpp"
+
+namespace swan::cli {
+namespace {
+
+/// An experiment of the paper and the figure it answers.
+struct Experiment {
+  const char* name;
+  const char* figure;
+};
+
+constexpr Experiment kExperiments[] = {
+    {"fig4_sine_comp", "fig4"},       {"fig4_sine_nocomp", "fig4"},
+    {"fig4_lowgain_comp", "fig4"},    {"fig4_lowgain_nocomp", "fig4"},
+    {"fig4_sweep_5deg_1hz", "fig4"},  {"fig4_sweep_20deg_0p25hz", "fig4"},
+    {"wobble_duct", "wobble"},        {"wobble_noduct", "wobble"},
+    {"duct_spin_tilt", "wobble"},     {"fig8_dock_free", "fig8"},
+    {"fig8_dock_plus90", "fig8"},     {"fig8_dock_minus90", "fig8"},
+    {"fig11_path", "fig11"},
+};
+
+struct ExperimentRun {
+  bool ran{false};
+  std::string error;  // why it could not run
+  ScenarioModel model;
+  RunResult result;
+};
+
+double MetricOf(const ExperimentRun& e, std::string_view name) {
+  for (const Metric& m : e.result.metrics) {
+    if (m.name == name) return m.value;
+  }
+  return std::nan("");
+}
+
+struct Claim {
+  std::string id, experiment, text, unit, comparison;
+  double paper{0.0};
+  double measured{std::nan("")};
+  bool pass{false};
+};
+
+/// Builds the list of claims from the runs. Each compares a measured metric with the paper's
+/// figure (or with a closed-form value where the paper states a behaviour, not a number).
+std::vector<Claim> EvaluateClaims(const std::map<std::string, ExperimentRun>& runs) {
+  std::vector<Claim> claims;
+  auto run = [&runs](const std::string& name) -> const ExperimentRun* {
+    auto it = runs.find(name);
+    return it != runs.end() && it->second.ran ? &it->second : nullptr;
+  };
+  auto at_most = [&](std::string id, std::string exp, std::string text, std::string metric,
+                     double bound, std::string unit) {
+    Claim c{std::move(id), exp, std::move(text), std::move(unit), "<=", bound};
+    if (const ExperimentRun* e = run(exp)) {
+      c.measured = std::abs(MetricOf(*e, metric));
+      c.pass = c.measured <= bound && e->result.status != RunStatus::kDiverged;
+    }
+    claims.push_back(c);
+  };
+
+  at_most("fig4_axis_error_with_compensation", "fig4_sine_comp",
+          "Fig. 4 curve 2: with dry-friction compensation the thrust-axis error never exceeds 0.5 deg "
+          "(10 deg, 0.5 Hz sine)",
+          "axis_error_max_deg", 0.5, "deg");
+  at_most("fig4_sweep_5deg_1hz", "fig4_sweep_5deg_1hz",
+          "Fig. 4 sweep point: 5 deg at 1 Hz, with compensation, error <= 0.5 deg",
+          "axis_error_max_deg", 0.5, "deg");
+  at_most("fig4_sweep_20deg_0p25hz", "fig4_sweep_20deg_0p25hz",
+          "Fig. 4 sweep point: 20 deg at 0.25 Hz, with compensation, error <= 0.5 deg",
+          "axis_error_max_deg", 0.5, "deg");
+  {
+    Claim c{"fig4_compensation_reduces_error", "fig4_lowgain_nocomp",
+            "Fig. 4 curve 1 above curve 2: without compensation the error is clearly larger "
+            "(shown at amplifier gain K_y = 50 V/rad); measured = error ratio without/with",
+            "-", ">", 1.0};
+    const ExperimentRun* a = run("fig4_lowgain_nocomp");
+    const ExperimentRun* b = run("fig4_lowgain_comp");
+    if (a != nullptr && b != nullptr) {
+      c.measured = MetricOf(*a, "axis_error_max_deg") / MetricOf(*b, "axis_error_max_deg");
+      c.pass = c.measured > 1.5;  // "clearly": at least 1.5 times larger
+      c.comparison = "> 1.5x";
+    }
+    claims.push_back(c);
+  }
+  at_most("wobble_free_roll", "wobble_duct",
+          "Wobble-free: with the finned duct loop the steady |roll| at full thrust stays <= 0.5 deg",
+          "roll_steady_max_abs_deg", 0.5, "deg");
+  {
+    Claim c{"wobble_without_duct", "wobble_noduct",
+            "Without duct rotation the hull rolls until W*Y_c*sin(roll) = Q_T (closed form; within 5 %)",
+            "deg", "~", 0.0};
+    if (const ExperimentRun* e = run("wobble_noduct")) {
+      const ScenarioParams& p = e->model.params;
+      const double thrust = p.controller.open_loop.thrust1;
+      const double q_t = thrust * p.propeller.diameter * p.propeller.k_q / p.propeller.k_t;
+      const double w_yc = e->model.plant.weight() * p.vehicle.metacentric_height;
+      c.paper = RadToDeg(std::asin(q_t / w_yc));
+      c.measured = std::abs(MetricOf(*e, "roll_steady_mean_deg"));
+      c.pass = std::abs(c.measured - c.paper) <= 0.05 * c.paper;
+    }
+    claims.push_back(c);
+  }
+  at_most("duct_spin_at_tilt", "duct_spin_tilt",
+          "Duct spinning at full thrust with the thrust axis held at 20 deg tilt: error within the Fig. 4 bound",
+          "axis_error_max_deg", 0.5, "deg");
+  struct Dock {
+    const char* exp;
+    const char* mode;
+    bool heading;
+  };
+  for (const Dock d : {Dock{"fig8_dock_free", "mode 1 (no docking constraint)", false},
+                       Dock{"fig8_dock_plus90", "mode 2 (phi0 = +pi/2)", true},
+                       Dock{"fig8_dock_minus90", "mode 3 (phi0 = -pi/2)", true}}) {
+    const std::string e = d.exp;
+    at_most(e + "_position", e, std::string("Figs. 8/10 ") + d.mode + ": arrives within 0.5 m of P0",
+            "dock_position_error_m", 0.5, "m");
+    at_most(e + "_speed", e, std::string("Figs. 8/10 ") + d.mode + ": stops (speed <= 0.05 m/s)",
+            "dock_final_speed_mps", 0.05, "m/s");
+    if (d.heading) {
+      at_most(e + "_heading", e, std::string("Figs. 8/10 ") + d.mode + ": final heading error <= 3 deg",
+              "dock_heading_error_deg", 3.0, "deg");
+    }
+  }
+  at_most("fig11_path_deviation", "fig11_path",
+          "Fig. 11: along the 3-D path at 1 m/s (X0 component) the deviation never exceeds 0.8 m",
+          "cross_track_max_m", 0.8, "m");
+  return claims;
+}
+
+std::string PythonPath() {
+  if (const char* env = std::getenv("SWAN_PYTHONPATH")) return env;
+#ifdef SWAN_BUILD_PYTHON_DIR
+  if (std::filesystem::exists(std::filesystem::path(SWAN_BUILD_PYTHON_DIR) / "swan")) return SWAN_BUILD_PYTHON_DIR;
+#endif
+  return "";
+}
+
+/// Runs `python3 -m MODULE ARG` with the package on PYTHONPATH; returns the exit status.
+int RunPython(const std::string& module, const std::string& arg) {
+  const std::string pp = PythonPath();
+  std::string cmd;
+  if (!pp.empty()) cmd += "PYTHONPATH='" + pp + "'${PYTHONPATH:+:$PYTHONPATH} ";
+  cmd += "/usr/bin/python3 -m " + module + " '" + arg + "'";
+  return std::system(cmd.c_str());
+}
+
+struct ReproduceOptions {
+  std::string out_dir{"swan-reproduction"};
+  std::vector<std::string> only;
+  bool report{true};
+  int jobs{0};
+};
+
+void Reproduce(const ReproduceOptions& o, int& exit_code) {
+  std::vector<const Experiment*> todo;
+  for (const Experiment& e : kExperiments) {
+    bool wanted = o.only.empty();
+    for (const std::string& n : o.only) wanted = wanted || n == e.name;
+    if (wanted) todo.push_back(&e);
+  }
+  for (const std::string& n : o.only) {
+    bool known = false;
+    for (const Experiment& e : kExperiments) known = known || n == e.name;
+    if (!known) {
+      std::cerr << "swan reproduce: --only " << n << ": unknown experiment; one of:";
+      for (const Experiment& e : kExperiments) std::cerr << ' ' << e.name;
+      std::cerr << "\n";
+      exit_code = 2;
+      return;
+    }
+  }
+
+  std::map<std::string, ExperimentRun> runs;
+  for (const Experiment* e : todo) {
+    ExperimentRun& r = runs[e->name];
+    const Preset* preset = FindPreset(e->name);
+    if (preset == nullptr) {
+      r.error = "no built-in preset";
+      continue;
+    }
+    try {
+      r.model = ScenarioModel::Build(
+          LoadScenarioText(std::string(preset->yaml), "preset " + std::string(e->name), {}),
+          "preset " + std::string(e->name));
+    } catch (const ConfigError& err) {
+      std::cerr << err.what() << "\n";
+      exit_code = 2;
+      return;
+    }
+  }
+
+  try {
+    OutputDir out(o.out_dir);
+    // The experiments are independent: run them on all cores. Results do not depend on the order.
+    std::atomic<std::size_t> next{0};
+    std::vector<std::string> errors(todo.size());
+    auto worker = [&]() {
+      for (std::size_t k = next++; k < todo.size(); k = next++) {
+        ExperimentRun& r = runs[todo[k]->name];
+        if (!r.error.empty()) continue;
+        try {
+          RunOutputOptions ro;
+          ro.scenario_file = std::string("preset:") + todo[k]->name;
+          r.result = RunToDirectory(r.model, out.PathOf(todo[k]->name), ro);
+          r.ran = true;
+        } catch (const std::exception& ex) {
+          r.error = ex.what();
+        }
+      }
+    };
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned jobs = o.jobs > 0 ? static_cast<unsigned>(o.jobs) : hw;
+    std::vector<std::thread> pool;
+    for (unsigned j = 0; j < std::min<unsigned>(jobs, static_cast<unsigned>(todo.size())); ++j) pool.emplace_back(worker);
+    for (std::thread& t : pool) t.join();
+
+    const std::vector<Claim> claims = EvaluateClaims(runs);
+    nlohmann::ordered_json j;
+    j["claims"] = nlohmann::ordered_json::array();
+    bool all_pass = true;
+    for (const Claim& c : claims) {
+      if (runs.find(c.experiment) == runs.end()) continue;  // not selected with --only
+      all_pass = all_pass && c.pass;
+      nlohmann::ordered_json jc{{"id", c.id}, {"experiment", c.experiment}, {"claim", c.text},
+                                {"paper", c.paper}, {"unit", c.unit}, {"comparison", c.comparison}, {"pass", c.pass}};
+      jc["measured"] = std::isfinite(c.measured) ? nlohmann::ordered_json(c.measured) : nlohmann::ordered_json();
+      j["claims"].push_back(jc);
+    }
+    j["experiments"] = nlohmann::ordered_json::array();
+    for (const Experiment* e : todo) {
+      const ExperimentRun& r = runs[e->name];
+      nlohmann::ordered_json je{{"name", e->name}, {"dir", e->name}, {"figure", e->figure}};
+      je["status"] = r.ran ? std::string(ToString(r.result.status)) : std::string("not_run");
+      if (!r.error.empty()) je["error"] = r.error;
+      if (r.ran) {
+        je["wall_time_s"] = r.result.wall_time;
+        je["sim_time_s"] = r.result.sim_time;
+      }
+      j["experiments"].push_back(je);
+    }
+    j["success"] = all_pass;
+    {
+      std::ofstream f(out.PathOf("reproduction.json"));
+      f << j.dump(2) << "\n";
+      if (!f) throw IoError("cannot write reproduction.json");
+    }
+    out.Commit();
+
+    std::printf("%-44s %10s %10s %-6s %s\n", "claim", "paper", "SWAN", "unit", "result");
+    for (const Claim& c : claims) {
+      if (runs.find(c.experiment) == runs.end()) continue;
+      std::printf("%-44s %10.4g %10.4g %-6s %s\n", c.id.c_str(), c.paper, c.measured, c.unit.c_str(),
+                  c.pass ? "pass" : "FAIL");
+    }
+    for (const auto& [name, r] : runs) {
+      if (!r.error.empty()) std::printf("experiment %s not run: %s\n", name.c_str(), r.error.c_str());
+    }
+    std::printf("outputs in %s (reproduction.json)\n", o.out_dir.c_str());
+    if (o.report) {
+      if (RunPython("swan.report", o.out_dir) == 0) {
+        std::printf("report: %s/report.html\n", o.out_dir.c_str());
+      } else {
+        std::fprintf(stderr, "swan reproduce: the Python report could not be made (python3 -m swan.report)\n");
+      }
+    }
+    exit_code = all_pass ? 0 : 1;
+  } catch (const IoError& e) {
+    std::cerr << "swan reproduce: " << e.what() << "\n";
+    exit_code = 2;
+  }
+}
+
+}  // namespace
+
+void AddReproduceCommand(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<ReproduceOptions>();
+  CLI::App* cmd = app.add_subcommand("reproduce", "Run every experiment of the paper from built-in presets and compare with its claims");
+  cmd->add_option("--out", o->out_dir, "output directory")->capture_default_str();
+  cmd->add_option("--only", o->only, "run only these experiments (repeatable)");
+  cmd->add_flag("!--no-report", o->report, "skip the Python plots and HTML report");
+  cmd->add_option("--jobs", o->jobs, "experiments run in parallel (default: all cores)")->check(CLI::Range(1, 64));
+  cmd->callback([o, &exit_code]() { Reproduce(*o, exit_code); });
+
+  auto run_dir = std::make_shared<std::string>();
+  CLI::App* plot = app.add_subcommand("plot", "Standard panel of one run (python3 -m swan.plot RUN_DIR)");
+  plot->add_option("run_dir", *run_dir, "output directory of swan run")->required()->check(CLI::ExistingDirectory);
+  plot->callback([run_dir, &exit_code]() { exit_code = RunPython("swan.plot", *run_dir) == 0 ? 0 : 1; });
+}
+
+}  // namespace swan::cli

@@ -1,0 +1,106 @@
+// `swan run SCENARIO [--out DIR] [--set key=value ...]` and `swan validate SCENARIO`.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "swan/sim/scenario.hpp"
+#include "swan/common/error.hpp"
+#include "swan/io/output.hpp"
+#include "swan/io/run_output.hpp"
+#include "swan/io/scenario_io.hpp"
+
+namespace swan::cli {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string out_dir{"out"};
+  std::vector<std::string> overrides;
+};
+
+/// A one-line progress bar on stderr, only when stderr is a terminal.
+ProgressFn MakeProgressBar() {
+  if (::isatty(STDERR_FILENO) == 0) return {};
+  return [last = -1](double f) mutable {
+    const int pct = static_cast<int>(f * 100.0);
+    if (pct == last) return;
+    last = pct;
+    const int filled = pct / 5;
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%%", filled, "####################", 20 - filled, "", pct);
+    if (pct >= 100) std::fprintf(stderr, "\n");
+  };
+}
+
+void PrintResult(const RunResult& r, const std::string& out_dir) {
+  std::printf("status: %s\n", std::string(ToString(r.status)).c_str());
+  if (!r.message.empty()) std::printf("message: %s\n", r.message.c_str());
+  for (const Metric& m : r.metrics) {
+    std::printf("  %-26s %14.6g %s\n", std::string(m.name).c_str(), m.value, std::string(m.unit).c_str());
+  }
+  for (const std::string& c : r.failed_criteria) std::printf("criterion not met: %s\n", c.c_str());
+  std::printf("simulated %.3f s in %.3f s wall (%.0fx real time); outputs in %s\n", r.sim_time,
+              r.wall_time, r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0, out_dir.c_str());
+}
+
+}  // namespace
+
+/// Loads and validates a scenario; prints every violation and returns false on bad input.
+bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overrides,
+                  ScenarioModel& model) {
+  try {
+    model = ScenarioModel::Build(LoadScenarioFile(path, overrides), path);
+    return true;
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    std::cerr << "swan: " << e.violations().size() << " problem(s) in " << path
+              << "; nothing was run or written\n";
+    return false;
+  }
+}
+
+void AddRunCommands(CLI::App& app, int& exit_code) {
+  auto opts = std::make_shared<RunOptions>();
+  CLI::App* run = app.add_subcommand("run", "Run a scenario and write telemetry.csv, summary.json, scenario.resolved.yaml");
+  run->add_option("scenario", opts->scenario, "scenario YAML file")->required();
+  run->add_option("--out", opts->out_dir, "output directory (replaced whole if it holds a previous run)");
+  run->add_option("--set", opts->overrides, "override a key: --set vehicle.mass=85 (repeatable)");
+  run->callback([opts, &exit_code]() {
+    ScenarioModel model;
+    if (!LoadAndBuild(opts->scenario, opts->overrides, model)) {
+      exit_code = 2;
+      return;
+    }
+    try {
+      RunOutputOptions o;
+      o.scenario_file = opts->scenario;
+      o.progress = MakeProgressBar();
+      const RunResult r = RunToDirectory(model, opts->out_dir, o);
+      PrintResult(r, opts->out_dir);
+      exit_code = RunSucceeded(r) ? 0 : 1;
+    } catch (const IoError& e) {
+      std::cerr << "swan: " << e.what() << "\n";
+      exit_code = 2;
+    }
+  });
+
+  auto vopts = std::make_shared<RunOptions>();
+  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file strictly without running it");
+  validate->add_option("scenario", vopts->scenario, "scenario YAML file")->required();
+  validate->add_option("--set", vopts->overrides, "override a key (as for run)");
+  validate->callback([vopts, &exit_code]() {
+    ScenarioModel model;
+    if (!LoadAndBuild(vopts->scenario, vopts->overrides, model)) {
+      exit_code = 2;
+      return;
+    }
+    std::printf("%s: valid (%s, %.6g s)\n", vopts->scenario.c_str(), model.params.name.c_str(),
+                model.params.simulation.scheduler.duration);
+    exit_code = 0;
+  });
+}
+
+}  // namespace swan::cli

@@ -1,0 +1,114 @@
+#pragma once
+/// The guidance-and-attitude half of the vehicle controller: SensorData in, set-points out
+/// (heading, pitch and speed references, thrust, the deflection demand (δd*, δr*) and the
+/// propeller speed). The thrust-vector-control half turns the deflection demand into motor
+/// voltages. Planning happens once in Start() (it may allocate); Update() never allocates or throws.
+#include <string>
+
+#include "swan/common/signals.hpp"
+#include "swan/control/attitude.hpp"
+#include "swan/control/controller.hpp"
+#include "swan/control/docking.hpp"
+#include "swan/control/guidance.hpp"
+#include "swan/control/min_speed.hpp"
+#include "swan/control/mission_params.hpp"
+#include "swan/control/path.hpp"
+#include "swan/control/speed.hpp"
+#include "swan/wrist/wrist.hpp"
+
+namespace swan {
+
+/// What the autopilot is doing.
+enum class AutopilotPhase {
+  kIdle,     ///< open-loop mission or not started: no guidance output
+  kTransit,  ///< straight LOS leg (waypoints, first docking leg, staging)
+  kContour,  ///< broken-line segments, the circle arc, or following a 3-D path
+  kBraking,  ///< the braking leg P1 → P0
+  kHolding,  ///< docked: holding P0 and φ0
+  kDone,     ///< finished (end of path / last waypoint) or failed: thrust off
+};
+inline constexpr std::array<EnumName<AutopilotPhase>, 6> kAutopilotPhaseNames{{
+    {AutopilotPhase::kIdle, "idle"}, {AutopilotPhase::kTransit, "transit"},
+    {AutopilotPhase::kContour, "contour"}, {AutopilotPhase::kBraking, "braking"},
+    {AutopilotPhase::kHolding, "holding"}, {AutopilotPhase::kDone, "done"}}};
+
+struct AutopilotOutput {
+  double heading_ref{0.0};     ///< φ* [rad]
+  double pitch_ref{0.0};       ///< ψ* after the ψ_max clamp [rad]
+  double speed_ref{0.0};       ///< v* [m/s]
+  double thrust_ref{0.0};      ///< T* [N]
+  Deflection deflection_ref{}; ///< (δd*, δr*) [rad]
+  double prop_speed_ref{0.0};  ///< n* [rev/s]
+  int leg{0};                  ///< docking leg / waypoint / path segment (user's numbering)
+  int dock_retries{0};         ///< back-off-and-retry attempts on the braking leg so far
+  double cross_track{0.0};     ///< signed horizontal (docking) or 3-D (path) cross-track error [m]
+  MissionState state{MissionState::kRunning};
+  AutopilotPhase phase{AutopilotPhase::kIdle};
+  bool pitch_limited{false};   ///< ψ* was clamped to ψ_max(v)
+  bool target_behind{false};   ///< |e_φ| > 90°: manoeuvring thrust and saturated δr*
+};
+
+/// Result of planning a mission at its start point: a status and one human sentence the caller
+/// can turn into a ConfigError.
+struct PlanReport {
+  PlanStatus status{PlanStatus::kNotPlanned};
+  std::string message;
+};
+
+class Autopilot {
+ public:
+  Autopilot(const AttitudeParams& attitude, const SpeedParams& speed, const GuidanceParams& guidance,
+            const MissionParams& mission, const VehicleModelParams& vehicle);
+
+  /// Plans the mission from the first sensor sample and resets all loop states. A failed plan
+  /// leaves the autopilot in MissionState::kFailed (thrust off).
+  PlanReport Start(const SensorData& s);
+  /// One step of the vehicle loops [dt in s]. Allocation-free.
+  AutopilotOutput Update(const SensorData& s, double dt);
+
+  const PlanReport& plan_report() const { return report_; }
+  const DockingPlan& docking_plan() const { return dock_; }
+  const Path3& path() const { return path_; }
+  MissionState mission_state() const { return state_; }
+  const MissionParams& mission() const { return mission_; }
+  int dock_retries() const { return dock_retries_; }
+  /// Largest |ψ*| holdable at speed v with the guidance margin [rad] (math.md §7).
+  double PitchLimit(double speed) const;
+
+ private:
+  PlanReport Plan(const Vec3& start);
+  PlanReport CheckPitch(const Vec3& from, const Vec3& to, double speed, const char* what) const;
+  void UpdateDock(const SensorData& s, AutopilotOutput& out);
+  void UpdateWaypoints(const SensorData& s, AutopilotOutput& out);
+  void UpdatePath(const SensorData& s, AutopilotOutput& out);
+  bool Docked(const SensorData& s) const;
+
+  AttitudeParams attitude_p_;
+  SpeedParams speed_p_;
+  GuidanceParams guidance_p_;
+  MissionParams mission_;
+  VehicleModelParams vehicle_;
+  AttitudeController attitude_;
+  SpeedController speed_;
+  TurnHysteresis hysteresis_;
+
+  PlanReport report_{};
+  DockingPlan dock_{};
+  Path3 path_{};
+  MissionState state_{MissionState::kRunning};
+  AutopilotPhase phase_{AutopilotPhase::kIdle};
+  int leg_{0};
+  double arc_progress_{0.0};
+  double arc_angle_prev_{0.0};
+  double path_s_{0.0};
+  int dock_retries_{0};
+  bool backing_off_{false};
+  bool started_{false};
+};
+
+/// Plans a mission from `start` without running it (for validation before a run).
+PlanReport CheckMission(const AttitudeParams& attitude, const SpeedParams& speed,
+                        const GuidanceParams& guidance, const MissionParams& mission,
+                        const VehicleModelParams& vehicle, const Vec3& start);
+
+}  // namespace swan

@@ -1,0 +1,96 @@
+#pragma once
+/// Line-of-sight guidance (paper §6.1, math.md §6.1, §7).
+///
+/// Horizontal geometry is done in the working coordinates (ξ, ζ) = (X0, −Z0), in which heading φ
+/// points along h(φ) = (cos φ, sin φ) and the left normal is n_L(φ) = (−sin φ, cos φ).
+/// Corrections to the paper used here (docs/guidance.md §4):
+///   * φ* = atan2(Δζ, Δξ) instead of −atan(Δz/Δx) with a quadrant fix-up;
+///   * ψ* = atan2(Δy, horizontal range) instead of atan(Δy/Δx).
+#include <Eigen/Core>
+
+#include "swan/common/angles.hpp"
+#include "swan/common/params.hpp"
+#include "swan/common/types.hpp"
+
+namespace swan {
+
+using Vec2 = Eigen::Vector2d;
+
+/// LOS and path-following settings (YAML `controller.guidance`).
+struct GuidanceParams {
+  double lookahead{5.0};                  ///< Δ [m]
+  double acceptance{1.0};                 ///< R_acc, switching radius [m]
+  double turn_hysteresis{DegToRad(10.0)}; ///< keep the turn direction while |e_φ| > π − this [rad]
+  double min_speed_margin{0.7};           ///< the min-speed bound uses margin·δd,max
+  double behind_thrust{15.0};             ///< thrust while the target is behind (|e_φ| > π/2) [N]
+  double depth_lookahead{5.0};            ///< horizontal lookahead of the depth-keeping pitch law [m]
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("lookahead", lookahead, {.unit = "m", .bounds = Bounds::Positive(), .doc = "lookahead distance Delta of the segment/path-following LOS law", .source = "math.md §9"});
+    v.Field("acceptance", acceptance, {.unit = "m", .bounds = Bounds::Positive(), .doc = "R_acc: switch to the next leg this far before its end", .source = "math.md §9"});
+    v.Angle("turn_hysteresis_deg", turn_hysteresis, {.unit = "deg", .bounds = {0, 90}, .doc = "keep the previous turn direction while the heading error is within this of +-180 deg", .source = "math.md §6.1"});
+    v.Field("min_speed_margin", min_speed_margin, {.unit = "", .bounds = {0.0, 1.0, true, false}, .doc = "pitch set-points are clamped to psi_max(v) computed with this fraction of delta_d_max", .source = "math.md §7"});
+    v.Field("behind_thrust", behind_thrust, {.unit = "N", .bounds = Bounds::NonNegative(), .doc = "manoeuvring thrust while the target is behind (|heading error| > 90 deg); the heading deflection is then saturated", .source = "math.md §6.1"});
+    v.Field("depth_lookahead", depth_lookahead, {.unit = "m", .bounds = Bounds::Positive(), .doc = "horizontal lookahead of the depth-keeping law psi* = atan2(y_ref - y, depth_lookahead) on legs in the target's plane", .source = "docs/guidance.md §4"});
+  }
+};
+
+/// (ξ, ζ) = (x, −z) of a world point.
+inline Vec2 ToPlane(const Vec3& p_0) { return {p_0.x(), -p_0.z()}; }
+/// World point at height y of a plane point.
+inline Vec3 FromPlane(const Vec2& q, double y) { return {q.x(), y, -q.y()}; }
+inline Vec2 HeadingDir(double phi) { return {std::cos(phi), std::sin(phi)}; }
+inline Vec2 LeftNormal(double phi) { return {-std::sin(phi), std::cos(phi)}; }
+inline double Bearing(const Vec2& d) { return std::atan2(d.y(), d.x()); }
+
+struct LosSetpoint {
+  double heading{0.0};  ///< φ* [rad], in (−π, π]
+  double pitch{0.0};    ///< ψ* [rad]
+};
+
+/// Straight LOS from p to target, both in {0} (math.md §6.1):
+///   φ* = atan2(ζ_d − ζ, ξ_d − ξ),  ψ* = atan2(y_d − y, hypot(Δξ, Δζ)).
+LosSetpoint LosToPoint(const Vec3& p_0, const Vec3& target_0);
+
+/// Where the vehicle is relative to the segment a → b (horizontal plane).
+struct SegmentTrack {
+  double course{0.0};       ///< α, direction of a → b [rad]
+  double along{0.0};        ///< s, distance along the segment from a [m]
+  double cross_track{0.0};  ///< e, positive when the vehicle is left of the path [m]
+  double length{0.0};       ///< |b − a| [m]
+  double heading_ref{0.0};  ///< φ* = α − atan(e/Δ) [rad]
+};
+/// Lookahead LOS on a segment (Breivik & Fossen; math.md §6.1). Precondition: a ≠ b.
+SegmentTrack TrackSegment(const Vec2& p, const Vec2& a, const Vec2& b, double lookahead);
+
+/// Where the vehicle is relative to a circular arc around c of radius r flown in direction turn
+/// (+1 counter-clockwise/left, −1 clockwise/right).
+struct ArcTrack {
+  double angle{0.0};        ///< polar angle of p about c [rad]
+  double cross_track{0.0};  ///< e = turn·(r − |p − c|), positive left of the path [m]
+  double heading_ref{0.0};  ///< φ* = χ − atan(e/Δ), χ = angle + turn·π/2 [rad]
+};
+ArcTrack TrackArc(const Vec2& p, const Vec2& c, double r, int turn, double lookahead);
+
+/// Turn-direction hysteresis near |e_φ| ≈ π (math.md §6.1): while |e| > π − band the sign of the
+/// previous turn is kept, so the command does not chatter between hard left and hard right.
+class TurnHysteresis {
+ public:
+  explicit TurnHysteresis(double band) : band_(band) {}
+  void Reset() { sign_ = 0; }
+  /// Takes a wrapped error e ∈ (−π, π] and returns the error to act on (may exceed π in magnitude).
+  double Apply(double e);
+  int sign() const { return sign_; }
+
+ private:
+  double band_;
+  int sign_{0};
+};
+
+/// Clamp ψ* to ±ψ_max [rad].
+inline double ClampPitch(double pitch_ref, double pitch_max) {
+  return pitch_ref > pitch_max ? pitch_max : (pitch_ref < -pitch_max ? -pitch_max : pitch_ref);
+}
+
+}  // namespace swan

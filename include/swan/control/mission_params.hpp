@@ -1,0 +1,155 @@
+#pragma once
+/// What the vehicle is asked to do (YAML block `mission`). Positions are in world {0}
+/// (X0, Z0 horizontal, Y0 up; math.md §1.1); headings are φ measured counter-clockwise from X0
+/// towards −Z0 (seen from above).
+#include <array>
+#include <span>
+#include <vector>
+
+#include "swan/common/angles.hpp"
+#include "swan/common/params.hpp"
+#include "swan/common/types.hpp"
+
+namespace swan {
+
+enum class MissionType { kOpenLoop, kWaypoints, kDock, kPath };
+inline constexpr std::array<EnumName<MissionType>, 4> kMissionTypeNames{{
+    {MissionType::kOpenLoop, "open_loop"}, {MissionType::kWaypoints, "waypoints"},
+    {MissionType::kDock, "dock"}, {MissionType::kPath, "path"}}};
+
+enum class DockMethod { kBrokenLine, kCircle };
+inline constexpr std::array<EnumName<DockMethod>, 2> kDockMethodNames{{
+    {DockMethod::kBrokenLine, "broken_line"}, {DockMethod::kCircle, "circle"}}};
+
+/// Direction of the final turn onto the docking axis, in forward time seen from above.
+enum class TurnRequest { kAuto, kLeft, kRight };
+inline constexpr std::array<EnumName<TurnRequest>, 3> kTurnRequestNames{{
+    {TurnRequest::kAuto, "auto"}, {TurnRequest::kLeft, "left"}, {TurnRequest::kRight, "right"}}};
+
+/// Docking at a target with (optionally) a prescribed final heading (paper §6.1, math.md §6.2–6.4).
+struct DockParams {
+  Vec3 target{50.0, 20.0, -50.0};     ///< P0 in {0} [m] (paper's example object O)
+  double final_heading{kPi / 2};      ///< φ0 [rad]
+  bool constrained{true};             ///< false: the paper's mode 1, straight LOS, any final heading
+  DockMethod method{DockMethod::kBrokenLine};
+  TurnRequest turn{TurnRequest::kAuto};
+  double segment_length{2.5};         ///< R_L [m]
+  double turn_angle{DegToRad(20.0)};  ///< |φ_Δ| per vertex [rad]
+  double braking_length{2.5};         ///< R_b, length of the braking leg P1 → P0 [m]
+  double circle_radius{7.2};          ///< R_c [m]
+  double cruise_speed{1.0};           ///< speed on the approach [m/s]
+  double creep_speed{0.1};            ///< final creep speed on the braking leg [m/s]
+  double position_tolerance{0.5};     ///< success: |p − P0| ≤ this [m]
+  double speed_tolerance{0.05};       ///< success: |v| ≤ this [m/s]
+  double heading_tolerance{DegToRad(3.0)};  ///< success: |φ − φ0| ≤ this (constrained only) [rad]
+  bool allow_staging{true};           ///< plan via a staging point when the start is too close
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("target", target, {.unit = "m", .doc = "docking point P0 in world coordinates (x, y, z), Y up", .source = "paper §6.1 example"});
+    v.Angle("final_heading_deg", final_heading, {.unit = "deg", .bounds = {-360, 360}, .doc = "required heading phi0 at P0 (counter-clockwise from X0 seen from above)", .source = "paper §6.1"});
+    v.Field("constrained", constrained, {.doc = "true: arrive with final_heading; false: paper's mode 1, straight line of sight, no heading constraint", .source = "paper §6.1"});
+    v.Enum("method", method, std::span<const EnumName<DockMethod>>(kDockMethodNames), {.doc = "approach construction: broken_line (paper method 1) or circle (paper method 2)", .source = "paper §6.1"});
+    v.Enum("turn", turn, std::span<const EnumName<TurnRequest>>(kTurnRequestNames), {.doc = "direction of the final turn: auto (shorter), left (counter-clockwise) or right", .source = "math.md §6.2"});
+    v.Field("segment_length", segment_length, {.unit = "m", .bounds = Bounds::Positive(), .doc = "R_L, length of each broken-line segment", .source = "paper"});
+    v.Angle("turn_angle_deg", turn_angle, {.unit = "deg", .bounds = {1, 90}, .doc = "phi_Delta, heading change at each broken-line vertex", .source = "paper"});
+    v.Field("braking_length", braking_length, {.unit = "m", .bounds = Bounds::Positive(), .doc = "R_b, length of the braking leg P1 -> P0", .source = "math.md §6.4"});
+    v.Field("circle_radius", circle_radius, {.unit = "m", .bounds = Bounds::Positive(), .doc = "R_c, radius of the contour arc of the circle method", .source = "math.md §9"});
+    v.Field("cruise_speed", cruise_speed, {.unit = "m/s", .bounds = Bounds::Positive(), .doc = "speed set-point on the approach; the braking profile starts from it", .source = "math.md §6.4"});
+    v.Field("creep_speed", creep_speed, {.unit = "m/s", .bounds = Bounds::NonNegative(), .doc = "smallest speed set-point on the braking leg before the stop", .source = "math.md §6.4"});
+    v.Field("position_tolerance", position_tolerance, {.unit = "m", .bounds = Bounds::Positive(), .doc = "docking succeeds within this distance of P0", .source = "brief"});
+    v.Field("speed_tolerance", speed_tolerance, {.unit = "m/s", .bounds = Bounds::Positive(), .doc = "docking succeeds below this speed", .source = "brief"});
+    v.Angle("heading_tolerance_deg", heading_tolerance, {.unit = "deg", .bounds = {0, 180, true, false}, .doc = "docking succeeds within this heading error (constrained docking only)", .source = "brief"});
+    v.Field("allow_staging", allow_staging, {.doc = "when no plan exists from the start (too close to P0), fly to a staging point on the approach axis first; false: the plan fails with a status", .source = "math.md §6.2"});
+  }
+};
+
+/// Straight line-of-sight legs through a list of points.
+struct WaypointsParams {
+  std::vector<Vec3> points{};         ///< waypoints in {0} [m]
+  double speed{1.0};                  ///< speed set-point [m/s]
+  double acceptance{1.0};             ///< a waypoint is reached within this 3-D distance [m]
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("points", points, {.unit = "m", .doc = "waypoints (x, y, z) in world coordinates, flown in order", .source = "user"});
+    v.Field("speed", speed, {.unit = "m/s", .bounds = Bounds::Positive(), .doc = "speed set-point", .source = "paper §6.2"});
+    v.Field("acceptance", acceptance, {.unit = "m", .bounds = Bounds::Positive(), .doc = "a waypoint counts as reached within this 3-D distance", .source = "math.md §6.1"});
+  }
+};
+
+enum class PathKind { kPolyline, kHelix };
+inline constexpr std::array<EnumName<PathKind>, 2> kPathKindNames{{
+    {PathKind::kPolyline, "polyline"}, {PathKind::kHelix, "helix"}}};
+
+enum class HelixAxis { kVertical, kX0 };
+inline constexpr std::array<EnumName<HelixAxis>, 2> kHelixAxisNames{{
+    {HelixAxis::kVertical, "vertical"}, {HelixAxis::kX0, "x0"}}};
+
+/// How the speed set-point is derived on a path.
+enum class PathSpeedMode { kAlongPath, kX0Component };
+inline constexpr std::array<EnumName<PathSpeedMode>, 2> kPathSpeedModeNames{{
+    {PathSpeedMode::kAlongPath, "along_path"}, {PathSpeedMode::kX0Component, "x0_component"}}};
+
+/// A helix (climbing turn). Vertical axis: circles in the horizontal plane, climbing along Y0.
+/// X0 axis: a corkscrew advancing along X0, circling in the (Y0, −Z0) plane.
+struct HelixParams {
+  Vec3 centre{0.0, 0.0, 0.0};         ///< point on the axis at the start of the helix [m]
+  double radius{10.0};                ///< [m]
+  double climb_per_turn{10.0};        ///< advance along the axis per full turn (Y0 up or +X0) [m]
+  double turns{2.0};                  ///< number of turns
+  double start_angle{-kPi / 2};       ///< angle of the start point about the axis [rad]
+  TurnRequest direction{TurnRequest::kLeft};  ///< left = counter-clockwise seen from +axis
+  HelixAxis axis{HelixAxis::kVertical};
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("centre", centre, {.unit = "m", .doc = "point on the helix axis level with the start point", .source = "user"});
+    v.Field("radius", radius, {.unit = "m", .bounds = Bounds::Positive(), .doc = "helix radius", .source = "user"});
+    v.Field("climb_per_turn", climb_per_turn, {.unit = "m", .doc = "advance along the axis per turn (negative: descend / move towards -X0)", .source = "user"});
+    v.Field("turns", turns, {.unit = "", .bounds = {0.0, 100.0, true, false}, .doc = "number of turns", .source = "user"});
+    v.Angle("start_angle_deg", start_angle, {.unit = "deg", .bounds = {-360, 360}, .doc = "angle of the start point about the axis (vertical axis: from X0 towards -Z0; x0 axis: from Y0 towards -Z0)", .source = "user"});
+    v.Enum("direction", direction, std::span<const EnumName<TurnRequest>>(kTurnRequestNames), {.doc = "left (counter-clockwise seen from the +axis side) or right; auto means left", .source = "user"});
+    v.Enum("axis", axis, std::span<const EnumName<HelixAxis>>(kHelixAxisNames), {.doc = "helix axis: vertical (climbing turn) or x0 (corkscrew along X0)", .source = "user"});
+  }
+};
+
+/// A 3-D path to follow (paper §6.2, Fig. 11).
+struct PathParams {
+  PathKind kind{PathKind::kPolyline};
+  std::vector<Vec3> points{};         ///< polyline vertices [m]
+  HelixParams helix{};
+  PathSpeedMode speed_mode{PathSpeedMode::kX0Component};
+  double speed{1.0};                  ///< X0 component or along-path speed [m/s]
+  double speed_max{1.5};              ///< cap on the along-path speed set-point [m/s]
+  double sample_spacing{0.25};        ///< curves are sampled into a polyline at this spacing [m]
+
+  template <class V>
+  void Visit(V& v) {
+    v.Enum("kind", kind, std::span<const EnumName<PathKind>>(kPathKindNames), {.doc = "path type: polyline through points or a parametric helix", .source = "paper §6.2"});
+    v.Field("points", points, {.unit = "m", .doc = "polyline vertices (x, y, z) in world coordinates", .source = "user"});
+    v.Group("helix", helix);
+    v.Enum("speed_mode", speed_mode, std::span<const EnumName<PathSpeedMode>>(kPathSpeedModeNames), {.doc = "x0_component: hold the X0 component of velocity at speed (paper); along_path: hold the speed along the path", .source = "paper §6.2"});
+    v.Field("speed", speed, {.unit = "m/s", .bounds = Bounds::Positive(), .doc = "speed set-point (meaning per speed_mode)", .source = "paper §6.2 (1 m/s)"});
+    v.Field("speed_max", speed_max, {.unit = "m/s", .bounds = Bounds::Positive(), .doc = "cap on the along-path speed set-point (x0_component mode divides by the path's X0 direction cosine)", .source = "math.md §7 (v_max = 1.9 m/s at T_max)"});
+    v.Field("sample_spacing", sample_spacing, {.unit = "m", .bounds = {0.01, 10.0}, .doc = "parametric curves are sampled into a polyline at this arc-length spacing", .source = "docs/guidance.md §8"});
+  }
+};
+
+/// The mission (YAML `mission`).
+struct MissionParams {
+  MissionType type{MissionType::kDock};
+  DockParams dock{};
+  WaypointsParams waypoints{};
+  PathParams path{};
+
+  template <class V>
+  void Visit(V& v) {
+    v.Enum("type", type, std::span<const EnumName<MissionType>>(kMissionTypeNames), {.doc = "open_loop (no guidance), waypoints, dock or path", .source = "paper §6"});
+    v.Group("dock", dock);
+    v.Group("waypoints", waypoints);
+    v.Group("path", path);
+  }
+};
+
+}  // namespace swan

@@ -1,0 +1,66 @@
+#pragma once
+/// 3-D path following (paper §6.2, Fig. 11). A path is a polyline of 3-D points in {0}; a
+/// parametric curve (helix) is sampled into one at PathParams::sample_spacing. The path is built
+/// once (it allocates); projection and look-ups do not allocate.
+#include <string>
+#include <vector>
+
+#include "swan/control/docking.hpp"
+#include "swan/control/guidance.hpp"
+#include "swan/control/mission_params.hpp"
+
+namespace swan {
+
+/// Closest point of the path to a position.
+struct PathProjection {
+  int segment{0};           ///< index of the sampled segment [i, i+1]
+  double along{0.0};        ///< arc length s of the closest point [m]
+  Vec3 closest{Vec3::Zero()};
+  double distance{0.0};     ///< 3-D cross-track error |p − closest| [m]
+};
+
+class Path3 {
+ public:
+  Path3() = default;
+  /// Builds the path; status kEmptyPath for fewer than two distinct points, kInvalidRequest for a
+  /// helix with non-positive radius or turns.
+  static PlanStatus Build(const PathParams& p, Path3& out);
+  /// From explicit points (consecutive duplicates are dropped).
+  static PlanStatus FromPoints(const std::vector<Vec3>& points, Path3& out);
+
+  double length() const { return arc_.empty() ? 0.0 : arc_.back(); }
+  const std::vector<Vec3>& points() const { return points_; }
+  const std::vector<double>& arc() const { return arc_; }  ///< cumulative arc length at each point [m]
+  /// Index of the user's polyline segment (or helix turn) a sampled segment belongs to.
+  int SourceIndex(int segment) const { return source_[static_cast<std::size_t>(segment)]; }
+  int segment_count() const { return static_cast<int>(points_.size()) - 1; }
+
+  /// Point at arc length s; beyond the ends it extrapolates along the end tangents [m].
+  Vec3 PointAt(double s) const;
+  /// Unit tangent of the segment containing s.
+  Vec3 TangentAt(double s) const;
+  Vec3 SegmentTangent(int segment) const;
+  /// Global closest-point search (every segment).
+  PathProjection Project(const Vec3& p) const;
+  /// Local search over segments whose arc range meets [s_hint − window, s_hint + window].
+  PathProjection ProjectNear(const Vec3& p, double s_hint, double window) const;
+
+ private:
+  static PlanStatus Assemble(const std::vector<Vec3>& points, const std::vector<int>& source,
+                             Path3& out);
+  int SegmentAt(double s) const;
+  PathProjection ProjectRange(const Vec3& p, int first, int last) const;
+  std::vector<Vec3> points_;
+  std::vector<double> arc_;
+  std::vector<int> source_;
+};
+
+/// Lookahead LOS on a path: the set-point aims at the path point Δ ahead of the projection
+/// (3-D carrot; φ* and ψ* as LosToPoint).
+LosSetpoint PathLos(const Path3& path, const Vec3& p_0, const PathProjection& proj, double lookahead);
+
+/// Along-path speed set-point: speed itself (along_path) or speed / t_x so that the X0 component
+/// of velocity equals speed (x0_component), capped at speed_max.
+double PathSpeedRef(const PathParams& p, const Vec3& tangent);
+
+}  // namespace swan

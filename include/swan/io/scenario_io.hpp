@@ -1,0 +1,31 @@
+#pragma once
+/// Scenario files in and out (swan::io). yaml-cpp stays private to the library: this header only
+/// declares the entry points; they are defined in src/io/scenario_io.cpp by instantiating the
+/// generic visitors of src/io/yaml_load_internal.hpp and src/io/yaml_write_internal.hpp.
+#include <string>
+#include <vector>
+
+namespace swan {
+
+struct ScenarioParams;
+
+/// Loads a scenario file strictly (unknown keys, wrong types, NaN/inf, out-of-range values are
+/// errors; missing keys keep the paper's defaults), then applies `overrides` ("key.path=value",
+/// the value a YAML scalar or flow sequence such as "[1, 2, 3]"). Angles are degrees in the file.
+/// Throws ConfigError listing every violation (file, line, column, key, value, what is allowed);
+/// violations that come only from overrides name the file "<--set>".
+ScenarioParams LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides);
+
+/// Same as LoadScenarioFile for YAML text already in memory; messages name `name_for_messages`.
+ScenarioParams LoadScenarioText(const std::string& text, const std::string& name_for_messages,
+                                const std::vector<std::string>& overrides);
+
+/// scenario.resolved.yaml: every key with its value (angles in degrees, enums by name). Loading
+/// it gives back exactly the same ScenarioParams (doubles bit for bit).
+std::string WriteResolvedYaml(const ScenarioParams& params);
+
+/// Markdown table (header + one row per key: key, unit, default, allowed, source, doc) for
+/// docs/scenario.md.
+std::string ScenarioKeyReference();
+
+}  // namespace swan

@@ -1,0 +1,61 @@
+#pragma once
+/// The closed loop: a multi-rate scheduler that ticks a Controller at its vehicle and servo rates,
+/// advances the plant in fixed steps, records telemetry and computes metrics (DESIGN.md data flow).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "swan/common/params.hpp"
+#include "swan/control/controller.hpp"
+#include "swan/sim/metrics.hpp"
+#include "swan/sim/telemetry.hpp"
+
+namespace swan {
+
+/// Rates and limits of a run (YAML block `simulation`). The plant's own numerics (integrators,
+/// motor sub-steps) are visited in the same block by ScenarioParams.
+struct SchedulerParams {
+  double duration{120.0};         ///< simulated time limit [s]
+  double servo_rate{1000.0};      ///< servo loop rate [Hz]; 1/(dt·servo_rate) must be an integer
+  double vehicle_rate{100.0};     ///< vehicle loop rate [Hz]; dt must divide its period
+  double record_rate{50.0};       ///< telemetry rows per second [Hz]; dt must divide its period
+  double wall_time_limit{600.0};  ///< wall-clock limit of one run [s]
+  bool stop_when_complete{true};  ///< end the run when the mission reports completion
+  double hold_after_complete{0.0};///< keep simulating this long after completion [s]
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("duration", duration, {.unit = "s", .bounds = {0.0, 1e6, true, false}, .doc = "simulated time limit of the run"});
+    v.Field("servo_rate", servo_rate, {.unit = "Hz", .bounds = {1.0, 1e6}, .doc = "servo loop rate; the plant step dt must divide the servo period"});
+    v.Field("vehicle_rate", vehicle_rate, {.unit = "Hz", .bounds = {0.1, 1e6}, .doc = "guidance/attitude/duct loop rate; dt must divide its period"});
+    v.Field("record_rate", record_rate, {.unit = "Hz", .bounds = {0.01, 1e6}, .doc = "telemetry rows per second; dt must divide its period"});
+    v.Field("wall_time_limit", wall_time_limit, {.unit = "s", .bounds = {0.0, 1e7, true, false}, .doc = "wall-clock limit of one run; exceeding it ends the run with status timeout"});
+    v.Field("stop_when_complete", stop_when_complete, {.doc = "end the run when the mission reports completion"});
+    v.Field("hold_after_complete", hold_after_complete, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "simulated time kept after completion before stopping"});
+  }
+};
+
+enum class RunStatus {
+  kCompleted,     ///< the mission reported completion
+  kTimeUp,        ///< the simulated duration ran out (normal end of an open-loop run)
+  kMissionFailed, ///< the controller reported a failed mission
+  kDiverged,      ///< non-finite or exploding plant state; telemetry kept up to that point
+  kFkFailed,      ///< the wrist forward kinematics lost the working mode
+  kWallTimeout,   ///< wall-clock limit exceeded
+};
+std::string_view ToString(RunStatus s);
+
+struct RunResult {
+  RunStatus status{RunStatus::kTimeUp};
+  std::string message;         ///< human-readable detail (where and when it went wrong)
+  double sim_time{0.0};        ///< simulated time reached [s]
+  double wall_time{0.0};       ///< [s]
+  long plant_steps{0};
+  long servo_ticks{0};
+  long vehicle_ticks{0};
+  long rows{0};
+  std::vector<Metric> metrics;
+  std::vector<std::string> failed_criteria;  ///< criteria of the scenario that were not met
+};
+
+}  // namespace swan

@@ -1,0 +1,51 @@
+# Python package `swan`: the pybind11 extension `_swan` plus the pure-Python package python/swan/.
+#
+# Build tree: ${CMAKE_CURRENT_BINARY_DIR}/swan/ holds a copy of python/swan/*.py and _swan*.so,
+# so `PYTHONPATH=<build>/python /usr/bin/python3 -c "import swan"` works.
+# Install: the package goes to ${CMAKE_INSTALL_PREFIX}/${SWAN_PYTHON_INSTALL_DIR}/swan.
+if(NOT DEFINED Python3_EXECUTABLE)
+  # Debian's numpy, matplotlib and pytest live with /usr/bin/python3 (DESIGN.md "Dependencies").
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the extension is built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development REQUIRED)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG REQUIRED)
+
+set(SWAN_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+    CACHE STRING "Where `cmake --install` puts the swan package, relative to CMAKE_INSTALL_PREFIX")
+
+set(SWAN_PY_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/swan)
+
+pybind11_add_module(_swan MODULE NO_EXTRAS src/swan_module.cpp)
+target_link_libraries(_swan PRIVATE swan::io swan::sim swan::wrist swan_warnings)
+set_target_properties(_swan PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SWAN_PY_PACKAGE_DIR})
+
+# Copy the pure-Python part (and the typing files) next to the extension; re-copied on change.
+file(GLOB SWAN_PY_FILES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/swan/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/swan/*.pyi
+     ${CMAKE_CURRENT_SOURCE_DIR}/swan/py.typed)
+set(SWAN_PY_COPIES)
+foreach(src ${SWAN_PY_FILES})
+  get_filename_component(fname ${src} NAME)
+  set(dst ${SWAN_PY_PACKAGE_DIR}/${fname})
+  add_custom_command(OUTPUT ${dst}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${src} ${dst}
+    DEPENDS ${src}
+    COMMENT "Copying python/swan/${fname}")
+  list(APPEND SWAN_PY_COPIES ${dst})
+endforeach()
+add_custom_target(swan_python_package ALL DEPENDS ${SWAN_PY_COPIES})
+add_dependencies(_swan swan_python_package)
+
+install(TARGETS _swan LIBRARY DESTINATION ${SWAN_PYTHON_INSTALL_DIR}/swan)
+install(FILES ${SWAN_PY_FILES} DESTINATION ${SWAN_PYTHON_INSTALL_DIR}/swan)
+
+if(SWAN_BUILD_TESTS)
+  add_test(NAME python_tests
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SWAN_CLI=$<TARGET_FILE:swan_cli>;SWAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg"
+    TIMEOUT 900)
+endif()

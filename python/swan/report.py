@@ -1,0 +1,592 @@
+"""Figures and the HTML report of a paper reproduction: ``python3 -m swan.report DIR``.
+
+DIR is what ``swan reproduce --out DIR`` writes: DIR/reproduction.json and one run directory per
+experiment (telemetry.csv, summary.json, scenario.resolved.yaml). This module draws the figures
+that answer the paper's (PNG files in DIR/figures/) and writes DIR/report.html, one
+self-contained page (inline CSS, figures embedded as base64 PNG data URIs, nothing fetched) with
+the claims table and the figures.
+
+reproduction.json::
+
+    {"claims": [{"id": "...", "experiment": "fig4_sine_comp", "claim": "text", "paper": 0.5,
+                 "measured": 0.07, "unit": "deg", "comparison": "<=", "pass": true}, ...],
+     "experiments": [{"name": "fig4_sine_comp", "dir": "fig4_sine_comp", "status": "time_up",
+                      "figure": "fig4"}, ...]}
+
+Missing experiments, files or columns never stop the report: each becomes a note next to the
+figure it would have fed, and in the experiments table.
+"""
+from __future__ import annotations
+
+import argparse
+import base64
+import datetime
+import html
+import json
+import math
+import os
+import sys
+import traceback
+from dataclasses import dataclass, field
+from typing import Any, Callable, Dict, Iterable, List, Optional, Tuple
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .plot import deg, draw_plane_trajectory, no_data, plane, save_figure, unwrapped_deg  # noqa: E402
+from .rundata import RunData, read_run  # noqa: E402
+
+DPI = 100
+
+# The three docking modes of Figs. 8 and 10, in the paper's order.
+DOCK_MODES = (("fig8_dock_free", "mode 1: no heading constraint"),
+              ("fig8_dock_plus90", "mode 2: φ0 = +90°"),
+              ("fig8_dock_minus90", "mode 3: φ0 = −90°"))
+
+
+@dataclass
+class Figure:
+    """One figure of the report: file stem, title, pixel size and how to draw it."""
+
+    name: str
+    title: str
+    size_in: Tuple[float, float]
+    draw: Callable[["Context"], Tuple[Any, List[str]]]
+
+    @property
+    def size_px(self) -> Tuple[int, int]:
+        return int(round(self.size_in[0] * DPI)), int(round(self.size_in[1] * DPI))
+
+
+@dataclass
+class Context:
+    """What the figure builders see: the reproduction file and the runs, read on demand."""
+
+    root: str
+    reproduction: Dict[str, Any]
+    _runs: Dict[str, Optional[RunData]] = field(default_factory=dict)
+
+    @property
+    def experiments(self) -> List[Dict[str, Any]]:
+        return [e for e in self.reproduction.get("experiments", []) if isinstance(e, dict)]
+
+    @property
+    def claims(self) -> List[Dict[str, Any]]:
+        return [c for c in self.reproduction.get("claims", []) if isinstance(c, dict)]
+
+    def experiment(self, name: str) -> Optional[Dict[str, Any]]:
+        for e in self.experiments:
+            if e.get("name") == name:
+                return e
+        return None
+
+    def names_for_figure(self, figure: str) -> List[str]:
+        return [str(e.get("name")) for e in self.experiments if e.get("figure") == figure]
+
+    def run(self, name: str) -> Optional[RunData]:
+        """The run of an experiment, or None when it is not listed or has no telemetry."""
+        if name not in self._runs:
+            e = self.experiment(name)
+            data: Optional[RunData] = None
+            if e is not None:
+                path = os.path.join(self.root, str(e.get("dir", name)))
+                if os.path.isdir(path):
+                    data = read_run(path)
+                    if not data.telemetry or "t" not in data.telemetry:
+                        data = None
+            self._runs[name] = data
+        return self._runs[name]
+
+    def why_missing(self, name: str) -> str:
+        """Human-readable reason an experiment cannot be drawn."""
+        e = self.experiment(name)
+        if e is None:
+            return f"{name}: not in reproduction.json"
+        path = os.path.join(self.root, str(e.get("dir", name)))
+        if not os.path.isdir(path):
+            extra = f" ({e['error']})" if e.get("error") else ""
+            return f"{name}: no output directory {e.get('dir', name)}/ (status {e.get('status', '?')}){extra}"
+        r = read_run(path)
+        return f"{name}: " + ("; ".join(r.problems) or "telemetry.csv has no rows")
+
+    def claim(self, cid: str) -> Optional[Dict[str, Any]]:
+        for c in self.claims:
+            if c.get("id") == cid:
+                return c
+        return None
+
+
+# ---- figure builders --------------------------------------------------------------------------
+
+def _finish(ax, xlabel: str, ylabel: str, title: str, legend: bool = True) -> None:
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=11)
+    ax.grid(True, alpha=0.3)
+    if legend and ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8, loc="best")
+
+
+def draw_fig4(ctx: Context):
+    """Thrust-axis tracking (Fig. 4): error over time with and without friction compensation."""
+    notes: List[str] = []
+    fig, axes = plt.subplots(2, 2, figsize=FIGURES_BY_NAME["fig4_axis_error"].size_in, dpi=DPI)
+
+    ax = axes[0, 0]
+    r = ctx.run("fig4_sine_comp")
+    if r is not None and r.has("delta_d", "delta_d_ref"):
+        t = r.telemetry["t"]
+        ax.plot(t, deg(r.telemetry["delta_d_ref"]), "k--", lw=1.0, label="δd command")
+        ax.plot(t, deg(r.telemetry["delta_d"]), color="C0", lw=1.3, label="δd actual (with compensation)")
+        nc = ctx.run("fig4_sine_nocomp")
+        if nc is not None and nc.has("delta_d"):
+            ax.plot(nc.telemetry["t"], deg(nc.telemetry["delta_d"]), color="C3", lw=1.0,
+                    label="δd actual (without compensation)")
+        _finish(ax, "t [s]", "deflection δd [deg]", "Thrust-axis command and response (K_y = 400 V/rad)")
+    else:
+        why = ctx.why_missing("fig4_sine_comp") if r is None else "fig4_sine_comp: no δd columns"
+        no_data(ax, why)
+        notes.append("Tracking panel: " + why)
+        ax.set_title("Thrust-axis command and response")
+
+    def error_panel(ax, pairs, title: str) -> None:
+        drawn = False
+        for name, label, color in pairs:
+            rr = ctx.run(name)
+            if rr is None or not rr.has("axis_error"):
+                notes.append(f"{title}: " + (ctx.why_missing(name) if rr is None else f"{name}: no axis_error column"))
+                continue
+            ax.plot(rr.telemetry["t"], deg(rr.telemetry["axis_error"]), color=color, lw=1.2, label=label)
+            drawn = True
+        if drawn:
+            ax.axhline(0.5, color="k", ls=":", lw=1.0, label="paper bound 0.5°")
+            _finish(ax, "t [s]", "thrust-axis error [deg]", title)
+        else:
+            no_data(ax, f"{title}: no runs")
+            ax.set_title(title, fontsize=11)
+
+    error_panel(axes[0, 1], [("fig4_sine_nocomp", "curve 1: without compensation", "C3"),
+                             ("fig4_sine_comp", "curve 2: with compensation", "C0")],
+                "Axis error, K_y = 400 V/rad")
+    error_panel(axes[1, 0], [("fig4_lowgain_nocomp", "without compensation", "C3"),
+                             ("fig4_lowgain_comp", "with compensation", "C0")],
+                "Axis error, K_y = 50 V/rad")
+    sweeps = [n for n in ctx.names_for_figure("fig4") if "sweep" in n]
+    if sweeps:
+        error_panel(axes[1, 1], [(n, n.replace("fig4_sweep_", "sweep "), f"C{k + 1}") for k, n in enumerate(sweeps)],
+                    "Axis error, other amplitudes and frequencies")
+    else:
+        no_data(axes[1, 1], "no sweep experiments in reproduction.json")
+        axes[1, 1].set_title("Axis error, other amplitudes and frequencies", fontsize=11)
+    fig.suptitle("Fig. 4: thrust-axis tracking of a 10°, 0.5 Hz sine", fontsize=13)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    return fig, notes
+
+
+def _sample_leg(leg: Dict[str, Any], n: int = 60) -> np.ndarray:
+    """Points (ξ, ζ) along one planned leg."""
+    a = np.array(leg["from"], dtype=float)
+    b = np.array(leg["to"], dtype=float)
+    if leg["kind"] == "arc" and leg["radius"] > 0:
+        c = np.array(leg["centre"], dtype=float)
+        a0 = math.atan2(a[1] - c[1], a[0] - c[0])
+        s = np.linspace(0.0, float(leg["sweep"]), n)
+        ang = a0 + float(leg["turn"]) * s
+        return np.column_stack([c[0] + leg["radius"] * np.cos(ang), c[1] + leg["radius"] * np.sin(ang)])
+    return np.vstack([a, b])
+
+
+def docking_plan(run: RunData) -> Tuple[Optional[Dict[str, Any]], str]:
+    """The docking plan of a run, recomputed by the C++ planner (PlanDocking) from the run's
+    scenario.resolved.yaml and its first telemetry position. (None, reason) if unavailable."""
+    sc = run.scenario()
+    if sc is None:
+        return None, "scenario.resolved.yaml missing or unreadable"
+    if sc.mission_type != "dock":
+        return None, f"mission type is {sc.mission_type}"
+    from . import _swan
+    start = tuple(float(run.telemetry[c][0]) for c in ("x", "y", "z"))
+    plan = _swan.plan_docking(sc, start)
+    if plan["status"] != "ok":
+        return None, f"planner status {plan['status']}"
+    return plan, ""
+
+
+def _arrow(ax, p, heading: float, length: float, color: str, label: Optional[str] = None, ls: str = "-") -> None:
+    ax.annotate("", xy=(p[0] + length * math.cos(heading), p[1] + length * math.sin(heading)), xytext=(p[0], p[1]),
+                arrowprops=dict(arrowstyle="-|>", color=color, lw=1.6, ls=ls))
+    if label:
+        ax.plot([], [], color=color, ls=ls, label=label)
+
+
+def draw_docking(ctx: Context):
+    """Docking trajectories of the three modes in the horizontal plane (X0 right, −Z0 up)."""
+    notes: List[str] = []
+    fig, axes = plt.subplots(1, 3, figsize=FIGURES_BY_NAME["fig8_docking_plane"].size_in, dpi=DPI)
+    for k, (name, label) in enumerate(DOCK_MODES):
+        ax = axes[k]
+        r = ctx.run(name)
+        if r is None or not r.has("x", "z"):
+            why = ctx.why_missing(name) if r is None else f"{name}: no position columns"
+            no_data(ax, why)
+            notes.append(why)
+            ax.set_title(label, fontsize=11)
+            continue
+        tel = r.telemetry
+        xi, zeta = plane(tel)
+        span = max(float(np.ptp(xi)), float(np.ptp(zeta)), 1.0)
+        plan, why = docking_plan(r)
+        if plan is not None:
+            for j, leg in enumerate(plan["legs"]):
+                pts = _sample_leg(leg)
+                ax.plot(pts[:, 0], pts[:, 1], color="0.4", ls="--", lw=1.2,
+                        label=f"planned ({plan['method'].replace('_', ' ')})" if j == 0 else None)
+            verts = np.array(plan["broken_line_vertices"], dtype=float).reshape(-1, 2)
+            if verts.size:
+                ax.plot(verts[:, 0], verts[:, 1], ".", color="0.4", ms=4)
+            target = plan["target"]
+            heading0 = float(plan["final_heading"])
+        else:
+            notes.append(f"{name}: plan not drawn ({why}); target and final heading only")
+            sc = r.scenario()
+            target = None
+            heading0 = float("nan")
+            if sc is not None:
+                d = _swan_dock_target(sc)
+                if d is not None:
+                    target, heading0 = d
+        draw_plane_trajectory(ax, tel, label="actual")
+        if target is not None:
+            pt = (target[0], -target[2])
+            ax.plot([pt[0]], [pt[1]], marker="*", color="C2", ms=13, ls="none", label="target P0")
+            if math.isfinite(heading0):
+                constrained = plan is None or bool(plan.get("constrained", True))
+                _arrow(ax, pt, heading0, 0.12 * span, "C2",
+                       "required heading φ0" if constrained else "bearing start → P0 (no constraint)")
+        final = (float(xi[-1]), float(zeta[-1]))
+        _arrow(ax, final, float(tel["heading"][-1]), 0.12 * span, "C1", "final heading", ls="-")
+        status = r.status
+        ax.set_title(f"{label}\n({name}, {status})", fontsize=10)
+        ax.set_xlabel("X0 [m]")
+        ax.set_ylabel("−Z0 [m]")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    fig.suptitle("Figs. 8/10: docking in the horizontal plane (heading counter-clockwise from X0)", fontsize=13)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    return fig, notes
+
+
+def _swan_dock_target(sc) -> Optional[Tuple[Tuple[float, float, float], float]]:
+    """Target and required heading of a dock scenario (from the planner's request fields)."""
+    try:
+        from . import _swan
+        plan = _swan.plan_docking(sc)
+        return tuple(plan["target"]), float(plan["final_heading"])
+    except Exception:  # pragma: no cover - best effort only
+        return None
+
+
+def draw_heading_pitch(ctx: Context):
+    """Heading and pitch over time for the three docking modes (Fig. 10)."""
+    notes: List[str] = []
+    fig, axes = plt.subplots(2, 1, figsize=FIGURES_BY_NAME["fig10_heading_pitch"].size_in, dpi=DPI, sharex=True)
+    drawn = 0
+    for k, (name, label) in enumerate(DOCK_MODES):
+        r = ctx.run(name)
+        if r is None or not r.has("heading", "pitch"):
+            notes.append(ctx.why_missing(name) if r is None else f"{name}: no heading/pitch columns")
+            continue
+        t = r.telemetry["t"]
+        axes[0].plot(t, unwrapped_deg(r.telemetry["heading"]), color=f"C{k}", lw=1.3, label=label)
+        axes[1].plot(t, deg(r.telemetry["pitch"]), color=f"C{k}", lw=1.3, label=label)
+        drawn += 1
+    if drawn == 0:
+        no_data(axes[0], "no docking runs")
+        no_data(axes[1], "no docking runs")
+    _finish(axes[0], "", "heading φ [deg]", "Heading (the paper's rate angle)")
+    _finish(axes[1], "t [s]", "pitch ψ [deg]", "Pitch (the paper's trim angle)")
+    fig.suptitle("Fig. 10: heading and pitch of the three docking modes", fontsize=13)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    return fig, notes
+
+
+def planned_path(r: RunData) -> Tuple[Optional[np.ndarray], str]:
+    """Planned 3-D path: telemetry path_x/path_y/path_z if present, else the scenario's path
+    rebuilt by the C++ planner (Path3::Build) from scenario.resolved.yaml."""
+    if r.has("path_x", "path_y", "path_z"):
+        return np.column_stack([r.telemetry["path_x"], r.telemetry["path_y"], r.telemetry["path_z"]]), \
+            "planned path from the path_x/path_y/path_z telemetry columns"
+    sc = r.scenario()
+    if sc is None:
+        return None, "no path_x/path_y/path_z columns and no scenario.resolved.yaml: actual path only"
+    from . import _swan
+    p = _swan.plan_path(sc)
+    if p["status"] != "ok" or len(p["points"]) < 2:
+        return None, f"no path_x/path_y/path_z columns and the path does not build ({p['status']}): actual path only"
+    return np.asarray(p["points"]), ("planned path rebuilt from scenario.resolved.yaml by the C++ path "
+                                     "builder (telemetry has no path_x/path_y/path_z columns)")
+
+
+def draw_path3d(ctx: Context):
+    """Planned vs actual 3-D path with its three projections (Fig. 11)."""
+    notes: List[str] = []
+    fig = plt.figure(figsize=FIGURES_BY_NAME["fig11_path"].size_in, dpi=DPI)
+    names = ctx.names_for_figure("fig11") or ["fig11_path"]
+    name = names[0]
+    r = ctx.run(name)
+    ax3 = fig.add_subplot(2, 2, 1, projection="3d")
+    axes = [fig.add_subplot(2, 2, k) for k in (2, 3, 4)]
+    if r is None or not r.has("x", "y", "z"):
+        why = ctx.why_missing(name) if r is None else f"{name}: no position columns"
+        notes.append(why)
+        for ax in axes:
+            no_data(ax, why)
+        ax3.set_title("3-D path")
+    else:
+        tel = r.telemetry
+        path, how = planned_path(r)
+        notes.append(how)
+        x, y, z = tel["x"], tel["y"], tel["z"]
+        # 3-D: X0 right, −Z0 into the page, Y0 up.
+        if path is not None:
+            ax3.plot(path[:, 0], -path[:, 2], path[:, 1], "k--", lw=1.0, label="planned")
+        ax3.plot(x, -z, y, color="C0", lw=1.4, label="actual")
+        ax3.set_xlabel("X0 [m]")
+        ax3.set_ylabel("−Z0 [m]")
+        ax3.set_zlabel("Y0 (up) [m]")
+        ax3.set_title(f"3-D path ({name}, {r.status})", fontsize=11)
+        ax3.legend(fontsize=8)
+        projections = [((0, 1), (x, y), "X0 [m]", "Y0 (up) [m]", "Vertical plane X0–Y0"),
+                       ((0, 2), (x, -z), "X0 [m]", "−Z0 [m]", "Horizontal plane X0–(−Z0)"),
+                       ((2, 1), (-z, y), "−Z0 [m]", "Y0 (up) [m]", "Vertical plane (−Z0)–Y0")]
+        for ax, (idx, (a, b), xl, yl, title) in zip(axes, projections):
+            if path is not None:
+                pa = path[:, 0] if idx[0] == 0 else -path[:, 2]
+                pb = path[:, 1] if idx[1] == 1 else -path[:, 2]
+                ax.plot(pa, pb, "k--", lw=1.0, label="planned")
+            ax.plot(a, b, color="C0", lw=1.3, label="actual")
+            if idx == (2, 1):
+                ax.set_aspect("equal", adjustable="datalim")
+            else:
+                title += " (axes not to scale)"
+            _finish(ax, xl, yl, title)
+        if path is None:
+            fig.text(0.5, 0.01, "planned path not available: actual path only", ha="center", fontsize=10, color="C3")
+    fig.suptitle("Fig. 11: planned and actual 3-D path", fontsize=13)
+    fig.tight_layout(rect=(0, 0.02, 1, 0.95))
+    return fig, notes
+
+
+def draw_roll(ctx: Context):
+    """Roll with and without the finned-duct loop (torque balance)."""
+    notes: List[str] = []
+    fig, axes = plt.subplots(1, 2, figsize=FIGURES_BY_NAME["wobble_roll"].size_in, dpi=DPI)
+    pairs = [("wobble_duct", "with duct loop", "C0"), ("wobble_noduct", "without duct rotation", "C3")]
+    extra = [n for n in ctx.names_for_figure("wobble") if n not in ("wobble_duct", "wobble_noduct")]
+    pairs += [(n, n, f"C{k + 4}") for k, n in enumerate(extra)]
+    drawn = False
+    for name, label, color in pairs:
+        r = ctx.run(name)
+        if r is None or not r.has("roll"):
+            notes.append(ctx.why_missing(name) if r is None else f"{name}: no roll column")
+            continue
+        for ax in axes:
+            ax.plot(r.telemetry["t"], deg(r.telemetry["roll"]), color=color, lw=1.3, label=label)
+        drawn = True
+    c = ctx.claim("wobble_without_duct")
+    if c is not None and isinstance(c.get("paper"), (int, float)) and c.get("paper"):
+        for ax in axes[:1]:
+            ax.axhline(float(c["paper"]), color="C3", ls=":", lw=1.0, label="closed form W·Y_c·sin ϑ = Q_T")
+            ax.axhline(-float(c["paper"]), color="C3", ls=":", lw=1.0)
+    if not drawn:
+        for ax in axes:
+            no_data(ax, "no torque-balance runs")
+    _finish(axes[0], "t [s]", "roll ϑ [deg]", "Roll")
+    dr = ctx.run("wobble_duct")
+    if dr is not None and dr.has("roll"):
+        lim = max(0.6, 1.2 * float(np.nanmax(np.abs(deg(dr.telemetry["roll"])))))
+        axes[1].set_ylim(-lim, lim)
+    axes[1].axhline(0.5, color="k", ls=":", lw=1.0, label="±0.5° bound")
+    axes[1].axhline(-0.5, color="k", ls=":", lw=1.0)
+    _finish(axes[1], "t [s]", "roll ϑ [deg]", "Roll, zoomed on the duct-loop run")
+    fig.suptitle("Wobble-free propulsion: roll with and without the duct loop", fontsize=13)
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    return fig, notes
+
+
+FIGURES: List[Figure] = [
+    Figure("fig4_axis_error", "Fig. 4: thrust-axis error with and without friction compensation", (12.0, 8.0), draw_fig4),
+    Figure("fig8_docking_plane", "Figs. 8/10: docking trajectories of the three modes", (15.0, 6.0), draw_docking),
+    Figure("fig10_heading_pitch", "Fig. 10: heading and pitch of the three docking modes", (12.0, 7.0), draw_heading_pitch),
+    Figure("fig11_path", "Fig. 11: planned and actual 3-D path", (12.0, 10.0), draw_path3d),
+    Figure("wobble_roll", "Roll with and without the duct loop", (12.0, 5.0), draw_roll),
+]
+FIGURES_BY_NAME = {f.name: f for f in FIGURES}
+
+
+# ---- the report -------------------------------------------------------------------------------
+
+@dataclass
+class ReportOutput:
+    html_path: str
+    figures: Dict[str, str]            # name → PNG path (only figures that were drawn)
+    notes: Dict[str, List[str]]        # figure name → notes
+    errors: Dict[str, str]             # figure name → why it could not be drawn
+
+
+def load_reproduction(root: str) -> Dict[str, Any]:
+    """DIR/reproduction.json; raises FileNotFoundError / ValueError with the file named."""
+    path = os.path.join(root, "reproduction.json")
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"{path}: missing (write it with `swan reproduce --out {root}`)")
+    with open(path, "r", encoding="utf-8") as f:
+        try:
+            data = json.load(f)
+        except ValueError as e:
+            raise ValueError(f"{path}: not valid JSON: {e}") from e
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a JSON object with 'claims' and 'experiments'")
+    return data
+
+
+def make_figures(root: str, reproduction: Dict[str, Any], out_dir: Optional[str] = None) -> ReportOutput:
+    """Draws every figure into out_dir (default DIR/figures); failures become errors, not raises."""
+    ctx = Context(root=root, reproduction=reproduction)
+    out_dir = out_dir or os.path.join(root, "figures")
+    os.makedirs(out_dir, exist_ok=True)
+    out = ReportOutput(html_path=os.path.join(root, "report.html"), figures={}, notes={}, errors={})
+    for f in FIGURES:
+        try:
+            fig, notes = f.draw(ctx)
+            fig.set_size_inches(*f.size_in)
+            out.figures[f.name] = save_figure(fig, os.path.join(out_dir, f.name + ".png"))
+            out.notes[f.name] = [n for n in notes if n]
+        except Exception as e:  # a broken input must not stop the other figures
+            plt.close("all")
+            out.errors[f.name] = f"{type(e).__name__}: {e}"
+            traceback.print_exc(file=sys.stderr)
+    return out
+
+
+def _num(x: Any) -> str:
+    if isinstance(x, bool) or x is None:
+        return "—"
+    if isinstance(x, (int, float)):
+        if not math.isfinite(float(x)):
+            return "—"
+        return f"{float(x):.4g}"
+    return html.escape(str(x))
+
+
+CSS = """
+*{box-sizing:border-box}body{font-family:-apple-system,'Segoe UI',Helvetica,Arial,sans-serif;margin:24px auto;max-width:1160px;padding:0 16px;color:#222;line-height:1.4}
+h1{font-size:26px;margin-bottom:4px}h2{font-size:20px;margin-top:32px;border-bottom:1px solid #ddd;padding-bottom:4px}
+table{border-collapse:collapse;width:100%;font-size:14px;margin:8px 0}
+th,td{border:1px solid #ccc;padding:4px 8px;vertical-align:top}th{background:#f3f3f3;text-align:left}
+td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
+.pass{color:#0a6b1f;font-weight:600}.fail{color:#b00020;font-weight:600}
+.note{color:#555;font-size:13px;margin:2px 0}.warn{background:#fff4e5;border-left:4px solid #f0a020;padding:6px 10px;margin:8px 0}
+figure{margin:16px 0}figure img{max-width:100%;height:auto;border:1px solid #ddd}
+figcaption{font-size:14px;color:#333;margin-top:4px}.summary{font-size:16px}
+"""
+
+
+def render_html(root: str, reproduction: Dict[str, Any], figs: ReportOutput) -> str:
+    """The report page: claims table, experiments table, figures as data URIs, notes."""
+    ctx = Context(root=root, reproduction=reproduction)
+    claims = ctx.claims
+    n_pass = sum(1 for c in claims if c.get("pass") is True)
+    parts: List[str] = []
+    w = parts.append
+    w("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n")
+    w("<title>SWAN reproduction report</title>\n<style>" + CSS + "</style>\n</head>\n<body>\n")
+    w("<h1>SWAN: reproduction of the paper's experiments</h1>\n")
+    stamp = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
+    w(f"<p class=\"summary\">{n_pass} of {len(claims)} claims pass. "
+      f"Generated {html.escape(stamp)} from <code>{html.escape(os.path.abspath(root))}</code>.</p>\n")
+
+    w("<h2>Claims</h2>\n")
+    if not claims:
+        w("<p class=\"warn\">reproduction.json lists no claims.</p>\n")
+    else:
+        w("<table id=\"claims\">\n<thead><tr><th>id</th><th>claim</th><th>experiment</th><th>paper</th>"
+          "<th>SWAN</th><th>unit</th><th>comparison</th><th>result</th></tr></thead>\n<tbody>\n")
+        for c in claims:
+            ok = c.get("pass") is True
+            w("<tr data-claim=\"{id}\"><td><code>{id}</code></td><td>{text}</td><td>{exp}</td>"
+              "<td class=\"num\">{paper}</td><td class=\"num\">{meas}</td><td>{unit}</td><td>{cmp}</td>"
+              "<td class=\"{cls}\">{res}</td></tr>\n".format(
+                  id=html.escape(str(c.get("id", ""))), text=html.escape(str(c.get("claim", ""))),
+                  exp=html.escape(str(c.get("experiment", ""))), paper=_num(c.get("paper")),
+                  meas=_num(c.get("measured")), unit=html.escape(str(c.get("unit", ""))),
+                  cmp=html.escape(str(c.get("comparison", ""))), cls="pass" if ok else "fail",
+                  res="pass" if ok else "FAIL"))
+        w("</tbody>\n</table>\n")
+
+    w("<h2>Experiments</h2>\n<table id=\"experiments\">\n<thead><tr><th>experiment</th><th>figure</th>"
+      "<th>status</th><th>notes</th></tr></thead>\n<tbody>\n")
+    for e in ctx.experiments:
+        name = str(e.get("name", ""))
+        r = ctx.run(name)
+        note = "" if r is not None else ctx.why_missing(name)
+        if e.get("error"):
+            note = (note + "; " if note else "") + str(e["error"])
+        w(f"<tr><td><code>{html.escape(name)}</code></td><td>{html.escape(str(e.get('figure', '')))}</td>"
+          f"<td>{html.escape(str(e.get('status', '')))}</td><td>{html.escape(note)}</td></tr>\n")
+    w("</tbody>\n</table>\n")
+
+    w("<h2>Figures</h2>\n")
+    for f in FIGURES:
+        w(f"<section id=\"{f.name}\">\n<h3>{html.escape(f.title)}</h3>\n")
+        if f.name in figs.figures:
+            with open(figs.figures[f.name], "rb") as fh:
+                b64 = base64.b64encode(fh.read()).decode("ascii")
+            w(f"<figure><img alt=\"{html.escape(f.title)}\" data-figure=\"{f.name}\" width=\"{f.size_px[0]}\" "
+              f"height=\"{f.size_px[1]}\" src=\"data:image/png;base64,{b64}\">\n"
+              f"<figcaption>{html.escape(f.title)} (<code>figures/{f.name}.png</code>)</figcaption></figure>\n")
+        else:
+            w(f"<p class=\"warn\">Figure not drawn: {html.escape(figs.errors.get(f.name, 'unknown error'))}</p>\n")
+        for n in figs.notes.get(f.name, []):
+            w(f"<p class=\"note\">Note: {html.escape(n)}</p>\n")
+        w("</section>\n")
+    w("<h2>Conventions</h2>\n<p class=\"note\">Angles in degrees in the figures (radians in the files). "
+      "Horizontal plane drawn with X0 to the right and −Z0 up, so headings are counter-clockwise from X0. "
+      "Y0 points up.</p>\n</body>\n</html>\n")
+    return "".join(parts)
+
+
+def write_report(root: str) -> ReportOutput:
+    """Figures into DIR/figures/ and DIR/report.html. Raises FileNotFoundError/ValueError only
+    when reproduction.json itself is missing or unreadable."""
+    reproduction = load_reproduction(root)
+    figs = make_figures(root, reproduction)
+    page = render_html(root, reproduction, figs)
+    tmp = figs.html_path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(page)
+    os.replace(tmp, figs.html_path)
+    return figs
+
+
+def main(argv: Optional[Iterable[str]] = None) -> int:
+    ap = argparse.ArgumentParser(prog="python3 -m swan.report",
+                                 description="Figures and report.html of a `swan reproduce` output directory.")
+    ap.add_argument("dir", help="output directory of `swan reproduce` (holds reproduction.json)")
+    args = ap.parse_args(list(argv) if argv is not None else None)
+    try:
+        out = write_report(args.dir)
+    except (FileNotFoundError, ValueError, OSError) as e:
+        print(f"swan report: {e}", file=sys.stderr)
+        return 2
+    for name, err in out.errors.items():
+        print(f"swan report: figure {name} not drawn: {err}", file=sys.stderr)
+    print(out.html_path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

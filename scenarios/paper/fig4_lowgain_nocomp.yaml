@@ -1,0 +1,18 @@
+name: fig4_lowgain_nocomp
+description: >
+  Paper Fig. 4, curve 1: the thrust axis follows a 10 deg, 0.5 Hz sine in the vertical plane,
+  without friction or back-EMF feed-forward, at the lower amplifier gain K_y = 50 V/rad.
+  Error statistics start after the first period (2 s).
+mission: {type: open_loop}
+controller:
+  servo: {k_y: 50, friction_compensation: false, back_emf_feedforward: false}
+  open_loop:
+    prop_mode: thrust
+    thrust0: 25
+    thrust1: 25
+    deflection_mode: sine
+    sine_amplitude_deg: 10
+    sine_frequency: 0.5
+    sine_azimuth_deg: 0
+simulation: {duration: 10}
+metrics: {axis_error_start: 2.0}

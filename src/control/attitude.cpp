@@ -1,0 +1,72 @@
+#include "swan/control/attitude.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swan {
+
+double AttitudeBlock::UnsaturatedOutput(double e, double integral, double filter) const {
+  const double derivative = (e - filter) / p_.t_f;  // s/(1 + T_f s) applied to e
+  return p_.k_y * (p_.t1 * derivative + p_.t2 * e + integral);
+}
+
+double AttitudeBlock::Update(double e, double dt, bool freeze) {
+  if (!s_.initialised) {
+    s_.filter = e;
+    s_.initialised = true;
+  }
+  // Exact zero-order-hold step of the first-order filter x' = (e − x)/T_f.
+  const double filter = e + (s_.filter - e) * std::exp(-dt / p_.t_f);
+  double integral = s_.integral;
+  if (!freeze) {
+    integral += e * dt;
+    // Anti-windup (clamping): the integrator may move towards the limit only until the
+    // unsaturated output reaches it, and never further into saturation than it already was.
+    const double u_new = UnsaturatedOutput(e, integral, filter);
+    if (p_.k_y > 0.0 && std::abs(u_new) > p_.output_max && e * u_new > 0.0) {
+      const double sign = u_new > 0.0 ? 1.0 : -1.0;
+      const double at_limit = sign * p_.output_max / p_.k_y - p_.t1 * (e - filter) / p_.t_f - p_.t2 * e;
+      integral = sign > 0.0 ? std::min(integral, std::max(s_.integral, at_limit))
+                            : std::max(integral, std::min(s_.integral, at_limit));
+    }
+  }
+  s_.integral = integral;
+  s_.filter = filter;
+  const double u = UnsaturatedOutput(e, integral, filter);
+  s_.saturated = std::abs(u) >= p_.output_max * (1.0 - 1e-12);
+  return std::clamp(u, -p_.output_max, p_.output_max);
+}
+
+void AttitudeController::Reset() {
+  heading_.Reset();
+  pitch_.Reset();
+  thrust_sign_ = +1;
+}
+
+bool AttitudeController::UpdateThrustSign(double thrust) {
+  // The deflection sign follows the commanded thrust whenever it is non-zero: at small |T| the
+  // moment is small, but a held opposite sign would turn the vehicle the wrong way.
+  if (thrust > 0.0) thrust_sign_ = +1;
+  if (thrust < 0.0) thrust_sign_ = -1;
+  return std::abs(thrust) < p_.freeze_thrust;
+}
+
+// math.md §1.4 / §8: for T > 0, δr > 0 turns left (φ up) and δd < 0 pitches the nose up.
+Deflection AttitudeController::Update(double e_heading, double e_pitch, double thrust, double dt) {
+  const bool freeze = UpdateThrustSign(thrust);
+  const double c_heading = heading_.Update(e_heading, dt, freeze);
+  const double c_pitch = pitch_.Update(e_pitch, dt, freeze);
+  return {.delta_d = -thrust_sign_ * c_pitch, .delta_r = thrust_sign_ * c_heading};
+}
+
+Deflection AttitudeController::UpdateSaturatedTurn(int turn_sign, double e_heading, double e_pitch,
+                                                   double thrust, double dt) {
+  const bool freeze = UpdateThrustSign(thrust);
+  static_cast<void>(heading_.Update(e_heading, dt, true));
+  const double c_pitch = pitch_.Update(e_pitch, dt, freeze);
+  const double sign = turn_sign >= 0 ? 1.0 : -1.0;
+  return {.delta_d = -thrust_sign_ * c_pitch,
+          .delta_r = thrust_sign_ * sign * p_.heading.output_max};
+}
+
+}  // namespace swan

@@ -1,0 +1,380 @@
+#include "swan/control/autopilot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace swan {
+
+namespace {
+
+constexpr double kHoldGain = 0.5;  // [1/s] speed set-point per metre of along-track error when holding
+constexpr int kMaxDockRetries = 3;  // back-off-and-retry attempts before the docking is declared failed
+constexpr double kBackOffSpeedRatio = 0.5;  // reverse speed while backing off, times cruise speed
+
+std::string Format(const char* fmt, double a = 0, double b = 0, double c = 0, double d = 0,
+                   double e = 0) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c, d, e);
+  return buf;
+}
+
+PlanReport Ok() { return {PlanStatus::kOk, "ok"}; }
+
+}  // namespace
+
+Autopilot::Autopilot(const AttitudeParams& attitude, const SpeedParams& speed,
+                     const GuidanceParams& guidance, const MissionParams& mission,
+                     const VehicleModelParams& vehicle)
+    : attitude_p_(attitude),
+      speed_p_(speed),
+      guidance_p_(guidance),
+      mission_(mission),
+      vehicle_(vehicle),
+      attitude_(attitude),
+      speed_(speed, vehicle),
+      hysteresis_(guidance.turn_hysteresis) {}
+
+double Autopilot::PitchLimit(double speed) const {
+  return MaxPitchAtSpeed(vehicle_, speed, guidance_p_.min_speed_margin * vehicle_.delta_d_max);
+}
+
+// Planning-time check of one straight leg against ψ_max at the speed it is flown at (math.md §7).
+PlanReport Autopilot::CheckPitch(const Vec3& from, const Vec3& to, double speed, const char* what) const {
+  const double horizontal = (ToPlane(to) - ToPlane(from)).norm();
+  const double climb = std::atan2(std::abs(to.y() - from.y()), horizontal);
+  const double limit = PitchLimit(speed);
+  if (climb <= limit + 1e-12) return Ok();
+  const double v_needed = MinForwardSpeed(vehicle_, climb, guidance_p_.min_speed_margin * vehicle_.delta_d_max);
+  PlanReport r{PlanStatus::kPitchBeyondLimit, what};
+  r.message += Format(
+      " climbs or dives at %.1f deg, but at %.2f m/s the vehicle can hold at most %.1f deg of pitch "
+      "(min_speed_margin %.2f of delta_d_max); it needs at least %.2f m/s",
+      RadToDeg(climb), speed, RadToDeg(limit), guidance_p_.min_speed_margin, v_needed);
+  return r;
+}
+
+PlanReport Autopilot::Plan(const Vec3& start) {
+  const double v_top = MaxSpeedAtThrust(vehicle_, speed_p_.thrust_max, 0.0);
+  auto too_fast = [&](double v, const char* key) {
+    PlanReport r{PlanStatus::kSpeedBeyondLimit, key};
+    r.message += Format(" = %.2f m/s exceeds the top speed %.2f m/s at thrust_max %.0f N", v, v_top,
+                        speed_p_.thrust_max);
+    return r;
+  };
+  switch (mission_.type) {
+    case MissionType::kOpenLoop:
+      return {PlanStatus::kOk, "open-loop mission: the autopilot gives no set-points"};
+    case MissionType::kDock: {
+      const DockParams& d = mission_.dock;
+      if (d.cruise_speed > v_top) return too_fast(d.cruise_speed, "mission.dock.cruise_speed");
+      dock_ = PlanDocking(d, start);
+      if (dock_.status != PlanStatus::kOk) {
+        PlanReport r{dock_.status, "mission.dock: "};
+        switch (dock_.status) {
+          case PlanStatus::kStartInsideTurningCircle:
+            r.message += Format("the start point lies inside the turning circle (R_c = %.2f m) of the requested turn and allow_staging is false", d.circle_radius);
+            break;
+          case PlanStatus::kNoTermination:
+            r.message += Format("the broken line from the target does not reach the start point (start within about %.1f m of the target) and allow_staging is false", 2.0 * PolygonRadius(d.segment_length, d.turn_angle));
+            break;
+          case PlanStatus::kStartAtTarget:
+            r.message += "the start point coincides with the target; nothing to fly";
+            break;
+          default:
+            r.message += PlanStatusName(dock_.status);
+        }
+        return r;
+      }
+      const Leg& first = dock_.legs.front();
+      return CheckPitch(start, FromPlane(first.to, d.target.y()), d.cruise_speed,
+                        "mission.dock: the first leg (to the target's depth)");
+    }
+    case MissionType::kWaypoints: {
+      const WaypointsParams& w = mission_.waypoints;
+      if (w.points.empty()) return {PlanStatus::kEmptyPath, "mission.waypoints.points is empty"};
+      if (w.speed > v_top) return too_fast(w.speed, "mission.waypoints.speed");
+      Vec3 from = start;
+      for (std::size_t i = 0; i < w.points.size(); ++i) {
+        char what[96];
+        std::snprintf(what, sizeof what, "mission.waypoints: the leg to point %zu", i);
+        PlanReport r = CheckPitch(from, w.points[i], w.speed, what);
+        if (r.status != PlanStatus::kOk) return r;
+        from = w.points[i];
+      }
+      return Ok();
+    }
+    case MissionType::kPath: {
+      const PathParams& pp = mission_.path;
+      const PlanStatus st = Path3::Build(pp, path_);
+      if (st == PlanStatus::kEmptyPath) return {st, "mission.path: fewer than two distinct points, or zero length"};
+      if (st != PlanStatus::kOk) return {st, "mission.path.helix: radius and turns must be positive"};
+      if (std::min(pp.speed, pp.speed_max) > v_top) return too_fast(std::min(pp.speed, pp.speed_max), "mission.path.speed");
+      for (int i = 0; i < path_.segment_count(); ++i) {
+        const Vec3 t = path_.SegmentTangent(i);
+        if (pp.speed_mode == PathSpeedMode::kX0Component && t.x() * pp.speed_max <= pp.speed) {
+          PlanReport r{PlanStatus::kSpeedBeyondLimit, ""};
+          r.message = Format(
+              "mission.path: at s = %.1f m the path's direction has an X0 component of %.2f, so holding "
+              "%.2f m/s along X0 would need more than speed_max = %.2f m/s along the path",
+              path_.arc()[static_cast<std::size_t>(i)], t.x(), pp.speed, pp.speed_max);
+          return r;
+        }
+        const double v = PathSpeedRef(pp, t);
+        const double climb = std::asin(std::min(1.0, std::abs(t.y())));
+        const double limit = PitchLimit(v);
+        if (climb > limit + 1e-12) {
+          const double v_needed = MinForwardSpeed(vehicle_, climb, guidance_p_.min_speed_margin * vehicle_.delta_d_max);
+          PlanReport r{PlanStatus::kPitchBeyondLimit, ""};
+          r.message = Format(
+              "mission.path: at s = %.1f m the path climbs or dives at %.1f deg, but at %.2f m/s the "
+              "vehicle can hold at most %.1f deg of pitch; it needs at least %.2f m/s",
+              path_.arc()[static_cast<std::size_t>(i)], RadToDeg(climb), v, RadToDeg(limit), v_needed);
+          return r;
+        }
+      }
+      return Ok();
+    }
+  }
+  return {PlanStatus::kInvalidRequest, "unknown mission type"};
+}
+
+PlanReport Autopilot::Start(const SensorData& s) {
+  attitude_.Reset();
+  speed_.Reset();
+  hysteresis_.Reset();
+  leg_ = 0;
+  arc_progress_ = 0.0;
+  path_s_ = 0.0;
+  dock_retries_ = 0;
+  backing_off_ = false;
+  started_ = true;
+  report_ = Plan(s.p_0G);
+  state_ = report_.status == PlanStatus::kOk ? MissionState::kRunning : MissionState::kFailed;
+  if (state_ == MissionState::kFailed) {
+    phase_ = AutopilotPhase::kDone;
+  } else if (mission_.type == MissionType::kOpenLoop) {
+    phase_ = AutopilotPhase::kIdle;
+  } else if (mission_.type == MissionType::kPath) {
+    phase_ = AutopilotPhase::kContour;
+    path_s_ = path_.Project(s.p_0G).along;
+  } else {
+    phase_ = AutopilotPhase::kTransit;
+  }
+  return report_;
+}
+
+bool Autopilot::Docked(const SensorData& s) const {
+  const DockParams& d = mission_.dock;
+  if ((s.p_0G - d.target).norm() > d.position_tolerance) return false;
+  if (s.v_b.norm() > d.speed_tolerance) return false;
+  if (dock_.constrained && std::abs(WrapPi(s.heading - dock_.final_heading)) > d.heading_tolerance) return false;
+  return true;
+}
+
+void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
+  const DockParams& d = mission_.dock;
+  const Vec3& p = s.p_0G;
+  const Vec2 q = ToPlane(p);
+  const double y_d = d.target.y();
+  const double depth_pitch = std::atan2(y_d - p.y(), guidance_p_.depth_lookahead);
+  const Leg& leg = dock_.legs[static_cast<std::size_t>(leg_)];
+  const bool last = leg_ + 1 == static_cast<int>(dock_.legs.size());
+  bool advance = false;
+  out.speed_ref = d.cruise_speed;
+  switch (leg.kind) {
+    case LegKind::kTransit: {
+      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, guidance_p_.lookahead);
+      const LosSetpoint los = LosToPoint(p, FromPlane(leg.to, y_d));
+      out.heading_ref = los.heading;
+      out.pitch_ref = los.pitch;
+      out.cross_track = tr.cross_track;
+      out.phase = AutopilotPhase::kTransit;
+      advance = (leg.to - q).norm() <= guidance_p_.acceptance || tr.along >= tr.length - guidance_p_.acceptance;
+      break;
+    }
+    case LegKind::kLine: {
+      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, guidance_p_.lookahead);
+      out.heading_ref = tr.heading_ref;
+      out.pitch_ref = depth_pitch;
+      out.cross_track = tr.cross_track;
+      out.phase = AutopilotPhase::kContour;
+      advance = tr.along >= tr.length - guidance_p_.acceptance;
+      break;
+    }
+    case LegKind::kArc: {
+      const ArcTrack at = TrackArc(q, leg.centre, leg.radius, leg.turn, guidance_p_.lookahead);
+      arc_progress_ += WrapPi(leg.turn * (at.angle - arc_angle_prev_));
+      arc_angle_prev_ = at.angle;
+      out.heading_ref = at.heading_ref;
+      out.pitch_ref = depth_pitch;
+      out.cross_track = at.cross_track;
+      out.phase = AutopilotPhase::kContour;
+      advance = arc_progress_ >= leg.sweep - guidance_p_.acceptance / leg.radius;
+      break;
+    }
+    case LegKind::kBraking: {
+      // A shorter lookahead on the short braking leg: the cross-track error must be gone before
+      // the vehicle stops, since there is no lateral authority at rest.
+      const double lookahead = std::min(guidance_p_.lookahead, leg.length);
+      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, lookahead);
+      const double s_rem = tr.length - tr.along;
+      out.heading_ref = tr.heading_ref;
+      out.pitch_ref = depth_pitch;
+      out.cross_track = tr.cross_track;
+      // math.md §6.4: v_ref = v0 sqrt(s_rem/R_b) down to the creep speed, then a gentle hold.
+      const double stop_zone = 0.5 * d.position_tolerance;
+      const double hold = std::abs(s_rem) < stop_zone
+                              ? 0.0
+                              : std::clamp(kHoldGain * s_rem, -d.creep_speed, d.creep_speed);
+      if (state_ == MissionState::kComplete) {
+        // Holding P0: no cross-track steering (no lateral authority at rest), creep along the
+        // axis only when pushed out of the stop zone.
+        out.heading_ref = tr.course;
+        out.speed_ref = hold;
+        out.phase = AutopilotPhase::kHolding;
+      } else if (backing_off_) {
+        // Reverse along the axis back to P1; moving backwards the cross-track law flips sign.
+        out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
+        out.speed_ref = -kBackOffSpeedRatio * d.cruise_speed;
+        out.phase = AutopilotPhase::kBraking;
+        if (s_rem >= tr.length) backing_off_ = false;
+      } else {
+        out.speed_ref = s_rem > stop_zone
+                            ? std::max(d.creep_speed, d.cruise_speed * std::sqrt(std::min(1.0, s_rem / tr.length)))
+                            : hold;
+        out.phase = AutopilotPhase::kBraking;
+        if (Docked(s)) {
+          state_ = MissionState::kComplete;
+          out.phase = AutopilotPhase::kHolding;
+          out.heading_ref = tr.course;
+          out.speed_ref = hold;
+          speed_.Reset();  // drop the braking integral so it does not push the vehicle off P0
+        } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.speed_tolerance) {
+          // Stopped at P0 but outside the heading or cross-track tolerance: there is no
+          // authority at rest, so back off to P1 and approach again, a bounded number of times.
+          if (++dock_retries_ > kMaxDockRetries) {
+            state_ = MissionState::kFailed;
+            phase_ = AutopilotPhase::kDone;
+          } else {
+            backing_off_ = true;
+          }
+        }
+      }
+      break;
+    }
+  }
+  if (advance && !last) {
+    ++leg_;
+    const Leg& next = dock_.legs[static_cast<std::size_t>(leg_)];
+    if (next.kind == LegKind::kArc) {
+      arc_progress_ = 0.0;
+      arc_angle_prev_ = Bearing(next.from - next.centre);
+    }
+  }
+}
+
+void Autopilot::UpdateWaypoints(const SensorData& s, AutopilotOutput& out) {
+  const WaypointsParams& w = mission_.waypoints;
+  const Vec3& target = w.points[static_cast<std::size_t>(leg_)];
+  const LosSetpoint los = LosToPoint(s.p_0G, target);
+  out.heading_ref = los.heading;
+  out.pitch_ref = los.pitch;
+  out.speed_ref = w.speed;
+  out.phase = AutopilotPhase::kTransit;
+  if (leg_ > 0) {
+    const Vec2 a = ToPlane(w.points[static_cast<std::size_t>(leg_ - 1)]);
+    const Vec2 b = ToPlane(target);
+    if ((b - a).norm() > 1e-9) out.cross_track = TrackSegment(ToPlane(s.p_0G), a, b, guidance_p_.lookahead).cross_track;
+  }
+  if ((s.p_0G - target).norm() <= w.acceptance) {
+    if (leg_ + 1 == static_cast<int>(w.points.size())) {
+      state_ = MissionState::kComplete;
+      phase_ = AutopilotPhase::kDone;
+    } else {
+      ++leg_;
+    }
+  }
+}
+
+void Autopilot::UpdatePath(const SensorData& s, AutopilotOutput& out) {
+  const PathParams& pp = mission_.path;
+  const double window = 2.0 * guidance_p_.lookahead + 5.0;
+  const PathProjection proj = path_.ProjectNear(s.p_0G, path_s_, window);
+  path_s_ = proj.along;
+  const LosSetpoint los = PathLos(path_, s.p_0G, proj, guidance_p_.lookahead);
+  out.heading_ref = los.heading;
+  out.pitch_ref = los.pitch;
+  out.speed_ref = PathSpeedRef(pp, path_.SegmentTangent(proj.segment));
+  out.cross_track = proj.distance;
+  out.phase = AutopilotPhase::kContour;
+  leg_ = path_.SourceIndex(proj.segment);
+  if (path_s_ >= path_.length() - guidance_p_.acceptance) {
+    state_ = MissionState::kComplete;
+    phase_ = AutopilotPhase::kDone;
+  }
+}
+
+AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
+  AutopilotOutput out;
+  dt = dt > 0.0 ? dt : 0.0;
+  if (!started_ || phase_ == AutopilotPhase::kIdle || phase_ == AutopilotPhase::kDone) {
+    out.state = state_;
+    out.phase = started_ ? phase_ : AutopilotPhase::kIdle;
+    out.leg = leg_;
+    return out;
+  }
+  switch (mission_.type) {
+    case MissionType::kDock: UpdateDock(s, out); break;
+    case MissionType::kWaypoints: UpdateWaypoints(s, out); break;
+    case MissionType::kPath: UpdatePath(s, out); break;
+    case MissionType::kOpenLoop: break;
+  }
+  if (phase_ == AutopilotPhase::kDone) {  // the mission ended on this step: thrust off
+    AutopilotOutput done;
+    done.heading_ref = out.heading_ref;
+    done.pitch_ref = out.pitch_ref;
+    done.leg = leg_;
+    done.state = state_;
+    done.phase = phase_;
+    return done;
+  }
+  phase_ = out.phase;
+
+  // Pitch set-point limited by what the current forward speed can hold (math.md §7).
+  const double u = s.v_b.x();
+  const double pitch_ref = ClampPitch(out.pitch_ref, PitchLimit(std::max(u, 0.0)));
+  out.pitch_limited = pitch_ref != out.pitch_ref;
+  out.pitch_ref = pitch_ref;
+
+  const double e_heading = hysteresis_.Apply(WrapPi(out.heading_ref - s.heading));
+  const double e_pitch = pitch_ref - s.pitch;
+  const bool manoeuvring = out.phase == AutopilotPhase::kTransit || out.phase == AutopilotPhase::kContour;
+  out.target_behind = manoeuvring && std::abs(e_heading) > kPi / 2;
+  SpeedOutput sp;
+  if (out.target_behind) {
+    // math.md §6.1: target behind: manoeuvring thrust, δr saturated towards sgn(e_φ).
+    sp = speed_.Fixed(guidance_p_.behind_thrust);
+    out.deflection_ref = attitude_.UpdateSaturatedTurn(e_heading > 0.0 ? 1 : -1, e_heading, e_pitch, sp.thrust, dt);
+  } else {
+    sp = speed_.Update(out.speed_ref, u, dt);
+    out.deflection_ref = attitude_.Update(e_heading, e_pitch, sp.thrust, dt);
+  }
+  out.thrust_ref = sp.thrust;
+  out.prop_speed_ref = sp.prop_speed;
+  out.leg = leg_;
+  out.dock_retries = dock_retries_;
+  out.state = state_;
+  return out;
+}
+
+PlanReport CheckMission(const AttitudeParams& attitude, const SpeedParams& speed,
+                        const GuidanceParams& guidance, const MissionParams& mission,
+                        const VehicleModelParams& vehicle, const Vec3& start) {
+  Autopilot a(attitude, speed, guidance, mission, vehicle);
+  SensorData s;
+  s.p_0G = start;
+  return a.Start(s);
+}
+
+}  // namespace swan

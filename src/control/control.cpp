@@ -1,2 +1,0 @@
-// Translation unit anchor for swan::control; real sources replace it.
-namespace swan {}

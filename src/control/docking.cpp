@@ -1,0 +1,238 @@
+#include "swan/control/docking.hpp"
+
+#include "swan/common/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swan {
+
+const char* PlanStatusName(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk: return "ok";
+    case PlanStatus::kStartInsideTurningCircle: return "start_inside_turning_circle";
+    case PlanStatus::kNoTermination: return "no_termination";
+    case PlanStatus::kStartAtTarget: return "start_at_target";
+    case PlanStatus::kPitchBeyondLimit: return "pitch_beyond_limit";
+    case PlanStatus::kSpeedBeyondLimit: return "speed_beyond_limit";
+    case PlanStatus::kEmptyPath: return "empty_path";
+    case PlanStatus::kInvalidRequest: return "invalid_request";
+    case PlanStatus::kNotPlanned: return "not_planned";
+  }
+  return "unknown";
+}
+
+double PolygonRadius(double segment_length, double turn_angle) {
+  return segment_length / (2.0 * std::sin(std::abs(turn_angle) / 2.0));
+}
+
+// math.md §6.2, with the wrapped termination test.
+BrokenLine BuildBrokenLine(const Vec2& a, const Vec2& p0, double phi0, double segment_length,
+                           double turn_step) {
+  BrokenLine out;
+  if (!(segment_length > 0.0) || !(std::abs(turn_step) > 1e-6)) {
+    out.status = PlanStatus::kInvalidRequest;
+    return out;
+  }
+  const int n_max = static_cast<int>(std::ceil(kTwoPi / std::abs(turn_step))) + 1;
+  out.vertices.reserve(static_cast<std::size_t>(n_max) + 1);
+  out.headings.reserve(static_cast<std::size_t>(n_max) + 1);
+  out.vertices.push_back(p0);
+  out.headings.push_back(WrapPi(phi0));
+  double phi = phi0;
+  for (int i = 1; i <= n_max; ++i) {
+    const Vec2 p = out.vertices.back() - segment_length * HeadingDir(phi);
+    out.vertices.push_back(p);
+    out.headings.push_back(WrapPi(phi));
+    const Vec2 d = p - a;
+    const double dist = d.norm();
+    const bool on_vertex = dist < 1e-9;
+    const double phi_a = on_vertex ? phi : Bearing(d);
+    if (on_vertex || std::abs(WrapPi(phi_a - phi)) <= std::abs(turn_step)) {
+      out.status = PlanStatus::kOk;
+      out.n = i;
+      out.entry_heading = WrapPi(phi_a);
+      out.length = i * segment_length + dist;
+      return out;
+    }
+    phi += turn_step;
+  }
+  out.status = PlanStatus::kNoTermination;
+  return out;
+}
+
+// math.md §6.3 (corrected: A offset and atan2).
+CircleApproach BuildCircleApproach(const Vec2& a, const Vec2& p0, double phi0,
+                                   double braking_length, double radius, int turn) {
+  CircleApproach c;
+  c.turn = turn >= 0 ? +1 : -1;
+  c.radius = radius;
+  c.p1 = p0 - braking_length * HeadingDir(phi0);
+  c.centre = c.p1 + c.turn * radius * LeftNormal(phi0);
+  const Vec2 ca = c.centre - a;
+  const double d = ca.norm();
+  if (!(d > radius)) {
+    c.status = PlanStatus::kStartInsideTurningCircle;
+    return c;
+  }
+  c.tangent_length = std::sqrt(d * d - radius * radius);
+  const double gamma = std::asin(radius / d);
+  c.course = WrapPi(Bearing(ca) - c.turn * gamma);
+  c.tangent = a + c.tangent_length * HeadingDir(c.course);
+  const double a_t = Bearing(c.tangent - c.centre);
+  const double a_1 = Bearing(c.p1 - c.centre);
+  c.sweep = WrapTwoPi(c.turn * (a_1 - a_t));
+  if (c.sweep > kTwoPi - 1e-9) c.sweep = 0.0;  // start on the approach axis: T = P1
+  c.length = c.tangent_length + radius * c.sweep + braking_length;
+  c.status = PlanStatus::kOk;
+  return c;
+}
+
+namespace {
+
+Leg MakeLine(LegKind kind, const Vec2& from, const Vec2& to) {
+  Leg l;
+  l.kind = kind;
+  l.from = from;
+  l.to = to;
+  l.length = (to - from).norm();
+  return l;
+}
+
+// Legs of a broken line entered from `entry` (the start or the staging point).
+void AppendBrokenLineLegs(const BrokenLine& b, std::vector<Leg>& legs) {
+  for (int i = b.n; i >= 2; --i) {
+    legs.push_back(MakeLine(LegKind::kLine, b.vertices[static_cast<std::size_t>(i)],
+                            b.vertices[static_cast<std::size_t>(i - 1)]));
+  }
+  legs.push_back(MakeLine(LegKind::kBraking, b.vertices[1], b.vertices[0]));
+}
+
+BrokenLine BestBrokenLine(const Vec2& a, const DockParams& p) {
+  const double step = std::abs(p.turn_angle);
+  // Backward step +φ_Δ gives right turns in forward time (math.md §6.2).
+  const BrokenLine left = BuildBrokenLine(a, ToPlane(p.target), p.final_heading, p.segment_length, -step);
+  const BrokenLine right = BuildBrokenLine(a, ToPlane(p.target), p.final_heading, p.segment_length, +step);
+  if (p.turn == TurnRequest::kLeft) return left;
+  if (p.turn == TurnRequest::kRight) return right;
+  if (left.status != PlanStatus::kOk) return right;
+  if (right.status != PlanStatus::kOk) return left;
+  return left.length <= right.length ? left : right;
+}
+
+CircleApproach BestCircle(const Vec2& a, const DockParams& p) {
+  const Vec2 p0 = ToPlane(p.target);
+  const CircleApproach left = BuildCircleApproach(a, p0, p.final_heading, p.braking_length, p.circle_radius, +1);
+  const CircleApproach right = BuildCircleApproach(a, p0, p.final_heading, p.braking_length, p.circle_radius, -1);
+  if (p.turn == TurnRequest::kLeft) return left;
+  if (p.turn == TurnRequest::kRight) return right;
+  if (left.status != PlanStatus::kOk) return right;
+  if (right.status != PlanStatus::kOk) return left;
+  return left.length <= right.length ? left : right;
+}
+
+void AppendCircleLegs(const CircleApproach& c, const Vec2& p0, std::vector<Leg>& legs) {
+  if (c.sweep > 0.0) {
+    Leg arc;
+    arc.kind = LegKind::kArc;
+    arc.from = c.tangent;
+    arc.to = c.p1;
+    arc.centre = c.centre;
+    arc.radius = c.radius;
+    arc.turn = c.turn;
+    arc.sweep = c.sweep;
+    arc.length = c.radius * c.sweep;
+    legs.push_back(arc);
+  }
+  legs.push_back(MakeLine(LegKind::kBraking, c.p1, p0));
+}
+
+}  // namespace
+
+DockingPlan PlanDocking(const DockParams& p, const Vec3& start) {
+  DockingPlan plan;
+  plan.method = p.method;
+  plan.constrained = p.constrained;
+  plan.start = start;
+  plan.target = p.target;
+  plan.final_heading = WrapPi(p.final_heading);
+  const Vec2 a = ToPlane(start);
+  const Vec2 p0 = ToPlane(p.target);
+  const double range = (p0 - a).norm();
+  plan.legs.reserve(static_cast<std::size_t>(std::ceil(kTwoPi / std::max(std::abs(p.turn_angle), 1e-3))) + 6);
+
+  if (!(p.segment_length > 0.0) || !(p.braking_length > 0.0) || !(p.circle_radius > 0.0) ||
+      !(std::abs(p.turn_angle) > 1e-6)) {
+    plan.status = PlanStatus::kInvalidRequest;
+    return plan;
+  }
+
+  if (!p.constrained) {
+    // Paper mode 1: straight LOS to P0, braking over the last R_b on the same line.
+    if (range < 1e-6) {
+      plan.status = PlanStatus::kStartAtTarget;
+      return plan;
+    }
+    plan.final_heading = Bearing(p0 - a);
+    plan.turn = 0;
+    const double braking = std::min(p.braking_length, range);
+    const Vec2 p1 = p0 - braking * HeadingDir(plan.final_heading);
+    if (range > braking) plan.legs.push_back(MakeLine(LegKind::kTransit, a, p1));
+    plan.legs.push_back(MakeLine(LegKind::kBraking, p1, p0));
+  } else if (p.method == DockMethod::kBrokenLine) {
+    BrokenLine b = BestBrokenLine(a, p);
+    Vec2 entry = a;
+    if (b.status != PlanStatus::kOk) {
+      if (!p.allow_staging || b.status == PlanStatus::kInvalidRequest) {
+        plan.status = b.status;
+        plan.broken_line = b;
+        return plan;
+      }
+      // Staging point on the approach axis, well outside the polygon's circle (math.md §6.2).
+      const double r_poly = PolygonRadius(p.segment_length, p.turn_angle);
+      entry = p0 - (2.0 * r_poly + 2.0 * p.segment_length) * HeadingDir(plan.final_heading);
+      plan.staged = true;
+      plan.staging_point = entry;
+      b = BestBrokenLine(entry, p);
+      SWAN_DEMAND(b.status == PlanStatus::kOk);
+    }
+    // Forward-time turn at the vertices: heading[i] − heading[i+1] (n ≥ 2), else none.
+    plan.turn = b.n >= 2 ? (WrapPi(b.headings[1] - b.headings[2]) > 0.0 ? +1 : -1) : 0;
+    if (plan.staged) plan.legs.push_back(MakeLine(LegKind::kTransit, a, entry));
+    plan.legs.push_back(MakeLine(plan.staged ? LegKind::kLine : LegKind::kTransit, entry,
+                                 b.vertices[static_cast<std::size_t>(b.n)]));
+    if (plan.legs.back().length < 1e-9) plan.legs.pop_back();
+    AppendBrokenLineLegs(b, plan.legs);
+    plan.broken_line = std::move(b);
+  } else {
+    CircleApproach c = BestCircle(a, p);
+    Vec2 entry = a;
+    if (c.status != PlanStatus::kOk) {
+      if (!p.allow_staging) {
+        plan.status = c.status;
+        plan.circle = c;
+        return plan;
+      }
+      // Staging point on the approach axis: from there the line to P1 is itself tangent.
+      const Vec2 p1 = p0 - p.braking_length * HeadingDir(plan.final_heading);
+      entry = p1 - (2.0 * p.circle_radius + p.segment_length) * HeadingDir(plan.final_heading);
+      plan.staged = true;
+      plan.staging_point = entry;
+      c = BestCircle(entry, p);
+      SWAN_DEMAND(c.status == PlanStatus::kOk);
+    }
+    plan.turn = c.turn;
+    if (plan.staged) plan.legs.push_back(MakeLine(LegKind::kTransit, a, entry));
+    Leg first = MakeLine(plan.staged ? LegKind::kLine : LegKind::kTransit, entry, c.tangent);
+    if (first.length > 1e-9) plan.legs.push_back(first);
+    AppendCircleLegs(c, p0, plan.legs);
+    plan.circle = c;
+  }
+
+  plan.length = 0.0;
+  for (const Leg& l : plan.legs) plan.length += l.length;
+  plan.status = PlanStatus::kOk;
+  return plan;
+}
+
+}  // namespace swan

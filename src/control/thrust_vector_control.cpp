@@ -1,0 +1,105 @@
+#include "swan/control/thrust_vector_control.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace swan {
+namespace {
+
+void DemandPositive(double x, const char* what) {
+  if (!(x > 0.0)) throw std::invalid_argument(std::string("ThrustVectorControl: ") + what + " must be > 0");
+}
+
+const TvcParams& CheckedParams(const TvcParams& p) {
+  DemandPositive(p.servo.k_y, "servo.k_y");
+  DemandPositive(p.servo.t_f, "servo.t_f");
+  DemandPositive(p.servo.u_max, "servo.u_max");
+  DemandPositive(p.servo.friction_speed_band, "servo.friction_speed_band");
+  DemandPositive(p.model.motor_resistance, "model.motor_resistance");
+  DemandPositive(p.model.torque_constant, "model.torque_constant");
+  DemandPositive(p.model.gear_ratio, "model.gear_ratio");
+  DemandPositive(p.model.duct_drag, "model.duct_drag");
+  DemandPositive(p.model.water_density, "model.water_density");
+  DemandPositive(p.model.prop_diameter, "model.prop_diameter");
+  DemandPositive(p.model.k_q, "model.k_q");
+  DemandPositive(p.allocation.joint_rate_max, "allocation.joint_rate_max");
+  DemandPositive(p.duct.duct_rate_max, "duct.duct_rate_max");
+  return p;
+}
+
+}  // namespace
+
+ThrustVectorControl::ThrustVectorControl(const WristModel& wrist, const TvcParams& p)
+    : p_(CheckedParams(p)), allocator_(wrist, p.allocation), balance_(p.duct, p.model) {}
+
+void ThrustVectorControl::Start(const SensorData& s) {
+  allocator_.Reset(s.theta);
+  balance_.Reset();
+  servo_state_ = {};
+  servo_out_ = {};
+  counters_ = {};
+  duct_rate_ff_ = duct_rate_roll_ = 0.0;
+  // The FK torsion is the duct angle seen from the rolled hull, σ − ϑ (math.md §3.4 item 3).
+  const FkResult fk = SolveFk(allocator_.wrist(), s.theta);
+  duct_angle_ff_ = fk.status == FkStatus::kNotConverged ? 0.0 : fk.duct_angle + s.roll;
+  duct_angle_roll_ = 0.0;
+}
+
+void ThrustVectorControl::SetDemand(const Deflection& d, double prop_speed_ref) {
+  demand_ = d;
+  prop_speed_ref_ = prop_speed_ref;
+}
+
+void ThrustVectorControl::OverrideDuctRate(double duct_rate) {
+  rate_override_ = true;
+  override_rate_ = duct_rate;
+}
+
+void ThrustVectorControl::ReleaseDuctRate() { rate_override_ = false; }
+
+void ThrustVectorControl::UpdateVehicle(const SensorData& s, double dt) {
+  if (rate_override_) {
+    duct_rate_ff_ = override_rate_;
+    duct_rate_roll_ = 0.0;
+    return;
+  }
+  LimitStatus ls{};
+  const double tilt = ToTiltAzimuth(ApplyTiltLimit(allocator_.wrist(), demand_, &ls)).tilt;
+  const TorqueBalanceOutput& tb = balance_.Update(s.prop_speed, s.roll, s.w_b.x(), tilt, dt);
+  if (tb.clamped) ++counters_.duct_rate_clamped;
+  duct_rate_ff_ = tb.rate_ff;
+  duct_rate_roll_ = tb.rate_roll;
+}
+
+void ThrustVectorControl::TickServo(const SensorData& s, double dt, ActuatorCommand& out) {
+  if (dt > 0.0) {
+    // σ = σ_n + σ_ϑ, integrated separately (math.md §3.4, D2).
+    duct_angle_ff_ += duct_rate_ff_ * dt;
+    duct_angle_roll_ += duct_rate_roll_ * dt;
+  }
+  const AllocationOutput& a = allocator_.Update(demand_, duct_angle(), s.roll, dt);
+  counters_.allocation = allocator_.counters();
+
+  bool any_saturated = false;
+  for (int i = 0; i < 3; ++i) {
+    servo_out_[static_cast<std::size_t>(i)] =
+        StepServo(p_.servo, p_.model, a.theta_ref(i), a.theta_ref_rate(i), s.theta(i), dt,
+                  servo_state_[static_cast<std::size_t>(i)]);
+    out.motor_voltage(i) = servo_out_[static_cast<std::size_t>(i)].voltage;
+    any_saturated = any_saturated || servo_out_[static_cast<std::size_t>(i)].saturated;
+  }
+  ++counters_.servo_steps;
+  if (any_saturated) ++counters_.servo_saturated;
+  out.prop_speed = prop_speed_ref_;
+}
+
+void ThrustVectorControl::FillTelemetry(ControlTelemetry& t) const {
+  const AllocationOutput& a = allocator_.output();
+  t.delta_d_ref = a.limited.delta_d;
+  t.delta_r_ref = a.limited.delta_r;
+  t.theta_ref = a.theta_ref;
+  t.duct_angle_ref = duct_angle();
+  t.duct_rate_ref = duct_rate();
+}
+
+}  // namespace swan

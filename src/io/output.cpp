@@ -1,0 +1,229 @@
+#include "swan/io/output.hpp"
+
+#include <fcntl.h>  // AT_FDCWD
+#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc)
+#include <stdlib.h>  // mkdtemp
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+#include <utility>
+
+#include "io/params_text_internal.hpp"
+
+namespace fs = std::filesystem;
+
+namespace swan {
+namespace {
+
+std::string Quoted(const fs::path& p) {
+  std::string out(1, '\'');
+  out += p.string();
+  out += '\'';
+  return out;
+}
+
+std::string ErrnoText(int err) { return std::strerror(err); }
+
+/// Creates a fresh directory `base` + random suffix; returns its path or throws IoError.
+fs::path MakeUniqueDir(const fs::path& parent, const std::string& base, const char* what) {
+  std::string pattern = (parent / (base + "XXXXXX")).string();
+  if (mkdtemp(pattern.data()) == nullptr) {
+    const int err = errno;
+    throw IoError("cannot create " + std::string(what) + " in " + Quoted(parent) + ": " + ErrnoText(err));
+  }
+  return fs::path(pattern);
+}
+
+/// Throws IoError unless `dir` is absent, an empty directory or an earlier SWAN output.
+void CheckReplaceable(const fs::path& dir) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(dir, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    throw IoError("cannot inspect output directory " + Quoted(dir) + ": " + ec.message());
+  }
+  if (!fs::exists(st)) return;
+  if (fs::is_symlink(st)) {
+    throw IoError("output path " + Quoted(dir) + " is a symbolic link; give the real directory");
+  }
+  if (!fs::is_directory(st)) {
+    throw IoError("output path " + Quoted(dir) + " exists and is not a directory; refusing to replace it");
+  }
+  const bool marked = fs::exists(dir / std::string(OutputDir::kMarkerFile), ec);
+  const bool empty = !marked && fs::is_empty(dir, ec);
+  if (!marked && !empty) {
+    throw IoError("output directory " + Quoted(dir) + " exists and is not a SWAN output (no " +
+                  std::string(OutputDir::kMarkerFile) + " marker); refusing to replace it");
+  }
+}
+
+}  // namespace
+
+// ---- OutputDir -------------------------------------------------------------------------------
+
+OutputDir::OutputDir(fs::path dir) {
+  if (dir.empty()) throw IoError("output directory path is empty");
+  std::error_code ec;
+  fs::path abs = fs::absolute(dir, ec);
+  if (ec) throw IoError("cannot resolve output directory " + Quoted(dir) + ": " + ec.message());
+  abs = abs.lexically_normal();
+  if (!abs.has_filename()) abs = abs.parent_path();  // "out/" → "out"
+  if (abs == abs.root_path() || !abs.has_filename()) {
+    throw IoError("cannot use " + Quoted(dir) + " as an output directory");
+  }
+  dir_ = abs;
+  CheckReplaceable(dir_);
+
+  const fs::path parent = dir_.parent_path();
+  fs::create_directories(parent, ec);
+  if (ec) throw IoError("cannot create the parent directory " + Quoted(parent) + ": " + ec.message());
+  temp_ = MakeUniqueDir(parent, dir_.filename().string() + ".tmp-", "a temporary output directory");
+
+  std::ofstream marker(temp_ / std::string(kMarkerFile));
+  marker << "This directory was written by swan; it is replaced whole by the next run.\n";
+  marker.close();
+  if (!marker) {
+    fs::remove_all(temp_, ec);
+    throw IoError("cannot write into the temporary output directory " + Quoted(temp_));
+  }
+}
+
+OutputDir::~OutputDir() {
+  if (committed_ || temp_.empty()) return;
+  std::error_code ec;
+  fs::remove_all(temp_, ec);  // nothing sensible to do about a failure here
+}
+
+fs::path OutputDir::PathOf(std::string_view file_name) const {
+  return (committed_ ? dir_ : temp_) / fs::path(file_name);
+}
+
+void OutputDir::Commit() {
+  if (committed_) return;
+  CheckReplaceable(dir_);  // the world may have changed during the run
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(dir_, ec))) {
+    fs::rename(temp_, dir_, ec);
+    if (ec) throw IoError("cannot move the output into " + Quoted(dir_) + ": " + ec.message());
+    committed_ = true;
+    return;
+  }
+  // Atomic swap where supported: DIR gets the new content, temp_ the old, then temp_ goes.
+  if (renameat2(AT_FDCWD, temp_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) == 0) {
+    committed_ = true;
+    fs::remove_all(temp_, ec);
+    return;
+  }
+  const int err = errno;
+  if (err != EINVAL && err != ENOSYS && err != ENOTSUP) {
+    throw IoError("cannot replace " + Quoted(dir_) + ": " + ErrnoText(err));
+  }
+  // Fallback: old aside, new in (rolled back on failure), old removed.
+  const fs::path parent = dir_.parent_path();
+  const fs::path old = MakeUniqueDir(parent, dir_.filename().string() + ".old-", "a directory for the previous output");
+  fs::rename(dir_, old, ec);  // replaces the empty placeholder
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(old, ignored);
+    throw IoError("cannot move the previous output " + Quoted(dir_) + " aside: " + ec.message());
+  }
+  fs::rename(temp_, dir_, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::rename(old, dir_, ignored);
+    throw IoError("cannot move the output into " + Quoted(dir_) + ": " + ec.message());
+  }
+  committed_ = true;
+  fs::remove_all(old, ec);
+}
+
+// ---- CsvWriter -------------------------------------------------------------------------------
+
+namespace {
+constexpr std::size_t kCsvBufferBytes = std::size_t{1} << 16;
+}
+
+CsvWriter::CsvWriter(const fs::path& path, std::vector<std::string> header)
+    : path_(path), header_(std::move(header)) {
+  if (header_.empty()) throw std::invalid_argument("CsvWriter: the header has no columns");
+  for (const auto& name : header_) {
+    if (name.empty() || name.find_first_of(",\"\r\n") != std::string::npos) {
+      throw std::invalid_argument("CsvWriter: bad column name '" + name + "'");
+    }
+  }
+  // Room for the longest possible row, so a row never needs a second buffer.
+  const std::size_t row_max = header_.size() * (io_internal::kMaxDoubleChars + 1) + 1;
+  buffer_.resize(std::max(kCsvBufferBytes, 2 * row_max));
+
+  file_ = std::fopen(path_.c_str(), "wb");
+  if (file_ == nullptr) {
+    const int err = errno;
+    throw IoError("cannot create " + Quoted(path_) + ": " + ErrnoText(err));
+  }
+  std::setvbuf(file_, nullptr, _IONBF, 0);  // our buffer is the only one; errors show at once
+  for (std::size_t k = 0; k < header_.size(); ++k) {
+    const std::string& name = header_[k];
+    if (used_ + name.size() + 2 > buffer_.size()) Flush();
+    if (k > 0) buffer_[used_++] = ',';
+    std::copy(name.begin(), name.end(), buffer_.begin() + static_cast<std::ptrdiff_t>(used_));
+    used_ += name.size();
+  }
+  buffer_[used_++] = '\n';
+}
+
+CsvWriter::~CsvWriter() {
+  if (file_ == nullptr) return;
+  try {
+    Close();
+  } catch (const IoError&) {
+    // Swallowed by contract; Close() reports it to callers who ask.
+  }
+}
+
+void CsvWriter::WriteRow(std::span<const double> values) {
+  if (values.size() != header_.size()) {
+    throw std::invalid_argument("CsvWriter::WriteRow: " + std::to_string(values.size()) + " values for " +
+                                std::to_string(header_.size()) + " columns");
+  }
+  if (file_ == nullptr) throw IoError("cannot write " + Quoted(path_) + ": the CSV writer is closed");
+  const std::size_t row_max = header_.size() * (io_internal::kMaxDoubleChars + 1) + 1;
+  if (buffer_.size() - used_ < row_max) Flush();
+  char* p = buffer_.data() + used_;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (k > 0) *p++ = ',';
+    p = io_internal::FormatDoubleTo(p, values[k]);
+  }
+  *p++ = '\n';
+  used_ = static_cast<std::size_t>(p - buffer_.data());
+  ++rows_;
+}
+
+void CsvWriter::Flush() {
+  if (used_ == 0) return;
+  const std::size_t written = std::fwrite(buffer_.data(), 1, used_, file_);
+  if (written != used_) Fail("cannot write");
+  used_ = 0;
+}
+
+void CsvWriter::Close() {
+  if (file_ == nullptr) return;
+  Flush();
+  if (std::fflush(file_) != 0) Fail("cannot write");
+  std::FILE* f = std::exchange(file_, nullptr);
+  if (std::fclose(f) != 0) {
+    const int err = errno;
+    throw IoError("cannot close " + Quoted(path_) + ": " + ErrnoText(err));
+  }
+}
+
+void CsvWriter::Fail(const char* what) {
+  const int err = errno;
+  std::FILE* f = std::exchange(file_, nullptr);
+  if (f != nullptr) std::fclose(f);
+  used_ = 0;
+  throw IoError(std::string(what) + " " + Quoted(path_) + ": " + ErrnoText(err));
+}
+
+}  // namespace swan

@@ -1,0 +1,80 @@
+#include "swan/io/run_output.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "swan/io/output.hpp"
+#include "swan/io/scenario_io.hpp"
+
+namespace swan {
+namespace {
+
+/// Streams telemetry rows into a CsvWriter.
+class CsvSink final : public TelemetrySink {
+ public:
+  explicit CsvSink(CsvWriter& w) : w_(w) {}
+  void Write(const TelemetryRow& row) override { w_.WriteRow(row); }
+
+ private:
+  CsvWriter& w_;
+};
+
+void WriteText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  f.close();
+  if (!f) throw IoError("cannot write " + path.string());
+}
+
+}  // namespace
+
+bool RunSucceeded(const RunResult& r) {
+  const bool status_ok = r.status == RunStatus::kCompleted || r.status == RunStatus::kTimeUp;
+  return status_ok && r.failed_criteria.empty();
+}
+
+std::string SummaryJson(const ScenarioModel& m, const RunResult& r, const std::string& scenario_file) {
+  nlohmann::ordered_json j;
+  j["scenario"] = m.params.name;
+  if (!scenario_file.empty()) j["scenario_file"] = scenario_file;
+  j["status"] = std::string(ToString(r.status));
+  j["success"] = RunSucceeded(r);
+  if (!r.message.empty()) j["message"] = r.message;
+  nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+  for (const Metric& x : r.metrics) {
+    metrics[std::string(x.name)] = {{"value", x.value}, {"unit", std::string(x.unit)}};
+  }
+  j["metrics"] = metrics;
+  j["failed_criteria"] = r.failed_criteria;
+  j["sim_time_s"] = r.sim_time;
+  j["wall_time_s"] = r.wall_time;
+  j["real_time_factor"] = r.wall_time > 0.0 ? r.sim_time / r.wall_time : 0.0;
+  j["plant_steps"] = r.plant_steps;
+  j["servo_ticks"] = r.servo_ticks;
+  j["vehicle_ticks"] = r.vehicle_ticks;
+  j["telemetry_rows"] = r.rows;
+  return j.dump(2) + "\n";
+}
+
+RunResult RunToDirectory(const ScenarioModel& m, const std::filesystem::path& dir,
+                         const RunOutputOptions& options) {
+  OutputDir out(dir);
+  RunResult r;
+  if (m.params.outputs.telemetry) {
+    std::vector<std::string> header(kColumnNames.begin(), kColumnNames.end());
+    CsvWriter csv(out.PathOf("telemetry.csv"), std::move(header));
+    CsvSink sink(csv);
+    r = RunScenario(m, &sink, options.progress);
+    csv.Close();
+  } else {
+    r = RunScenario(m, nullptr, options.progress);
+  }
+  WriteText(out.PathOf("summary.json"), SummaryJson(m, r, options.scenario_file));
+  WriteText(out.PathOf("scenario.resolved.yaml"), WriteResolvedYaml(m.params));
+  out.Commit();
+  return r;
+}
+
+}  // namespace swan

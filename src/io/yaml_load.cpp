@@ -1,0 +1,561 @@
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/eventhandler.h>
+
+#include "io/yaml_load_internal.hpp"
+#include "swan/common/angles.hpp"
+
+namespace swan::io_internal {
+namespace {
+
+constexpr std::string_view kFromOverride = " (from --set)";
+
+int ToLine(const YAML::Mark& m) { return m.is_null() || m.line < 0 ? 0 : m.line + 1; }
+int ToColumn(const YAML::Mark& m) { return m.is_null() || m.column < 0 ? 0 : m.column + 1; }
+
+bool IsPlain(const YAML::Node& n) { return n.Tag() == "?"; }
+
+/// YAML 1.2 spellings of infinity and not-a-number.
+bool IsYamlNonFinite(std::string_view s) {
+  static constexpr std::string_view kSpellings[] = {
+      ".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf", "-.INF", ".nan", ".NaN", ".NAN"};
+  return std::find(std::begin(kSpellings), std::end(kSpellings), s) != std::end(kSpellings);
+}
+
+enum class NumberParse { kOk, kNotNumber, kNotFinite };
+
+/// Strict decimal number: optional sign, digits, fraction, exponent; the whole text.
+NumberParse ParseDouble(std::string_view s, double& out) {
+  if (IsYamlNonFinite(s)) return NumberParse::kNotFinite;
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (s.empty() || s.front() == '+') return NumberParse::kNotNumber;
+  const char* end = s.data() + s.size();
+  const auto res = std::from_chars(s.data(), end, out, std::chars_format::general);
+  if (res.ptr != end) return NumberParse::kNotNumber;
+  if (res.ec == std::errc::result_out_of_range) return NumberParse::kNotFinite;
+  if (res.ec != std::errc()) return NumberParse::kNotNumber;
+  // from_chars also accepts "inf", "nan", "infinity".
+  if (!std::isfinite(out)) return NumberParse::kNotFinite;
+  return NumberParse::kOk;
+}
+
+bool ParseInteger(std::string_view s, long long& out) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (s.empty() || s.front() == '+') return false;
+  const char* end = s.data() + s.size();
+  const auto res = std::from_chars(s.data(), end, out);
+  return res.ec == std::errc() && res.ptr == end;
+}
+
+std::string WithBounds(std::string what, const Bounds& b, std::string_view unit) {
+  std::string desc = DescribeBounds(b, unit);
+  if (!desc.empty()) what += ' ' + desc;
+  return what;
+}
+
+/// Index of the first byte that is NUL or breaks UTF-8, or npos.
+std::size_t FindBinary(std::string_view text) {
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  while (i < n) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == 0) return i;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t len = 0;
+    if ((c & 0xE0) == 0xC0 && c >= 0xC2) {
+      len = 2;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3;
+    } else if ((c & 0xF8) == 0xF0 && c <= 0xF4) {
+      len = 4;
+    } else {
+      return i;
+    }
+    if (i + len > n) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      if ((static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80) return i;
+    }
+    i += len;
+  }
+  return std::string_view::npos;
+}
+
+YAML::Mark MarkAt(std::string_view text, std::size_t pos) {
+  YAML::Mark m;  // 0-based like yaml-cpp's
+  for (std::size_t i = 0; i < pos && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++m.line;
+      m.column = 0;
+    } else {
+      ++m.column;
+    }
+  }
+  m.pos = static_cast<int>(std::min<std::size_t>(pos, INT_MAX));
+  return m;
+}
+
+std::string Trim(std::string_view s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string_view::npos) return {};
+  const auto e = s.find_last_not_of(" \t");
+  return std::string(s.substr(b, e - b + 1));
+}
+
+bool IsKeyPath(std::string_view key) {
+  if (key.empty() || key.front() == '.' || key.back() == '.') return false;
+  char prev = 0;
+  for (char c : key) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '.';
+    if (!ok || (c == '.' && prev == '.')) return false;
+    prev = c;
+  }
+  return true;
+}
+
+/// The closest candidate within edit distance 2, or "".
+std::string Suggest(std::string_view word, const std::vector<std::string>& candidates) {
+  std::size_t best = 3;
+  std::string out;
+  for (const auto& c : candidates) {
+    const std::size_t d = EditDistance(word, c);
+    if (d < best) {
+      best = d;
+      out = c;
+    }
+  }
+  return out;
+}
+
+std::string UnknownKeyText(std::string_view word, const std::vector<std::string>& candidates) {
+  const std::string hint = Suggest(word, candidates);
+  if (!hint.empty()) return "unknown key; did you mean '" + hint + "'?";
+  if (candidates.empty()) return "unknown key; nothing is expected here";
+  std::string out = "unknown key; expected one of: ";
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (k > 0) out += ", ";
+    out += candidates[k];
+  }
+  return out;
+}
+
+/// Event handler that only records where each document starts.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  explicit DocumentCounter(std::vector<YAML::Mark>& starts) : starts_(starts) {}
+  void OnDocumentStart(const YAML::Mark& mark) override { starts_.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  std::vector<YAML::Mark>& starts_;
+};
+
+}  // namespace
+
+// ---- LoadContext -----------------------------------------------------------------------------
+
+void LoadContext::Add(std::string key, std::string value, std::string allowed, const YAML::Mark& mark,
+                      bool from_override) {
+  Violation v;
+  v.key = std::move(key);
+  v.value = std::move(value);
+  v.allowed = std::move(allowed);
+  v.line = from_override ? 0 : ToLine(mark);
+  v.column = from_override ? 0 : ToColumn(mark);
+  violations_.push_back({std::move(v), from_override});
+}
+
+const OverrideValue* LoadContext::FindOverride(const std::string& path) const {
+  for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
+    if (it->first == path) return &it->second;
+  }
+  return nullptr;
+}
+
+void LoadContext::ThrowIfAny(const std::string& file_name) const {
+  if (violations_.empty()) return;
+  const bool all_override = std::all_of(violations_.begin(), violations_.end(),
+                                        [](const Entry& e) { return e.from_override; });
+  std::vector<Entry> sorted = violations_;
+  // File violations in reading order, override violations after them in command-line order.
+  std::stable_sort(sorted.begin(), sorted.end(), [](const Entry& a, const Entry& b) {
+    if (a.from_override != b.from_override) return !a.from_override;
+    if (a.from_override) return false;
+    return std::pair(a.v.line, a.v.column) < std::pair(b.v.line, b.v.column);
+  });
+  std::vector<Violation> out;
+  out.reserve(sorted.size());
+  for (auto& e : sorted) {
+    out.push_back(e.v);
+    if (e.from_override && !all_override) out.back().allowed += kFromOverride;
+  }
+  throw ConfigError(all_override ? std::string("<--set>") : file_name, std::move(out));
+}
+
+// ---- overrides, documents, files -------------------------------------------------------------
+
+void ParseOverrides(const std::vector<std::string>& overrides, const std::vector<KeyEntry>& keys,
+                    LoadContext& ctx) {
+  std::vector<std::string> paths;
+  paths.reserve(keys.size());
+  for (const auto& k : keys) paths.push_back(k.path);
+  const YAML::Mark none = YAML::Mark::null_mark();
+  for (const std::string& arg : overrides) {
+    const auto eq = arg.find('=');
+    if (eq == std::string::npos) {
+      ctx.Add(arg, "", "an override of the form key.path=value", none, true);
+      continue;
+    }
+    const std::string key = Trim(std::string_view(arg).substr(0, eq));
+    const std::string value = Trim(std::string_view(arg).substr(eq + 1));
+    if (!IsKeyPath(key)) {
+      ctx.Add(key, value, "a dotted key path (letters, digits, '_', '.') before '='", none, true);
+      continue;
+    }
+    if (std::find(paths.begin(), paths.end(), key) == paths.end()) {
+      const std::string hint = Suggest(key, paths);
+      ctx.Add(key, value, hint.empty() ? std::string("unknown key") : "unknown key; did you mean '" + hint + "'?",
+              none, true);
+      continue;
+    }
+    try {
+      ctx.overrides.push_back({key, OverrideValue{YAML::Load(value), value}});
+    } catch (const YAML::Exception& e) {
+      ctx.Add(key, value, "a YAML scalar or flow sequence (" + e.msg + ")", none, true);
+    }
+  }
+}
+
+bool ParseDocument(std::string_view text, LoadContext& ctx, YAML::Node& root) {
+  if (const std::size_t bad = FindBinary(text); bad != std::string_view::npos) {
+    ctx.Add("", "", "not a text file: byte " + std::to_string(bad) + " is not UTF-8 text (binary data?)",
+            MarkAt(text, bad), false);
+    return false;
+  }
+  // Count the documents with the event parser first. YAML::LoadAll is not used: yaml-cpp 0.7
+  // loops forever (allocating) on a document that starts with a stray ',' because the parser
+  // returns a document without consuming the token; here a document that starts where the
+  // previous one did is reported as a syntax error instead.
+  std::vector<YAML::Mark> starts;
+  try {
+    std::istringstream stream{std::string(text)};
+    YAML::Parser parser(stream);
+    DocumentCounter counter(starts);
+    while (starts.size() < 3 && parser.HandleNextDocument(counter)) {
+      if (starts.size() >= 2 && starts[starts.size() - 1].pos == starts[starts.size() - 2].pos) {
+        ctx.Add("", "", "YAML syntax error: unexpected character", starts.back(), false);
+        return false;
+      }
+    }
+    if (starts.size() == 1) root = YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    ctx.Add("", "", "YAML syntax error: " + e.msg, e.mark, false);
+    return false;
+  }
+  if (starts.empty()) {
+    ctx.Add("", "", "file is empty; expected a mapping", YAML::Mark::null_mark(), false);
+    return false;
+  }
+  if (starts.size() > 1) {
+    ctx.Add("", "", "only one YAML document is allowed", starts[1], false);
+    return false;
+  }
+  if (root.IsNull()) {
+    ctx.Add("", "", "file is empty; expected a mapping", root.Mark(), false);
+    return false;
+  }
+  if (!root.IsMap()) {
+    ctx.Add("", RenderNode(root), "the top level must be a mapping (key: value lines)", root.Mark(), false);
+    return false;
+  }
+  return true;
+}
+
+std::string ReadTextFile(const std::string& path) {
+  auto fail = [&](const std::string& why) -> std::string {
+    Violation v;
+    v.allowed = why;
+    throw ConfigError(path, {v});
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return fail("is a directory; expected a YAML file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(std::string("cannot open the file: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return fail(std::string("cannot read the file: ") + std::strerror(errno));
+  return ss.str();
+}
+
+std::string RenderNode(const YAML::Node& node) {
+  constexpr std::size_t kMax = 60;
+  std::string out;
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      return "";
+    case YAML::NodeType::Scalar:
+      out = IsPlain(node) ? node.Scalar() : QuoteYamlString(node.Scalar());
+      break;
+    case YAML::NodeType::Map:
+      return "{...}";
+    case YAML::NodeType::Sequence: {
+      out = "[";
+      bool first = true;
+      for (const auto& e : node) {
+        if (!first) out += ", ";
+        first = false;
+        out += e.IsScalar() ? RenderNode(e) : (e.IsMap() ? "{...}" : (e.IsNull() ? "~" : "[...]"));
+        if (out.size() > kMax) break;
+      }
+      out += "]";
+      break;
+    }
+  }
+  if (out.size() > kMax) out = out.substr(0, kMax - 3) + "...";
+  return out;
+}
+
+// ---- YamlLoadVisitor -------------------------------------------------------------------------
+
+YamlLoadVisitor::YamlLoadVisitor(LoadContext& ctx, std::string prefix, const YAML::Node* map,
+                                 bool from_override)
+    : ctx_(ctx), prefix_(std::move(prefix)), from_override_(from_override) {
+  if (map == nullptr) return;
+  for (auto it = map->begin(); it != map->end(); ++it) {
+    const YAML::Node& k = it->first;
+    const YAML::Mark key_mark = from_override_ ? YAML::Mark::null_mark() : k.Mark();
+    if (!k.IsScalar()) {
+      ctx_.Add(prefix_, RenderNode(k), "keys must be plain names", key_mark, from_override_);
+      continue;
+    }
+    const std::string& name = k.Scalar();
+    const auto dup = std::find_if(entries_.begin(), entries_.end(),
+                                  [&](const MapEntry& e) { return e.key == name; });
+    if (dup != entries_.end()) {
+      const int first_line = ToLine(dup->key_mark);
+      ctx_.Add(JoinKey(prefix_, name), RenderNode(it->second),
+               first_line > 0 ? "duplicate key (first given at line " + std::to_string(first_line) + ")"
+                              : std::string("duplicate key"),
+               key_mark, from_override_);
+      continue;
+    }
+    entries_.push_back({name, key_mark, it->second, false});
+  }
+}
+
+YamlLoadVisitor::Slot YamlLoadVisitor::Take(std::string_view name) {
+  known_.emplace_back(name);
+  Slot s;
+  s.path = JoinKey(prefix_, name);
+  const auto e = std::find_if(entries_.begin(), entries_.end(),
+                              [&](const MapEntry& m) { return m.key == name; });
+  if (e != entries_.end()) e->used = true;
+  if (const OverrideValue* o = ctx_.FindOverride(s.path); o != nullptr) {
+    s.present = true;
+    s.node = o->node;
+    s.from_override = true;
+  } else if (e != entries_.end()) {
+    s.present = true;
+    s.node = e->value;
+    s.from_override = from_override_;
+    // A null value has no useful mark of its own (yaml-cpp points past the line): use the key.
+    s.mark = (s.from_override || e->value.IsNull() || e->value.Mark().is_null()) ? e->key_mark
+                                                                                 : e->value.Mark();
+  }
+  if (s.present) ctx_.given.insert(s.path);
+  return s;
+}
+
+YamlLoadVisitor::Slot YamlLoadVisitor::Element(const Slot& parent, const YAML::Node& elem,
+                                               std::size_t index) const {
+  Slot s;
+  s.present = true;
+  s.node = elem;
+  s.from_override = parent.from_override;
+  s.path = parent.path + "[" + std::to_string(index) + "]";
+  s.mark = (s.from_override || elem.IsNull() || elem.Mark().is_null()) ? parent.mark : elem.Mark();
+  return s;
+}
+
+void YamlLoadVisitor::Report(const Slot& s, std::string value, std::string allowed) {
+  ctx_.Add(s.path, std::move(value), std::move(allowed), s.mark, s.from_override);
+}
+
+bool YamlLoadVisitor::ReadNumber(const Slot& s, const FieldInfo& info, double& out) {
+  if (s.node.IsNull()) {
+    Report(s, "", "missing value; expected " + WithBounds("a number", info.bounds, info.unit));
+    return false;
+  }
+  if (!s.node.IsScalar() || !IsPlain(s.node)) {
+    Report(s, RenderNode(s.node), WithBounds("a number", info.bounds, info.unit));
+    return false;
+  }
+  double x = 0.0;
+  switch (ParseDouble(s.node.Scalar(), x)) {
+    case NumberParse::kNotNumber:
+      Report(s, RenderNode(s.node), WithBounds("a number", info.bounds, info.unit));
+      return false;
+    case NumberParse::kNotFinite:
+      Report(s, RenderNode(s.node), WithBounds("a finite number", info.bounds, info.unit));
+      return false;
+    case NumberParse::kOk:
+      break;
+  }
+  if (!info.bounds.Contains(x)) {
+    Report(s, RenderNode(s.node), DescribeBounds(info.bounds, info.unit));
+    return false;
+  }
+  out = x;
+  return true;
+}
+
+bool YamlLoadVisitor::ReadVec3(const Slot& s, const FieldInfo& info, Vec3& out) {
+  if (!s.node.IsSequence() || s.node.size() != 3) {
+    Report(s, RenderNode(s.node),
+           s.node.IsNull() ? "missing value; expected a sequence of 3 numbers" : "a sequence of 3 numbers");
+    return false;
+  }
+  Vec3 v = out;
+  bool ok = true;
+  for (std::size_t i = 0; i < 3; ++i) {
+    double x = 0.0;
+    if (ReadNumber(Element(s, s.node[i], i), info, x)) {
+      v[static_cast<Eigen::Index>(i)] = x;
+    } else {
+      ok = false;
+    }
+  }
+  if (ok) out = v;
+  return ok;
+}
+
+bool YamlLoadVisitor::ReadEnumIndex(const Slot& s, const std::vector<std::string_view>& names,
+                                    std::size_t& index) {
+  std::string allowed = "one of: ";
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (k > 0) allowed += ", ";
+    allowed += names[k];
+  }
+  if (s.node.IsScalar()) {
+    const auto it = std::find(names.begin(), names.end(), s.node.Scalar());
+    if (it != names.end()) {
+      index = static_cast<std::size_t>(it - names.begin());
+      return true;
+    }
+  }
+  Report(s, RenderNode(s.node), s.node.IsNull() ? "missing value; expected " + allowed : allowed);
+  return false;
+}
+
+void YamlLoadVisitor::Field(std::string_view name, double& x, const FieldInfo& info) {
+  Slot s = Take(name);
+  if (s.present) ReadNumber(s, info, x);
+}
+
+void YamlLoadVisitor::Angle(std::string_view name, double& radians, const FieldInfo& info) {
+  Slot s = Take(name);
+  double deg = 0.0;
+  if (s.present && ReadNumber(s, info, deg)) radians = DegToRad(deg);
+}
+
+void YamlLoadVisitor::Field(std::string_view name, int& x, const FieldInfo& info) {
+  Slot s = Take(name);
+  if (!s.present) return;
+  const std::string allowed = WithBounds("an integer", info.bounds, info.unit);
+  long long n = 0;
+  if (s.node.IsNull()) {
+    Report(s, "", "missing value; expected " + allowed);
+  } else if (!s.node.IsScalar() || !IsPlain(s.node) || !ParseInteger(s.node.Scalar(), n) ||
+             n < std::numeric_limits<int>::min() || n > std::numeric_limits<int>::max()) {
+    Report(s, RenderNode(s.node), allowed);
+  } else if (!info.bounds.Contains(static_cast<double>(n))) {
+    Report(s, RenderNode(s.node), DescribeBounds(info.bounds, info.unit));
+  } else {
+    x = static_cast<int>(n);
+  }
+}
+
+void YamlLoadVisitor::Field(std::string_view name, bool& x, const FieldInfo&) {
+  Slot s = Take(name);
+  if (!s.present) return;
+  if (s.node.IsScalar() && IsPlain(s.node) && (s.node.Scalar() == "true" || s.node.Scalar() == "false")) {
+    x = s.node.Scalar() == "true";
+  } else {
+    Report(s, RenderNode(s.node), s.node.IsNull() ? "missing value; expected true or false" : "true or false");
+  }
+}
+
+void YamlLoadVisitor::Field(std::string_view name, std::string& x, const FieldInfo&) {
+  Slot s = Take(name);
+  if (!s.present) return;
+  if (s.node.IsScalar()) {
+    x = s.node.Scalar();
+  } else {
+    Report(s, RenderNode(s.node), s.node.IsNull() ? "missing value; expected a string (\"\" for empty)" : "a string");
+  }
+}
+
+void YamlLoadVisitor::Field(std::string_view name, Vec3& x, const FieldInfo& info) {
+  Slot s = Take(name);
+  if (s.present) ReadVec3(s, info, x);
+}
+
+void YamlLoadVisitor::Field(std::string_view name, std::vector<Vec3>& x, const FieldInfo& info) {
+  Slot s = Take(name);
+  if (!s.present) return;
+  if (!s.node.IsSequence()) {
+    Report(s, RenderNode(s.node),
+           s.node.IsNull() ? "missing value; expected a sequence of [x, y, z] triples ([] for none)"
+                           : "a sequence of [x, y, z] triples");
+    return;
+  }
+  std::vector<Vec3> v(s.node.size(), Vec3::Zero());
+  bool ok = true;
+  for (std::size_t i = 0; i < v.size(); ++i) ok = ReadVec3(Element(s, s.node[i], i), info, v[i]) && ok;
+  if (ok) x = std::move(v);
+}
+
+void YamlLoadVisitor::Field(std::string_view name, std::vector<double>& x, const FieldInfo& info) {
+  Slot s = Take(name);
+  if (!s.present) return;
+  if (!s.node.IsSequence()) {
+    Report(s, RenderNode(s.node),
+           s.node.IsNull() ? "missing value; expected a sequence of numbers ([] for none)" : "a sequence of numbers");
+    return;
+  }
+  std::vector<double> v(s.node.size(), 0.0);
+  bool ok = true;
+  for (std::size_t i = 0; i < v.size(); ++i) ok = ReadNumber(Element(s, s.node[i], i), info, v[i]) && ok;
+  if (ok) x = std::move(v);
+}
+
+void YamlLoadVisitor::Finish() {
+  for (const MapEntry& e : entries_) {
+    if (e.used) continue;
+    ctx_.Add(JoinKey(prefix_, e.key), RenderNode(e.value), UnknownKeyText(e.key, known_), e.key_mark,
+             from_override_);
+  }
+}
+
+}  // namespace swan::io_internal

@@ -1,0 +1,222 @@
+// PlantModel::Build: bounds and consistency checks, mass matrix, drive discretisation.
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "swan/common/error.hpp"
+#include "swan/plant/plant.hpp"
+
+namespace swan {
+namespace {
+
+std::string Num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+std::string BoundsText(const Bounds& b, std::string_view unit) {
+  std::string out;
+  const bool has_min = std::isfinite(b.min), has_max = std::isfinite(b.max);
+  if (has_min && has_max) {
+    out.append("in ").append(b.min_open ? "(" : "[").append(Num(b.min)).append(", ");
+    out.append(Num(b.max)).append(b.max_open ? ")" : "]");
+  } else if (has_min) {
+    out.append(b.min_open ? "> " : ">= ").append(Num(b.min));
+  } else if (has_max) {
+    out.append(b.max_open ? "< " : "<= ").append(Num(b.max));
+  } else {
+    out.append("finite");
+  }
+  if (!unit.empty()) out.append(" ").append(unit);
+  return out;
+}
+
+/// Visitor that re-checks every field against its declared bounds (the loader already does this;
+/// Build must also be safe for params set from C++ or Python).
+class BoundsChecker {
+ public:
+  BoundsChecker(std::string prefix, std::vector<Violation>& out) : prefix_(std::move(prefix)), out_(out) {}
+
+  void Field(std::string_view name, double& x, const FieldInfo& info) { Check(name, x, info.bounds, info.unit); }
+  void Angle(std::string_view name, double& rad, const FieldInfo& info) {
+    Check(name, rad * (180.0 / kPi), info.bounds, "deg");
+  }
+  void Field(std::string_view name, int& x, const FieldInfo& info) {
+    Check(name, static_cast<double>(x), info.bounds, info.unit);
+  }
+  void Field(std::string_view, bool&, const FieldInfo&) {}
+  void Field(std::string_view, std::string&, const FieldInfo&) {}
+  void Field(std::string_view name, Vec3& x, const FieldInfo& info) {
+    for (int k = 0; k < 3; ++k) {
+      Check(std::string(name) + "[" + std::to_string(k) + "]", x[k], info.bounds, info.unit);
+    }
+  }
+  template <class E>
+  void Enum(std::string_view, E&, std::span<const EnumName<E>>, const FieldInfo&) {}
+  template <class Sub>
+  void Group(std::string_view name, Sub& sub) {
+    BoundsChecker inner(prefix_ + "." + std::string(name), out_);
+    sub.Visit(inner);
+  }
+
+ private:
+  void Check(std::string_view name, double x, const Bounds& b, std::string_view unit) {
+    if (std::isfinite(x) && b.Contains(x)) return;
+    out_.push_back({prefix_ + "." + std::string(name), Num(x), "must be " + BoundsText(b, unit)});
+  }
+  std::string prefix_;
+  std::vector<Violation>& out_;
+};
+
+template <class P>
+void CheckBounds(const char* prefix, P p, std::vector<Violation>& out) {
+  BoundsChecker c(prefix, out);
+  p.Visit(c);
+}
+
+/// exp(M) for a small matrix by scaling and squaring with a Taylor series (Build time only).
+template <int N>
+Eigen::Matrix<double, N, N> ExpMatrix(const Eigen::Matrix<double, N, N>& M) {
+  using MatN = Eigen::Matrix<double, N, N>;
+  const double norm = M.cwiseAbs().rowwise().sum().maxCoeff();
+  int squarings = 0;
+  double scale = 1.0;
+  while (norm * scale > 0.25) {
+    scale *= 0.5;
+    ++squarings;
+  }
+  const MatN A = M * scale;
+  MatN term = MatN::Identity(), sum = MatN::Identity();
+  for (int k = 1; k <= 20; ++k) {
+    term = term * A / static_cast<double>(k);
+    sum += term;
+  }
+  for (int k = 0; k < squarings; ++k) sum = sum * sum;
+  return sum;
+}
+
+}  // namespace
+
+PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& propeller,
+                             const DuctParams& duct, const DriveParams& drives,
+                             const EnvironmentParams& environment, const PlantNumerics& numerics,
+                             const WristModel& wrist) {
+  std::vector<Violation> v;
+  CheckBounds("vehicle", hull, v);
+  CheckBounds("propeller", propeller, v);
+  CheckBounds("duct", duct, v);
+  CheckBounds("drives", drives, v);
+  CheckBounds("environment", environment, v);
+  CheckBounds("plant_numerics", numerics, v);
+
+  if (propeller.spin_direction != 1 && propeller.spin_direction != -1) {
+    v.push_back({"propeller.spin_direction", std::to_string(propeller.spin_direction), "must be +1 or -1"});
+  }
+
+  PlantModel m;
+  m.hull_ = hull;
+  m.propeller_ = propeller;
+  m.duct_ = duct;
+  m.drives_ = drives;
+  m.environment_ = environment;
+  m.numerics_ = numerics;
+  m.wrist_ = wrist;
+
+  // Mass matrix M_RB + M_A (CG at the origin, principal axes), math.md §2.
+  Vec6 diag;
+  diag << Vec3::Constant(hull.mass) + hull.added_mass, hull.inertia + hull.added_inertia;
+  m.mass_ = diag.asDiagonal();
+  Eigen::LDLT<Mat6> ldlt(m.mass_);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().minCoeff() > 0.0) ||
+      !diag.allFinite()) {
+    v.push_back({"vehicle.added_mass", "", "the mass matrix M_RB + M_A must be positive definite"});
+  } else {
+    m.mass_inv_ = ldlt.solve(Mat6::Identity());
+  }
+  m.weight_ = hull.mass * environment.gravity;
+  m.buoyancy_ = hull.buoyancy_ratio * m.weight_;
+
+  // Hull step: keep the fastest restoring mode well resolved (RK4 accuracy).
+  const double roll_inertia = hull.inertia.x() + hull.added_inertia.x();
+  const double pitch_inertia = std::min(hull.inertia.y() + hull.added_inertia.y(), hull.inertia.z() + hull.added_inertia.z());
+  const double w_restore = std::sqrt(std::abs(m.buoyancy_ * hull.metacentric_height) / std::max(1e-12, std::min(roll_inertia, pitch_inertia)));
+  if (numerics.dt * w_restore > 0.2) {
+    v.push_back({"plant_numerics.dt", Num(numerics.dt), "must be <= 0.2 / omega_restoring = " + Num(0.2 / w_restore) + " s"});
+  }
+
+  // Drive sub-step.
+  const int substeps = std::max(1, numerics.motor_substeps);
+  const double h = numerics.dt / substeps;
+  m.motor_step_ = h;
+  const double tau_e = drives.inductance / drives.resistance;
+  if (numerics.motor_integrator == MotorIntegrator::kExact) {
+    // Exact for the linear part; friction and load are held over h, so keep h below L/(2R).
+    if (h > 0.5 * tau_e) {
+      v.push_back({"plant_numerics.motor_substeps", std::to_string(numerics.motor_substeps),
+                   "motor sub-step dt/motor_substeps = " + Num(h) + " s must be <= L/(2R) = " + Num(0.5 * tau_e) + " s with the exact motor integrator"});
+    }
+  } else if (h > tau_e / 20.0) {
+    v.push_back({"plant_numerics.motor_substeps", std::to_string(numerics.motor_substeps),
+                 "motor sub-step dt/motor_substeps = " + Num(h) + " s must be <= L/(20 R) = " + Num(tau_e / 20.0) + " s with an explicit motor integrator"});
+  }
+  const double j_m = drives.rotor_inertia;
+  m.static_friction_ = drives.coulomb_friction * drives.static_friction_ratio;
+  const double band_min = drives.coulomb_friction * h / j_m;  // speed change by M_c in one sub-step
+  if (drives.stick_band > 0.0) {
+    if (drives.stick_band < band_min) {
+      v.push_back({"drives.stick_band", Num(drives.stick_band),
+                   "must be >= M_c h / J = " + Num(band_min) + " rad/s at this motor sub-step (or 0 for the automatic 2 M_c h / J)"});
+    }
+    m.stick_band_ = drives.stick_band;
+  } else {
+    m.stick_band_ = 2.0 * band_min;
+  }
+
+  // Exact ZOH discretisation of (i, ω, θ_m) with inputs (u, d), math.md §5.
+  Eigen::Matrix<double, 5, 5> aug = Eigen::Matrix<double, 5, 5>::Zero();
+  aug(0, 0) = -drives.resistance / drives.inductance;
+  aug(0, 1) = -drives.k_omega / drives.inductance;
+  aug(1, 0) = drives.k_m / j_m;
+  aug(1, 1) = -drives.viscous_friction / j_m;
+  aug(2, 1) = 1.0;
+  aug(0, 3) = 1.0 / drives.inductance;
+  aug(1, 4) = -1.0 / j_m;
+  if (aug.allFinite()) {
+    const Eigen::Matrix<double, 5, 5> e = ExpMatrix<5>(aug * h);
+    m.drive_zoh_.phi = e.topLeftCorner<3, 3>();
+    m.drive_zoh_.gamma = e.topRightCorner<3, 2>();
+    m.drive_zoh_.stuck_a = std::exp(-h / tau_e);
+    m.drive_zoh_.stuck_b = (1.0 - m.drive_zoh_.stuck_a) / drives.resistance;
+  }
+
+  // Explicit inertial coupling of the platform: the reflected platform inertia must stay small
+  // against the drive's own inertia at the joint, J_m i_g² η_g (else the lagged θ̈ is unstable).
+  {
+    const Mat3 J_home = CalcJacobian(wrist, wrist.theta_home(), Mat3::Identity());
+    const Eigen::JacobiSVD<Mat3> svd(J_home);
+    const double s_min = svd.singularValues().minCoeff();
+    const double reflected = std::max(duct.inertia_axial, duct.inertia_transverse) / std::max(1e-12, s_min * s_min);
+    const double own = j_m * drives.gear_ratio * drives.gear_ratio * drives.gear_efficiency;
+    if (!(reflected <= 0.5 * own)) {
+      v.push_back({"duct.inertia_axial", Num(duct.inertia_axial),
+                   "reflected platform inertia " + Num(reflected) + " kg*m^2 must be <= half the drive inertia at the joint J i_g^2 eta_g = " + Num(own) + " kg*m^2"});
+    }
+  }
+
+  const double rho = environment.water_density, d = propeller.diameter;
+  m.thrust_gain_ = rho * std::pow(d, 4) * propeller.k_t;
+  m.torque_gain_ = rho * std::pow(d, 5) * propeller.k_q;
+  m.prop_decay_ = propeller.time_constant > 0.0 ? std::exp(-numerics.dt / propeller.time_constant) : 0.0;
+  m.current_decay_ = std::exp(-numerics.dt / environment.current_time_constant);
+  m.current_gain_ = std::sqrt(std::max(0.0, 1.0 - m.current_decay_ * m.current_decay_));
+  m.current_varies_ = environment.current_sigma.maxCoeff() > 0.0;
+
+  if (!v.empty()) throw ConfigError("", std::move(v));
+  return m;
+}
+
+}  // namespace swan

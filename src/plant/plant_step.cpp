@@ -1,0 +1,453 @@
+// The plant's hot path: hull derivative, drives, wrist loads, propeller, StepPlant, Measure.
+// No allocation, no exceptions (fixed-size Eigen only).
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "swan/plant/plant.hpp"
+#include "swan/wrist/thrust.hpp"
+
+namespace swan {
+namespace {
+
+inline double Sgn(double x) { return (x > 0.0) - (x < 0.0); }
+
+/// Body vector from a wrist-frame vector: (v_bx, v_by, v_bz) = (v_sz, v_sx, v_sy). math.md §1.4.
+inline Vec3 BodyFromWrist(const Vec3& v_s) { return {v_s.z(), v_s.x(), v_s.y()}; }
+
+// ---- random numbers (portable: splitmix64 + Box–Muller) ---------------------------------------
+inline std::uint64_t SplitMix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+inline double UniformOpenZero(std::uint64_t& state) {  // (0, 1]
+  return (static_cast<double>(SplitMix64(state) >> 11) + 1.0) * 0x1.0p-53;
+}
+double Gaussian(PlantState& s) {
+  if (s.rng_has_spare) {
+    s.rng_has_spare = false;
+    return s.rng_spare;
+  }
+  const double r = std::sqrt(-2.0 * std::log(UniformOpenZero(s.rng_state)));
+  const double phi = kTwoPi * UniformOpenZero(s.rng_state);
+  s.rng_spare = r * std::sin(phi);
+  s.rng_has_spare = true;
+  return r * std::cos(phi);
+}
+
+// ---- hull -------------------------------------------------------------------------------------
+struct HullVec {  // integration vector (p, q as 4 numbers, ν)
+  Vec3 p;
+  Eigen::Vector4d q;  // (w, x, y, z)
+  Vec6 nu;
+};
+
+inline Quat ToQuat(const Eigen::Vector4d& q) { return Quat(q[0], q[1], q[2], q[3]); }
+
+HullVec Derivative(const PlantModel& m, const HullVec& x, const Vec6& tau, const Vec3& current_0) {
+  HullState hs;
+  hs.p_0G = x.p;
+  hs.q_0b = ToQuat(x.q);
+  hs.v_b = x.nu.head<3>();
+  hs.w_b = x.nu.tail<3>();
+  const HullDerivative d = CalcHullDerivative(m, hs, tau, current_0);
+  return {d.p_dot, d.q_dot, d.nu_dot};
+}
+
+HullVec Axpy(const HullVec& x, double a, const HullVec& d) {
+  return {x.p + a * d.p, x.q + a * d.q, x.nu + a * d.nu};
+}
+
+void StepHull(const PlantModel& m, const Vec6& tau, const Vec3& current_0, PlantState& s) {
+  const double dt = m.numerics().dt;
+  HullVec x{s.p_0G, Eigen::Vector4d(s.q_0b.w(), s.q_0b.x(), s.q_0b.y(), s.q_0b.z()), Vec6()};
+  x.nu << s.v_b, s.w_b;
+  if (m.numerics().hull_integrator == HullIntegrator::kRk4) {
+    const HullVec k1 = Derivative(m, x, tau, current_0);
+    const HullVec k2 = Derivative(m, Axpy(x, 0.5 * dt, k1), tau, current_0);
+    const HullVec k3 = Derivative(m, Axpy(x, 0.5 * dt, k2), tau, current_0);
+    const HullVec k4 = Derivative(m, Axpy(x, dt, k3), tau, current_0);
+    x.p += (dt / 6.0) * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
+    x.q += (dt / 6.0) * (k1.q + 2.0 * k2.q + 2.0 * k3.q + k4.q);
+    x.nu += (dt / 6.0) * (k1.nu + 2.0 * k2.nu + 2.0 * k3.nu + k4.nu);
+    s.q_0b = ToQuat(x.q).normalized();
+  } else {
+    // Semi-implicit Euler: velocities first, then pose with the new velocities.
+    const HullVec k = Derivative(m, x, tau, current_0);
+    x.nu += dt * k.nu;
+    const Vec3 w = x.nu.tail<3>();
+    const double angle = w.norm() * dt;
+    const Quat dq = angle > 0.0 ? Quat(Eigen::AngleAxisd(angle, w / w.norm())) : Quat::Identity();
+    s.q_0b = (s.q_0b * dq).normalized();
+    x.p += dt * (s.q_0b * Vec3(x.nu.head<3>()));
+  }
+  s.p_0G = x.p;
+  s.v_b = x.nu.head<3>();
+  s.w_b = x.nu.tail<3>();
+}
+
+// ---- drives -----------------------------------------------------------------------------------
+struct DriveRate {
+  double di, dw;
+};
+inline DriveRate DriveOde(const DriveParams& p, double i, double w, double u, double d) {
+  return {(u - p.resistance * i - p.k_omega * w) / p.inductance,
+          (p.k_m * i - p.viscous_friction * w - d) / p.rotor_inertia};
+}
+
+/// Integrates (i, ω, θ_m) over h with constant (u, d); returns Δθ_m.
+double IntegrateDrive(const PlantModel& m, double u, double d, MotorState& s) {
+  const double h = m.motor_step();
+  const DriveParams& p = m.drives();
+  switch (m.numerics().motor_integrator) {
+    case MotorIntegrator::kExact: {
+      const DriveDiscretisation& z = m.drive_discretisation();
+      const double i = s.current, w = s.speed;
+      s.current = z.phi(0, 0) * i + z.phi(0, 1) * w + z.gamma(0, 0) * u + z.gamma(0, 1) * d;
+      s.speed = z.phi(1, 0) * i + z.phi(1, 1) * w + z.gamma(1, 0) * u + z.gamma(1, 1) * d;
+      return z.phi(2, 0) * i + z.phi(2, 1) * w + z.gamma(2, 0) * u + z.gamma(2, 1) * d;
+    }
+    case MotorIntegrator::kSemiImplicitEuler: {
+      s.current += h * (u - p.resistance * s.current - p.k_omega * s.speed) / p.inductance;
+      s.speed += h * (p.k_m * s.current - p.viscous_friction * s.speed - d) / p.rotor_inertia;
+      return h * s.speed;
+    }
+    case MotorIntegrator::kRk4:
+    default: {
+      const double i = s.current, w = s.speed;
+      const DriveRate k1 = DriveOde(p, i, w, u, d);
+      const DriveRate k2 = DriveOde(p, i + 0.5 * h * k1.di, w + 0.5 * h * k1.dw, u, d);
+      const DriveRate k3 = DriveOde(p, i + 0.5 * h * k2.di, w + 0.5 * h * k2.dw, u, d);
+      const DriveRate k4 = DriveOde(p, i + h * k3.di, w + h * k3.dw, u, d);
+      const double w2 = w + 0.5 * h * k1.dw, w3 = w + 0.5 * h * k2.dw, w4 = w + h * k3.dw;
+      s.current = i + (h / 6.0) * (k1.di + 2.0 * k2.di + 2.0 * k3.di + k4.di);
+      s.speed = w + (h / 6.0) * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
+      return (h / 6.0) * (w + 2.0 * w2 + 2.0 * w3 + w4);
+    }
+  }
+}
+
+/// Electrical part alone while the shaft is stuck (ω ≡ 0).
+void IntegrateStuckCurrent(const PlantModel& m, double u, MotorState& s) {
+  const DriveParams& p = m.drives();
+  const double h = m.motor_step();
+  switch (m.numerics().motor_integrator) {
+    case MotorIntegrator::kExact:
+      s.current = m.drive_discretisation().stuck_a * s.current + m.drive_discretisation().stuck_b * u;
+      break;
+    case MotorIntegrator::kSemiImplicitEuler:
+      s.current += h * (u - p.resistance * s.current) / p.inductance;
+      break;
+    case MotorIntegrator::kRk4:
+    default: {
+      const double a = -p.resistance / p.inductance, b = u / p.inductance;
+      const double ha = h * a;  // RK4 of the scalar linear ODE i' = a i + b
+      const double g = 1.0 + ha + ha * ha / 2.0 + ha * ha * ha / 6.0 + ha * ha * ha * ha / 24.0;
+      s.current = g * s.current + (g - 1.0) / a * b;
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+// ---- public building blocks -----------------------------------------------------------------
+
+HullDerivative CalcHullDerivative(const PlantModel& m, const HullState& x, const Vec6& tau_ext,
+                                  const Vec3& current_0) {
+  const HullParams& h = m.hull();
+  const Mat3 R_0b = x.q_0b.toRotationMatrix();
+  const Vec3& v = x.v_b;
+  const Vec3& w = x.w_b;
+  const Vec3 v_c = R_0b.transpose() * current_0;  // current in body axes
+  const Vec3 v_r = v - v_c;
+
+  // Coriolis–centripetal: rigid body on ν, added mass on ν_r (math.md §2, Fossen 2011 §10.3).
+  Vec3 force = tau_ext.head<3>() - w.cross(h.mass * v);
+  Vec3 moment = tau_ext.tail<3>() - w.cross(h.inertia.cwiseProduct(w)) - w.cross(h.added_inertia.cwiseProduct(w));
+  const Vec3 p_a = h.added_mass.cwiseProduct(v_r);
+  if (h.munk_moment) {
+    force -= w.cross(p_a);
+    moment -= v_r.cross(p_a);
+  }
+  // M_A ν̇_c with ν̇_c = −ω × v_c for a current constant in {0}.
+  force -= h.added_mass.cwiseProduct(w.cross(v_c));
+
+  // Quadratic damping on the relative velocity; roll linear + quadratic.
+  force -= Vec3(h.d2x * v_r.x() * std::abs(v_r.x()), h.d2y * v_r.y() * std::abs(v_r.y()),
+                h.d2z * v_r.z() * std::abs(v_r.z()));
+  moment -= Vec3(h.roll_damping_linear * w.x() + h.roll_damping_quadratic * w.x() * std::abs(w.x()),
+                 h.rotational_damping_quadratic * w.y() * std::abs(w.y()),
+                 h.rotational_damping_quadratic * w.z() * std::abs(w.z()));
+
+  // Restoring: weight at G, buoyancy at r_B = (0, Y_c, 0); k_b = world up in {b}.
+  const Vec3 k_b = R_0b.row(1).transpose();
+  force += (m.buoyancy() - m.weight()) * k_b;
+  moment += Vec3(0.0, h.metacentric_height, 0.0).cross(m.buoyancy() * k_b);
+
+  Vec6 rhs;
+  rhs << force, moment;
+  HullDerivative d;
+  d.nu_dot = m.mass_matrix_inverse() * rhs;
+  d.p_dot = R_0b * v;
+  const Quat& q = x.q_0b;  // q̇ = ½ q ⊗ (0, ω)
+  d.q_dot << -0.5 * (q.x() * w.x() + q.y() * w.y() + q.z() * w.z()),
+      0.5 * (q.w() * w.x() + q.y() * w.z() - q.z() * w.y()),
+      0.5 * (q.w() * w.y() + q.z() * w.x() - q.x() * w.z()),
+      0.5 * (q.w() * w.z() + q.x() * w.y() - q.y() * w.x());
+  return d;
+}
+
+double CalcHullKineticEnergy(const PlantModel& m, const Vec3& v_b, const Vec3& w_b) {
+  Vec6 nu;
+  nu << v_b, w_b;
+  return 0.5 * nu.dot(m.mass_matrix() * nu);
+}
+
+WristLoads CalcWristLoads(const PlantModel& m, const Mat3& R_sp, const Mat3& J_inv,
+                          const Vec3& theta_rate, const Vec3& theta_accel) {
+  const DuctParams& d = m.duct();
+  WristLoads L;
+  const Vec3 t_s = R_sp.col(2);
+  L.omega_s = J_inv * theta_rate;
+  const Vec3 omega_dot = J_inv * theta_accel;
+  L.duct_rate = t_s.dot(L.omega_s);
+  L.duct_torque = -d.k_d * L.duct_rate * std::abs(L.duct_rate);  // math.md §4.2
+  // I_s = I_t 1 + (I_a − I_t) t tᵀ (axisymmetric moving frame).
+  const double di = d.inertia_axial - d.inertia_transverse;
+  const Vec3 Iw = d.inertia_transverse * L.omega_s + di * t_s.dot(L.omega_s) * t_s;
+  const Vec3 Iwd = d.inertia_transverse * omega_dot + di * t_s.dot(omega_dot) * t_s;
+  L.moment_s = Iwd + L.omega_s.cross(Iw) - L.duct_torque * t_s;
+  L.joint_torque = J_inv.transpose() * L.moment_s;  // τ = J⁻ᵀ m, math.md §3.5
+  L.shaft_torque = L.joint_torque / (m.drives().gear_ratio * m.drives().gear_efficiency);
+  return L;
+}
+
+double StepDrive(const PlantModel& m, double u, double load_shaft, MotorState& s,
+                 double* friction_out) {
+  const DriveParams& p = m.drives();
+  const double m_c = p.coulomb_friction, m_s = m.static_friction();
+  const double tau_a = p.k_m * s.current - p.viscous_friction * s.speed - load_shaft;
+  double tau_f;
+  if (std::abs(s.speed) < m.stick_band()) {  // Karnopp stick band, math.md §5
+    if (std::abs(tau_a) <= m_s) {
+      s.speed = 0.0;
+      s.stuck = true;
+      IntegrateStuckCurrent(m, u, s);
+      if (friction_out) *friction_out = tau_a;
+      return 0.0;
+    }
+    tau_f = m_s * Sgn(tau_a);
+  } else {
+    tau_f = m_c * Sgn(s.speed);
+  }
+  const double w_old = s.speed;
+  const double dtheta = IntegrateDrive(m, u, tau_f + load_shaft, s);
+  s.stuck = false;
+  // Friction cannot reverse the motion: a zero crossing while slipping ends at rest.
+  if (w_old != 0.0 && Sgn(s.speed) == -Sgn(w_old) && m_c > 0.0) {
+    s.speed = 0.0;
+    s.stuck = true;
+  }
+  if (friction_out) *friction_out = tau_f;
+  return dtheta;
+}
+
+PropellerForces CalcPropeller(const PlantModel& m, double n, double axial_speed) {
+  const PropellerParams& p = m.propeller();
+  const PropellerCoefficients c{m.environment().water_density, p.diameter, p.k_t, p.k_q};
+  PropellerForces f{PropellerThrust(c, n), PropellerTorque(c, n)};  // math.md §4.1
+  if (p.advance_ratio) {
+    // K(J) = K0 − a J with J = V_a/(n D): T = ρD⁴K_T0 n|n| − ρD³ a_T V_a |n| (Fossen & Blanke 2000).
+    const double rho = m.environment().water_density, d = p.diameter;
+    const double v_a = (1.0 - p.wake_fraction) * axial_speed;
+    f.thrust -= rho * d * d * d * p.k_t_slope * v_a * std::abs(n);
+    f.torque -= rho * d * d * d * d * p.k_q_slope * v_a * std::abs(n);
+  }
+  return f;
+}
+
+// ---- state, step, sensors -------------------------------------------------------------------
+
+PlantState MakeInitialState(const PlantModel& m, const InitialConditions& ic) {
+  PlantState s;
+  s.p_0G = ic.p_0G;
+  s.q_0b = Quat(RotationFromEuler({ic.heading, ic.pitch, ic.roll})).normalized();
+  s.v_b = Vec3(ic.speed, 0.0, 0.0);
+  s.theta = m.wrist().theta_home() + ic.motor_q;
+  s.prop_speed = ic.prop_speed;
+  for (MotorState& ms : s.motor) ms.stuck = m.stick_band() > 0.0;
+  const FkResult fk = SolveFk(m.wrist(), s.theta, nullptr);
+  if (fk.status == FkStatus::kNotConverged) {
+    throw std::invalid_argument("MakeInitialState: wrist FK failed for the initial joint angles");
+  }
+  s.R_sp = fk.R_sp;
+  s.deflection = fk.deflection;
+  s.duct_angle = fk.duct_angle;
+  s.rng_state = static_cast<std::uint64_t>(m.environment().seed) * 0x2545F4914F6CDD1DULL + 0x1234567ULL;
+  return s;
+}
+
+StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState& s, PlantOutputs* out) {
+  if (!cmd.motor_voltage.allFinite() || !std::isfinite(cmd.prop_speed)) return StepStatus::kNonFinite;
+  const PlantNumerics& num = m.numerics();
+  const DriveParams& dp = m.drives();
+  const PropellerParams& pp = m.propeller();
+  const HullParams& hp = m.hull();
+  const double dt = num.dt;
+  StepStatus status = StepStatus::kOk;
+
+  // Wrist at the step start (FK cache of s.theta) and its Jacobian, held over the step.
+  const Mat3 R_sp = s.R_sp;
+  const Deflection deflection_used = s.deflection;
+  const double duct_angle_used = s.duct_angle;
+  const Vec3 theta_start = s.theta;
+  const Vec3 t_s = R_sp.col(2);
+  const Vec3 t_b = BodyFromWrist(t_s);
+  Mat3 J_inv = Mat3::Zero();
+  {
+    const Mat3 J = CalcJacobian(m.wrist(), s.theta, R_sp);
+    const double det = J.determinant();
+    if (std::isfinite(det) && std::abs(det) > 1e-9) {
+      J_inv = J.inverse();
+    } else {
+      status = StepStatus::kWristSingular;
+    }
+  }
+
+  // Propeller speed: first-order lag (exact) then rate limit.
+  const double n_target = std::clamp(cmd.prop_speed, -pp.max_speed, pp.max_speed);
+  const double n_lag = n_target + (s.prop_speed - n_target) * m.prop_decay();
+  s.prop_speed += std::clamp(n_lag - s.prop_speed, -pp.rate_limit * dt, pp.rate_limit * dt);
+
+  // Water current in {0} used over this step.
+  const Vec3 current_0 = m.environment().current + s.current_variation;
+  const Vec3 v_c_b = s.q_0b.conjugate() * current_0;
+  const PropellerForces prop = CalcPropeller(m, s.prop_speed, (s.v_b - v_c_b).dot(t_b));
+
+  // Drives: sub-steps coupled through the wrist loads.
+  Vec3 u;
+  for (int k = 0; k < 3; ++k) u[k] = std::clamp(cmd.motor_voltage[k], -dp.voltage_limit, dp.voltage_limit);
+  const double h = m.motor_step();
+  const double gear = dp.gear_ratio;
+  Vec3 moment_sum = Vec3::Zero();
+  double duct_torque_sum = 0.0;
+  WristLoads loads;
+  Vec3 u_applied = u, friction = Vec3::Zero();
+  for (int j = 0; j < num.motor_substeps; ++j) {
+    const Vec3 theta_rate(s.motor[0].speed / gear, s.motor[1].speed / gear, s.motor[2].speed / gear);
+    loads = CalcWristLoads(m, R_sp, J_inv, theta_rate, s.theta_accel);
+    moment_sum += loads.moment_s;
+    duct_torque_sum += loads.duct_torque;
+    for (int k = 0; k < 3; ++k) {
+      MotorState& ms = s.motor[static_cast<std::size_t>(k)];
+      double uk = u[k];
+      if (dp.current_limit > 0.0 && std::abs(ms.current) >= dp.current_limit) {
+        // Current fold-back: hold di/dt = 0 instead of driving |i| further up.
+        const double hold = dp.resistance * ms.current + dp.k_omega * ms.speed;
+        if (Sgn(uk - hold) == Sgn(ms.current)) uk = hold;
+      }
+      u_applied[k] = uk;
+      const double w_old = ms.speed;
+      double fr = 0.0;
+      const double dtheta_m = StepDrive(m, uk, loads.shaft_torque[k], ms, &fr);
+      friction[k] = fr;
+      if (dp.current_limit > 0.0) ms.current = std::clamp(ms.current, -dp.current_limit, dp.current_limit);
+      s.theta[k] += dtheta_m / gear;
+      s.theta_accel[k] = (ms.speed - w_old) / (gear * h);
+    }
+  }
+  const double inv_sub = 1.0 / num.motor_substeps;
+  const Vec3 moment_mean_s = moment_sum * inv_sub;
+
+  // Hull wrench in {b}: thrust at P, propeller reaction, wrist (duct + platform) reaction.
+  const Vec3 F_thrust = prop.thrust * t_b;
+  Vec6 tau;
+  tau.head<3>() = F_thrust;
+  tau.tail<3>() = MomentAboutG(F_thrust, hp.thrust_arm) - pp.spin_direction * prop.torque * t_b - BodyFromWrist(moment_mean_s);
+  StepHull(m, tau, current_0, s);
+
+  // Gauss–Markov current variation (exact discretisation of a first-order process).
+  if (m.current_varies()) {
+    const Vec3& sig = m.environment().current_sigma;
+    for (int k = 0; k < 3; ++k) {
+      const double g = Gaussian(s);
+      s.current_variation[k] = m.current_decay() * s.current_variation[k] + m.current_gain() * sig[k] * g;
+    }
+  }
+  s.t += dt;
+
+  // FK at the new joint angles, warm-started from the cache; skipped when no joint moved (all
+  // drives stuck), because the cache is then exact.
+  FkResult fk;
+  if (s.theta == theta_start) {
+    fk.R_sp = s.R_sp;
+    fk.deflection = s.deflection;
+    fk.duct_angle = s.duct_angle;
+  } else {
+    fk = SolveFk(m.wrist(), s.theta, &s.R_sp);
+  }
+  if (fk.status == FkStatus::kNotConverged) {
+    if (status == StepStatus::kOk) status = StepStatus::kFkFailed;
+  } else {
+    s.R_sp = fk.R_sp;
+    s.deflection = fk.deflection;
+    s.duct_angle = fk.duct_angle;
+  }
+
+  if (out) {
+    out->thrust = prop.thrust;
+    out->prop_torque = prop.torque;
+    out->duct_torque = duct_torque_sum * inv_sub;
+    out->duct_rate = t_s.dot(J_inv * Vec3(s.motor[0].speed, s.motor[1].speed, s.motor[2].speed)) / gear;
+    out->deflection = deflection_used;
+    out->duct_angle = duct_angle_used;
+    out->tilt = std::acos(std::clamp(t_b.x(), -1.0, 1.0));
+    out->t_b = t_b;
+    out->current_0 = current_0;
+    out->motor_voltage = u_applied;
+    out->motor_load = loads.shaft_torque;
+    out->motor_friction = friction;
+    for (std::size_t k = 0; k < 3; ++k) out->motor_stuck[k] = s.motor[k].stuck;
+    out->joint_torque = loads.joint_torque;
+    out->fk_status = fk.status;
+    out->force_b = tau.head<3>();
+    out->moment_b = tau.tail<3>();
+  }
+
+  // Exploding or non-finite state.
+  const bool finite = s.p_0G.allFinite() && s.v_b.allFinite() && s.w_b.allFinite() &&
+                      s.q_0b.coeffs().allFinite() && s.theta.allFinite() && std::isfinite(s.prop_speed) &&
+                      std::isfinite(s.motor[0].current + s.motor[1].current + s.motor[2].current +
+                                    s.motor[0].speed + s.motor[1].speed + s.motor[2].speed);
+  if (!finite || s.v_b.norm() > 1e3 || s.w_b.norm() > 1e4 ||
+      std::abs(s.motor[0].speed) + std::abs(s.motor[1].speed) + std::abs(s.motor[2].speed) > 1e7) {
+    return StepStatus::kNonFinite;
+  }
+  return status;
+}
+
+SensorData Measure(const PlantModel& m, const PlantState& s, double t) {
+  SensorData d;
+  d.t = t;
+  d.theta = s.theta;
+  const double gear = m.drives().gear_ratio;
+  for (std::size_t k = 0; k < 3; ++k) {
+    d.theta_rate[static_cast<Eigen::Index>(k)] = s.motor[k].speed / gear;
+    d.motor_current[static_cast<Eigen::Index>(k)] = s.motor[k].current;
+  }
+  d.prop_speed = s.prop_speed;
+  d.p_0G = s.p_0G;
+  d.v_b = s.v_b;
+  const EulerAngles e = EulerFromRotation(s.q_0b.toRotationMatrix());
+  d.heading = e.heading;
+  d.pitch = e.pitch;
+  d.roll = e.roll;
+  d.w_b = s.w_b;
+  return d;
+}
+
+}  // namespace swan

@@ -1,0 +1,99 @@
+#include "swan/sim/scenario.hpp"
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "swan/common/error.hpp"
+#include "swan/control/open_loop.hpp"
+#include "swan/control/vehicle_controller.hpp"
+
+namespace swan {
+namespace {
+
+std::string Num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+/// Plant steps per period of `rate`; records a violation when the period is not a whole number
+/// of plant steps.
+long StepsPerPeriod(double rate, double dt, const char* key, std::vector<Violation>& out) {
+  const double ratio = 1.0 / (rate * dt);
+  const long n = std::lround(ratio);
+  if (n < 1 || std::abs(ratio - static_cast<double>(n)) > 1e-9 * ratio) {
+    out.push_back({key, Num(rate),
+                   "1/(rate * simulation.dt) must be a whole number >= 1 (dt = " + Num(dt) +
+                       " s gives " + Num(ratio) + ")"});
+    return 1;
+  }
+  return n;
+}
+
+}  // namespace
+
+ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& file) {
+  std::vector<Violation> violations;
+  ScenarioModel m;
+  m.params = p;
+
+  bool wrist_ok = true;
+  try {
+    m.wrist = WristModel::Build(p.wrist, "wrist");
+  } catch (const ConfigError& e) {
+    violations.insert(violations.end(), e.violations().begin(), e.violations().end());
+    wrist_ok = false;
+  }
+  if (wrist_ok) {
+    try {
+      m.plant = PlantModel::Build(p.vehicle, p.propeller, p.duct, p.drives, p.environment,
+                                  p.simulation.numerics, m.wrist);
+    } catch (const ConfigError& e) {
+      violations.insert(violations.end(), e.violations().begin(), e.violations().end());
+    }
+  }
+
+  const SchedulerParams& sc = p.simulation.scheduler;
+  const double dt = p.simulation.numerics.dt;
+  m.servo_every = StepsPerPeriod(sc.servo_rate, dt, "simulation.servo_rate", violations);
+  m.vehicle_every = StepsPerPeriod(sc.vehicle_rate, dt, "simulation.vehicle_rate", violations);
+  m.record_every = StepsPerPeriod(sc.record_rate, dt, "simulation.record_rate", violations);
+  if (m.vehicle_every % m.servo_every != 0) {
+    violations.push_back({"simulation.vehicle_rate", Num(sc.vehicle_rate),
+                          "the vehicle period must be a whole number of servo periods"});
+  }
+  m.total_steps = std::lround(sc.duration / dt);
+  if (m.total_steps < 1) {
+    violations.push_back({"simulation.duration", Num(sc.duration), "must be at least one plant step (simulation.dt)"});
+  }
+  if (p.metrics.roll_peak_end < p.metrics.roll_peak_start) {
+    violations.push_back({"metrics.roll_peak_end", Num(p.metrics.roll_peak_end),
+                          ">= metrics.roll_peak_start (" + Num(p.metrics.roll_peak_start) + " s)"});
+  }
+  if (p.mission.type != MissionType::kOpenLoop) {
+    // Planning-time check of the mission from the actual start point (infeasible docking plans,
+    // climbs steeper than the speed allows).
+    const ControlParams& c = p.controller;
+    const PlanReport plan = CheckMission(c.attitude, c.speed, c.guidance, p.mission, c.vehicle_model,
+                                         p.initial.p_0G);
+    if (!plan.message.empty() && plan.status != PlanStatus::kOk) {
+      violations.push_back({"", "", plan.message});  // the message names the mission key
+    }
+  }
+  if (!violations.empty()) throw ConfigError(file, std::move(violations));
+  return m;
+}
+
+std::unique_ptr<Controller> MakeController(const ScenarioModel& m) {
+  const ScenarioParams& p = m.params;
+  if (p.mission.type == MissionType::kOpenLoop) {
+    return std::make_unique<OpenLoopController>(m.wrist, p.controller.tvc, p.controller.open_loop);
+  }
+  const ControlParams& c = p.controller;
+  return std::make_unique<VehicleController>(m.wrist, c.tvc, c.attitude, c.speed, c.guidance,
+                                             p.mission, c.vehicle_model);
+}
+
+}  // namespace swan

@@ -1,2 +1,0 @@
-// Translation unit anchor for swan::sim; real sources replace it.
-namespace swan {}

@@ -1,0 +1,288 @@
+// The closed loop (DESIGN.md "Data flow of one mission"): sensors -> controller (two rates) ->
+// plant step -> metrics -> telemetry, in fixed plant steps with integer rate ratios.
+#include "swan/sim/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "swan/common/angles.hpp"
+#include "swan/common/rotation.hpp"
+#include "swan/sim/scenario.hpp"
+
+namespace swan {
+
+std::string_view ToString(RunStatus s) {
+  switch (s) {
+    case RunStatus::kCompleted: return "completed";
+    case RunStatus::kTimeUp: return "time_up";
+    case RunStatus::kMissionFailed: return "mission_failed";
+    case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kFkFailed: return "fk_failed";
+    case RunStatus::kWallTimeout: return "wall_timeout";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kExplodingSpeed = 1e3;  // [m/s] or [rad/s]: far beyond anything physical here
+
+std::string Fmt(const char* fmt, double a, double b = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  return buf;
+}
+
+/// The thrust axis the controller asked for, in body axes: the reference deflections are given
+/// in the roll-free frame, so the body-frame axis is that one rotated by −roll about x_b
+/// (math.md §3.4, D2).
+Vec3 ReferenceAxisBody(const ControlTelemetry& c, double roll) {
+  return Rx(-roll) * ThrustAxisBody({c.delta_d_ref, c.delta_r_ref});
+}
+
+/// Statistics gathered during the run.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(const ScenarioParams& p, double duration)
+      : p_(p), steady_start_(duration - p.metrics.roll_steady_window) {}
+
+  void Update(double t, double dt, const PlantState& s, const PlantOutputs& out,
+              const SensorData& meas, const ControlTelemetry& c, double axis_error) {
+    if (t >= p_.metrics.axis_error_start) axis_error_.Add(RadToDeg(axis_error));
+    const double roll_deg = RadToDeg(meas.roll);
+    roll_all_.Add(roll_deg);
+    if (t >= steady_start_) roll_steady_.Add(roll_deg);
+    if (t >= p_.metrics.roll_peak_start && t <= p_.metrics.roll_peak_end) roll_peak_.Add(roll_deg);
+    if (t >= p_.metrics.cross_track_start) cross_track_.Add(c.cross_track);
+    path_length_ += (s.q_0b * s.v_b).norm() * dt;
+    thrust_.Add(out.thrust);
+  }
+
+  void Finish(const PlantState& s, const SensorData& meas, double t_end, RunResult& r) const {
+    auto add = [&r](std::string_view name, double value, std::string_view unit) {
+      r.metrics.push_back({name, value, unit});
+    };
+    add("axis_error_max_deg", axis_error_.max_abs, "deg");
+    add("axis_error_rms_deg", axis_error_.rms(), "deg");
+    add("roll_max_abs_deg", roll_all_.max_abs, "deg");
+    add("roll_steady_mean_deg", roll_steady_.mean(), "deg");
+    add("roll_steady_max_abs_deg", roll_steady_.max_abs, "deg");
+    add("roll_peak_abs_deg", roll_peak_.max_abs, "deg");
+    add("thrust_mean_N", thrust_.mean(), "N");
+    add("path_length_m", path_length_, "m");
+    add("final_x_m", s.p_0G.x(), "m");
+    add("final_y_m", s.p_0G.y(), "m");
+    add("final_z_m", s.p_0G.z(), "m");
+    add("final_speed_mps", s.v_b.norm(), "m/s");
+    add("final_heading_deg", RadToDeg(meas.heading), "deg");
+    add("final_pitch_deg", RadToDeg(meas.pitch), "deg");
+    const MissionParams& mp = p_.mission;
+    if (mp.type == MissionType::kDock) {
+      add("dock_position_error_m", (s.p_0G - mp.dock.target).norm(), "m");
+      add("dock_final_speed_mps", s.v_b.norm(), "m/s");
+      const double herr = mp.dock.constrained ? RadToDeg(WrapPi(meas.heading - mp.dock.final_heading)) : 0.0;
+      add("dock_heading_error_deg", std::abs(herr), "deg");
+      add("dock_time_s", t_end, "s");
+    }
+    if (mp.type == MissionType::kPath || mp.type == MissionType::kWaypoints) {
+      add("cross_track_max_m", cross_track_.max_abs, "m");
+      add("cross_track_rms_m", cross_track_.rms(), "m");
+    }
+  }
+
+ private:
+  const ScenarioParams& p_;
+  double steady_start_;
+  RunningStats axis_error_, roll_all_, roll_steady_, roll_peak_, cross_track_, thrust_;
+  double path_length_{0.0};
+};
+
+void FillRow(double t, const PlantState& s, const PlantOutputs& out, const SensorData& meas,
+             const ControlTelemetry& c, const ActuatorCommand& cmd, double axis_error,
+             TelemetryRow& row) {
+  auto set = [&row](Col col, double x) { row[static_cast<std::size_t>(col)] = x; };
+  set(Col::kT, t);
+  set(Col::kX, s.p_0G.x());
+  set(Col::kY, s.p_0G.y());
+  set(Col::kZ, s.p_0G.z());
+  set(Col::kU, s.v_b.x());
+  set(Col::kV, s.v_b.y());
+  set(Col::kW, s.v_b.z());
+  set(Col::kP, s.w_b.x());
+  set(Col::kQ, s.w_b.y());
+  set(Col::kR, s.w_b.z());
+  set(Col::kHeading, meas.heading);
+  set(Col::kPitch, meas.pitch);
+  set(Col::kRoll, meas.roll);
+  set(Col::kThrust, out.thrust);
+  set(Col::kPropSpeed, s.prop_speed);
+  set(Col::kDeltaD, s.deflection.delta_d);
+  set(Col::kDeltaR, s.deflection.delta_r);
+  set(Col::kDeltaDRef, c.delta_d_ref);
+  set(Col::kDeltaRRef, c.delta_r_ref);
+  set(Col::kDuctAngle, s.duct_angle);
+  set(Col::kTheta1, s.theta.x());
+  set(Col::kTheta2, s.theta.y());
+  set(Col::kTheta3, s.theta.z());
+  set(Col::kTheta1Ref, c.theta_ref.x());
+  set(Col::kTheta2Ref, c.theta_ref.y());
+  set(Col::kTheta3Ref, c.theta_ref.z());
+  set(Col::kHeadingRef, c.heading_ref);
+  set(Col::kPitchRef, c.pitch_ref);
+  set(Col::kSpeedRef, c.speed_ref);
+  set(Col::kThrustRef, c.thrust_ref);
+  set(Col::kPropSpeedRef, cmd.prop_speed);
+  set(Col::kDuctRate, out.duct_rate);
+  set(Col::kDuctAngleRef, c.duct_angle_ref);
+  set(Col::kDuctRateRef, c.duct_rate_ref);
+  set(Col::kPropTorque, out.prop_torque);
+  set(Col::kDuctTorque, out.duct_torque);
+  set(Col::kVolt1, out.motor_voltage.x());
+  set(Col::kVolt2, out.motor_voltage.y());
+  set(Col::kVolt3, out.motor_voltage.z());
+  set(Col::kCurrent1, s.motor[0].current);
+  set(Col::kCurrent2, s.motor[1].current);
+  set(Col::kCurrent3, s.motor[2].current);
+  set(Col::kAxisError, axis_error);
+  set(Col::kCrossTrack, c.cross_track);
+  set(Col::kLeg, c.leg);
+  set(Col::kSpeed, s.v_b.norm());
+}
+
+bool Exploding(const PlantState& s) {
+  return !(s.v_b.norm() < kExplodingSpeed) || !(s.w_b.norm() < kExplodingSpeed) ||
+         !std::isfinite(s.p_0G.squaredNorm());
+}
+
+}  // namespace
+
+RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const ProgressFn& progress) {
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
+  const ScenarioParams& p = m.params;
+  const SchedulerParams& sc = p.simulation.scheduler;
+  const double dt = p.simulation.numerics.dt;
+  const double servo_dt = dt * static_cast<double>(m.servo_every);
+
+  RunResult r;
+  std::unique_ptr<Controller> ctrl = MakeController(m);
+  PlantState s = MakeInitialState(m.plant, p.initial);
+  PlantOutputs out{};
+  out.deflection = s.deflection;
+  out.duct_angle = s.duct_angle;
+  SensorData meas = Measure(m.plant, s, 0.0);
+  ActuatorCommand cmd{};
+  MetricsAccumulator metrics(p, sc.duration);
+  TelemetryRow row{};
+
+  ctrl->Start(meas);
+  auto axis_error_now = [&]() {
+    const Vec3 t_ref = ReferenceAxisBody(ctrl->telemetry(), meas.roll);
+    return std::acos(std::clamp(t_ref.dot(ThrustAxisBody(s.deflection)), -1.0, 1.0));
+  };
+
+  bool recorded_last = false;
+  auto record = [&](double t) {
+    if (sink == nullptr) return;
+    FillRow(t, s, out, meas, ctrl->telemetry(), cmd, axis_error_now(), row);
+    sink->Write(row);
+    ++r.rows;
+  };
+  record(0.0);
+
+  long complete_at = -1;
+  const long hold_steps = std::lround(sc.hold_after_complete / dt);
+  r.status = RunStatus::kTimeUp;
+  long k = 0;
+  for (; k < m.total_steps; ++k) {
+    if (k % m.vehicle_every == 0) {
+      ctrl->TickVehicle(meas);
+      ++r.vehicle_ticks;
+    }
+    if (k % m.servo_every == 0) {
+      ctrl->TickServo(meas, cmd);
+      ++r.servo_ticks;
+    }
+    const StepStatus st = StepPlant(m.plant, cmd, s, &out);
+    ++r.plant_steps;
+    const double t = static_cast<double>(k + 1) * dt;
+    meas = Measure(m.plant, s, t);
+    recorded_last = false;
+
+    if (st == StepStatus::kNonFinite || Exploding(s)) {
+      r.status = RunStatus::kDiverged;
+      r.message = Fmt("plant state became non-finite or exploded at t = %.6g s (plant step %.0f)", t,
+                      static_cast<double>(k + 1));
+      ++k;
+      break;
+    }
+    if (st == StepStatus::kFkFailed) {
+      r.status = RunStatus::kFkFailed;
+      r.message = Fmt("wrist forward kinematics lost the working mode at t = %.6g s (step %.0f)", t,
+                      static_cast<double>(k + 1));
+      ++k;
+      break;
+    }
+    // Metrics are sampled at the servo rate, at the same phase as the servo's own sampling, so
+    // they do not change when the plant step is refined under a fixed control law.
+    if ((k + 1) % m.servo_every == 0) {
+      metrics.Update(t, servo_dt, s, out, meas, ctrl->telemetry(), axis_error_now());
+    }
+    if ((k + 1) % m.record_every == 0) {
+      record(t);
+      recorded_last = true;
+    }
+
+    const MissionState ms = ctrl->mission_state();
+    if (ms == MissionState::kFailed) {
+      r.status = RunStatus::kMissionFailed;
+      r.message = Fmt("the controller reported a failed mission at t = %.6g s", t);
+      ++k;
+      break;
+    }
+    if (ms == MissionState::kComplete && complete_at < 0) complete_at = k + 1;
+    if (complete_at >= 0 && sc.stop_when_complete && k + 1 >= complete_at + hold_steps) {
+      r.status = RunStatus::kCompleted;
+      ++k;
+      break;
+    }
+    if (((k + 1) & 1023) == 0) {
+      if (progress) progress(static_cast<double>(k + 1) / static_cast<double>(m.total_steps));
+      const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+      if (wall > sc.wall_time_limit) {
+        r.status = RunStatus::kWallTimeout;
+        r.message = Fmt("wall-clock limit of %.6g s exceeded at simulated t = %.6g s",
+                        sc.wall_time_limit, t);
+        ++k;
+        break;
+      }
+    }
+  }
+  if (complete_at >= 0 && r.status == RunStatus::kTimeUp) r.status = RunStatus::kCompleted;
+  r.sim_time = static_cast<double>(k) * dt;
+  if (!recorded_last && k > 0) record(r.sim_time);  // the last state is always in the telemetry
+  metrics.Finish(s, meas, r.sim_time, r);
+
+  const CriteriaParams& cr = p.criteria;
+  auto check = [&r](double limit, std::string_view metric) {
+    if (limit <= 0.0) return;
+    for (const Metric& x : r.metrics) {
+      if (x.name == metric && !(std::abs(x.value) <= limit)) {
+        r.failed_criteria.push_back(std::string(metric) + " = " + Fmt("%.6g", x.value) +
+                                    " exceeds " + Fmt("%.6g", limit));
+      }
+    }
+  };
+  check(cr.axis_error_max_deg, "axis_error_max_deg");
+  check(cr.roll_steady_max_abs_deg, "roll_steady_max_abs_deg");
+  check(cr.dock_position_error_m, "dock_position_error_m");
+  check(cr.dock_final_speed_mps, "dock_final_speed_mps");
+  check(cr.dock_heading_error_deg, "dock_heading_error_deg");
+  check(cr.cross_track_max_m, "cross_track_max_m");
+  r.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  return r;
+}
+
+}  // namespace swan

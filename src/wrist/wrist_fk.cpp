@@ -1,0 +1,153 @@
+// Forward kinematics: Newton on SO(3) with warm start, working-mode test, continuation fallback
+// (math.md §3.7), and the multi-turn duct angle (math.md §3.4 lemma).
+#include <algorithm>
+#include <cmath>
+
+#include "swan/wrist/wrist.hpp"
+#include "wrist/wrist_internal.hpp"
+
+namespace swan {
+namespace {
+
+using wrist_internal::LegAxis;
+
+constexpr int kMaxNewton = 30;
+constexpr double kResidualTol = 1e-13;
+constexpr double kMinParallelIndex = 1e-6;  // |det Â| below this: Newton step refused
+constexpr double kMaxStep = 0.5;            // [rad] step clamp, inactive near convergence
+constexpr int kContinuationSteps = 20;
+constexpr double kTiltMargin = DegToRad(1.0);
+
+using Legs = std::array<Vec3, 3>;  // w_i(θ_i) in {s}
+
+Legs ProximalAxes(const WristModel& m, const Vec3& theta) {
+  Legs w;
+  for (int i = 0; i < 3; ++i) w[static_cast<std::size_t>(i)] = ProximalAxis(m, theta[i]);
+  return w;
+}
+
+// Joint common mode c̄ = q_1 + mean(wrap_π(q − q_1)), q = θ − θ_home, NOT wrapped (multi-turn).
+double CommonMode(const WristModel& m, const Vec3& theta) {
+  const Vec3 q = theta - m.theta_home();
+  return q[0] + (WrapPi(q[1] - q[0]) + WrapPi(q[2] - q[0])) / 3.0;
+}
+
+Quat RzQuat(double c) { return Quat(std::cos(0.5 * c), 0.0, 0.0, std::sin(0.5 * c)); }
+
+bool ModeOk(const WristModel& m, const Legs& w, const Mat3& R) {
+  Vec3 rows[3];
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 v = LegAxis(m, i, R);
+    const Vec3& wi = w[static_cast<std::size_t>(i)];
+    if (!((wi.x() * v.y() - wi.y() * v.x()) * m.home_b_sign() > 0.0)) return false;  // (u × w_i)·v_i
+    rows[i] = wi.cross(v);
+  }
+  if (!(rows[0].dot(rows[1].cross(rows[2])) * m.home_det_sign() > 0.0)) return false;
+  return R(2, 2) >= std::cos(m.tilt_reach_max() + kTiltMargin);  // tilt within the reach
+}
+
+// Newton on f_i(R) = w_i·R v_i⁰ − cos α2 with the left update R ← exp([δ]×) R, ∂f/∂δ = −A, so
+// δ = A⁻¹ f (math.md §3.7). The rotation is carried as a unit quaternion (first-order retraction,
+// which keeps the quadratic convergence). Returns true when converged AND in the working mode.
+bool Newton(const WristModel& m, const Legs& w, Quat& q, int* iterations, double* residual) {
+  const double c2 = m.cos_a2();
+  for (int it = 0; it <= kMaxNewton; ++it) {
+    const Mat3 R = q.toRotationMatrix();
+    Vec3 f, rows[3];
+    double max_f = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 v = LegAxis(m, i, R);
+      const Vec3& wi = w[static_cast<std::size_t>(i)];
+      f[i] = wi.dot(v) - c2;
+      max_f = std::max(max_f, std::fabs(f[i]));
+      rows[i] = wi.cross(v);
+    }
+    *residual = max_f;
+    if (max_f < kResidualTol) return ModeOk(m, w, R);
+    if (it == kMaxNewton || !std::isfinite(max_f)) return false;
+    // A⁻¹ has the columns (a2 × a3, a3 × a1, a1 × a2) / det A.
+    const Vec3 c0 = rows[1].cross(rows[2]), c1 = rows[2].cross(rows[0]), c2v = rows[0].cross(rows[1]);
+    const double det = rows[0].dot(c0);
+    const double norms = rows[0].squaredNorm() * rows[1].squaredNorm() * rows[2].squaredNorm();
+    if (!(std::fabs(det) >= kMinParallelIndex * std::sqrt(norms))) return false;
+    Vec3 delta = (f[0] * c0 + f[1] * c1 + f[2] * c2v) / det;
+    const double n = delta.norm();
+    if (n > kMaxStep) delta *= kMaxStep / n;
+    const Quat dq(1.0, 0.5 * delta.x(), 0.5 * delta.y(), 0.5 * delta.z());
+    q = dq * q;
+    q.normalize();
+    ++*iterations;
+  }
+  return false;
+}
+
+}  // namespace
+
+FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
+  FkResult out;
+  if (!theta.allFinite()) {
+    out.status = FkStatus::kNotConverged;
+    out.residual = INFINITY;
+    return out;
+  }
+  const double c_bar = CommonMode(m, theta);
+  const Legs w = ProximalAxes(m, theta);
+  int iterations = 0;
+  double residual = INFINITY;
+  bool ok = false;
+  Quat q;
+  if (R_guess && R_guess->allFinite()) {
+    q = Quat(*R_guess);
+    q.normalize();
+    ok = Newton(m, w, q, &iterations, &residual);
+  }
+  if (!ok) {
+    // Cold start: exact whenever the platform is untilted (common-mode lemma).
+    q = RzQuat(c_bar);
+    ok = Newton(m, w, q, &iterations, &residual);
+  }
+  if (!ok) {
+    // Continuation from the home pose rotated by c̄; per-leg 2π copies are the same geometry.
+    const Vec3 base = m.theta_home() + Vec3::Constant(c_bar);
+    Vec3 dq;
+    for (int i = 0; i < 3; ++i) dq[i] = WrapPi(theta[i] - base[i]);
+    q = RzQuat(c_bar);
+    ok = true;
+    for (int k = 1; k <= kContinuationSteps && ok; ++k) {
+      const Vec3 th_k = base + (static_cast<double>(k) / kContinuationSteps) * dq;
+      ok = Newton(m, ProximalAxes(m, th_k), q, &iterations, &residual);
+    }
+    if (ok) {
+      out.status = FkStatus::kRecovered;
+    } else {
+      out.status = FkStatus::kNotConverged;
+      q = (R_guess && R_guess->allFinite()) ? Quat(*R_guess) : RzQuat(c_bar);
+      q.normalize();
+    }
+  }
+  out.R_sp = q.toRotationMatrix();
+  out.iterations = iterations;
+  // Converged: the last Newton residual (the continuation's last step uses θ itself up to 2π
+  // copies per leg). Otherwise the residual of the returned guess.
+  out.residual = ok ? residual : ClosureResidual(m, theta, out.R_sp).cwiseAbs().maxCoeff();
+  const Vec3 t_s = out.R_sp.col(2);
+  out.deflection = DeflectionFromAxisBody(Vec3(t_s.z(), t_s.x(), t_s.y()));  // t_b = R_bs t_s
+  // Multi-turn duct angle: σ(R) is known mod 2π; c̄ tracks σ within the wobble of the mean
+  // orientation term (< 11° for 45°/90°), so the representative nearest c̄ is the continuous one,
+  // and adding c to all θ_i adds exactly c to both c̄ and σ.
+  const double sigma_R = std::atan2(out.R_sp(1, 0) - out.R_sp(0, 1), out.R_sp(0, 0) + out.R_sp(1, 1));
+  out.duct_angle = UnwrapNear(sigma_R, c_bar);
+  return out;
+}
+
+bool IsWorkingMode(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
+  return ModeOk(m, ProximalAxes(m, theta), R_sp);
+}
+
+Vec3 ClosureResidual(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
+  Vec3 g;
+  for (int i = 0; i < 3; ++i) g[i] = ProximalAxis(m, theta[i]).dot(LegAxis(m, i, R_sp)) - m.cos_a2();
+  return g;
+}
+
+}  // namespace swan

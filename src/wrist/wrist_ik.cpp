@@ -1,0 +1,139 @@
+// Closed-form inverse kinematics and the exact three-term command (math.md §3.3, §3.4).
+#include <cmath>
+
+#include "swan/common/rotation.hpp"
+#include "swan/wrist/wrist.hpp"
+#include "wrist/wrist_internal.hpp"
+
+namespace swan {
+namespace {
+
+using wrist_internal::LegIk;
+using wrist_internal::PolicyOk;
+using wrist_internal::SolveLegs;
+using wrist_internal::TiltMatrix;
+
+constexpr int kBisectionSteps = 40;  // tilt resolution 2^-40 of the request, ≈ 1e-12 rad
+
+// The policy plus the connected workspace: beyond tilt_reach_max() the legs can close again only
+// on a disconnected, flipped patch (near ε = 180°), which is never a valid command.
+bool Accept(const WristModel& m, const LegIk& leg, double tilt) {
+  return PolicyOk(leg) && tilt <= m.tilt_reach_max();
+}
+
+// Orientation Tilt(a, ε)·Rz(σ) with (cos a, sin a) and the Rz(σ) factor fixed; only ε varies.
+struct TiltRay {
+  double c_a, s_a;
+  Mat3 R_sigma;
+  Mat3 At(double eps) const { return TiltMatrix(c_a, s_a, std::cos(eps), std::sin(eps)) * R_sigma; }
+};
+
+// Largest ε' ∈ [0, eps] along the ray that meets the policy (math.md §3.3: bisection on ε, never
+// clamp the acos). Returns false when even ε' = 0 fails (impossible for a built model).
+bool ScaleBack(const WristModel& m, const TiltRay& ray, double eps, LegIk& leg, double* eps_used) {
+  SolveLegs(m, ray.At(0.0), leg);
+  if (!Accept(m, leg, 0.0)) return false;
+  LegIk trial;
+  double lo = 0.0, hi = eps;
+  for (int it = 0; it < kBisectionSteps; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    SolveLegs(m, ray.At(mid), trial);
+    if (Accept(m, trial, mid)) {
+      lo = mid;
+      leg = trial;
+    } else {
+      hi = mid;
+    }
+  }
+  *eps_used = lo;
+  return true;
+}
+
+// θ_i from cos/sin, unwrapped to the representative nearest ref_i.
+Vec3 Angles(const LegIk& leg, const Vec3& ref) {
+  Vec3 th;
+  for (int i = 0; i < 3; ++i) th[i] = UnwrapNear(std::atan2(leg.sin_theta[i], leg.cos_theta[i]), ref[i]);
+  return th;
+}
+
+}  // namespace
+
+IkResult SolveIk(const WristModel& m, const Mat3& R_sp, const Vec3* prev_theta) {
+  IkResult out;
+  const Vec3& ref = prev_theta ? *prev_theta : m.theta_home();
+  if (!R_sp.allFinite()) {
+    out.theta = ref;
+    out.status = IkStatus::kUnreachable;
+    return out;
+  }
+  LegIk leg;
+  SolveLegs(m, R_sp, leg);
+  const double tilt = std::atan2(std::sqrt(R_sp(0, 2) * R_sp(0, 2) + R_sp(1, 2) * R_sp(1, 2)), R_sp(2, 2));
+  if (Accept(m, leg, tilt)) {
+    out.theta = Angles(leg, ref);
+    out.tilt = tilt;
+    return out;
+  }
+  // Shrink the tilt along the same azimuth, keeping the torsion: R = Tilt(a, ε) Rz(σ).
+  const TiltTorsionAngles tt = ToTiltTorsion(R_sp);
+  const TiltRay ray{std::cos(tt.azimuth), std::sin(tt.azimuth), Rz(tt.torsion)};
+  double eps_used = 0.0;
+  if (!ScaleBack(m, ray, tt.tilt, leg, &eps_used)) {
+    out.theta = ref;
+    out.status = IkStatus::kUnreachable;
+    return out;
+  }
+  out.theta = Angles(leg, ref);
+  out.tilt = eps_used;
+  out.status = IkStatus::kScaledBack;
+  return out;
+}
+
+IkResult SolveThrustIk(const WristModel& m, const Deflection& d, double duct_angle, double roll,
+                       const Vec3* prev_theta) {
+  IkResult out;
+  if (!std::isfinite(d.delta_d) || !std::isfinite(d.delta_r) || !std::isfinite(duct_angle) || !std::isfinite(roll)) {
+    out.theta = prev_theta ? *prev_theta : m.theta_home();
+    out.status = IkStatus::kUnreachable;
+    return out;
+  }
+  // t_s = (sin δd, cos δd sin δr, cos δd cos δr) = (sin ε cos a, sin ε sin a, cos ε) (math.md §1.4).
+  const double sd = std::sin(d.delta_d), cd = std::cos(d.delta_d);
+  const double tx = sd, ty = cd * std::sin(d.delta_r), tz = cd * std::cos(d.delta_r);
+  const double s_e = std::sqrt(tx * tx + ty * ty), c_e = tz;
+  const double c_a = s_e > 0.0 ? tx / s_e : 1.0, s_a = s_e > 0.0 ? ty / s_e : 0.0;
+  // math.md §3.4 (D2): orientation term at the relative azimuth b = a_L − σ, then + σ − ϑ.
+  const double c_s = std::cos(duct_angle), s_s = std::sin(duct_angle);
+  const double c_b = c_a * c_s + s_a * s_s, s_b = s_a * c_s - c_a * s_s;
+  const double tilt = std::atan2(s_e, c_e);
+  LegIk leg;
+  SolveLegs(m, TiltMatrix(c_b, s_b, c_e, s_e), leg);
+  out.tilt = tilt;
+  if (!Accept(m, leg, tilt)) {
+    const TiltRay ray{c_b, s_b, Mat3::Identity()};
+    double eps_used = 0.0;
+    if (!ScaleBack(m, ray, tilt, leg, &eps_used)) {
+      out.theta = prev_theta ? *prev_theta : m.theta_home();
+      out.status = IkStatus::kUnreachable;
+      return out;
+    }
+    out.tilt = eps_used;
+    out.status = IkStatus::kScaledBack;
+  }
+  // The orientation term stays within ±π of θ_home over the whole workspace (its wobble is below
+  // 80° peak for 45°/90°), so taking it near θ_home makes θ multi-turn through σ alone.
+  const double common = duct_angle - roll;
+  for (int i = 0; i < 3; ++i) {
+    double th = UnwrapNear(std::atan2(leg.sin_theta[i], leg.cos_theta[i]), m.theta_home()[i]) + common;
+    if (prev_theta) th = UnwrapNear(th, (*prev_theta)[i]);
+    out.theta[i] = th;
+  }
+  return out;
+}
+
+Mat3 ThrustIkOrientation(const Deflection& d, double tilt_used, double duct_angle, double roll) {
+  const TiltAzimuth ta = ToTiltAzimuth(d);
+  return Rz(-roll) * TiltTorsion(ta.azimuth, tilt_used, duct_angle);
+}
+
+}  // namespace swan

@@ -1,0 +1,71 @@
+"""Shared fixtures of the Python tests.
+
+CTest sets PYTHONPATH (the build tree's python/ dir), SWAN_CLI (the `swan` binary) and
+SWAN_SOURCE_DIR. Run by hand, the defaults are the release build of the source tree:
+    PYTHONPATH=build/release/python /usr/bin/python3 -m pytest -q tests/python
+"""
+import os
+import subprocess
+import sys
+
+import pytest
+
+SOURCE_DIR = os.environ.get("SWAN_SOURCE_DIR") or os.path.abspath(
+    os.path.join(os.path.dirname(__file__), "..", ".."))
+DATA_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
+
+try:  # PYTHONPATH not set: fall back to the default build tree
+    import swan  # noqa: F401
+except ImportError:
+    sys.path.insert(0, os.path.join(SOURCE_DIR, "build", "release", "python"))
+    import swan  # noqa: F401
+
+
+def cli_path() -> str:
+    return os.environ.get("SWAN_CLI") or os.path.join(SOURCE_DIR, "build", "release", "apps", "swan", "swan")
+
+
+@pytest.fixture(scope="session")
+def swan_cli():
+    path = cli_path()
+    if not os.access(path, os.X_OK):
+        pytest.fail(f"the swan CLI is not built at {path} (set SWAN_CLI)")
+    return path
+
+
+@pytest.fixture(scope="session")
+def run_cli(swan_cli):
+    """Runs the CLI with arguments; returns the CompletedProcess (text mode)."""
+    def _run(*args, cwd=None):
+        return subprocess.run([swan_cli, *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=600)
+    return _run
+
+
+@pytest.fixture(scope="session")
+def open_loop_yaml():
+    return os.path.join(DATA_DIR, "open_loop_short.yaml")
+
+
+def python_env():
+    """Environment for `python3 -m swan...` subprocesses: the same package as this process."""
+    env = dict(os.environ)
+    pkg_parent = os.path.dirname(os.path.dirname(os.path.abspath(swan.__file__)))
+    env["PYTHONPATH"] = pkg_parent + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env["MPLBACKEND"] = "Agg"
+    return env
+
+
+def png_size(path):
+    """(width, height) from a PNG file's IHDR chunk; asserts the signature."""
+    with open(path, "rb") as f:
+        head = f.read(24)
+    assert head[:8] == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG file"
+    assert head[12:16] == b"IHDR"
+    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+
+def png_is_not_blank(path):
+    """True when the image has more than one colour (decoded with matplotlib)."""
+    import matplotlib.image as mpimg
+    img = mpimg.imread(path)
+    return float(img[..., :3].std()) > 0.01

@@ -1,0 +1,266 @@
+// CsvWriter and OutputDir (include/swan/io/output.hpp).
+#include <gtest/gtest.h>
+
+#include <stdlib.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "swan/io/output.hpp"
+
+namespace swan {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A fresh scratch directory per test, removed afterwards.
+class ScratchDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "swan_io_test_XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    root_ = pattern;
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  std::vector<std::string> Entries(const fs::path& dir) const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  static std::string Slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  static void Spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+  fs::path root_;
+};
+
+// ---- CsvWriter -------------------------------------------------------------------------------
+
+using CsvWriterTest = ScratchDir;
+
+std::vector<std::string> SplitLine(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+TEST_F(CsvWriterTest, RowsReadBackWithStrtodEqualBitForBit) {
+  const std::vector<std::string> header{"t", "x", "y", "z"};
+  std::mt19937_64 rng(3);
+  std::vector<std::vector<double>> rows;
+  const std::vector<double> special{0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308,
+                                    0.1, 1.0 / 3.0, -123456789.125, 1e21, 1e-7};
+  for (std::size_t k = 0; k + 3 < special.size(); k += 4) {
+    rows.push_back({special[k], special[k + 1], special[k + 2], special[k + 3]});
+  }
+  for (int k = 0; k < 20000; ++k) {  // many rows: the buffer is flushed several times
+    std::vector<double> r(4);
+    for (double& v : r) v = std::bit_cast<double>(rng());
+    for (double& v : r) {
+      if (!std::isfinite(v)) v = 1.5;
+    }
+    rows.push_back(r);
+  }
+  const fs::path path = root_ / "telemetry.csv";
+  {
+    CsvWriter w(path, header);
+    for (const auto& r : rows) w.WriteRow(r);
+    EXPECT_EQ(w.rows(), rows.size());
+    w.Close();
+  }
+  std::istringstream in(Slurp(path));
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(SplitLine(line), header);
+  std::size_t n = 0;
+  while (std::getline(in, line)) {
+    const auto cells = SplitLine(line);
+    ASSERT_EQ(cells.size(), 4u) << line;
+    ASSERT_LT(n, rows.size());
+    for (std::size_t c = 0; c < 4; ++c) {
+      const double back = std::strtod(cells[c].c_str(), nullptr);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(back), std::bit_cast<std::uint64_t>(rows[n][c])) << cells[c];
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, rows.size());
+}
+
+TEST_F(CsvWriterTest, NonFiniteValuesAreWrittenAsWordsNumpyReads) {
+  const fs::path path = root_ / "t.csv";
+  CsvWriter w(path, {"a", "b", "c"});
+  const double row[3] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                         -std::numeric_limits<double>::infinity()};
+  w.WriteRow(row);
+  w.Close();
+  EXPECT_EQ(Slurp(path), "a,b,c\nnan,inf,-inf\n");
+}
+
+TEST_F(CsvWriterTest, DestructorFlushesWithoutClose) {
+  const fs::path path = root_ / "t.csv";
+  {
+    CsvWriter w(path, {"a"});
+    const double row[1] = {2.5};
+    w.WriteRow(row);
+  }
+  EXPECT_EQ(Slurp(path), "a\n2.5\n");
+}
+
+TEST_F(CsvWriterTest, WrongRowWidthAndBadHeaderAreInvalidArguments) {
+  CsvWriter w(root_ / "t.csv", {"a", "b"});
+  const double row[3] = {1, 2, 3};
+  EXPECT_THROW(w.WriteRow(row), std::invalid_argument);
+  EXPECT_THROW(CsvWriter(root_ / "u.csv", {"a,b"}), std::invalid_argument);
+  EXPECT_THROW(CsvWriter(root_ / "u.csv", {}), std::invalid_argument);
+}
+
+TEST_F(CsvWriterTest, DiskFullIsAnIoError) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "/dev/full not available";
+  CsvWriter w("/dev/full", {"a"});
+  const double row[1] = {1.0};
+  w.WriteRow(row);
+  try {
+    w.Close();
+    ADD_FAILURE() << "no IoError";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(w.WriteRow(row), IoError);  // closed after the failure
+}
+
+TEST_F(CsvWriterTest, UncreatableFileIsAnIoError) {
+  Spit(root_ / "afile", "x");
+  EXPECT_THROW(CsvWriter(root_ / "afile" / "t.csv", {"a"}), IoError);
+}
+
+// ---- OutputDir -------------------------------------------------------------------------------
+
+using OutputDirTest = ScratchDir;
+
+TEST_F(OutputDirTest, FilesAppearOnlyAtCommit) {
+  const fs::path dir = root_ / "out";
+  {
+    OutputDir out(dir);
+    EXPECT_EQ(out.temp_path().parent_path(), root_);
+    EXPECT_EQ(out.temp_path().filename().string().rfind("out.tmp-", 0), 0u);
+    Spit(out.PathOf("summary.json"), "{}");
+    EXPECT_FALSE(fs::exists(dir));
+    out.Commit();
+    EXPECT_TRUE(out.committed());
+  }
+  EXPECT_EQ(Slurp(dir / "summary.json"), "{}");
+  EXPECT_TRUE(fs::exists(dir / std::string(OutputDir::kMarkerFile)));
+  EXPECT_EQ(Entries(root_), std::vector<std::string>{"out"});
+}
+
+TEST_F(OutputDirTest, AbandonedRunLeavesNothing) {
+  const fs::path dir = root_ / "out";
+  try {
+    OutputDir out(dir);
+    Spit(out.PathOf("telemetry.csv"), "t\n0\n");
+    throw std::runtime_error("mission failed to start");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_TRUE(Entries(root_).empty());
+}
+
+TEST_F(OutputDirTest, EarlierOutputIsReplacedWhole) {
+  const fs::path dir = root_ / "out";
+  {
+    OutputDir out(dir);
+    Spit(out.PathOf("old.csv"), "old");
+    out.Commit();
+  }
+  {
+    OutputDir out(dir / "");  // trailing slash names the same directory
+    Spit(out.PathOf("new.csv"), "new");
+    EXPECT_EQ(Slurp(dir / "old.csv"), "old");  // untouched until commit
+    out.Commit();
+  }
+  EXPECT_EQ(Entries(dir), (std::vector<std::string>{std::string(OutputDir::kMarkerFile), "new.csv"}));
+  EXPECT_EQ(Entries(root_), std::vector<std::string>{"out"});
+}
+
+TEST_F(OutputDirTest, EmptyExistingDirectoryIsReplaced) {
+  const fs::path dir = root_ / "out";
+  fs::create_directory(dir);
+  OutputDir out(dir);
+  Spit(out.PathOf("a"), "a");
+  out.Commit();
+  EXPECT_EQ(Slurp(dir / "a"), "a");
+}
+
+TEST_F(OutputDirTest, FileInTheWayIsRefusedAndKept) {
+  const fs::path dir = root_ / "out";
+  Spit(dir, "precious");
+  try {
+    OutputDir out(dir);
+    ADD_FAILURE() << "no IoError";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a directory"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Slurp(dir), "precious");
+  EXPECT_EQ(Entries(root_), std::vector<std::string>{"out"});
+}
+
+TEST_F(OutputDirTest, ForeignDirectoryIsRefusedAndKept) {
+  const fs::path dir = root_ / "home";
+  fs::create_directory(dir);
+  Spit(dir / "thesis.tex", "years of work");
+  EXPECT_THROW(OutputDir{dir}, IoError);
+  EXPECT_EQ(Slurp(dir / "thesis.tex"), "years of work");
+  EXPECT_EQ(Entries(root_), std::vector<std::string>{"home"});
+}
+
+TEST_F(OutputDirTest, ParentThatIsAFileIsAnIoError) {
+  Spit(root_ / "afile", "x");
+  try {
+    OutputDir out(root_ / "afile" / "out");
+    ADD_FAILURE() << "no IoError";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("afile"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Entries(root_), std::vector<std::string>{"afile"});
+}
+
+TEST_F(OutputDirTest, MissingParentsAreCreated) {
+  const fs::path dir = root_ / "a" / "b" / "out";
+  OutputDir out(dir);
+  out.Commit();
+  EXPECT_TRUE(fs::is_directory(dir));
+}
+
+TEST_F(OutputDirTest, CsvWriterInsideOutputDirCommitsTogether) {
+  const fs::path dir = root_ / "run";
+  OutputDir out(dir);
+  {
+    CsvWriter w(out.PathOf("telemetry.csv"), {"t", "x"});
+    const double row[2] = {0.0, 1.25};
+    w.WriteRow(row);
+    w.Close();
+  }
+  out.Commit();
+  EXPECT_EQ(Slurp(dir / "telemetry.csv"), "t,x\n0,1.25\n");
+}
+
+}  // namespace
+}  // namespace swan

@@ -1,0 +1,43 @@
+// StepPlant must not allocate: count global operator new calls around a stretch of steps.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "unit/plant/plant_test_util.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace swan {
+namespace {
+
+TEST(PlantAllocation, StepPlantNeverAllocates) {
+  test::PlantConfig c;
+  c.environment.current_sigma = Vec3(0.1, 0.1, 0.1);
+  const PlantModel m = c.Build();
+  PlantState s = MakeInitialState(m, {});
+  ActuatorCommand cmd;
+  cmd.prop_speed = 12.0;
+  cmd.motor_voltage = Vec3(3.0, -2.0, 1.0);
+  PlantOutputs out;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 2000; ++k) {
+    (void)StepPlant(m, cmd, s, &out);
+    (void)Measure(m, s, s.t);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+}  // namespace
+}  // namespace swan

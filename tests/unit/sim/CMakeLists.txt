@@ -1,0 +1,1 @@
+swan_add_test(sim_test SOURCES sim_test.cpp LIBS swan::sim swan::io)
