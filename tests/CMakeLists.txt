@@ -12,3 +12,8 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(cli)
+
+# The installed package works for a downstream project (find_package(swan)).
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)

@@ -202,9 +202,7 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
       continue;
     }
     try {
-      r.model = ScenarioModel::Build(
-          LoadScenarioText(std::string(preset->yaml), "preset " + std::string(e->name), {}),
-          "preset " + std::string(e->name));
+      r.model = LoadAndBuildScenarioText(std::string(preset->yaml), "preset " + std::string(e->name), {});
     } catch (const ConfigError& err) {
       std::cerr << err.what() << "\n";
       exit_code = 2;

@@ -52,7 +52,7 @@ void PrintResult(const RunResult& r, const std::string& out_dir) {
 bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overrides,
                   ScenarioModel& model) {
   try {
-    model = ScenarioModel::Build(LoadScenarioFile(path, overrides), path);
+    model = LoadAndBuildScenario(path, overrides);
     return true;
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
@@ -85,6 +85,12 @@ void AddRunCommands(CLI::App& app, int& exit_code) {
       std::cerr << "swan: " << e.what() << "\n";
       exit_code = 2;
     }
+  });
+
+  CLI::App* keys = app.add_subcommand("scenario-keys", "Print the reference of every scenario key (Markdown table, as in docs/scenario.md)");
+  keys->callback([&exit_code]() {
+    std::fputs(ScenarioKeyReference().c_str(), stdout);
+    exit_code = 0;
   });
 
   auto vopts = std::make_shared<RunOptions>();

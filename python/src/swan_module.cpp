@@ -46,10 +46,10 @@ struct Scenario {
   std::vector<std::string> overrides;
 };
 
-Scenario BuildScenario(ScenarioParams params, std::string text, std::string source, std::string file,
-                       std::vector<std::string> overrides) {
+Scenario MakeScenario(ScenarioModel model, std::string text, std::string source, std::string file,
+                      std::vector<std::string> overrides) {
   Scenario s;
-  s.model = std::make_shared<const ScenarioModel>(ScenarioModel::Build(params, source));
+  s.model = std::make_shared<const ScenarioModel>(std::move(model));
   s.text = std::move(text);
   s.source = std::move(source);
   s.file = std::move(file);
@@ -68,23 +68,23 @@ std::string ReadWholeFile(const std::string& path) {
   return out;
 }
 
+// The same entry points as the CLI (LoadAndBuildScenario*), so every message is identical.
 Scenario LoadFile(const std::string& path, const std::vector<std::string>& overrides) {
-  // Same call as the CLI, so every message is identical; the text is kept for later overrides.
-  ScenarioParams p = LoadScenarioFile(path, overrides);
-  return BuildScenario(std::move(p), ReadWholeFile(path), path, path, overrides);
+  ScenarioModel m = LoadAndBuildScenario(path, overrides);
+  return MakeScenario(std::move(m), ReadWholeFile(path), path, path, overrides);
 }
 
 Scenario LoadText(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
-  ScenarioParams p = LoadScenarioText(text, name, overrides);
-  return BuildScenario(std::move(p), text, name, "", overrides);
+  ScenarioModel m = LoadAndBuildScenarioText(text, name, overrides);
+  return MakeScenario(std::move(m), text, name, "", overrides);
 }
 
 Scenario WithOverrides(const Scenario& s, const std::vector<std::string>& more) {
   if (more.empty()) return s;
   std::vector<std::string> all = s.overrides;
   all.insert(all.end(), more.begin(), more.end());
-  ScenarioParams p = LoadScenarioText(s.text, s.source, all);
-  return BuildScenario(std::move(p), s.text, s.source, s.file, std::move(all));
+  ScenarioModel m = LoadAndBuildScenarioText(s.text, s.source, all);
+  return MakeScenario(std::move(m), s.text, s.source, s.file, std::move(all));
 }
 
 /// Collects telemetry rows into one buffer reserved for the whole run (no allocation per row).
@@ -413,7 +413,11 @@ py::dict OrientationMap(const WristModel& m, const Array& tilt, const Array& azi
 /// A wrist built from the `wrist` block of YAML text, validated like a scenario file.
 WristModel WristFromYaml(const std::string& text, const std::string& name) {
   const ScenarioParams p = LoadScenarioText(text, name, {});
-  return WristModel::Build(p.wrist, "wrist");
+  try {
+    return WristModel::Build(p.wrist, "wrist");
+  } catch (const ConfigError& e) {
+    throw AnnotateLines(e, text);
+  }
 }
 
 // ---- mission plans (for plots) ----------------------------------------------------------------
@@ -570,11 +574,11 @@ PYBIND11_MODULE(_swan, mod) {
            "Raises ValueError (ConfigError text) on bad input.");
 
   mod.def("load_scenario_file", &LoadFile, py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
-          "Loads and validates a scenario file strictly, like `swan run` (LoadScenarioFile + "
-          "ScenarioModel::Build). Raises ValueError with ConfigError::what().");
+          "Loads and validates a scenario file strictly, like `swan run` (LoadAndBuildScenario). "
+          "Raises ValueError with ConfigError::what().");
   mod.def("load_scenario_text", &LoadText, py::arg("text"), py::arg("name"),
           py::arg("overrides") = std::vector<std::string>{},
-          "Loads and validates YAML text (LoadScenarioText + ScenarioModel::Build); messages name `name`.");
+          "Loads and validates YAML text (LoadAndBuildScenarioText); messages name `name`.");
   mod.def("run", &Run, py::arg("scenario"), py::arg("progress") = py::none(),
           "Runs the scenario to its end with the GIL released (RunScenario). Returns a dict: status, "
           "success, message, sim_time, wall_time, step counts, rows, metrics [(name, value, unit)], "

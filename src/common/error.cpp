@@ -23,10 +23,20 @@ std::string FormatViolation(const std::string& file, const Violation& v) {
     if (v.column > 0) out += ':' + std::to_string(v.column);
   }
   out += ": ";
-  if (!v.key.empty()) out += v.key;
+  if (!v.key.empty()) {
+    out += v.key;
+  } else if (!v.value.empty()) {
+    out += "(top level)";
+  }
   if (!v.value.empty()) out += " = " + v.value;
   if (!v.allowed.empty()) out += (v.key.empty() && v.value.empty() ? "" : ": ") + v.allowed;
   return out;
+}
+
+std::string FormatNumber(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
 }
 
 ConfigError::ConfigError(std::string file, std::vector<Violation> violations)

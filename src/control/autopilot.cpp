@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "swan/common/rotation.hpp"
+
 namespace swan {
 
 namespace {
@@ -39,18 +41,41 @@ double Autopilot::PitchLimit(double speed) const {
   return MaxPitchAtSpeed(vehicle_, speed, guidance_p_.min_speed_margin * vehicle_.delta_d_max);
 }
 
-// Planning-time check of one straight leg against ψ_max at the speed it is flown at (math.md §7).
+// Level legs (docs/guidance.md §4.1): near ψ = 0 a nose-up pitch is held by tilting the thrust
+// down, which pushes the vehicle down more than the hull's cross-flow lifts it, so the static
+// gain from pitch to climb rate is reversed for |ψ| below about (m g Y_c/(|PG| d2y u²))²/... .
+// Small depth errors are therefore corrected on the nose-level branch: nose slightly down, thrust
+// tilted up. The set-point is small and limited.
+double Autopilot::LevelPitch(double height_error) const {
+  const double k = guidance_p_.level_pitch_gain;
+  return std::clamp(-k * height_error, -guidance_p_.level_pitch_max, guidance_p_.level_pitch_max);
+}
+
+double Autopilot::ClimbLength(double leg_length) const {
+  return leg_length - std::min(guidance_p_.level_length, 0.5 * leg_length);
+}
+
+double Autopilot::ClimbSpeed(double flight_path_angle) const {
+  return MinClimbSpeed(vehicle_, flight_path_angle, guidance_p_.min_speed_margin * vehicle_.delta_d_max);
+}
+
+// Planning-time check of one straight leg flown at `speed`: a steady climb at the leg's
+// flight-path angle γ needs pitch γ + α (angle of attack) and the surge speed of math.md §7 for
+// that pitch (docs/guidance.md §6).
 PlanReport Autopilot::CheckPitch(const Vec3& from, const Vec3& to, double speed, const char* what) const {
   const double horizontal = (ToPlane(to) - ToPlane(from)).norm();
   const double climb = std::atan2(std::abs(to.y() - from.y()), horizontal);
-  const double limit = PitchLimit(speed);
-  if (climb <= limit + 1e-12) return Ok();
-  const double v_needed = MinForwardSpeed(vehicle_, climb, guidance_p_.min_speed_margin * vehicle_.delta_d_max);
+  const double v_needed = ClimbSpeed(climb);
+  if (climb < 1e-9 || v_needed <= speed + 1e-12) return Ok();
+  const double margin_dd = guidance_p_.min_speed_margin * vehicle_.delta_d_max;
   PlanReport r{PlanStatus::kPitchBeyondLimit, what};
   r.message += Format(
-      " climbs or dives at %.1f deg, but at %.2f m/s the vehicle can hold at most %.1f deg of pitch "
-      "(min_speed_margin %.2f of delta_d_max); it needs at least %.2f m/s",
-      RadToDeg(climb), speed, RadToDeg(limit), guidance_p_.min_speed_margin, v_needed);
+      " climbs or dives at %.1f deg, but at %.2f m/s the vehicle can climb or dive at most %.1f deg "
+      "(pitch limit %.1f deg less the angle of attack %.1f deg",
+      RadToDeg(climb), speed, RadToDeg(MaxClimbAngle(vehicle_, speed, margin_dd)),
+      RadToDeg(PitchLimit(speed)), RadToDeg(SteadyAngleOfAttack(vehicle_, margin_dd)));
+  r.message += Format(" at delta_d = %.1f deg, min_speed_margin %.2f); it needs at least %.2f m/s",
+                      RadToDeg(margin_dd), guidance_p_.min_speed_margin, v_needed);
   return r;
 }
 
@@ -86,9 +111,19 @@ PlanReport Autopilot::Plan(const Vec3& start) {
         }
         return r;
       }
+      // The first leg carries the height change. Its speed set-point is raised to what a steady
+      // climb (or dive) at the leg's flight-path angle needs (paper §6.2, docs/guidance.md §6).
       const Leg& first = dock_.legs.front();
-      return CheckPitch(start, FromPlane(first.to, d.target.y()), d.cruise_speed,
-                        "mission.dock: the first leg (to the target's depth)");
+      const double climb_length = std::max(ClimbLength(first.length), 1e-9);
+      const double climb = std::atan2(std::abs(d.target.y() - start.y()), climb_length);
+      transit_speed_ = std::max(d.cruise_speed, ClimbSpeed(climb));
+      const Vec2 climb_end = first.from + (first.to - first.from) * (climb_length / std::max(first.length, 1e-9));
+      PlanReport r = CheckPitch(start, FromPlane(climb_end, d.target.y()), v_top,
+                                "mission.dock: the first leg (to the target's depth)");
+      if (r.status != PlanStatus::kOk) {
+        r.message += Format(", more than the top speed %.2f m/s; start further away or nearer the target's depth", v_top);
+      }
+      return r;
     }
     case MissionType::kWaypoints: {
       const WaypointsParams& w = mission_.waypoints;
@@ -120,16 +155,30 @@ PlanReport Autopilot::Plan(const Vec3& start) {
               path_.arc()[static_cast<std::size_t>(i)], t.x(), pp.speed, pp.speed_max);
           return r;
         }
+      }
+      for (int i = 0; i < path_.segment_count(); ++i) {
+        const Vec3 t = path_.SegmentTangent(i);
+        if (pp.speed_mode == PathSpeedMode::kX0Component && t.x() * pp.speed_max <= pp.speed) {
+          PlanReport r{PlanStatus::kSpeedBeyondLimit, ""};
+          r.message = Format(
+              "mission.path: at s = %.1f m the path's direction has an X0 component of %.2f, so holding "
+              "%.2f m/s along X0 would need more than speed_max = %.2f m/s along the path",
+              path_.arc()[static_cast<std::size_t>(i)], t.x(), pp.speed, pp.speed_max);
+          return r;
+        }
+        // Surge speed is the along-path speed times cos α; the check uses the along-path speed
+        // (the difference is under 3 % at α ≤ 14°).
         const double v = PathSpeedRef(pp, t);
         const double climb = std::asin(std::min(1.0, std::abs(t.y())));
-        const double limit = PitchLimit(v);
-        if (climb > limit + 1e-12) {
-          const double v_needed = MinForwardSpeed(vehicle_, climb, guidance_p_.min_speed_margin * vehicle_.delta_d_max);
+        const double v_needed = ClimbSpeed(climb);
+        if (climb > 1e-9 && v_needed > v + 1e-12) {
+          const double margin_dd = guidance_p_.min_speed_margin * vehicle_.delta_d_max;
           PlanReport r{PlanStatus::kPitchBeyondLimit, ""};
           r.message = Format(
               "mission.path: at s = %.1f m the path climbs or dives at %.1f deg, but at %.2f m/s the "
-              "vehicle can hold at most %.1f deg of pitch; it needs at least %.2f m/s",
-              path_.arc()[static_cast<std::size_t>(i)], RadToDeg(climb), v, RadToDeg(limit), v_needed);
+              "vehicle can climb or dive at most %.1f deg; it needs at least %.2f m/s",
+              path_.arc()[static_cast<std::size_t>(i)], RadToDeg(climb), v,
+              RadToDeg(MaxClimbAngle(vehicle_, v, margin_dd)), v_needed);
           return r;
         }
       }
@@ -149,6 +198,10 @@ PlanReport Autopilot::Start(const SensorData& s) {
   dock_retries_ = 0;
   backing_off_ = false;
   started_ = true;
+  start_y_ = s.p_0G.y();
+  transit_speed_ = mission_.dock.cruise_speed;
+  sideslip_ = 0.0;
+  angle_of_attack_ = 0.0;
   report_ = Plan(s.p_0G);
   state_ = report_.status == PlanStatus::kOk ? MissionState::kRunning : MissionState::kFailed;
   if (state_ == MissionState::kFailed) {
@@ -177,8 +230,11 @@ void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
   const Vec3& p = s.p_0G;
   const Vec2 q = ToPlane(p);
   const double y_d = d.target.y();
-  const double depth_pitch = std::atan2(y_d - p.y(), guidance_p_.depth_lookahead);
+  // Vertical LOS in the target's plane: flight-path angle γ* = −atan(e_y/Δ_v) (all legs but
+  // the first are at y = y_d).
+  const double depth_pitch = LevelPitch(y_d - p.y());
   const Leg& leg = dock_.legs[static_cast<std::size_t>(leg_)];
+  climbing_ = false;
   const bool last = leg_ + 1 == static_cast<int>(dock_.legs.size());
   bool advance = false;
   out.speed_ref = d.cruise_speed;
@@ -187,7 +243,18 @@ void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
       const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, guidance_p_.lookahead);
       const LosSetpoint los = LosToPoint(p, FromPlane(leg.to, y_d));
       out.heading_ref = los.heading;
-      out.pitch_ref = los.pitch;
+      // Vertical LOS along the straight 3-D line from the leg's start (the start height on the
+      // first leg) to its end at y_d: γ* = γ_line − atan(e_y/Δ_v).
+      // The line reaches y_d level_length before the leg's end; the rest is flown level.
+      const double y_from = leg_ == 0 ? start_y_ : y_d;
+      const double climb_length = std::max(ClimbLength(tr.length), 1e-9);
+      const double frac = std::clamp(tr.along / climb_length, 0.0, 1.0);
+      const double y_line = y_from + (y_d - y_from) * frac;
+      const double gamma_line = frac < 1.0 ? std::atan2(y_d - y_from, climb_length) : 0.0;
+      out.pitch_ref = frac < 1.0 ? gamma_line + std::atan2(y_line - p.y(), guidance_p_.depth_lookahead)
+                                 : depth_pitch;
+      out.speed_ref = leg_ == 0 && frac < 1.0 ? transit_speed_ : d.cruise_speed;
+      climbing_ = std::abs(gamma_line) > 1e-6;
       out.cross_track = tr.cross_track;
       out.phase = AutopilotPhase::kTransit;
       advance = (leg.to - q).norm() <= guidance_p_.acceptance || tr.along >= tr.length - guidance_p_.acceptance;
@@ -302,7 +369,11 @@ void Autopilot::UpdatePath(const SensorData& s, AutopilotOutput& out) {
   const double window = 2.0 * guidance_p_.lookahead + 5.0;
   const PathProjection proj = path_.ProjectNear(s.p_0G, path_s_, window);
   path_s_ = proj.along;
-  const LosSetpoint los = PathLos(path_, s.p_0G, proj, guidance_p_.lookahead);
+  const LosSetpoint los =
+      guidance_p_.path_tangent_los
+          ? PathTangentLos(path_, s.p_0G, proj, guidance_p_.lookahead, guidance_p_.depth_lookahead,
+                           guidance_p_.path_tangent_lead)
+          : PathLos(path_, s.p_0G, proj, guidance_p_.lookahead);
   out.heading_ref = los.heading;
   out.pitch_ref = los.pitch;
   out.speed_ref = PathSpeedRef(pp, path_.SegmentTangent(proj.segment));
@@ -313,6 +384,26 @@ void Autopilot::UpdatePath(const SensorData& s, AutopilotOutput& out) {
     state_ = MissionState::kComplete;
     phase_ = AutopilotPhase::kDone;
   }
+}
+
+// Sideslip β = φ − χ and angle of attack α = ψ − γ from the measured velocity over ground,
+// low-pass filtered (docs/guidance.md §4.1). Moving slowly or backwards the angles are not
+// defined, and the estimates decay to zero.
+void Autopilot::UpdateSlip(const SensorData& s, double dt, bool climbing) {
+  const Vec3 v_0 = RotationFromEuler({s.heading, s.pitch, s.roll}) * s.v_b;
+  const double horizontal = std::hypot(v_0.x(), v_0.z());
+  double beta = 0.0;
+  double alpha = 0.0;
+  if (guidance_p_.slip_compensation && s.v_b.x() > guidance_p_.slip_min_speed &&
+      horizontal > guidance_p_.slip_min_speed) {
+    beta = WrapPi(s.heading - std::atan2(-v_0.z(), v_0.x()));
+    // Level legs fly the α = 0 equilibrium (thrust axis along the hull); the nose-up branch of a
+    // climb is left once the climb ends (docs/guidance.md §4.1).
+    if (climbing) alpha = s.pitch - std::atan2(v_0.y(), horizontal);
+  }
+  const double k = 1.0 - std::exp(-dt / guidance_p_.slip_filter_time);
+  sideslip_ += k * (beta - sideslip_);
+  angle_of_attack_ += k * (alpha - angle_of_attack_);
 }
 
 AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
@@ -340,6 +431,20 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
     return done;
   }
   phase_ = out.phase;
+
+  // The guidance laws above give a course χ* and a flight-path angle γ*. The attitude loops act
+  // on heading and pitch, so the filtered sideslip and angle of attack are added:
+  // φ* = χ* + β, ψ* = γ* + α (docs/guidance.md §4.1). While holding P0 the heading is held along
+  // the docking axis and the pitch level.
+  UpdateSlip(s, dt, climbing_);
+  out.course_ref = out.heading_ref;
+  out.flight_path_ref = out.pitch_ref;
+  out.sideslip = sideslip_;
+  out.angle_of_attack = angle_of_attack_;
+  if (out.phase != AutopilotPhase::kHolding) {
+    out.heading_ref = WrapPi(out.heading_ref + sideslip_);
+    out.pitch_ref += angle_of_attack_;
+  }
 
   // Pitch set-point limited by what the current forward speed can hold (math.md §7).
   const double u = s.v_b.x();

@@ -18,6 +18,22 @@ double MaxPitchAtSpeed(const VehicleModelParams& m, double speed, double delta_d
   return std::asin(std::min(1.0, ratio));
 }
 
+// Steady straight flight: T (cos δd, sin δd) = (d2x u², −d2y v|v|) with (u, v) = V (cos α, −sin α),
+// so tan|δd| = (d2y/d2x) tan²α; the pitch balance |PG| T |sin δd| = m g Y_c |sin ψ| is the paper's
+// bound with T cos δd = d2x u² (math.md §7).
+double SteadyAngleOfAttack(const VehicleModelParams& m, double delta_d) {
+  return std::atan(std::sqrt(std::tan(std::abs(delta_d)) * m.d2x / m.d2y));
+}
+
+double MinClimbSpeed(const VehicleModelParams& m, double flight_path_angle, double delta_d_max) {
+  const double pitch = std::min(kPi / 2, std::abs(flight_path_angle) + SteadyAngleOfAttack(m, delta_d_max));
+  return MinForwardSpeed(m, pitch, delta_d_max);
+}
+
+double MaxClimbAngle(const VehicleModelParams& m, double speed, double delta_d_max) {
+  return std::max(0.0, MaxPitchAtSpeed(m, speed, delta_d_max) - SteadyAngleOfAttack(m, delta_d_max));
+}
+
 double MaxSpeedAtThrust(const VehicleModelParams& m, double thrust_max, double delta_d) {
   return std::sqrt(thrust_max * std::cos(delta_d) / m.d2x);
 }

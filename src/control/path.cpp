@@ -121,6 +121,24 @@ LosSetpoint PathLos(const Path3& path, const Vec3& p_0, const PathProjection& pr
   return LosToPoint(p_0, path.PointAt(proj.along + lookahead));
 }
 
+LosSetpoint PathTangentLos(const Path3& path, const Vec3& p_0, const PathProjection& proj,
+                           double lookahead, double vertical_lookahead, double lead) {
+  const Vec3 t = path.TangentAt(std::min(proj.along + std::max(lead, 0.0), path.length()));
+  const double horizontal = std::hypot(t.x(), t.z());
+  const Vec2 d = ToPlane(p_0) - ToPlane(proj.closest);
+  LosSetpoint out;
+  if (horizontal > 1e-9) {
+    const double chi_p = Bearing(ToPlane(t));
+    const double e = d.dot(LeftNormal(chi_p));
+    out.heading = WrapPi(chi_p - std::atan(e / lookahead));
+  } else {
+    out.heading = LosToPoint(p_0, path.PointAt(proj.along + lookahead)).heading;
+  }
+  const double gamma_p = std::atan2(t.y(), horizontal);
+  out.pitch = gamma_p - std::atan((p_0.y() - proj.closest.y()) / vertical_lookahead);
+  return out;
+}
+
 double PathSpeedRef(const PathParams& p, const Vec3& tangent) {
   if (p.speed_mode == PathSpeedMode::kAlongPath) return std::min(p.speed, p.speed_max);
   const double tx = tangent.x();

@@ -163,14 +163,18 @@ CsvWriter::CsvWriter(const fs::path& path, std::vector<std::string> header)
     throw IoError("cannot create " + Quoted(path_) + ": " + ErrnoText(err));
   }
   std::setvbuf(file_, nullptr, _IONBF, 0);  // our buffer is the only one; errors show at once
+  std::string line;
   for (std::size_t k = 0; k < header_.size(); ++k) {
-    const std::string& name = header_[k];
-    if (used_ + name.size() + 2 > buffer_.size()) Flush();
-    if (k > 0) buffer_[used_++] = ',';
-    std::copy(name.begin(), name.end(), buffer_.begin() + static_cast<std::ptrdiff_t>(used_));
-    used_ += name.size();
+    if (k > 0) line += ',';
+    line += header_[k];
   }
-  buffer_[used_++] = '\n';
+  line += '\n';
+  if (line.size() <= buffer_.size()) {  // normally: buffered like the rows
+    std::copy(line.begin(), line.end(), buffer_.begin());
+    used_ = line.size();
+  } else if (std::fwrite(line.data(), 1, line.size(), file_) != line.size()) {
+    Fail("cannot write");
+  }
 }
 
 CsvWriter::~CsvWriter() {

@@ -5,6 +5,11 @@
 #include "io/yaml_write_internal.hpp"
 #include "swan/sim/scenario.hpp"
 
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
 namespace swan {
 
 ScenarioParams LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides) {
@@ -21,5 +26,54 @@ std::string WriteResolvedYaml(const ScenarioParams& p) {
 }
 
 std::string ScenarioKeyReference() { return io_internal::MakeKeyReference(ScenarioParams{}); }
+
+}  // namespace swan
+
+namespace swan {
+namespace {
+
+using Positions = std::map<std::string, std::pair<int, int>>;
+
+/// Gives every violation without a line the line and column where its key was written.
+ConfigError WithPositions(const ConfigError& e, const Positions& positions) {
+  std::vector<Violation> vs = e.violations();
+  for (Violation& v : vs) {
+    if (v.line > 0 || v.key.empty()) continue;
+    if (auto it = positions.find(v.key); it != positions.end()) {
+      v.line = it->second.first;
+      v.column = it->second.second;
+    } else {
+      v.allowed += " (the key is not in the file: the value is its default or a --set override)";
+    }
+  }
+  return ConfigError(e.file(), std::move(vs));
+}
+
+}  // namespace
+
+ConfigError AnnotateLines(const ConfigError& e, const std::string& yaml_text) {
+  io_internal::LoadReport report;
+  try {
+    io_internal::LoadYamlText<ScenarioParams>(yaml_text, e.file(), {}, &report);
+  } catch (const ConfigError&) {
+    return e;  // the text itself is invalid: its own errors say more
+  }
+  return WithPositions(e, report.positions);
+}
+
+ScenarioModel LoadAndBuildScenarioText(const std::string& text, const std::string& name,
+                                       const std::vector<std::string>& overrides) {
+  io_internal::LoadReport report;
+  const ScenarioParams p = io_internal::LoadYamlText<ScenarioParams>(text, name, overrides, &report);
+  try {
+    return ScenarioModel::Build(p, name);
+  } catch (const ConfigError& e) {
+    throw WithPositions(e, report.positions);
+  }
+}
+
+ScenarioModel LoadAndBuildScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return LoadAndBuildScenarioText(io_internal::ReadTextFile(path), path, overrides);
+}
 
 }  // namespace swan

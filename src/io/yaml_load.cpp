@@ -185,6 +185,11 @@ void LoadContext::Add(std::string key, std::string value, std::string allowed, c
   violations_.push_back({std::move(v), from_override});
 }
 
+void LoadContext::NotePosition(const std::string& path, const YAML::Mark& mark) {
+  if (mark.is_null()) return;
+  positions[path] = {ToLine(mark), ToColumn(mark)};
+}
+
 const OverrideValue* LoadContext::FindOverride(const std::string& path) const {
   for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
     if (it->first == path) return &it->second;
@@ -343,24 +348,26 @@ YamlLoadVisitor::YamlLoadVisitor(LoadContext& ctx, std::string prefix, const YAM
     : ctx_(ctx), prefix_(std::move(prefix)), from_override_(from_override) {
   if (map == nullptr) return;
   for (auto it = map->begin(); it != map->end(); ++it) {
-    const YAML::Node& k = it->first;
+    // Copies: the iterator hands out a temporary pair, references into it would dangle.
+    const YAML::Node k = it->first;
+    const YAML::Node value = it->second;
     const YAML::Mark key_mark = from_override_ ? YAML::Mark::null_mark() : k.Mark();
     if (!k.IsScalar()) {
       ctx_.Add(prefix_, RenderNode(k), "keys must be plain names", key_mark, from_override_);
       continue;
     }
-    const std::string& name = k.Scalar();
+    const std::string name = k.Scalar();
     const auto dup = std::find_if(entries_.begin(), entries_.end(),
                                   [&](const MapEntry& e) { return e.key == name; });
     if (dup != entries_.end()) {
       const int first_line = ToLine(dup->key_mark);
-      ctx_.Add(JoinKey(prefix_, name), RenderNode(it->second),
+      ctx_.Add(JoinKey(prefix_, name), RenderNode(value),
                first_line > 0 ? "duplicate key (first given at line " + std::to_string(first_line) + ")"
                               : std::string("duplicate key"),
                key_mark, from_override_);
       continue;
     }
-    entries_.push_back({name, key_mark, it->second, false});
+    entries_.push_back({name, key_mark, value, false});
   }
 }
 
@@ -384,6 +391,7 @@ YamlLoadVisitor::Slot YamlLoadVisitor::Take(std::string_view name) {
                                                                                  : e->value.Mark();
   }
   if (s.present) ctx_.given.insert(s.path);
+  if (s.present && !s.from_override) ctx_.NotePosition(s.path, s.mark);
   return s;
 }
 
@@ -395,6 +403,7 @@ YamlLoadVisitor::Slot YamlLoadVisitor::Element(const Slot& parent, const YAML::N
   s.from_override = parent.from_override;
   s.path = parent.path + "[" + std::to_string(index) + "]";
   s.mark = (s.from_override || elem.IsNull() || elem.Mark().is_null()) ? parent.mark : elem.Mark();
+  if (!s.from_override) ctx_.NotePosition(s.path, s.mark);
   return s;
 }
 

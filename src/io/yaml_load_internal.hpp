@@ -37,6 +37,7 @@
 /// in degrees) and radians in the struct.
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <set>
 #include <span>
 #include <string>
@@ -96,7 +97,10 @@ std::vector<KeyEntry> CollectKeys(const T& params) {
 
 /// Which keys a load saw explicitly (file or --set); every other key kept its default.
 struct LoadReport {
-  std::set<std::string> given_keys;  ///< dotted leaf paths
+  std::set<std::string> given_keys;  ///< dotted paths (groups and leaves) given in the file or by --set
+  /// 1-based (line, column) of every value written in the file, by key path, elements included
+  /// ("vehicle.cg[1]"). For checks after loading (model Build) that want to point at a line.
+  std::map<std::string, std::pair<int, int>> positions;
 };
 
 /// One `--set key.path=value`, parsed.
@@ -120,6 +124,10 @@ class LoadContext {
 
   std::vector<std::pair<std::string, OverrideValue>> overrides;  ///< later entries win
   std::set<std::string> given;
+  std::map<std::string, std::pair<int, int>> positions;
+
+  /// Remembers where the value of `path` was written (ignored for null marks).
+  void NotePosition(const std::string& path, const YAML::Mark& mark);
 
   const OverrideValue* FindOverride(const std::string& path) const;
 
@@ -238,7 +246,10 @@ void LoadYamlInto(std::string_view text, const std::string& name_for_messages,
   }
   ctx.ThrowIfAny(name_for_messages);
   params = std::move(result);
-  if (report != nullptr) report->given_keys = std::move(ctx.given);
+  if (report != nullptr) {
+    report->given_keys = std::move(ctx.given);
+    report->positions = std::move(ctx.positions);
+  }
 }
 
 /// Applies only `--set` overrides to `params` (e.g. on a built-in preset).

@@ -12,22 +12,16 @@
 namespace swan {
 namespace {
 
-std::string Num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
 std::string BoundsText(const Bounds& b, std::string_view unit) {
   std::string out;
   const bool has_min = std::isfinite(b.min), has_max = std::isfinite(b.max);
   if (has_min && has_max) {
-    out.append("in ").append(b.min_open ? "(" : "[").append(Num(b.min)).append(", ");
-    out.append(Num(b.max)).append(b.max_open ? ")" : "]");
+    out.append("in ").append(b.min_open ? "(" : "[").append(FormatNumber(b.min)).append(", ");
+    out.append(FormatNumber(b.max)).append(b.max_open ? ")" : "]");
   } else if (has_min) {
-    out.append(b.min_open ? "> " : ">= ").append(Num(b.min));
+    out.append(b.min_open ? "> " : ">= ").append(FormatNumber(b.min));
   } else if (has_max) {
-    out.append(b.max_open ? "< " : "<= ").append(Num(b.max));
+    out.append(b.max_open ? "< " : "<= ").append(FormatNumber(b.max));
   } else {
     out.append("finite");
   }
@@ -66,7 +60,7 @@ class BoundsChecker {
  private:
   void Check(std::string_view name, double x, const Bounds& b, std::string_view unit) {
     if (std::isfinite(x) && b.Contains(x)) return;
-    out_.push_back({prefix_ + "." + std::string(name), Num(x), "must be " + BoundsText(b, unit)});
+    out_.push_back({prefix_ + "." + std::string(name), FormatNumber(x), "must be " + BoundsText(b, unit)});
   }
   std::string prefix_;
   std::vector<Violation>& out_;
@@ -111,7 +105,7 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
   CheckBounds("duct", duct, v);
   CheckBounds("drives", drives, v);
   CheckBounds("environment", environment, v);
-  CheckBounds("plant_numerics", numerics, v);
+  CheckBounds("simulation", numerics, v);
 
   if (propeller.spin_direction != 1 && propeller.spin_direction != -1) {
     v.push_back({"propeller.spin_direction", std::to_string(propeller.spin_direction), "must be +1 or -1"});
@@ -145,7 +139,7 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
   const double pitch_inertia = std::min(hull.inertia.y() + hull.added_inertia.y(), hull.inertia.z() + hull.added_inertia.z());
   const double w_restore = std::sqrt(std::abs(m.buoyancy_ * hull.metacentric_height) / std::max(1e-12, std::min(roll_inertia, pitch_inertia)));
   if (numerics.dt * w_restore > 0.2) {
-    v.push_back({"plant_numerics.dt", Num(numerics.dt), "must be <= 0.2 / omega_restoring = " + Num(0.2 / w_restore) + " s"});
+    v.push_back({"simulation.dt", FormatNumber(numerics.dt), "must be <= 0.2 / omega_restoring = " + FormatNumber(0.2 / w_restore) + " s"});
   }
 
   // Drive sub-step.
@@ -156,20 +150,20 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
   if (numerics.motor_integrator == MotorIntegrator::kExact) {
     // Exact for the linear part; friction and load are held over h, so keep h below L/(2R).
     if (h > 0.5 * tau_e) {
-      v.push_back({"plant_numerics.motor_substeps", std::to_string(numerics.motor_substeps),
-                   "motor sub-step dt/motor_substeps = " + Num(h) + " s must be <= L/(2R) = " + Num(0.5 * tau_e) + " s with the exact motor integrator"});
+      v.push_back({"simulation.motor_substeps", std::to_string(numerics.motor_substeps),
+                   "motor sub-step dt/motor_substeps = " + FormatNumber(h) + " s must be <= L/(2R) = " + FormatNumber(0.5 * tau_e) + " s with the exact motor integrator"});
     }
   } else if (h > tau_e / 20.0) {
-    v.push_back({"plant_numerics.motor_substeps", std::to_string(numerics.motor_substeps),
-                 "motor sub-step dt/motor_substeps = " + Num(h) + " s must be <= L/(20 R) = " + Num(tau_e / 20.0) + " s with an explicit motor integrator"});
+    v.push_back({"simulation.motor_substeps", std::to_string(numerics.motor_substeps),
+                 "motor sub-step dt/motor_substeps = " + FormatNumber(h) + " s must be <= L/(20 R) = " + FormatNumber(tau_e / 20.0) + " s with an explicit motor integrator"});
   }
   const double j_m = drives.rotor_inertia;
   m.static_friction_ = drives.coulomb_friction * drives.static_friction_ratio;
   const double band_min = drives.coulomb_friction * h / j_m;  // speed change by M_c in one sub-step
   if (drives.stick_band > 0.0) {
     if (drives.stick_band < band_min) {
-      v.push_back({"drives.stick_band", Num(drives.stick_band),
-                   "must be >= M_c h / J = " + Num(band_min) + " rad/s at this motor sub-step (or 0 for the automatic 2 M_c h / J)"});
+      v.push_back({"drives.stick_band", FormatNumber(drives.stick_band),
+                   "must be >= M_c h / J = " + FormatNumber(band_min) + " rad/s at this motor sub-step (or 0 for the automatic 2 M_c h / J)"});
     }
     m.stick_band_ = drives.stick_band;
   } else {
@@ -202,8 +196,8 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
     const double reflected = std::max(duct.inertia_axial, duct.inertia_transverse) / std::max(1e-12, s_min * s_min);
     const double own = j_m * drives.gear_ratio * drives.gear_ratio * drives.gear_efficiency;
     if (!(reflected <= 0.5 * own)) {
-      v.push_back({"duct.inertia_axial", Num(duct.inertia_axial),
-                   "reflected platform inertia " + Num(reflected) + " kg*m^2 must be <= half the drive inertia at the joint J i_g^2 eta_g = " + Num(own) + " kg*m^2"});
+      v.push_back({"duct.inertia_axial", FormatNumber(duct.inertia_axial),
+                   "reflected platform inertia " + FormatNumber(reflected) + " kg*m^2 must be <= half the drive inertia at the joint J i_g^2 eta_g = " + FormatNumber(own) + " kg*m^2"});
     }
   }
 

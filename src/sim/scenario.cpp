@@ -12,21 +12,15 @@
 namespace swan {
 namespace {
 
-std::string Num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
 /// Plant steps per period of `rate`; records a violation when the period is not a whole number
 /// of plant steps.
 long StepsPerPeriod(double rate, double dt, const char* key, std::vector<Violation>& out) {
   const double ratio = 1.0 / (rate * dt);
   const long n = std::lround(ratio);
   if (n < 1 || std::abs(ratio - static_cast<double>(n)) > 1e-9 * ratio) {
-    out.push_back({key, Num(rate),
-                   "1/(rate * simulation.dt) must be a whole number >= 1 (dt = " + Num(dt) +
-                       " s gives " + Num(ratio) + ")"});
+    out.push_back({key, FormatNumber(rate),
+                   "1/(rate * simulation.dt) must be a whole number >= 1 (dt = " + FormatNumber(dt) +
+                       " s gives " + FormatNumber(ratio) + ")"});
     return 1;
   }
   return n;
@@ -61,16 +55,16 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
   m.vehicle_every = StepsPerPeriod(sc.vehicle_rate, dt, "simulation.vehicle_rate", violations);
   m.record_every = StepsPerPeriod(sc.record_rate, dt, "simulation.record_rate", violations);
   if (m.vehicle_every % m.servo_every != 0) {
-    violations.push_back({"simulation.vehicle_rate", Num(sc.vehicle_rate),
+    violations.push_back({"simulation.vehicle_rate", FormatNumber(sc.vehicle_rate),
                           "the vehicle period must be a whole number of servo periods"});
   }
   m.total_steps = std::lround(sc.duration / dt);
   if (m.total_steps < 1) {
-    violations.push_back({"simulation.duration", Num(sc.duration), "must be at least one plant step (simulation.dt)"});
+    violations.push_back({"simulation.duration", FormatNumber(sc.duration), "must be at least one plant step (simulation.dt)"});
   }
   if (p.metrics.roll_peak_end < p.metrics.roll_peak_start) {
-    violations.push_back({"metrics.roll_peak_end", Num(p.metrics.roll_peak_end),
-                          ">= metrics.roll_peak_start (" + Num(p.metrics.roll_peak_start) + " s)"});
+    violations.push_back({"metrics.roll_peak_end", FormatNumber(p.metrics.roll_peak_end),
+                          ">= metrics.roll_peak_start (" + FormatNumber(p.metrics.roll_peak_start) + " s)"});
   }
   if (p.mission.type != MissionType::kOpenLoop) {
     // Planning-time check of the mission from the actual start point (infeasible docking plans,

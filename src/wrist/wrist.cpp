@@ -25,12 +25,6 @@ std::string Deg(double rad) {
   return buf;
 }
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
 // cos/sin of the coarse tilt grid ε_k = min(k·step, eps_hi), k = 0..n, computed once per scan.
 struct TiltGrid {
   static constexpr int kMax = 182;
@@ -159,7 +153,7 @@ WristModel WristModel::Build(const WristParams& p, const char* key_prefix) {
   std::vector<Violation> bad;
   auto angle_in = [&](const char* k, double v, double lo_deg, double hi_deg) {
     if (!std::isfinite(v) || !(v > DegToRad(lo_deg)) || !(v < DegToRad(hi_deg))) {
-      bad.push_back({key(k), Deg(v), "must be a finite angle in (" + Num(lo_deg) + ", " + Num(hi_deg) + ") deg"});
+      bad.push_back({key(k), Deg(v), "must be a finite angle in (" + FormatNumber(lo_deg) + ", " + FormatNumber(hi_deg) + ") deg"});
     }
   };
   angle_in("alpha1_deg", p.alpha1, 0, 90);
@@ -242,7 +236,7 @@ WristModel WristModel::Build(const WristParams& p, const char* key_prefix) {
     const SingularityMeasures h = CalcSingularity(m, m.theta_home_, Mat3::Identity());
     bad.push_back({key("alpha2_deg"), Deg(p.alpha2),
                    "with alpha1_deg = " + Deg(p.alpha1) + " the home pose breaks the singularity policy of math.md "
-                   "§3.6 (z1 = " + Num(h.serial) + ", z2 = " + Num(h.parallel) + ", 1/kappa = " + Num(h.inv_cond) +
+                   "§3.6 (z1 = " + FormatNumber(h.serial) + ", z2 = " + FormatNumber(h.parallel) + ", 1/kappa = " + FormatNumber(h.inv_cond) +
                    "; need z1, z2 >= 0.2 and 1/kappa >= 0.15)"});
     throw ConfigError("", bad);
   }

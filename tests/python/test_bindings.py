@@ -123,6 +123,18 @@ def test_a_bad_override_raises_value_error_with_the_cli_message(run_cli, open_lo
     assert "did you mean" in str(e2.value)
 
 
+def test_a_model_level_violation_raises_value_error_with_the_cli_message(run_cli, tmp_path):
+    # record_rate 33 Hz is valid YAML but no whole number of plant steps: ScenarioModel::Build refuses.
+    bad = tmp_path / "rates.yaml"
+    bad.write_text("name: rates\nmission: {type: open_loop}\nsimulation:\n  duration: 1\n  record_rate: 33\n")
+    p = run_cli("run", bad, "--out", tmp_path / "never")
+    assert p.returncode == 2
+    with pytest.raises(ValueError) as e:
+        swan.load_scenario(str(bad))
+    assert str(e.value).splitlines() == p.stderr.splitlines()[:-1]
+    assert "simulation.record_rate" in str(e.value) and ":5:" in str(e.value)
+
+
 def test_a_missing_file_raises_value_error_with_the_cli_message(run_cli, tmp_path):
     missing = tmp_path / "nope.yaml"
     p = run_cli("run", missing, "--out", tmp_path / "never")

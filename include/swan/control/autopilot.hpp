@@ -42,6 +42,10 @@ struct AutopilotOutput {
   int leg{0};                  ///< docking leg / waypoint / path segment (user's numbering)
   int dock_retries{0};         ///< back-off-and-retry attempts on the braking leg so far
   double cross_track{0.0};     ///< signed horizontal (docking) or 3-D (path) cross-track error [m]
+  double course_ref{0.0};      ///< χ*, course over ground the guidance law asks for [rad]
+  double flight_path_ref{0.0}; ///< γ*, flight-path angle the guidance law asks for [rad]
+  double sideslip{0.0};        ///< filtered β = φ − χ added to χ* to make φ* [rad]
+  double angle_of_attack{0.0}; ///< filtered α = ψ − γ added to γ* to make ψ* [rad]
   MissionState state{MissionState::kRunning};
   AutopilotPhase phase{AutopilotPhase::kIdle};
   bool pitch_limited{false};   ///< ψ* was clamped to ψ_max(v)
@@ -74,6 +78,15 @@ class Autopilot {
   int dock_retries() const { return dock_retries_; }
   /// Largest |ψ*| holdable at speed v with the guidance margin [rad] (math.md §7).
   double PitchLimit(double speed) const;
+  /// Surge speed needed for a steady climb or dive at flight-path angle γ with the guidance
+  /// margin on δd [m/s] (docs/guidance.md §6).
+  double ClimbSpeed(double flight_path_angle) const;
+  /// Horizontal length over which a first leg of this length changes height [m].
+  double ClimbLength(double leg_length) const;
+  /// Pitch set-point of the level legs for a height error y_d − y [rad].
+  double LevelPitch(double height_error) const;
+  /// Speed set-point of the first docking leg: the cruise speed, raised when the climb needs it [m/s].
+  double transit_speed() const { return transit_speed_; }
 
  private:
   PlanReport Plan(const Vec3& start);
@@ -81,6 +94,7 @@ class Autopilot {
   void UpdateDock(const SensorData& s, AutopilotOutput& out);
   void UpdateWaypoints(const SensorData& s, AutopilotOutput& out);
   void UpdatePath(const SensorData& s, AutopilotOutput& out);
+  void UpdateSlip(const SensorData& s, double dt, bool climbing);
   bool Docked(const SensorData& s) const;
 
   AttitudeParams attitude_p_;
@@ -101,6 +115,11 @@ class Autopilot {
   double arc_progress_{0.0};
   double arc_angle_prev_{0.0};
   double path_s_{0.0};
+  double start_y_{0.0};        ///< height of the start point [m]
+  double transit_speed_{0.0};  ///< speed set-point of the first docking leg [m/s]
+  double sideslip_{0.0};       ///< filtered β [rad]
+  double angle_of_attack_{0.0};///< filtered α [rad]
+  bool climbing_{true};        ///< the current leg changes height (α compensation on)
   int dock_retries_{0};
   bool backing_off_{false};
   bool started_{false};

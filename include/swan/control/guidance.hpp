@@ -24,6 +24,14 @@ struct GuidanceParams {
   double min_speed_margin{0.7};           ///< the min-speed bound uses margin·δd,max
   double behind_thrust{15.0};             ///< thrust while the target is behind (|e_φ| > π/2) [N]
   double depth_lookahead{5.0};            ///< horizontal lookahead of the depth-keeping pitch law [m]
+  double level_length{10.0};              ///< the first docking leg ends its height change this far before its end [m]
+  double level_pitch_gain{0.05};          ///< level legs: ψ* = −gain·(y_d − y) [rad/m]
+  double level_pitch_max{DegToRad(3.0)};  ///< level legs: |ψ*| limit [rad]
+  bool slip_compensation{true};           ///< steer course and flight-path angle, not heading and pitch
+  double slip_filter_time{2.0};           ///< time constant of the sideslip / angle-of-attack filter [s]
+  double slip_min_speed{0.2};             ///< below this speed the slip estimates decay to 0 [m/s]
+  bool path_tangent_los{true};            ///< paths: tangent-relative LOS (false: carrot point Δ ahead)
+  double path_tangent_lead{1.0};          ///< paths: the tangent is taken this far ahead of the projection [m]
 
   template <class V>
   void Visit(V& v) {
@@ -32,7 +40,15 @@ struct GuidanceParams {
     v.Angle("turn_hysteresis_deg", turn_hysteresis, {.unit = "deg", .bounds = {0, 90}, .doc = "keep the previous turn direction while the heading error is within this of +-180 deg", .source = "math.md §6.1"});
     v.Field("min_speed_margin", min_speed_margin, {.unit = "", .bounds = {0.0, 1.0, true, false}, .doc = "pitch set-points are clamped to psi_max(v) computed with this fraction of delta_d_max", .source = "math.md §7"});
     v.Field("behind_thrust", behind_thrust, {.unit = "N", .bounds = Bounds::NonNegative(), .doc = "manoeuvring thrust while the target is behind (|heading error| > 90 deg); the heading deflection is then saturated", .source = "math.md §6.1"});
-    v.Field("depth_lookahead", depth_lookahead, {.unit = "m", .bounds = Bounds::Positive(), .doc = "horizontal lookahead of the depth-keeping law psi* = atan2(y_ref - y, depth_lookahead) on legs in the target's plane", .source = "docs/guidance.md §4"});
+    v.Field("depth_lookahead", depth_lookahead, {.unit = "m", .bounds = Bounds::Positive(), .doc = "lookahead of the vertical LOS law gamma* = gamma_line - atan(e_y/depth_lookahead) on every leg", .source = "docs/guidance.md §4"});
+    v.Field("level_length", level_length, {.unit = "m", .bounds = Bounds::NonNegative(), .doc = "the first docking leg completes its climb or dive this far (at most half the leg) before its end, and flies the rest level at the cruise speed, so the vehicle enters the next leg settled", .source = "docs/guidance.md §5"});
+    v.Field("level_pitch_gain", level_pitch_gain, {.unit = "rad/m", .doc = "depth keeping on level legs: psi* = -gain*(y_d - y) (nose slightly down, thrust tilted up, to climb; docs/guidance.md §4.1)", .source = "docs/guidance.md §4.1"});
+    v.Angle("level_pitch_max_deg", level_pitch_max, {.unit = "deg", .bounds = {0, 30}, .doc = "limit of the depth-keeping pitch on level legs", .source = "docs/guidance.md §4.1"});
+    v.Field("slip_compensation", slip_compensation, {.doc = "true: guidance laws give course and flight-path angles and the measured sideslip / angle of attack (low-pass filtered) is added to make the heading and pitch set-points; false: they are used as heading and pitch directly", .source = "docs/guidance.md §4.1"});
+    v.Field("slip_filter_time", slip_filter_time, {.unit = "s", .bounds = Bounds::Positive(), .doc = "time constant of the low-pass filter on the measured sideslip and angle of attack (acts as integral action on the course and flight-path errors)", .source = "docs/guidance.md §4.1"});
+    v.Field("path_tangent_los", path_tangent_los, {.doc = "paths: true steers chi* = chi_path - atan(e/lookahead), gamma* = gamma_path - atan(e_y/depth_lookahead) relative to the path tangent (does not cut curves); false aims at the path point lookahead ahead", .source = "docs/guidance.md §11"});
+    v.Field("path_tangent_lead", path_tangent_lead, {.unit = "m", .bounds = Bounds::NonNegative(), .doc = "paths: the path tangent used by the tangent LOS is taken this far ahead of the closest point (anticipates the turn for the attitude loop's lag)", .source = "docs/guidance.md §11"});
+    v.Field("slip_min_speed", slip_min_speed, {.unit = "m/s", .bounds = Bounds::NonNegative(), .doc = "below this speed over ground the slip estimates decay to zero (the angles are undefined at rest)", .source = "docs/guidance.md §4.1"});
   }
 };
 

@@ -18,6 +18,7 @@ struct VehicleModelParams {
   double metacentric_height{0.02};       ///< Y_c, centre of buoyancy above G [m]
   double thrust_arm{0.6};                ///< |PG|, thrust point aft of G [m]
   double d2x{25.0};                      ///< quadratic surge drag, X = −d2x u|u| [kg/m]
+  double d2y{125.0};                     ///< quadratic cross-flow drag, Y = −d2y v|v| [kg/m]
   double delta_d_max{DegToRad(25.0)};    ///< δd,max used by the min-speed bound [rad]
   double water_density{1025.0};          ///< ρ [kg/m³]
   double prop_diameter{0.2};             ///< D [m]
@@ -29,6 +30,7 @@ struct VehicleModelParams {
     v.Field("metacentric_height", metacentric_height, {.unit = "m", .bounds = Bounds::NonNegative(), .doc = "Y_c, height of the centre of buoyancy above G assumed by the controller", .source = "paper"});
     v.Field("thrust_arm", thrust_arm, {.unit = "m", .bounds = Bounds::Positive(), .doc = "|PG|, distance of the thrust point aft of G assumed by the controller", .source = "math.md §9"});
     v.Field("d2x", d2x, {.unit = "kg/m", .bounds = Bounds::Positive(), .doc = "quadratic surge drag coefficient used by the speed feed-forward and the min-speed bound", .source = "paper"});
+    v.Field("d2y", d2y, {.unit = "kg/m", .bounds = Bounds::Positive(), .doc = "quadratic cross-flow (heave/sway) drag coefficient used to predict the angle of attack of a steady climb", .source = "paper"});
     v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "largest vertical deflection the min-speed bound may count on (before the guidance margin)", .source = "paper"});
     v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = Bounds::Positive(), .doc = "water density for the thrust-to-propeller-speed map", .source = "paper"});
     v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = Bounds::Positive(), .doc = "propeller diameter D for the thrust-to-propeller-speed map", .source = "paper"});
@@ -50,6 +52,21 @@ double MinForwardSpeed(const VehicleModelParams& m, double pitch, double delta_d
 ///   ψ_max(v) = asin(min(1, |PG| d2x v² tan δd,max / (m g Y_c)))   [rad]
 /// Returns π/2 when the vehicle has no restoring moment (Y_c = 0).
 double MaxPitchAtSpeed(const VehicleModelParams& m, double speed, double delta_d_max);
+
+/// Angle of attack of steady straight flight with the thrust axis deflected by |δd| (math.md §7,
+/// docs/guidance.md §6): thrust balances the drag, so tan|δd| = (d2y/d2x) tan²α and
+///   α = atan(sqrt(tan|δd| · d2x / d2y))   [rad]
+/// The nose then points α above (climbing) or below (diving) the flight path.
+double SteadyAngleOfAttack(const VehicleModelParams& m, double delta_d);
+
+/// Smallest surge speed u at which a steady climb or dive at flight-path angle γ is possible
+/// with |δd| ≤ delta_d_max: the pitch is |γ| + α(delta_d_max) and u must reach v_x,min of that
+/// pitch (paper's bound with u = surge speed)   [m/s]
+double MinClimbSpeed(const VehicleModelParams& m, double flight_path_angle, double delta_d_max);
+
+/// Largest |flight-path angle| of a steady climb at surge speed u with |δd| ≤ delta_d_max:
+/// ψ_max(u) − α(delta_d_max), not below 0   [rad]
+double MaxClimbAngle(const VehicleModelParams& m, double speed, double delta_d_max);
 
 /// Top speed in straight flight with the thrust axis deflected by δd: sqrt(T_max cos δd / d2x) [m/s].
 double MaxSpeedAtThrust(const VehicleModelParams& m, double thrust_max, double delta_d);

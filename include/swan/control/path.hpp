@@ -59,6 +59,15 @@ class Path3 {
 /// (3-D carrot; φ* and ψ* as LosToPoint).
 LosSetpoint PathLos(const Path3& path, const Vec3& p_0, const PathProjection& proj, double lookahead);
 
+/// Tangent-relative lookahead LOS on a path (Breivik & Fossen; docs/guidance.md §11): with χ_p and
+/// γ_p the course and flight-path angle of the path tangent taken `lead` [m] ahead of the
+/// projection, e the horizontal cross-track error (positive left of the path) and e_y the height
+/// above the closest path point,
+///   χ* = χ_p − atan(e/Δ),   γ* = γ_p − atan(e_y/Δ_v).
+/// Unlike the carrot law it does not cut curves. Returns χ* in .heading and γ* in .pitch [rad].
+LosSetpoint PathTangentLos(const Path3& path, const Vec3& p_0, const PathProjection& proj,
+                           double lookahead, double vertical_lookahead, double lead);
+
 /// Along-path speed set-point: speed itself (along_path) or speed / t_x so that the X0 component
 /// of velocity equals speed (x0_component), capped at speed_max.
 double PathSpeedRef(const PathParams& p, const Vec3& tangent);

@@ -29,3 +29,23 @@ std::string WriteResolvedYaml(const ScenarioParams& params);
 std::string ScenarioKeyReference();
 
 }  // namespace swan
+
+namespace swan {
+
+class ConfigError;
+struct ScenarioModel;
+
+/// Violations found after loading (by ScenarioModel::Build: wrist geometry, plant consistency,
+/// rates, mission feasibility) carry a key but no line. This fills in the line and column of
+/// every key that appears in `yaml_text` and returns the annotated error.
+ConfigError AnnotateLines(const ConfigError& e, const std::string& yaml_text);
+
+/// Loads a scenario file with overrides and builds its models; every violation (of the file or
+/// of the models) is reported in one ConfigError with file and line where the key was written.
+ScenarioModel LoadAndBuildScenario(const std::string& path, const std::vector<std::string>& overrides);
+
+/// The same for YAML text in memory (messages name `name_for_messages`).
+ScenarioModel LoadAndBuildScenarioText(const std::string& text, const std::string& name_for_messages,
+                                       const std::vector<std::string>& overrides);
+
+}  // namespace swan

@@ -32,7 +32,7 @@ struct DriveDiscretisation {
 class PlantModel {
  public:
   /// Throws swan::ConfigError (keys `vehicle.*`, `propeller.*`, `duct.*`, `drives.*`,
-  /// `environment.*`, `plant_numerics.*`) when the parameters are out of bounds or inconsistent.
+  /// `environment.*`, `simulation.*` for the numerics) when the parameters are out of bounds or inconsistent.
   static PlantModel Build(const HullParams& hull, const PropellerParams& propeller,
                           const DuctParams& duct, const DriveParams& drives,
                           const EnvironmentParams& environment, const PlantNumerics& numerics,

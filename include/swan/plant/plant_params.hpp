@@ -32,8 +32,8 @@ struct HullParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("mass", mass, {.unit = "kg", .bounds = Bounds::Positive(), .doc = "total mass m (rigid body, without added mass)", .source = "paper"});
-    v.Field("inertia", inertia, {.unit = "kg*m^2", .bounds = Bounds::Positive(), .doc = "principal moments (J_xx, J_yy, J_zz) about G in body axes", .source = "paper"});
+    v.Field("mass", mass, {.unit = "kg", .bounds = {0.0, 1e6, true, false}, .doc = "total mass m (rigid body, without added mass)", .source = "paper"});
+    v.Field("inertia", inertia, {.unit = "kg*m^2", .bounds = {0.0, 1e6, true, false}, .doc = "principal moments (J_xx, J_yy, J_zz) about G in body axes", .source = "paper"});
     v.Field("d2x", d2x, {.unit = "kg/m", .bounds = Bounds::NonNegative(), .doc = "surge quadratic damping X = -d2x u_r|u_r|", .source = "paper"});
     v.Field("d2y", d2y, {.unit = "kg/m", .bounds = Bounds::NonNegative(), .doc = "quadratic damping along y_b (up) Y = -d2y v_r|v_r|", .source = "paper"});
     v.Field("d2z", d2z, {.unit = "kg/m", .bounds = Bounds::NonNegative(), .doc = "quadratic damping along z_b (starboard) Z = -d2z w_r|w_r|", .source = "paper"});
@@ -158,7 +158,7 @@ inline constexpr std::array<EnumName<MotorIntegrator>, 3> kMotorIntegratorNames{
     {MotorIntegrator::kRk4, "rk4"}}};
 
 /// Plant step sizes and integrators. The YAML block name is chosen by whoever owns the
-/// scenario layout (suggested `plant_numerics`).
+/// scenario layout (the scenario puts it in `simulation`).
 struct PlantNumerics {
   double dt{1e-3};                                        ///< plant step [s]
   int motor_substeps{4};                                  ///< motor sub-steps per plant step [-]

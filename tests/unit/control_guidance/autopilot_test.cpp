@@ -64,8 +64,17 @@ struct RunResult {
   long allocations{0};
 };
 
+// The toy has no heave: its flight path is its pitch, so on level legs it keeps depth with the
+// kinematic sign (nose up to climb). The real plant needs the opposite sign (docs/guidance.md §4.1).
+GuidanceParams ToyGuidance() {
+  GuidanceParams g;
+  g.level_pitch_gain = -0.2;
+  g.level_pitch_max = DegToRad(15.0);
+  return g;
+}
+
 RunResult Fly(const MissionParams& m, double t_max, ToyVehicle v = {}) {
-  Autopilot ap(AttitudeParams{}, SpeedParams{}, GuidanceParams{}, m, VehicleModelParams{});
+  Autopilot ap(AttitudeParams{}, SpeedParams{}, ToyGuidance(), m, VehicleModelParams{});
   const PlanReport r = ap.Start(v.Sense(0.0));
   EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
   RunResult out;
@@ -157,6 +166,7 @@ TEST(AutopilotToy, FollowsAClimbingHelixWithinAMetre) {
   m.path.helix.radius = 15.0;
   m.path.helix.climb_per_turn = 15.0;
   m.path.helix.turns = 1.5;
+  m.path.speed = 1.2;  // a 9° climb needs 1.13 m/s (angle of attack included)
   const RunResult r = Fly(m, 400.0);
   EXPECT_EQ(r.state, MissionState::kComplete);
   EXPECT_LT(r.max_cross_track_late, 1.0);
@@ -180,6 +190,7 @@ TEST(AutopilotToy, WaypointsAreVisitedInOrder) {
   MissionParams m;
   m.type = MissionType::kWaypoints;
   m.waypoints.points = {Vec3(20, 2, 0), Vec3(20, 2, -20), Vec3(0, 0, -20)};
+  m.waypoints.speed = 1.2;  // the 5.7° climb of the first leg needs 1.07 m/s
   Autopilot ap(AttitudeParams{}, SpeedParams{}, GuidanceParams{}, m, VehicleModelParams{});
   ToyVehicle v;
   ASSERT_EQ(ap.Start(v.Sense(0)).status, PlanStatus::kOk);
@@ -199,7 +210,8 @@ TEST(AutopilotToy, WaypointsAreVisitedInOrder) {
 TEST(AutopilotToy, PitchSetPointIsClampedToTheMinSpeedBound) {
   MissionParams m;
   m.type = MissionType::kWaypoints;
-  m.waypoints.points = {Vec3(100, 30, 0)};  // 16.7° climb: feasible at 1 m/s (ψ_max 17.5°)
+  m.waypoints.points = {Vec3(100, 30, 0)};  // 16.7° climb: feasible at 1.4 m/s (needs 1.33)
+  m.waypoints.speed = 1.4;
   Autopilot ap(AttitudeParams{}, SpeedParams{}, GuidanceParams{}, m, VehicleModelParams{});
   ToyVehicle v;
   ASSERT_EQ(ap.Start(v.Sense(0)).status, PlanStatus::kOk);

@@ -100,8 +100,11 @@ TEST(PathPlanning, ASteepClimbIsRejectedWithTheNeededSpeedInTheMessage) {
   steep.speed_mode = PathSpeedMode::kAlongPath;
   const PlanReport r = CheckPath(steep);
   EXPECT_EQ(r.status, PlanStatus::kPitchBeyondLimit);
-  // ψ_max(1 m/s) with 0.7·25° is 17.5°; 25.5° needs sqrt(15.70 sin 25.5° /(0.6·25·tan 17.5°)).
-  const double needed = std::sqrt(80 * 9.81 * 0.02 * std::sin(std::atan(15.0 / (kTwoPi * 5.0))) /
+  // A steady climb at γ = 25.5° with |δd| ≤ 0.7·25° = 17.5° flies at the angle of attack
+  // α = atan(sqrt(tan 17.5° · d2x/d2y)) (thrust balances drag), so it needs the pitch γ + α and
+  // the paper's bound for that pitch: sqrt(15.70 sin(γ + α)/(0.6·25·tan 17.5°)).
+  const double alpha = std::atan(std::sqrt(std::tan(DegToRad(17.5)) * 25.0 / 125.0));
+  const double needed = std::sqrt(80 * 9.81 * 0.02 * std::sin(std::atan(15.0 / (kTwoPi * 5.0)) + alpha) /
                                   (0.6 * 25 * std::tan(DegToRad(17.5))));
   char want[32];
   std::snprintf(want, sizeof want, "%.2f m/s", needed);
@@ -113,7 +116,9 @@ TEST(PathPlanning, ASteepClimbIsRejectedWithTheNeededSpeedInTheMessage) {
 
 TEST(PathPlanning, X0SpeedModeOnAVerticalHelixIsRejected) {
   EXPECT_EQ(CheckPath(Helix(HelixAxis::kVertical, 10.0, 5.0, 1.0)).status, PlanStatus::kSpeedBeyondLimit);
-  EXPECT_EQ(CheckPath(Helix(HelixAxis::kX0, 2.0, 40.0, 2.0)).status, PlanStatus::kOk);
+  // A corkscrew climbing at 3.1° is flyable at 1 m/s along X0; one at 17.4° is not (needs 1.33 m/s).
+  EXPECT_EQ(CheckPath(Helix(HelixAxis::kX0, 0.7, 80.0, 2.0)).status, PlanStatus::kOk);
+  EXPECT_EQ(CheckPath(Helix(HelixAxis::kX0, 2.0, 40.0, 2.0)).status, PlanStatus::kPitchBeyondLimit);
   PathParams empty;
   EXPECT_EQ(CheckPath(empty).status, PlanStatus::kEmptyPath);
 }

@@ -4,6 +4,9 @@
 #include <stdlib.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <new>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -11,12 +14,34 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "swan/io/output.hpp"
+
+// Counts every operator new of this test binary, for the no-allocation check of WriteRow.
+// (GCC cannot see that these replacements pair malloc with free.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n == 0 ? 1 : n);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace swan {
 namespace {
@@ -104,6 +129,25 @@ TEST_F(CsvWriterTest, RowsReadBackWithStrtodEqualBitForBit) {
   EXPECT_EQ(n, rows.size());
 }
 
+TEST_F(CsvWriterTest, WritingRowsDoesNotAllocate) {
+  CsvWriter w(root_ / "t.csv", {"a", "b", "c", "d", "e", "f"});
+  std::array<double, 6> row{0.1, -2.5e-300, 1.0 / 3.0, 123456.789, -0.0, 7.0};
+  const long before = g_allocations.load();
+  for (int k = 0; k < 20000; ++k) {  // about 1.6 MB: many buffer flushes
+    row[0] = k * 0.001;
+    w.WriteRow(row);
+  }
+  const long after = g_allocations.load();
+  EXPECT_EQ(after - before, 0);
+  // Control: the counter does see an allocation.
+  std::vector<double> probe(1000, 1.0);
+  volatile double sink = probe[999];
+  (void)sink;
+  EXPECT_GT(g_allocations.load(), after);
+  w.Close();
+  EXPECT_EQ(w.rows(), 20000u);
+}
+
 TEST_F(CsvWriterTest, NonFiniteValuesAreWrittenAsWordsNumpyReads) {
   const fs::path path = root_ / "t.csv";
   CsvWriter w(path, {"a", "b", "c"});
@@ -134,17 +178,26 @@ TEST_F(CsvWriterTest, WrongRowWidthAndBadHeaderAreInvalidArguments) {
 
 TEST_F(CsvWriterTest, DiskFullIsAnIoError) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "/dev/full not available";
-  CsvWriter w("/dev/full", {"a"});
-  const double row[1] = {1.0};
-  w.WriteRow(row);
   try {
+    CsvWriter w("/dev/full", {"a"});
+    const double row[1] = {1.0};
+    w.WriteRow(row);
     w.Close();
     ADD_FAILURE() << "no IoError";
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(w.WriteRow(row), IoError);  // closed after the failure
+}
+
+TEST_F(CsvWriterTest, FailedWriterRefusesFurtherRows) {
+  // The rows fit in the buffer; the failure shows when it is flushed, then the writer is closed.
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "/dev/full not available";
+  auto w = std::make_unique<CsvWriter>("/dev/full", std::vector<std::string>{"a"});
+  const double row[1] = {1.0};
+  w->WriteRow(row);
+  EXPECT_THROW(w->Close(), IoError);
+  EXPECT_THROW(w->WriteRow(row), IoError);
 }
 
 TEST_F(CsvWriterTest, UncreatableFileIsAnIoError) {

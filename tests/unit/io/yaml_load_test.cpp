@@ -110,10 +110,16 @@ TEST(YamlLoad, RealWristParamsLoadThroughTheSameVisitor) {
   EXPECT_EQ(v.allowed, "in (0, 90) deg");
 }
 
-TEST(YamlLoad, ReportTellsWhichKeysWereGiven) {
+TEST(YamlLoad, ReportTellsWhichKeysWereGivenAndWhere) {
   io_internal::LoadReport report;
-  (void)LoadYamlText<TestParams>("dt: 0.5\nvehicle:\n  mass: 3\n", "test.yaml", {"motor.poles=6"}, &report);
-  EXPECT_EQ(report.given_keys, (std::set<std::string>{"dt", "vehicle", "vehicle.mass", "motor.poles"}));
+  (void)LoadYamlText<TestParams>("dt: 0.5\nvehicle:\n  mass: 3\n  cg: [0, 0.5, 0]\n", "test.yaml",
+                                 {"motor.poles=6"}, &report);
+  EXPECT_EQ(report.given_keys,
+            (std::set<std::string>{"dt", "vehicle", "vehicle.mass", "vehicle.cg", "motor.poles"}));
+  EXPECT_EQ(report.positions.at("dt"), std::make_pair(1, 5));
+  EXPECT_EQ(report.positions.at("vehicle.mass"), std::make_pair(3, 9));
+  EXPECT_EQ(report.positions.at("vehicle.cg[1]"), std::make_pair(4, 11));
+  EXPECT_EQ(report.positions.count("motor.poles"), 0u);  // from --set: no line in the file
 }
 
 // ---- unknown keys ----------------------------------------------------------------------------

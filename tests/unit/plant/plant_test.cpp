@@ -174,7 +174,7 @@ TEST(Plant, BuildListsEveryViolationWithItsKey) {
   } catch (const ConfigError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("vehicle.mass"), std::string::npos) << what;
-    EXPECT_NE(what.find("plant_numerics.motor_substeps"), std::string::npos) << what;
+    EXPECT_NE(what.find("simulation.motor_substeps"), std::string::npos) << what;
     EXPECT_NE(what.find("drives.stick_band"), std::string::npos) << what;
     EXPECT_NE(what.find("propeller.spin_direction"), std::string::npos) << what;
   }

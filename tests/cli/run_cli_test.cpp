@@ -1,0 +1,196 @@
+// `swan run` / `swan validate` through the real binary: outputs, exit codes, the bad-input corpus
+// of tests/config/bad/ and the good scenarios.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/cli_runner.hpp"
+
+namespace fs = std::filesystem;
+using swan::testing::ReadFile;
+using swan::testing::RunSwan;
+
+namespace {
+
+fs::path Source(const std::string& rel) { return fs::path(SWAN_SOURCE_DIR) / rel; }
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("swan_run_cli_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(RunCli, WritesTheThreeOutputsWithTheRequiredColumns) {
+  const fs::path out = FreshDir("outputs");
+  const auto r = RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() +
+                         " --out " + out.string() + " --set simulation.duration=3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(out / "telemetry.csv"));
+  ASSERT_TRUE(fs::exists(out / "summary.json"));
+  ASSERT_TRUE(fs::exists(out / "scenario.resolved.yaml"));
+  std::ifstream csv(out / "telemetry.csv");
+  std::string header;
+  std::getline(csv, header);
+  for (const char* col : {"t", "x", "y", "z", "u", "v", "w", "p", "q", "r", "heading", "pitch", "roll",
+                          "thrust", "prop_speed", "delta_d", "delta_r", "delta_d_ref", "delta_r_ref",
+                          "duct_angle", "theta1", "theta2", "theta3", "theta1_ref", "theta2_ref", "theta3_ref"}) {
+    EXPECT_NE(("," + header + ",").find("," + std::string(col) + ","), std::string::npos) << col;
+  }
+  const auto j = nlohmann::json::parse(ReadFile(out / "summary.json"));
+  EXPECT_EQ(j["scenario"], "fig4_sine_comp");
+  EXPECT_EQ(j["status"], "time_up");
+  EXPECT_NEAR(j["sim_time_s"].get<double>(), 3.0, 1e-9);
+  EXPECT_TRUE(j["metrics"].contains("axis_error_max_deg"));
+  EXPECT_EQ(j["metrics"]["axis_error_max_deg"]["unit"], "deg");
+  fs::remove_all(out);
+}
+
+TEST(RunCli, TheResolvedScenarioReproducesTheTelemetryBitForBit) {
+  const fs::path a = FreshDir("first"), b = FreshDir("second");
+  ASSERT_EQ(RunSwan("run " + Source("scenarios/paper/wobble_duct.yaml").string() + " --out " + a.string() +
+                    " --set simulation.duration=4 --set controller.servo.k_y=350").exit_code, 0);
+  ASSERT_EQ(RunSwan("run " + (a / "scenario.resolved.yaml").string() + " --out " + b.string()).exit_code, 0);
+  const std::string ta = ReadFile(a / "telemetry.csv"), tb = ReadFile(b / "telemetry.csv");
+  EXPECT_GT(ta.size(), 1000u);
+  EXPECT_EQ(ta, tb);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(RunCli, AFailedCriterionExitsOneAndStillWritesTheOutputs) {
+  const fs::path out = FreshDir("criterion");
+  const auto r = RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() + " --out " +
+                         out.string() + " --set simulation.duration=3 --set criteria.axis_error_max_deg=0.001");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("criterion not met: axis_error_max_deg"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  fs::remove_all(out);
+}
+
+TEST(RunCli, AnUnknownOverrideIsRefusedWithExitTwoAndNothingWritten) {
+  const fs::path out = FreshDir("override");
+  const auto r = RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() + " --out " +
+                         out.string() + " --set vehicle.mas=85");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("vehicle.mas"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("did you mean 'vehicle.mass'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RunCli, AModelLevelViolationNamesTheLineOfItsKey) {
+  const fs::path file = FreshDir("model_line.yaml");
+  std::ofstream(file) << "name: t\nwrist:\n  alpha1_deg: 45\n  tilt_max_deg: 44.5\n";
+  const auto r = RunSwan("validate " + file.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(file.string() + ":4:17: wrist.tilt_max_deg = 44.5"), std::string::npos) << r.err;
+  fs::remove(file);
+}
+
+// The bad-input corpus: every file must be refused with exit 2, a message that names the file and
+// what is wrong, and no output directory.
+const std::map<std::string, std::string> kExpected = {
+    {"alpha1_too_small", "wrist.tilt_max_deg"},
+    {"alpha1_zero", ":2:15: wrist.alpha1_deg = 0"},
+    {"alpha2_unusable", "wrist.alpha2_deg = 30"},
+    {"bad_indent", ":3:7: YAML syntax error"},
+    {"binary_garbage", "not a text file"},
+    {"bool_misspelled", "simulation.stop_when_complete = yes please: true or false"},
+    {"branch_zero", "wrist.branch = 0"},
+    {"dock_unreachable_climb", "mission.path"},
+    {"dt_negative", "simulation.dt = -0.001"},
+    {"dt_zero", ":2:7: simulation.dt = 0"},
+    {"duplicate_key", "duplicate key"},
+    {"duration_zero", "simulation.duration = 0"},
+    {"empty_file", "file is empty"},
+    {"heading_out_of_range", "initial.heading_deg = 720"},
+    {"inertia_negative", "vehicle.inertia[1] = -10"},
+    {"inertia_scalar", "vehicle.inertia = 10: a sequence of 3 numbers"},
+    {"inertia_wrong_length", "a sequence of 3 numbers"},
+    {"integrator_unknown", "one of: rk4, semi_implicit_euler"},
+    {"limit_unknown", "wrist.limit = sphere: one of: cone, box"},
+    {"mass_huge", ":2:9: vehicle.mass = 1e300"},
+    {"mass_inf", "vehicle.mass = .inf"},
+    {"mass_nan", "vehicle.mass = .nan"},
+    {"mass_string", "vehicle.mass = heavy: a number"},
+    {"mission_type_unknown", "mission.type = teleport"},
+    {"negative_mass", ":2:9: vehicle.mass = -3: in (0, 1e+06] kg"},
+    {"null_value", "vehicle.mass: missing value"},
+    {"only_comment", "file is empty"},
+    {"pitch_out_of_range", "initial.pitch_deg = 95"},
+    {"png_header", "not a text file"},
+    {"rate_not_multiple", ":2:17: simulation.vehicle_rate = 300"},
+    {"record_rate_zero", "simulation.record_rate = 0"},
+    {"servo_gain_negative", "controller.servo.k_y = -400"},
+    {"several_errors", "3 problem(s)"},
+    {"substeps_fraction", "an integer"},
+    {"substeps_zero", "simulation.motor_substeps = 0"},
+    {"syntax_error", "YAML syntax error"},
+    {"tab_indent", "YAML syntax error"},
+    {"tilt_beyond_workspace", ":2:17: wrist.tilt_max_deg = 50"},
+    {"top_level_list", "the top level must be a mapping"},
+    {"top_level_scalar", "the top level must be a mapping"},
+    {"unknown_nested_key", "vehicle.mas = 80: unknown key; did you mean 'mass'?"},
+    {"unknown_top_key", "did you mean 'vehicle'?"},
+    {"voltage_zero", "drives.voltage_limit = 0"},
+    {"wall_limit_negative", "simulation.wall_time_limit = -1"},
+    {"waypoints_empty", "mission.waypoints.points"},
+    {"zero_mass", "vehicle.mass = 0: in (0, 1e+06] kg"},
+};
+
+TEST(ConfigCorpus, EveryBadFileIsRefusedWithExitTwoAClearMessageAndNoOutput) {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(Source("tests/config/bad"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    const std::string name = entry.path().stem().string();
+    SCOPED_TRACE(name);
+    auto it = kExpected.find(name);
+    ASSERT_NE(it, kExpected.end()) << "add the expected message of " << name << " to kExpected";
+    const fs::path out = FreshDir("bad_" + name);
+    const auto r = RunSwan("run " + entry.path().string() + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_EQ(r.err.rfind(entry.path().string(), 0), 0u) << "message must start with the file: " << r.err;
+    EXPECT_NE(r.err.find(it->second), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("nothing was run or written"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  EXPECT_EQ(files, static_cast<int>(kExpected.size()));
+  EXPECT_GE(files, 40);
+}
+
+TEST(ConfigCorpus, EveryShippedScenarioValidates) {
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(Source("scenarios"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    const auto r = RunSwan("validate " + entry.path().string());
+    EXPECT_EQ(r.exit_code, 0) << entry.path() << ": " << r.err;
+  }
+  EXPECT_GE(files, 13);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ScenarioDocs, DocsScenarioMdListsEveryKeyExactlyAsTheCodeDeclaresIt) {
+  // docs/scenario.md embeds the output of `swan scenario-keys`; regenerate it when keys change:
+  //   scripts/gen_scenario_doc.sh
+  const auto r = RunSwan("scenario-keys");
+  ASSERT_EQ(r.exit_code, 0);
+  ASSERT_GT(r.out.size(), 2000u);
+  const std::string doc = ReadFile(Source("docs/scenario.md"));
+  EXPECT_NE(doc.find(r.out), std::string::npos)
+      << "docs/scenario.md is out of date: run scripts/gen_scenario_doc.sh";
+  for (const char* key : {"vehicle.mass", "wrist.alpha1_deg", "drives.coulomb_friction", "controller.servo.k_y",
+                          "mission.dock.final_heading_deg", "simulation.dt", "criteria.axis_error_max_deg"}) {
+    EXPECT_NE(r.out.find(std::string("`") + key + "`"), std::string::npos) << key;
+  }
+}
+
+}  // namespace

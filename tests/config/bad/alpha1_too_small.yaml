@@ -1,0 +1,2 @@
+wrist:
+  alpha1_deg: 20

@@ -1,0 +1,2 @@
+wrist:
+  alpha2_deg: 30

@@ -1,0 +1,2 @@
+simulation:
+  stop_when_complete: yes please

@@ -1,0 +1,2 @@
+wrist:
+  branch: 0

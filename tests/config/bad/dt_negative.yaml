@@ -1,0 +1,2 @@
+simulation:
+  dt: -0.001

@@ -1,0 +1,3 @@
+vehicle:
+  mass: 80
+  mass: 81

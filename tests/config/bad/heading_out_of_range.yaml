@@ -1,0 +1,2 @@
+initial:
+  heading_deg: 720

@@ -1,0 +1,2 @@
+vehicle:
+  inertia: 10

@@ -1,0 +1,2 @@
+simulation:
+  hull_integrator: euler

@@ -1,0 +1,2 @@
+wrist:
+  limit: sphere

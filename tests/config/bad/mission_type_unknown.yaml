@@ -1,0 +1,2 @@
+mission:
+  type: teleport

@@ -1,0 +1,2 @@
+initial:
+  pitch_deg: 95

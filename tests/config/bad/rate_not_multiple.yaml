@@ -1,0 +1,2 @@
+simulation:
+  vehicle_rate: 300

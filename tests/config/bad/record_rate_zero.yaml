@@ -1,0 +1,2 @@
+simulation:
+  record_rate: 0

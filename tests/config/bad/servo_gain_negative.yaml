@@ -1,0 +1,3 @@
+controller:
+  servo:
+    k_y: -400

@@ -1,0 +1,5 @@
+vehicle:
+  mass: -1
+  d2x: abc
+simulation:
+  dt: 0

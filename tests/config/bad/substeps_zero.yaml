@@ -1,0 +1,2 @@
+simulation:
+  motor_substeps: 0

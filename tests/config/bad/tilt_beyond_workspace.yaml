@@ -1,0 +1,2 @@
+wrist:
+  tilt_max_deg: 50

@@ -1,0 +1,2 @@
+vehicle:
+  mas: 80

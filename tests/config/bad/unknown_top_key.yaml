@@ -1,0 +1,2 @@
+name: t
+vehicel: {mass: 80}

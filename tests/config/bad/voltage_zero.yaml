@@ -1,0 +1,2 @@
+drives:
+  voltage_limit: 0

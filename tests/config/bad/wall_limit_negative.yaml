@@ -1,0 +1,2 @@
+simulation:
+  wall_time_limit: -1

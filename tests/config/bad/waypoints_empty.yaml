@@ -1,0 +1,4 @@
+mission:
+  type: waypoints
+  waypoints:
+    points: []
