@@ -71,12 +71,18 @@ std::vector<Claim> EvaluateClaims(const std::map<std::string, ExperimentRun>& ru
     auto it = runs.find(name);
     return it != runs.end() && it->second.ran ? &it->second : nullptr;
   };
+  // A claim on a mission's final state counts only when the mission reported completion; other
+  // claims only need a run that did not break down (diverged, FK lost, wall-clock limit).
   auto at_most = [&](std::string id, std::string exp, std::string text, std::string metric,
-                     double bound, std::string unit) {
+                     double bound, std::string unit, bool needs_completion = false) {
     Claim c{std::move(id), exp, std::move(text), std::move(unit), "<=", bound};
     if (const ExperimentRun* e = run(exp)) {
+      const RunStatus st = e->result.status;
+      const bool run_ok = needs_completion ? st == RunStatus::kCompleted
+                                           : (st == RunStatus::kCompleted || st == RunStatus::kTimeUp);
       c.measured = std::abs(MetricOf(*e, metric));
-      c.pass = c.measured <= bound && e->result.status != RunStatus::kDiverged;
+      c.pass = c.measured <= bound && run_ok;
+      if (!run_ok) c.comparison = "<= (run " + std::string(ToString(st)) + ")";
     }
     claims.push_back(c);
   };
@@ -136,17 +142,17 @@ std::vector<Claim> EvaluateClaims(const std::map<std::string, ExperimentRun>& ru
                        Dock{"fig8_dock_minus90", "mode 3 (phi0 = -pi/2)", true}}) {
     const std::string e = d.exp;
     at_most(e + "_position", e, std::string("Figs. 8/10 ") + d.mode + ": arrives within 0.5 m of P0",
-            "dock_position_error_m", 0.5, "m");
+            "dock_position_error_m", 0.5, "m", true);
     at_most(e + "_speed", e, std::string("Figs. 8/10 ") + d.mode + ": stops (speed <= 0.05 m/s)",
-            "dock_final_speed_mps", 0.05, "m/s");
+            "dock_final_speed_mps", 0.05, "m/s", true);
     if (d.heading) {
       at_most(e + "_heading", e, std::string("Figs. 8/10 ") + d.mode + ": final heading error <= 3 deg",
-              "dock_heading_error_deg", 3.0, "deg");
+              "dock_heading_error_deg", 3.0, "deg", true);
     }
   }
   at_most("fig11_path_deviation", "fig11_path",
           "Fig. 11: along the 3-D path at 1 m/s (X0 component) the deviation never exceeds 0.8 m",
-          "cross_track_max_m", 0.8, "m");
+          "cross_track_max_m", 0.8, "m", true);
   return claims;
 }
 
