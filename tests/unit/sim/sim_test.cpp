@@ -126,3 +126,27 @@ TEST(Simulation, TelemetryHasTheRecordRateAndEndsOnTheFinalState) {
 
 }  // namespace
 }  // namespace swan
+
+namespace swan {
+namespace {
+
+TEST(Simulation, ANumericallyUnstableSetupStopsAsDivergedAndKeepsItsTelemetry) {
+  // Explicit (semi-implicit Euler) integration of a very stiff roll damper: k dt / J = 50 >> 2.
+  ScenarioParams p = LoadPreset("wobble_noduct", {"vehicle.roll_damping_linear=100000",
+                                                  "simulation.hull_integrator=semi_implicit_euler",
+                                                  "simulation.duration=5"});
+  CollectingSink s;
+  const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
+  EXPECT_EQ(r.status, RunStatus::kDiverged);
+  EXPECT_LT(r.sim_time, 1.0);
+  EXPECT_NE(r.message.find("t = "), std::string::npos) << r.message;
+  ASSERT_GE(s.rows.size(), 2u);  // the initial row and the last state before the stop
+  EXPECT_DOUBLE_EQ(s.rows.back()[static_cast<int>(Col::kT)], r.sim_time);
+  // The same setup with RK4 stays stable: the divergence comes from the integrator, not the model.
+  p.simulation.numerics.hull_integrator = HullIntegrator::kRk4;
+  p.vehicle.roll_damping_linear = 100.0;
+  EXPECT_EQ(RunScenario(ScenarioModel::Build(p), nullptr).status, RunStatus::kTimeUp);
+}
+
+}  // namespace
+}  // namespace swan
