@@ -1,6 +1,58 @@
 #!/usr/bin/env bash
-# Builds SWAN and runs every test: the C++ suite (CTest) and the Python suite (pytest).
+# Builds SWAN and runs every test: the C++ suite under ASan + UBSan (build/asan), a bounded
+# libFuzzer run on the scenario loader (build/fuzz, clang), then the release C++ suite (CTest).
+# Quiet on success, loud on failure; the last lines printed are the release ctest summary.
+#   SWAN_FUZZ_SECONDS=60 (fuzzing time, 0 = skip)   SWAN_SKIP_SANITIZERS=1 (release suite only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+jobs="$(nproc)"
+fuzz_seconds="${SWAN_FUZZ_SECONDS:-60}"
+log_dir="$(mktemp -d "${TMPDIR:-/tmp}/swan_test.XXXXXX")"
+trap 'rm -rf "$log_dir"' EXIT
+
+# Runs "$@" with its output in a log; prints the log (and fails) only when the command fails.
+quiet() {
+  local name="$1"; shift
+  local start=$SECONDS
+  if ! "$@" >"$log_dir/$name.log" 2>&1; then
+    echo "swan test: step '$name' FAILED; its output:" >&2
+    cat "$log_dir/$name.log" >&2
+    echo "swan test: step '$name' FAILED (see above)" >&2
+    exit 1
+  fi
+  echo "swan test: $name ok ($((SECONDS - start)) s)"
+}
+
+scripts/deps.sh
+
+if [ "${SWAN_SKIP_SANITIZERS:-0}" != 1 ]; then
+  # 1. The whole C++ suite under AddressSanitizer + UndefinedBehaviorSanitizer (Debug). The
+  #    install test is left to the release suite: the installed package carries no sanitizer flags.
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  quiet asan-configure cmake --preset asan
+  quiet asan-build cmake --build --preset asan -- -j"$jobs"
+  quiet asan-ctest ctest --test-dir build/asan -j"$jobs" --output-on-failure --timeout 1500 -LE install
+
+  # 2. libFuzzer on the scenario loader, seeded with every shipped and every bad scenario.
+  if [ "$fuzz_seconds" -gt 0 ]; then
+    quiet fuzz-configure cmake --preset fuzz
+    quiet fuzz-build cmake --build --preset fuzz -- -j"$jobs"
+    corpus="$log_dir/corpus"
+    artifacts="$PWD/build/fuzz/artifacts"
+    mkdir -p "$corpus" "$artifacts"
+    find scenarios tests/config/bad -name '*.yaml' | while read -r f; do
+      cp "$f" "$corpus/$(echo "$f" | tr '/' '_')"
+    done
+    quiet fuzz-run build/fuzz/tests/fuzz/scenario_fuzz "$corpus" -max_total_time="$fuzz_seconds" \
+      -rss_limit_mb=2048 -timeout=10 -max_len=16384 -print_final_stats=1 \
+      -artifact_prefix="$artifacts/"
+    execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log_dir/fuzz-run.log" | tail -1)"
+    echo "swan test: fuzzed the scenario loader for ${fuzz_seconds} s: ${execs:-?} executions, no finding"
+  fi
+  unset ASAN_OPTIONS UBSAN_OPTIONS
+fi
+
+# 3. The release build and its C++ suite (the README's numbers come from this build).
 scripts/build.sh release
-ctest --preset release -j"$(nproc)"
+ctest --preset release -j"$jobs"

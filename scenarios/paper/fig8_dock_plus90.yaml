@@ -10,7 +10,9 @@ mission:
     constrained: true
     final_heading_deg: 90
     method: broken_line
-simulation: {duration: 400, record_rate: 10}
+# The run goes on for 30 s after the mission reports docked, so the metrics are those of a
+# vehicle that has stopped and stayed at P0, not of the completion instant.
+simulation: {duration: 400, record_rate: 10, hold_after_complete: 30}
 criteria:
   dock_position_error_m: 0.5
   dock_final_speed_mps: 0.05

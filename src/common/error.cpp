@@ -29,7 +29,10 @@ std::string FormatViolation(const std::string& file, const Violation& v) {
     out += "(top level)";
   }
   if (!v.value.empty()) out += " = " + v.value;
-  if (!v.allowed.empty()) out += (v.key.empty() && v.value.empty() ? "" : ": ") + v.allowed;
+  if (!v.allowed.empty()) {
+    if (!v.key.empty() || !v.value.empty()) out += ": ";
+    out += v.allowed;
+  }
   return out;
 }
 

@@ -51,11 +51,23 @@ bool AttitudeController::UpdateThrustSign(double thrust) {
   return std::abs(thrust) < p_.freeze_thrust;
 }
 
+// The moment per radian of deflection is |PG|·|T|: scaling the outputs by T_s/|T| keeps the loop
+// gain of the design point T_s at low thrust (docs/guidance.md §11), up to schedule_max.
+double AttitudeController::ScheduleFactor(double thrust) const {
+  if (!(p_.schedule_thrust > 0.0)) return 1.0;
+  const double t = std::abs(thrust);
+  if (t >= p_.schedule_thrust) return 1.0;
+  return std::min(p_.schedule_max, p_.schedule_thrust / std::max(t, 1e-9));
+}
+
 // math.md §1.4 / §8: for T > 0, δr > 0 turns left (φ up) and δd < 0 pitches the nose up.
 Deflection AttitudeController::Update(double e_heading, double e_pitch, double thrust, double dt) {
   const bool freeze = UpdateThrustSign(thrust);
-  const double c_heading = heading_.Update(e_heading, dt, freeze);
-  const double c_pitch = pitch_.Update(e_pitch, dt, freeze);
+  const double k = ScheduleFactor(thrust);
+  const double c_heading = std::clamp(k * heading_.Update(e_heading, dt, freeze),
+                                      -p_.heading.output_max, p_.heading.output_max);
+  const double c_pitch = std::clamp(k * pitch_.Update(e_pitch, dt, freeze), -p_.pitch.output_max,
+                                    p_.pitch.output_max);
   return {.delta_d = -thrust_sign_ * c_pitch, .delta_r = thrust_sign_ * c_heading};
 }
 

@@ -46,9 +46,10 @@ double Autopilot::PitchLimit(double speed) const {
 // gain from pitch to climb rate is reversed for |ψ| below about (m g Y_c/(|PG| d2y u²))²/... .
 // Small depth errors are therefore corrected on the nose-level branch: nose slightly down, thrust
 // tilted up. The set-point is small and limited.
-double Autopilot::LevelPitch(double height_error) const {
+double Autopilot::LevelPitch(double height_error, double heave_speed) const {
   const double k = guidance_p_.level_pitch_gain;
-  return std::clamp(-k * height_error, -guidance_p_.level_pitch_max, guidance_p_.level_pitch_max);
+  return std::clamp(-k * height_error + guidance_p_.level_heave_gain * heave_speed,
+                    -guidance_p_.level_pitch_max, guidance_p_.level_pitch_max);
 }
 
 double Autopilot::ClimbLength(double leg_length) const {
@@ -232,9 +233,14 @@ void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
   const double y_d = d.target.y();
   // Vertical LOS in the target's plane: flight-path angle γ* = −atan(e_y/Δ_v) (all legs but
   // the first are at y = y_d).
-  const double depth_pitch = LevelPitch(y_d - p.y());
+  // Level legs: either the vertical LOS γ* = atan(e_y/Δ_v) flown with the angle-of-attack
+  // compensation (the nose-up branch, as on a path; docs/guidance.md §11), or the small
+  // nose-down law of docs/guidance.md §4.1.
+  const bool level_los = guidance_p_.level_depth_los;
+  const double depth_pitch = level_los ? std::atan2(y_d - p.y(), guidance_p_.depth_lookahead)
+                                       : LevelPitch(y_d - p.y(), s.v_b.y());
   const Leg& leg = dock_.legs[static_cast<std::size_t>(leg_)];
-  climbing_ = false;
+  climbing_ = level_los;
   const bool last = leg_ + 1 == static_cast<int>(dock_.legs.size());
   bool advance = false;
   out.speed_ref = d.cruise_speed;
@@ -254,7 +260,7 @@ void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
       out.pitch_ref = frac < 1.0 ? gamma_line + std::atan2(y_line - p.y(), guidance_p_.depth_lookahead)
                                  : depth_pitch;
       out.speed_ref = leg_ == 0 && frac < 1.0 ? transit_speed_ : d.cruise_speed;
-      climbing_ = std::abs(gamma_line) > 1e-6;
+      climbing_ = level_los || std::abs(gamma_line) > 1e-6;
       out.cross_track = tr.cross_track;
       out.phase = AutopilotPhase::kTransit;
       advance = (leg.to - q).norm() <= guidance_p_.acceptance || tr.along >= tr.length - guidance_p_.acceptance;
@@ -264,6 +270,17 @@ void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
       const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, guidance_p_.lookahead);
       out.heading_ref = tr.heading_ref;
       out.pitch_ref = depth_pitch;
+      if (leg.approach) {
+        // Final approach: leave the nose-up branch (α̂ decays) and fly the α = 0 branch at the
+        // approach speed, so that no heave velocity is left when the vehicle stops.
+        // The pitch-down happens at the cruise speed over the first third of the approach (the
+        // hull turns into the velocity vector), then the speed is ramped down to the approach
+        // speed over the second third.
+        out.pitch_ref = LevelPitch(y_d - p.y(), s.v_b.y());
+        const double f = std::clamp(3.0 * tr.along / std::max(tr.length, 1e-9) - 1.0, 0.0, 1.0);
+        out.speed_ref = d.cruise_speed + (d.approach_speed - d.cruise_speed) * f;
+        climbing_ = false;
+      }
       out.cross_track = tr.cross_track;
       out.phase = AutopilotPhase::kContour;
       advance = tr.along >= tr.length - guidance_p_.acceptance;
@@ -286,8 +303,10 @@ void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
       const double lookahead = std::min(guidance_p_.lookahead, leg.length);
       const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, lookahead);
       const double s_rem = tr.length - tr.along;
+      const double v_brake = d.approach_length > 0.0 ? d.approach_speed : d.cruise_speed;
       out.heading_ref = tr.heading_ref;
-      out.pitch_ref = depth_pitch;
+      out.pitch_ref = LevelPitch(y_d - p.y(), s.v_b.y());
+      climbing_ = false;
       out.cross_track = tr.cross_track;
       // math.md §6.4: v_ref = v0 sqrt(s_rem/R_b) down to the creep speed, then a gentle hold.
       const double stop_zone = 0.5 * d.position_tolerance;
@@ -308,7 +327,7 @@ void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
         if (s_rem >= tr.length) backing_off_ = false;
       } else {
         out.speed_ref = s_rem > stop_zone
-                            ? std::max(d.creep_speed, d.cruise_speed * std::sqrt(std::min(1.0, s_rem / tr.length)))
+                            ? std::max(d.creep_speed, v_brake * std::sqrt(std::min(1.0, s_rem / tr.length)))
                             : hold;
         out.phase = AutopilotPhase::kBraking;
         if (Docked(s)) {

@@ -149,7 +149,9 @@ void AppendCircleLegs(const CircleApproach& c, const Vec2& p0, std::vector<Leg>&
 
 }  // namespace
 
-DockingPlan PlanDocking(const DockParams& p, const Vec3& start) {
+namespace {
+
+DockingPlan PlanDockingCore(const DockParams& p, const Vec3& start) {
   DockingPlan plan;
   plan.method = p.method;
   plan.constrained = p.constrained;
@@ -232,6 +234,40 @@ DockingPlan PlanDocking(const DockParams& p, const Vec3& start) {
   plan.length = 0.0;
   for (const Leg& l : plan.legs) plan.length += l.length;
   plan.status = PlanStatus::kOk;
+  return plan;
+}
+
+}  // namespace
+
+DockingPlan PlanDocking(const DockParams& p, const Vec3& start) {
+  if (!(p.approach_length > 0.0)) return PlanDockingCore(p, start);
+  const Vec2 a = ToPlane(start);
+  const Vec2 p0 = ToPlane(p.target);
+  Vec2 h = HeadingDir(p.final_heading);
+  if (!p.constrained) {
+    const double range = (p0 - a).norm();
+    // Too close for a final approach on the line of sight: plan without it.
+    if (range <= p.braking_length + p.approach_length) return PlanDockingCore(p, start);
+    h = (p0 - a) / range;
+  }
+  // Plan to the virtual target P0' = P0 − L_a·h, then stretch its last (braking) leg, which ends
+  // on the docking axis at P0', into the final approach to P1 and the braking leg P1 → P0.
+  DockParams q = p;
+  q.target = FromPlane(p0 - p.approach_length * h, p.target.y());
+  DockingPlan plan = PlanDockingCore(q, start);
+  plan.target = p.target;
+  if (plan.status != PlanStatus::kOk) return plan;
+  const Vec2 p1 = p0 - p.braking_length * h;
+  Leg& last = plan.legs.back();
+  if ((p1 - last.from).dot(h) > 1e-9) {
+    last = MakeLine(LegKind::kLine, last.from, p1);
+    last.approach = true;
+    plan.legs.push_back(MakeLine(LegKind::kBraking, p1, p0));
+  } else {
+    last = MakeLine(LegKind::kBraking, last.from, p0);
+  }
+  plan.length = 0.0;
+  for (const Leg& l : plan.legs) plan.length += l.length;
   return plan;
 }
 

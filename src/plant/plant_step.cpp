@@ -337,6 +337,8 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   double duct_torque_sum = 0.0;
   WristLoads loads;
   Vec3 u_applied = u, friction = Vec3::Zero();
+  // Injected drive fault (docs/reliability.md): index of the failed drive, -1 when none acts.
+  const int fault_k = (dp.fault_motor > 0 && s.t >= dp.fault_time) ? dp.fault_motor - 1 : -1;
   for (int j = 0; j < num.motor_substeps; ++j) {
     const Vec3 theta_rate(s.motor[0].speed / gear, s.motor[1].speed / gear, s.motor[2].speed / gear);
     loads = CalcWristLoads(m, R_sp, J_inv, theta_rate, s.theta_accel);
@@ -353,7 +355,20 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
       u_applied[k] = uk;
       const double w_old = ms.speed;
       double fr = 0.0;
-      const double dtheta_m = StepDrive(m, uk, loads.shaft_torque[k], ms, &fr);
+      double dtheta_m = 0.0;
+      if (k == fault_k && dp.fault_kind == DriveFault::kStuck) {
+        // Seized shaft: ω ≡ 0, only the armature current evolves (as in the stick phase).
+        ms.speed = 0.0;
+        ms.stuck = true;
+        IntegrateStuckCurrent(m, uk, ms);
+        fr = dp.k_m * ms.current - loads.shaft_torque[k];  // the seizure holds whatever is applied
+      } else if (k == fault_k) {
+        // Weakened motor: the missing torque (1 − s) K_m i acts as an extra load over the sub-step.
+        const double lost = (1.0 - dp.fault_torque_scale) * dp.k_m * ms.current;
+        dtheta_m = StepDrive(m, uk, loads.shaft_torque[k] + lost, ms, &fr);
+      } else {
+        dtheta_m = StepDrive(m, uk, loads.shaft_torque[k], ms, &fr);
+      }
       friction[k] = fr;
       if (dp.current_limit > 0.0) ms.current = std::clamp(ms.current, -dp.current_limit, dp.current_limit);
       s.theta[k] += dtheta_m / gear;

@@ -38,7 +38,9 @@ TEST(RunCli, WritesTheThreeOutputsWithTheRequiredColumns) {
   for (const char* col : {"t", "x", "y", "z", "u", "v", "w", "p", "q", "r", "heading", "pitch", "roll",
                           "thrust", "prop_speed", "delta_d", "delta_r", "delta_d_ref", "delta_r_ref",
                           "duct_angle", "theta1", "theta2", "theta3", "theta1_ref", "theta2_ref", "theta3_ref"}) {
-    EXPECT_NE(("," + header + ",").find("," + std::string(col) + ","), std::string::npos) << col;
+    const std::string padded = std::string(",").append(header).append(",");
+    const std::string wanted = std::string(",").append(col).append(",");
+    EXPECT_NE(padded.find(wanted), std::string::npos) << col;
   }
   const auto j = nlohmann::json::parse(ReadFile(out / "summary.json"));
   EXPECT_EQ(j["scenario"], "fig4_sine_comp");
@@ -106,6 +108,7 @@ const std::map<std::string, std::string> kExpected = {
     {"duplicate_key", "duplicate key"},
     {"duration_zero", "simulation.duration = 0"},
     {"empty_file", "file is empty"},
+    {"fault_motor_out_of_range", ":3:16: drives.fault_motor = 4"},
     {"heading_out_of_range", "initial.heading_deg = 720"},
     {"inertia_negative", "vehicle.inertia[1] = -10"},
     {"inertia_scalar", "vehicle.inertia = 10: a sequence of 3 numbers"},

@@ -41,6 +41,8 @@ struct AttitudeParams {
   AttitudeBlockParams heading{};   ///< block C_φ → δr*
   AttitudeBlockParams pitch{};     ///< block C_ψ → δd*
   double freeze_thrust{2.0};       ///< below this |T*| both integrators freeze [N]
+  double schedule_thrust{25.0};    ///< T_s: outputs are scaled by T_s/|T*| (gain scheduling) [N]; 0 = off
+  double schedule_max{4.0};        ///< largest gain-scheduling factor
 
   /// The paper's gains (T1 = 0.02, T2 = 0.06, K_y = 10) in both blocks. Unstable in this model;
   /// kept for reproducing the paper's set-up and for comparison.
@@ -58,6 +60,8 @@ struct AttitudeParams {
   void Visit(V& v) {
     v.Group("heading", heading);
     v.Group("pitch", pitch);
+    v.Field("schedule_thrust", schedule_thrust, {.unit = "N", .bounds = Bounds::NonNegative(), .doc = "gain scheduling: the attitude moment per radian of deflection is |PG|*|T|, so both block outputs are multiplied by min(schedule_max, schedule_thrust/|T*|) (then saturated) to keep the loop gain of the design point; 0 disables", .source = "docs/guidance.md §11 (design point 25 N, §2)"});
+    v.Field("schedule_max", schedule_max, {.unit = "", .bounds = {1.0, 100.0}, .doc = "largest gain-scheduling factor (the loop stays stable up to a 7.3x gain rise at 25 N, docs/guidance.md §2)", .source = "docs/guidance.md §11"});
     v.Field("freeze_thrust", freeze_thrust, {.unit = "N", .bounds = Bounds::NonNegative(), .doc = "below this thrust magnitude both integrators freeze (no attitude authority at T = 0)", .source = "math.md §8"});
   }
 };
@@ -110,6 +114,7 @@ class AttitudeController {
 
  private:
   bool UpdateThrustSign(double thrust);
+  double ScheduleFactor(double thrust) const;
   AttitudeParams p_;
   AttitudeBlock heading_;
   AttitudeBlock pitch_;

@@ -83,8 +83,9 @@ class Autopilot {
   double ClimbSpeed(double flight_path_angle) const;
   /// Horizontal length over which a first leg of this length changes height [m].
   double ClimbLength(double leg_length) const;
-  /// Pitch set-point of the level legs for a height error y_d − y [rad].
-  double LevelPitch(double height_error) const;
+  /// Pitch set-point of the level legs for a height error y_d − y [m] and the body heave speed
+  /// v_b,y [m/s]: ψ* = −k_e·(y_d − y) + k_v·v_b,y, limited (docs/guidance.md §4.1, §11) [rad].
+  double LevelPitch(double height_error, double heave_speed = 0.0) const;
   /// Speed set-point of the first docking leg: the cruise speed, raised when the climb needs it [m/s].
   double transit_speed() const { return transit_speed_; }
 

@@ -75,6 +75,7 @@ struct Leg {
   int turn{0};
   double sweep{0.0};
   double length{0.0};  ///< horizontal length [m]
+  bool approach{false};  ///< the straight final approach on the docking axis before the braking leg
 };
 
 /// A docking plan, exposed for plotting and telemetry.
@@ -94,7 +95,9 @@ struct DockingPlan {
   double length{0.0};            ///< sum of the legs' horizontal lengths [m]
 };
 
-/// Plans a docking from start A (world). Picks the shorter turn direction unless one is requested;
+/// Plans a docking from start A (world). With approach_length L_a > 0 the construction ends at
+/// P0 − L_a·h(φ0) and is followed by a straight final approach (Leg::approach) to
+/// P1 = P0 − R_b·h(φ0) and the braking leg P1 → P0, all on the docking axis (docs/guidance.md §11). Picks the shorter turn direction unless one is requested;
 /// falls back to a staging point on the approach axis when the start is too close (if allowed).
 DockingPlan PlanDocking(const DockParams& p, const Vec3& start);
 

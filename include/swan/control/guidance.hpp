@@ -25,8 +25,10 @@ struct GuidanceParams {
   double behind_thrust{15.0};             ///< thrust while the target is behind (|e_φ| > π/2) [N]
   double depth_lookahead{5.0};            ///< horizontal lookahead of the depth-keeping pitch law [m]
   double level_length{10.0};              ///< the first docking leg ends its height change this far before its end [m]
-  double level_pitch_gain{0.05};          ///< level legs: ψ* = −gain·(y_d − y) [rad/m]
-  double level_pitch_max{DegToRad(3.0)};  ///< level legs: |ψ*| limit [rad]
+  double level_pitch_gain{0.15};          ///< α = 0 branch: ψ* = −gain·(y_d − y) + … [rad/m]
+  double level_pitch_max{DegToRad(6.0)};  ///< level legs: |ψ*| limit [rad]
+  double level_heave_gain{1.5};           ///< level legs: ψ* += gain·v_b,y (heave damping) [rad/(m/s)]
+  bool level_depth_los{true};             ///< level docking legs: vertical LOS with α̂ (false: level_pitch law)
   bool slip_compensation{true};           ///< steer course and flight-path angle, not heading and pitch
   double slip_filter_time{2.0};           ///< time constant of the sideslip / angle-of-attack filter [s]
   double slip_min_speed{0.2};             ///< below this speed the slip estimates decay to 0 [m/s]
@@ -42,8 +44,10 @@ struct GuidanceParams {
     v.Field("behind_thrust", behind_thrust, {.unit = "N", .bounds = Bounds::NonNegative(), .doc = "manoeuvring thrust while the target is behind (|heading error| > 90 deg); the heading deflection is then saturated", .source = "math.md §6.1"});
     v.Field("depth_lookahead", depth_lookahead, {.unit = "m", .bounds = Bounds::Positive(), .doc = "lookahead of the vertical LOS law gamma* = gamma_line - atan(e_y/depth_lookahead) on every leg", .source = "docs/guidance.md §4"});
     v.Field("level_length", level_length, {.unit = "m", .bounds = Bounds::NonNegative(), .doc = "the first docking leg completes its climb or dive this far (at most half the leg) before its end, and flies the rest level at the cruise speed, so the vehicle enters the next leg settled", .source = "docs/guidance.md §5"});
-    v.Field("level_pitch_gain", level_pitch_gain, {.unit = "rad/m", .doc = "depth keeping on level legs: psi* = -gain*(y_d - y) (nose slightly down, thrust tilted up, to climb; docs/guidance.md §4.1)", .source = "docs/guidance.md §4.1"});
-    v.Angle("level_pitch_max_deg", level_pitch_max, {.unit = "deg", .bounds = {0, 30}, .doc = "limit of the depth-keeping pitch on level legs", .source = "docs/guidance.md §4.1"});
+    v.Field("level_pitch_gain", level_pitch_gain, {.unit = "rad/m", .doc = "depth keeping on the alpha = 0 branch (the final approach and braking legs; all level legs when level_depth_los is false): psi* = -gain*(y_d - y) + level_heave_gain*v_b,y (nose slightly down, thrust tilted up, to climb)", .source = "docs/guidance.md §4.1, §11"});
+    v.Field("level_heave_gain", level_heave_gain, {.unit = "rad/(m/s)", .doc = "heave damping on the level (alpha = 0 branch) legs: psi* += gain*v_b,y; a sinking hull (v_b,y < 0) is pitched nose down, which tilts the thrust up and stops the sink that quadratic drag alone removes only slowly", .source = "docs/guidance.md §11"});
+    v.Angle("level_pitch_max_deg", level_pitch_max, {.unit = "deg", .bounds = {0, 30}, .doc = "limit of the depth-keeping pitch of level_pitch_gain / level_heave_gain", .source = "docs/guidance.md §4.1, §11"});
+    v.Field("level_depth_los", level_depth_los, {.doc = "level docking legs: true keeps depth with the vertical LOS gamma* = atan((y_d - y)/depth_lookahead) plus the filtered angle of attack (the nose-up branch, as on a path); false uses the small nose-down law of level_pitch_gain / level_pitch_max", .source = "docs/guidance.md §11"});
     v.Field("slip_compensation", slip_compensation, {.doc = "true: guidance laws give course and flight-path angles and the measured sideslip / angle of attack (low-pass filtered) is added to make the heading and pitch set-points; false: they are used as heading and pitch directly", .source = "docs/guidance.md §4.1"});
     v.Field("slip_filter_time", slip_filter_time, {.unit = "s", .bounds = Bounds::Positive(), .doc = "time constant of the low-pass filter on the measured sideslip and angle of attack (acts as integral action on the course and flight-path errors)", .source = "docs/guidance.md §4.1"});
     v.Field("path_tangent_los", path_tangent_los, {.doc = "paths: true steers chi* = chi_path - atan(e/lookahead), gamma* = gamma_path - atan(e_y/depth_lookahead) relative to the path tangent (does not cut curves); false aims at the path point lookahead ahead", .source = "docs/guidance.md §11"});

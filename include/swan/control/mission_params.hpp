@@ -39,6 +39,8 @@ struct DockParams {
   double circle_radius{7.2};          ///< R_c [m]
   double cruise_speed{1.0};           ///< speed on the approach [m/s]
   double creep_speed{0.1};            ///< final creep speed on the braking leg [m/s]
+  double approach_length{25.0};       ///< L_a, straight final approach on the docking axis before P1 [m]
+  double approach_speed{0.3};         ///< speed on the final approach; the braking profile starts from it [m/s]
   double position_tolerance{0.5};     ///< success: |p − P0| ≤ this [m]
   double speed_tolerance{0.05};       ///< success: |v| ≤ this [m/s]
   double heading_tolerance{DegToRad(3.0)};  ///< success: |φ − φ0| ≤ this (constrained only) [rad]
@@ -56,6 +58,8 @@ struct DockParams {
     v.Field("braking_length", braking_length, {.unit = "m", .bounds = Bounds::Positive(), .doc = "R_b, length of the braking leg P1 -> P0", .source = "math.md §6.4"});
     v.Field("circle_radius", circle_radius, {.unit = "m", .bounds = Bounds::Positive(), .doc = "R_c, radius of the contour arc of the circle method", .source = "math.md §9"});
     v.Field("cruise_speed", cruise_speed, {.unit = "m/s", .bounds = Bounds::Positive(), .doc = "speed set-point on the approach; the braking profile starts from it", .source = "math.md §6.4"});
+    v.Field("approach_length", approach_length, {.unit = "m", .bounds = Bounds::NonNegative(), .doc = "L_a, straight final approach on the docking axis (after the broken line, the circle or the line of sight) before the braking leg, so that sway, heave and heading transients die out before the stop; 0: the paper's geometry", .source = "docs/guidance.md §11"});
+    v.Field("approach_speed", approach_speed, {.unit = "m/s", .bounds = Bounds::Positive(), .doc = "speed set-point on the final approach; the braking profile starts from it", .source = "docs/guidance.md §11"});
     v.Field("creep_speed", creep_speed, {.unit = "m/s", .bounds = Bounds::NonNegative(), .doc = "smallest speed set-point on the braking leg before the stop", .source = "math.md §6.4"});
     v.Field("position_tolerance", position_tolerance, {.unit = "m", .bounds = Bounds::Positive(), .doc = "docking succeeds within this distance of P0", .source = "brief"});
     v.Field("speed_tolerance", speed_tolerance, {.unit = "m/s", .bounds = Bounds::Positive(), .doc = "docking succeeds below this speed", .source = "brief"});

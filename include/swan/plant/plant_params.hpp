@@ -93,6 +93,14 @@ struct DuctParams {
   }
 };
 
+/// Injected drive fault (a failure of one wrist motor from a given time on).
+enum class DriveFault {
+  kStuck,   ///< the shaft is seized: speed forced to 0, the joint no longer moves
+  kSlowed,  ///< the motor delivers only a fraction of its electromagnetic torque
+};
+inline constexpr std::array<EnumName<DriveFault>, 2> kDriveFaultNames{{
+    {DriveFault::kStuck, "stuck"}, {DriveFault::kSlowed, "slowed"}}};
+
 /// The three wrist DC drives, identical (YAML block `drives`). math.md §5. Shaft = motor side.
 struct DriveParams {
   double resistance{0.4};            ///< R [Ω]
@@ -108,6 +116,10 @@ struct DriveParams {
   double stick_band{0.0};            ///< Karnopp band D_v at the shaft [rad/s]; 0 = 2 M_c h / J
   double voltage_limit{24.0};        ///< |u| ≤ U_max [V]
   double current_limit{0.0};         ///< |i| ≤ I_max [A]; 0 = off
+  int fault_motor{0};                ///< drive with an injected fault: 1..3, 0 = none [-]
+  double fault_time{0.0};            ///< simulated time from which the fault acts [s]
+  DriveFault fault_kind{DriveFault::kStuck};
+  double fault_torque_scale{0.5};    ///< kSlowed: fraction of K_m i that reaches the shaft [-]
 
   template <class V>
   void Visit(V& v) {
@@ -124,6 +136,10 @@ struct DriveParams {
     v.Field("stick_band", stick_band, {.unit = "rad/s", .bounds = Bounds::NonNegative(), .doc = "Karnopp stick band D_v at the shaft; 0 = automatic 2 M_c h / J (h = motor sub-step)", .source = "math.md §5"});
     v.Field("voltage_limit", voltage_limit, {.unit = "V", .bounds = Bounds::Positive(), .doc = "amplifier output limit U_max", .source = "math.md §9 [proposed]"});
     v.Field("current_limit", current_limit, {.unit = "A", .bounds = Bounds::NonNegative(), .doc = "amplifier current limit I_max (0 = off)", .source = "math.md §5 [proposed]"});
+    v.Field("fault_motor", fault_motor, {.bounds = {0, 3}, .doc = "fault injection: drive 1..3 that fails at fault_time (0 = no fault)", .source = "docs/reliability.md"});
+    v.Field("fault_time", fault_time, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "simulated time from which the injected drive fault acts", .source = "docs/reliability.md"});
+    v.Enum("fault_kind", fault_kind, std::span<const EnumName<DriveFault>>(kDriveFaultNames), {.doc = "injected fault: stuck (shaft seized, speed forced to 0) or slowed (only fault_torque_scale of the motor torque K_m i reaches the shaft)", .source = "docs/reliability.md"});
+    v.Field("fault_torque_scale", fault_torque_scale, {.unit = "", .bounds = {0.0, 1.0}, .doc = "slowed fault: fraction of the electromagnetic torque K_m i that still drives the shaft", .source = "docs/reliability.md"});
   }
 };
 

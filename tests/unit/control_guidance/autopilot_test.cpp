@@ -147,6 +147,7 @@ TEST(AutopilotToy, DocksWithoutAHeadingConstraintInThePapersMode1) {
 TEST(AutopilotToy, DocksFromAStartBehindAndCloseToTheTargetViaTheStagingPoint) {
   MissionParams m = Dock(DockMethod::kBrokenLine, 0.0);
   m.dock.target = Vec3(1.5, 0.0, 0.0);  // start 1.5 m behind P0 on its axis: no broken line closes
+  m.dock.approach_length = 0.0;  // the paper's geometry (docs/guidance.md §11)
   ToyVehicle v;
   v.heading = kPi;  // facing away
   Autopilot probe(AttitudeParams{}, SpeedParams{}, GuidanceParams{}, m, VehicleModelParams{});
@@ -175,6 +176,7 @@ TEST(AutopilotToy, FollowsAClimbingHelixWithinAMetre) {
 TEST(AutopilotToy, AnInfeasiblePlanFailsAtStartAndCommandsNoThrust) {
   MissionParams m = Dock(DockMethod::kCircle, 0.0);
   m.dock.target = Vec3(2.5, 0.0, 5.0);  // left circle centre 2.2 m from the start
+  m.dock.approach_length = 0.0;  // the paper's geometry (docs/guidance.md §11)
   m.dock.allow_staging = false;
   m.dock.turn = TurnRequest::kLeft;
   Autopilot ap(AttitudeParams{}, SpeedParams{}, GuidanceParams{}, m, VehicleModelParams{});

@@ -156,6 +156,7 @@ void ExpectConsistent(const DockingPlan& plan, const DockParams& p, const Vec3& 
 
 TEST(PlanDocking, PaperExampleGivesTheShorterDirectionForBothMethods) {
   DockParams p;
+  p.approach_length = 0.0;  // the paper's geometry, without the final approach (docs/guidance.md §11)
   const Vec3 start = Vec3::Zero();
   p.final_heading = DegToRad(90.0);
   DockingPlan bl = PlanDocking(p, start);
@@ -202,6 +203,7 @@ TEST(PlanDocking, RandomStartsIncludingCloseAndBehindGiveConsistentPlans) {
 
 TEST(PlanDocking, CloseStartsFailWithAStatusWhenStagingIsNotAllowed) {
   DockParams p;
+  p.approach_length = 0.0;  // the paper's geometry, without the final approach (docs/guidance.md §11)
   p.target = Vec3(0, 0, 0);
   p.final_heading = 0.0;
   p.allow_staging = false;
@@ -241,6 +243,45 @@ TEST(PlanDocking, UnconstrainedModeIsTheStraightLineWithBrakingAtTheEnd) {
   EXPECT_NEAR(plan.legs.back().length, p.braking_length, 1e-12);
   EXPECT_NEAR(plan.final_heading, kPi / 4, 1e-12);
   EXPECT_EQ(PlanDocking(p, p.target + Vec3(0, 5, 0)).status, PlanStatus::kStartAtTarget);
+}
+
+
+// The final approach (docs/guidance.md §11) is the paper's plan to P0' = P0 − L_a·h(φ0) with its
+// last leg stretched along the docking axis to P0: same legs up to there, L_a longer, and the
+// last two legs (approach, braking) on the axis with the braking leg of length R_b.
+TEST(PlanDocking, FinalApproachIsThePapersPlanToAShiftedTargetStretchedAlongTheAxis) {
+  for (const DockMethod method : {DockMethod::kBrokenLine, DockMethod::kCircle}) {
+    for (const double phi0_deg : {90.0, -90.0, 0.0, 180.0}) {
+      DockParams p;
+      p.method = method;
+      p.final_heading = DegToRad(phi0_deg);
+      p.approach_length = 12.0;
+      const Vec3 start = Vec3::Zero();
+      const DockingPlan with = PlanDocking(p, start);
+      DockParams shifted = p;
+      shifted.approach_length = 0.0;
+      const Vec2 h = HeadingDir(p.final_heading);
+      shifted.target = FromPlane(ToPlane(p.target) - p.approach_length * h, p.target.y());
+      const DockingPlan paper = PlanDocking(shifted, start);
+      ASSERT_EQ(with.status, PlanStatus::kOk);
+      ASSERT_EQ(paper.status, PlanStatus::kOk);
+      EXPECT_NEAR(with.length, paper.length + p.approach_length, 1e-9) << phi0_deg;
+      ASSERT_EQ(with.legs.size(), paper.legs.size() + 1);
+      for (std::size_t i = 0; i + 1 < paper.legs.size(); ++i) {
+        EXPECT_NEAR((with.legs[i].to - paper.legs[i].to).norm(), 0.0, 1e-9) << i;
+      }
+      const Leg& approach = with.legs[with.legs.size() - 2];
+      const Leg& braking = with.legs.back();
+      EXPECT_TRUE(approach.approach);
+      EXPECT_EQ(braking.kind, LegKind::kBraking);
+      EXPECT_NEAR(braking.length, p.braking_length, 1e-9);
+      EXPECT_NEAR((braking.to - ToPlane(p.target)).norm(), 0.0, 1e-9);
+      const Vec2 d = approach.to - approach.from;
+      EXPECT_NEAR(d.x() * h.y() - d.y() * h.x(), 0.0, 1e-9);  // on the axis
+      EXPECT_GT(d.dot(h), 0.0);
+      ExpectConsistent(with, p, start);
+    }
+  }
 }
 
 }  // namespace

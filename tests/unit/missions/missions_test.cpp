@@ -1,0 +1,151 @@
+// Closed-loop missions on the real plant (docs/guidance.md §11): the paper's claims for Figs. 8/10
+// and 11, a docking to a target behind the start, and the minimum-speed bound of math.md §7
+// against the steady state of an open-loop run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "swan/common/angles.hpp"
+#include "swan/common/types.hpp"
+#include "swan/control/min_speed.hpp"
+#include "swan/io/scenario_io.hpp"
+#include "swan/sim/scenario.hpp"
+#include "swan/sim/telemetry.hpp"
+
+namespace swan {
+namespace {
+
+std::string PaperScenario(const char* name) {
+  return std::string(SWAN_SOURCE_DIR) + "/scenarios/paper/" + name + ".yaml";
+}
+
+double MetricValue(const RunResult& r, std::string_view name) {
+  for (const Metric& m : r.metrics) {
+    if (m.name == name) return m.value;
+  }
+  ADD_FAILURE() << "metric " << name << " missing";
+  return std::nan("");
+}
+
+// The bounds are the paper's claims, written here independently of the scenario's criteria.
+constexpr double kDockPositionBound = 0.5;   // [m]
+constexpr double kDockSpeedBound = 0.05;     // [m/s]
+constexpr double kDockHeadingBound = 3.0;    // [deg]
+constexpr double kPathDeviationBound = 0.8;  // [m]
+
+void ExpectDocked(const char* scenario, bool heading_constrained) {
+  const ScenarioModel model = LoadAndBuildScenario(PaperScenario(scenario), {});
+  const RunResult r = RunScenario(model, nullptr);
+  EXPECT_EQ(r.status, RunStatus::kCompleted) << scenario << ": " << r.message;
+  EXPECT_LE(MetricValue(r, "dock_position_error_m"), kDockPositionBound) << scenario;
+  EXPECT_LE(MetricValue(r, "dock_final_speed_mps"), kDockSpeedBound) << scenario;
+  // The metric is measured from the plant state, not from what the controller believes.
+  EXPECT_LE(std::hypot(MetricValue(r, "final_x_m") - model.params.mission.dock.target.x(),
+                       std::hypot(MetricValue(r, "final_y_m") - model.params.mission.dock.target.y(),
+                                  MetricValue(r, "final_z_m") - model.params.mission.dock.target.z())),
+            kDockPositionBound)
+      << scenario;
+  if (heading_constrained) {
+    EXPECT_LE(MetricValue(r, "dock_heading_error_deg"), kDockHeadingBound) << scenario;
+    const double e = RadToDeg(WrapPi(DegToRad(MetricValue(r, "final_heading_deg")) -
+                                     model.params.mission.dock.final_heading));
+    EXPECT_LE(std::abs(e), kDockHeadingBound) << scenario;
+  }
+}
+
+TEST(Missions, DockingWithoutHeadingConstraintStopsAtTheObject) {
+  ExpectDocked("fig8_dock_free", false);
+}
+
+TEST(Missions, DockingWithFinalHeadingPlus90StopsAtTheObjectAligned) {
+  ExpectDocked("fig8_dock_plus90", true);
+}
+
+TEST(Missions, DockingWithFinalHeadingMinus90StopsAtTheObjectAligned) {
+  ExpectDocked("fig8_dock_minus90", true);
+}
+
+TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) {
+  ExpectDocked("dock_behind", true);
+}
+
+TEST(Missions, ClimbingTurningPathIsFollowedWithinTheBound) {
+  const ScenarioModel model = LoadAndBuildScenario(PaperScenario("fig11_path"), {});
+  const RunResult r = RunScenario(model, nullptr);
+  EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  EXPECT_LE(MetricValue(r, "cross_track_max_m"), kPathDeviationBound);
+  // The path was flown to its end (120 m along X0), not abandoned early.
+  EXPECT_GT(MetricValue(r, "final_x_m"), 118.0);
+}
+
+// Open loop at a constant δd: in steady straight flight the thrust balances the surge drag
+// (T cos δd = d2x u²) and its moment about G balances the restoring moment
+// (|PG| T sin|δd| = m g Y_c sin ψ). math.md §7 states this as the speed u = v_x,min(ψ0) needed
+// to hold ψ0, i.e. the thrust T0 = d2x v_x,min²/cos δd. Just above T0 the hull settles above ψ0,
+// just below T0 below it. The pitch mode is lightly damped (quadratic damping only), so the
+// steady values are averages over the second half of a long run.
+class SteadyAverage final : public TelemetrySink {
+ public:
+  explicit SteadyAverage(double t_from) : t_from_(t_from) {}
+  void Write(const TelemetryRow& row) override {
+    if (row[static_cast<int>(Col::kT)] < t_from_) return;
+    ++n_;
+    pitch_ += row[static_cast<int>(Col::kPitch)];
+    u_ += row[static_cast<int>(Col::kU)];
+    thrust_ += row[static_cast<int>(Col::kThrust)];
+    delta_d_ += row[static_cast<int>(Col::kDeltaD)];
+  }
+  double pitch() const { return pitch_ / n_; }
+  double u() const { return u_ / n_; }
+  double thrust() const { return thrust_ / n_; }
+  double delta_d() const { return delta_d_ / n_; }
+
+ private:
+  double t_from_;
+  double n_{0.0}, pitch_{0.0}, u_{0.0}, thrust_{0.0}, delta_d_{0.0};
+};
+
+SteadyAverage RunOpenLoop(double thrust, double delta_d) {
+  const std::string yaml =
+      "name: min_speed_check\n"
+      "initial: {position: [0, 0, 0], heading_deg: 0, pitch_deg: 0}\n"
+      "mission: {type: open_loop}\n"
+      "controller:\n"
+      "  duct: {mode: feedforward_and_roll_feedback}\n"
+      "  open_loop: {prop_mode: thrust, thrust0: " + std::to_string(thrust) +
+      ", thrust1: " + std::to_string(thrust) + ", t_step: 0, deflection_mode: constant, delta_d_deg: " +
+      std::to_string(RadToDeg(delta_d)) + ", delta_r_deg: 0}\n"
+      "simulation: {duration: 200, record_rate: 10}\n";
+  const ScenarioModel model = LoadAndBuildScenarioText(yaml, "min_speed_check", {});
+  SteadyAverage avg(100.0);
+  const RunResult r = RunScenario(model, &avg);
+  EXPECT_EQ(r.status, RunStatus::kTimeUp) << r.message;
+  return avg;
+}
+
+TEST(Missions, MinimumSpeedFormulaMatchesTheSteadyStateSimulation) {
+  const VehicleModelParams vehicle;  // the controller's estimates; their defaults are the plant's
+  const double pitch0 = DegToRad(20.0);
+  const double delta_d = 0.7 * vehicle.delta_d_max;
+  const double v_min = MinForwardSpeed(vehicle, pitch0, delta_d);
+  const double thrust0 = vehicle.d2x * v_min * v_min / std::cos(delta_d);
+  // δd < 0 pitches the nose up for T > 0 (math.md §1.4).
+  const SteadyAverage above = RunOpenLoop(1.05 * thrust0, -delta_d);
+  const SteadyAverage below = RunOpenLoop(0.95 * thrust0, -delta_d);
+  EXPECT_GT(above.pitch(), pitch0);
+  EXPECT_LT(below.pitch(), pitch0);
+  EXPECT_GT(below.pitch(), 0.0);  // nose up, as the sign convention says
+  // Both balances behind the formula, with the thrust and δd the plant actually produced.
+  for (const SteadyAverage* s : {&above, &below}) {
+    const double dd = std::abs(s->delta_d());
+    const double expected_pitch =
+        std::asin(vehicle.thrust_arm * s->thrust() * std::sin(dd) / RestoringMomentScale(vehicle));
+    EXPECT_NEAR(s->pitch(), expected_pitch, DegToRad(0.3));
+    EXPECT_NEAR(vehicle.d2x * s->u() * s->u(), s->thrust() * std::cos(dd), 0.02 * s->thrust());
+  }
+}
+
+}  // namespace
+}  // namespace swan

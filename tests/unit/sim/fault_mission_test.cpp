@@ -1,0 +1,81 @@
+// Missions that cannot succeed end, within their simulated-time limit, with a failure: a wrist
+// drive seized in the middle of a docking, and a current stronger than the vehicle can stem.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "swan/io/presets.hpp"
+#include "swan/io/run_output.hpp"
+#include "swan/io/scenario_io.hpp"
+#include "swan/sim/scenario.hpp"
+
+namespace swan {
+namespace {
+
+class RowCollector final : public TelemetrySink {
+ public:
+  void Write(const TelemetryRow& row) override { rows.push_back(row); }
+  std::vector<TelemetryRow> rows;
+};
+
+ScenarioParams LoadPreset(const char* name, const std::vector<std::string>& overrides) {
+  const Preset* p = FindPreset(name);
+  EXPECT_NE(p, nullptr) << name;
+  return LoadScenarioText(std::string(p->yaml), name, overrides);
+}
+
+double At(const TelemetryRow& row, Col c) { return row[static_cast<std::size_t>(c)]; }
+
+/// The run ended by itself (not by the wall clock), inside its simulated-time limit, as a failure.
+void ExpectAnEndedFailure(const ScenarioParams& p, const RunResult& r) {
+  EXPECT_NE(r.status, RunStatus::kWallTimeout) << r.message;
+  EXPECT_NE(r.status, RunStatus::kCompleted) << r.message;
+  EXPECT_LE(r.sim_time, p.simulation.scheduler.duration + 1e-9);
+  EXPECT_FALSE(RunSucceeded(r)) << ToString(r.status);
+  EXPECT_FALSE(r.metrics.empty());
+  EXPECT_TRUE(r.status != RunStatus::kTimeUp || !r.failed_criteria.empty())
+      << "a time_up run must name the criteria it missed";
+}
+
+TEST(FaultMission, ADockingWithADriveStuckAtTwentySecondsEndsAsAFailureWithinItsTimeLimit) {
+  const ScenarioParams p = LoadPreset("fig8_dock_free", {"drives.fault_motor=1", "drives.fault_time=20",
+                                                         "drives.fault_kind=stuck"});
+  RowCollector s;
+  const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
+  ExpectAnEndedFailure(p, r);
+  // The fault really acted: joint 1 is frozen in every row after the fault time.
+  double theta1_at_fault = 0.0;
+  bool seen = false;
+  int frozen_rows = 0;
+  for (const TelemetryRow& row : s.rows) {
+    if (At(row, Col::kT) < 20.0 + 2e-3) continue;
+    if (!seen) {
+      theta1_at_fault = At(row, Col::kTheta1);
+      seen = true;
+    }
+    EXPECT_EQ(At(row, Col::kTheta1), theta1_at_fault) << "t = " << At(row, Col::kT);
+    ++frozen_rows;
+  }
+  EXPECT_GE(frozen_rows, 2);
+  EXPECT_GT(r.sim_time, 20.0);  // it ran into the fault, it did not stop before it
+}
+
+TEST(FaultMission, ACurrentStrongerThanTheVehicleEndsTheDockingAsAFailureWithoutHanging) {
+  // A steady 2 m/s along X0: the vehicle cannot hold the dock point against it (it is swept away).
+  // 100 s of the 400 s mission keep the sanitizer build fast; the drift is plain by then.
+  const ScenarioParams p = LoadPreset("fig8_dock_free", {"environment.current=[2, 0, 0]",
+                                                         "simulation.duration=100"});
+  const RunResult r = RunScenario(ScenarioModel::Build(p), nullptr);
+  ExpectAnEndedFailure(p, r);
+  const double miss = [&r] {
+    for (const Metric& m : r.metrics) {
+      if (m.name == "dock_position_error_m") return m.value;
+    }
+    return -1.0;
+  }();
+  EXPECT_GT(miss, 20.0) << "the vehicle should have been swept away from the dock point";
+}
+
+}  // namespace
+}  // namespace swan
