@@ -2,13 +2,16 @@
 // drive seized in the middle of a docking, and a current stronger than the vehicle can stem.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
 #include "swan/io/presets.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/io/scenario_io.hpp"
+#include "swan/common/angles.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/wrist/wrist.hpp"
 
 namespace swan {
 namespace {
@@ -75,6 +78,23 @@ TEST(FaultMission, ACurrentStrongerThanTheVehicleEndsTheDockingAsAFailureWithout
     return -1.0;
   }();
   EXPECT_GT(miss, 20.0) << "the vehicle should have been swept away from the dock point";
+}
+
+
+TEST(FaultMission, ADockingWithTheWristSaturatedAtTwoDegreesEndsAsAFailureWithoutHanging) {
+  // A wrist limited to a 2 deg cone cannot give the steering moment the approach needs: the thrust
+  // axis sits on its limit and the mission does not complete inside its time limit.
+  const ScenarioParams p = LoadPreset("fig8_dock_plus90", {"wrist.tilt_max_deg=2", "simulation.duration=150"});
+  RowCollector s;
+  const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
+  ExpectAnEndedFailure(p, r);
+  double max_tilt = 0.0;
+  for (const TelemetryRow& row : s.rows) {
+    const TiltAzimuth ta = ToTiltAzimuth({At(row, Col::kDeltaDRef), At(row, Col::kDeltaRRef)});
+    max_tilt = std::max(max_tilt, ta.tilt);
+  }
+  EXPECT_LE(max_tilt, DegToRad(2.0) + 1e-9) << "the limit must hold";
+  EXPECT_GE(max_tilt, DegToRad(2.0) - 1e-6) << "the wrist must really have been saturated";
 }
 
 }  // namespace
