@@ -12,15 +12,12 @@
 #include "swan/io/presets.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
+#include "unit/sim/sim_test_util.hpp"
 
 namespace swan {
 namespace {
 
-class RowCollector final : public TelemetrySink {
- public:
-  void Write(const TelemetryRow& row) override { rows.push_back(row); }
-  std::vector<TelemetryRow> rows;
-};
+using testing::CollectingSink;
 
 ScenarioModel BuildPreset(const char* name, const std::vector<std::string>& overrides) {
   const Preset* p = FindPreset(name);
@@ -39,13 +36,13 @@ TEST(Determinism, ARunGivesTheSameBitsAloneAndInTwoThreadsBesideAThirdScenario) 
   const ScenarioModel model = BuildPreset("wobble_duct", overrides);
   const ScenarioModel other = BuildPreset("fig4_sine_comp", {"simulation.duration=5"});
 
-  RowCollector serial;
+  CollectingSink serial;
   const RunResult r_serial = RunScenario(model, &serial);
   ASSERT_GT(serial.rows.size(), 100u);
 
   // Two copies of the same run and a different scenario, concurrently; each thread builds its own
   // model from the text as the CLI would, and one shares the model built above.
-  RowCollector a, b, c;
+  CollectingSink a, b, c;
   RunResult ra, rb;
   std::thread ta([&] { ra = RunScenario(model, &a); });
   std::thread tb([&] { rb = RunScenario(BuildPreset("wobble_duct", overrides), &b); });

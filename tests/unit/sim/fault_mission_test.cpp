@@ -11,22 +11,14 @@
 #include "swan/io/scenario_io.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/sim/scenario.hpp"
+#include "unit/sim/sim_test_util.hpp"
 #include "swan/wrist/wrist.hpp"
 
 namespace swan {
 namespace {
 
-class RowCollector final : public TelemetrySink {
- public:
-  void Write(const TelemetryRow& row) override { rows.push_back(row); }
-  std::vector<TelemetryRow> rows;
-};
-
-ScenarioParams LoadPreset(const char* name, const std::vector<std::string>& overrides) {
-  const Preset* p = FindPreset(name);
-  EXPECT_NE(p, nullptr) << name;
-  return LoadScenarioText(std::string(p->yaml), name, overrides);
-}
+using testing::CollectingSink;
+using testing::LoadPreset;
 
 double At(const TelemetryRow& row, Col c) { return row[static_cast<std::size_t>(c)]; }
 
@@ -44,7 +36,7 @@ void ExpectAnEndedFailure(const ScenarioParams& p, const RunResult& r) {
 TEST(FaultMission, ADockingWithADriveStuckAtTwentySecondsEndsAsAFailureWithinItsTimeLimit) {
   const ScenarioParams p = LoadPreset("fig8_dock_free", {"drives.fault_motor=1", "drives.fault_time=20",
                                                          "drives.fault_kind=stuck"});
-  RowCollector s;
+  CollectingSink s;
   const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
   ExpectAnEndedFailure(p, r);
   // The fault really acted: joint 1 is frozen in every row after the fault time.
@@ -85,7 +77,7 @@ TEST(FaultMission, ADockingWithTheWristSaturatedAtTwoDegreesEndsAsAFailureWithou
   // A wrist limited to a 2 deg cone cannot give the steering moment the approach needs: the thrust
   // axis sits on its limit and the mission does not complete inside its time limit.
   const ScenarioParams p = LoadPreset("fig8_dock_plus90", {"wrist.tilt_max_deg=2", "simulation.duration=150"});
-  RowCollector s;
+  CollectingSink s;
   const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
   ExpectAnEndedFailure(p, r);
   double max_tilt = 0.0;

@@ -11,21 +11,13 @@
 #include "swan/io/presets.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
+#include "unit/sim/sim_test_util.hpp"
 
 namespace swan {
 namespace {
 
-class CollectingSink final : public TelemetrySink {
- public:
-  void Write(const TelemetryRow& row) override { rows.push_back(row); }
-  std::vector<TelemetryRow> rows;
-};
-
-ScenarioParams LoadPreset(const char* name, const std::vector<std::string>& overrides = {}) {
-  const swan::Preset* p = FindPreset(name);
-  EXPECT_NE(p, nullptr) << name;
-  return LoadScenarioText(std::string(p->yaml), name, overrides);
-}
+using testing::CollectingSink;
+using testing::LoadPreset;
 
 double MetricValue(const RunResult& r, std::string_view name) {
   for (const Metric& m : r.metrics) {
