@@ -13,19 +13,28 @@ ThrustAllocator::ThrustAllocator(const WristModel& wrist, const AllocationParams
 void ThrustAllocator::Reset(const Vec3& theta_measured) {
   out_ = AllocationOutput{};
   out_.theta_ref = theta_measured;
+  cache_valid_ = false;
   counters_ = AllocationCounters{};
 }
 
 const AllocationOutput& ThrustAllocator::Update(const Deflection& request, double duct_angle,
                                                 double roll, double dt) {
   ++counters_.steps;
-  out_.limited = ApplyTiltLimit(wrist_, request, &out_.limit);
+  const bool same = cache_valid_ && request.delta_d == cached_request_.delta_d &&
+                    request.delta_r == cached_request_.delta_r;
+  if (!same) {
+    cached_request_ = request;
+    out_.limited = ApplyTiltLimit(wrist_, request, &cached_limit_);
+    cached_axis_ = PrepareThrustAxis(out_.limited);
+    cache_valid_ = true;
+  }
+  out_.limit = cached_limit_;
   if (out_.limit == LimitStatus::kClamped) ++counters_.clamped;
 
   // math.md §3.4 (D2): θ_i* = θ_i^IK(Tilt(a_L − σ, ε)) + σ − ϑ, unwrapped leg by leg next to
   // the previous reference so the multi-turn set-points stay continuous.
   const Vec3 prev = out_.theta_ref;
-  const IkResult ik = SolveThrustIk(wrist_, out_.limited, duct_angle, roll, &prev);
+  const IkResult ik = SolvePreparedThrustIk(wrist_, cached_axis_, duct_angle, roll, &prev);
   out_.ik = ik.status;
   if (ik.status != IkStatus::kOk) ++counters_.scaled_back;
 
@@ -49,8 +58,11 @@ const AllocationOutput& ThrustAllocator::Update(const Deflection& request, doubl
 
   const Vec3 raw_rate = step / dt;
   if (p_.rate_filter_time > 0.0) {
-    const double a = 1.0 - std::exp(-dt / p_.rate_filter_time);
-    out_.theta_ref_rate += a * (raw_rate - out_.theta_ref_rate);
+    if (dt != filter_dt_) {
+      filter_dt_ = dt;
+      filter_gain_ = 1.0 - std::exp(-dt / p_.rate_filter_time);
+    }
+    out_.theta_ref_rate += filter_gain_ * (raw_rate - out_.theta_ref_rate);
   } else {
     out_.theta_ref_rate = raw_rate;
   }

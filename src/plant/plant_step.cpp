@@ -13,6 +13,17 @@ namespace {
 
 inline double Sgn(double x) { return (x > 0.0) - (x < 0.0); }
 
+// Keeps a converged FK in the state: the warm start of the next FK, and the Jacobian inverse the
+// next step couples the drives with (the same criterion for "singular" as before: |det J| ≤ 1e-9).
+void CacheWrist(const FkResult& fk, PlantState& s) {
+  s.R_sp = fk.R_sp;
+  s.deflection = fk.deflection;
+  s.duct_angle = fk.duct_angle;
+  const double det = fk.jacobian.determinant();
+  s.wrist_singular = !(std::isfinite(det) && std::abs(det) > 1e-9);
+  s.J_inv = s.wrist_singular ? Mat3::Zero() : Mat3(fk.jacobian.inverse());
+}
+
 /// Body vector from a wrist-frame vector: (v_bx, v_by, v_bz) = (v_sz, v_sx, v_sy). math.md §1.4.
 inline Vec3 BodyFromWrist(const Vec3& v_s) { return {v_s.z(), v_s.x(), v_s.y()}; }
 
@@ -284,9 +295,7 @@ PlantState MakeInitialState(const PlantModel& m, const InitialConditions& ic) {
   if (fk.status == FkStatus::kNotConverged) {
     throw std::invalid_argument("MakeInitialState: wrist FK failed for the initial joint angles");
   }
-  s.R_sp = fk.R_sp;
-  s.deflection = fk.deflection;
-  s.duct_angle = fk.duct_angle;
+  CacheWrist(fk, s);
   s.rng_state = static_cast<std::uint64_t>(m.environment().seed) * 0x2545F4914F6CDD1DULL + 0x1234567ULL;
   return s;
 }
@@ -307,16 +316,8 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   const Vec3 theta_start = s.theta;
   const Vec3 t_s = R_sp.col(2);
   const Vec3 t_b = BodyFromWrist(t_s);
-  Mat3 J_inv = Mat3::Zero();
-  {
-    const Mat3 J = CalcJacobian(m.wrist(), s.theta, R_sp);
-    const double det = J.determinant();
-    if (std::isfinite(det) && std::abs(det) > 1e-9) {
-      J_inv = J.inverse();
-    } else {
-      status = StepStatus::kWristSingular;
-    }
-  }
+  const Mat3 J_inv = s.J_inv;  // cached with the FK at s.theta
+  if (s.wrist_singular) status = StepStatus::kWristSingular;
 
   // Propeller speed: first-order lag (exact) then rate limit.
   const double n_target = std::clamp(cmd.prop_speed, -pp.max_speed, pp.max_speed);
@@ -397,20 +398,20 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
 
   // FK at the new joint angles, warm-started from the cache; skipped when no joint moved (all
   // drives stuck), because the cache is then exact.
-  FkResult fk;
-  if (s.theta == theta_start) {
-    fk.R_sp = s.R_sp;
-    fk.deflection = s.deflection;
-    fk.duct_angle = s.duct_angle;
-  } else {
-    fk = SolveFk(m.wrist(), s.theta, &s.R_sp);
-  }
-  if (fk.status == FkStatus::kNotConverged) {
-    if (status == StepStatus::kOk) status = StepStatus::kFkFailed;
-  } else {
-    s.R_sp = fk.R_sp;
-    s.deflection = fk.deflection;
-    s.duct_angle = fk.duct_angle;
+  // The warm start is predicted to first order, R ≈ exp([J⁻¹ Δθ]×) R_start, which leaves Newton
+  // a residual of O(|Δθ|²) instead of O(|Δθ|).
+  FkStatus fk_status = FkStatus::kOk;
+  if (s.theta != theta_start) {
+    const Vec3 rot = J_inv * (s.theta - theta_start);
+    const Quat dq(1.0, 0.5 * rot.x(), 0.5 * rot.y(), 0.5 * rot.z());
+    const Mat3 R_guess = (dq.normalized() * Quat(R_sp)).normalized().toRotationMatrix();
+    const FkResult fk = SolveFk(m.wrist(), s.theta, &R_guess);
+    fk_status = fk.status;
+    if (fk.status == FkStatus::kNotConverged) {
+      if (status == StepStatus::kOk) status = StepStatus::kFkFailed;
+    } else {
+      CacheWrist(fk, s);
+    }
   }
 
   if (out) {
@@ -428,7 +429,7 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
     out->motor_friction = friction;
     for (std::size_t k = 0; k < 3; ++k) out->motor_stuck[k] = s.motor[k].stuck;
     out->joint_torque = loads.joint_torque;
-    out->fk_status = fk.status;
+    out->fk_status = fk_status;
     out->force_b = tau.head<3>();
     out->moment_b = tau.tail<3>();
   }

@@ -180,7 +180,8 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   ctrl->Start(meas);
   auto axis_error_now = [&]() {
     const Vec3 t_ref = ReferenceAxisBody(ctrl->telemetry(), meas.roll);
-    return std::acos(std::clamp(t_ref.dot(ThrustAxisBody(s.deflection)), -1.0, 1.0));
+    const Vec3 t_s = s.R_sp.col(2);  // the live axis, t_b = R_bs t_s (= ThrustAxisBody(s.deflection))
+    return std::acos(std::clamp(t_ref.dot(Vec3(t_s.z(), t_s.x(), t_s.y())), -1.0, 1.0));
   };
 
   bool recorded_last = false;

@@ -127,6 +127,7 @@ FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
   }
   out.R_sp = q.toRotationMatrix();
   out.iterations = iterations;
+  if (ok) out.jacobian = wrist_internal::JacobianFromAxes(m, w, out.R_sp);
   // Converged: the last Newton residual (the continuation's last step uses θ itself up to 2π
   // copies per leg). Otherwise the residual of the returned guess.
   out.residual = ok ? residual : ClosureResidual(m, theta, out.R_sp).cwiseAbs().maxCoeff();

@@ -89,23 +89,40 @@ IkResult SolveIk(const WristModel& m, const Mat3& R_sp, const Vec3* prev_theta) 
   return out;
 }
 
-IkResult SolveThrustIk(const WristModel& m, const Deflection& d, double duct_angle, double roll,
-                       const Vec3* prev_theta) {
-  IkResult out;
-  if (!std::isfinite(d.delta_d) || !std::isfinite(d.delta_r) || !std::isfinite(duct_angle) || !std::isfinite(roll)) {
-    out.theta = prev_theta ? *prev_theta : m.theta_home();
-    out.status = IkStatus::kUnreachable;
-    return out;
+ThrustAxisTrig PrepareThrustAxis(const Deflection& d) {
+  ThrustAxisTrig a;
+  if (!std::isfinite(d.delta_d) || !std::isfinite(d.delta_r)) {
+    a.finite = false;
+    return a;
   }
   // t_s = (sin δd, cos δd sin δr, cos δd cos δr) = (sin ε cos a, sin ε sin a, cos ε) (math.md §1.4).
   const double sd = std::sin(d.delta_d), cd = std::cos(d.delta_d);
   const double tx = sd, ty = cd * std::sin(d.delta_r), tz = cd * std::cos(d.delta_r);
-  const double s_e = std::sqrt(tx * tx + ty * ty), c_e = tz;
-  const double c_a = s_e > 0.0 ? tx / s_e : 1.0, s_a = s_e > 0.0 ? ty / s_e : 0.0;
+  a.s_e = std::sqrt(tx * tx + ty * ty);
+  a.c_e = tz;
+  a.c_a = a.s_e > 0.0 ? tx / a.s_e : 1.0;
+  a.s_a = a.s_e > 0.0 ? ty / a.s_e : 0.0;
+  a.tilt = std::atan2(a.s_e, a.c_e);
+  return a;
+}
+
+IkResult SolveThrustIk(const WristModel& m, const Deflection& d, double duct_angle, double roll,
+                       const Vec3* prev_theta) {
+  return SolvePreparedThrustIk(m, PrepareThrustAxis(d), duct_angle, roll, prev_theta);
+}
+
+IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, double duct_angle,
+                               double roll, const Vec3* prev_theta) {
+  IkResult out;
+  if (!axis.finite || !std::isfinite(duct_angle) || !std::isfinite(roll)) {
+    out.theta = prev_theta ? *prev_theta : m.theta_home();
+    out.status = IkStatus::kUnreachable;
+    return out;
+  }
+  const double c_a = axis.c_a, s_a = axis.s_a, c_e = axis.c_e, s_e = axis.s_e, tilt = axis.tilt;
   // math.md §3.4 (D2): orientation term at the relative azimuth b = a_L − σ, then + σ − ϑ.
   const double c_s = std::cos(duct_angle), s_s = std::sin(duct_angle);
   const double c_b = c_a * c_s + s_a * s_s, s_b = s_a * c_s - c_a * s_s;
-  const double tilt = std::atan2(s_e, c_e);
   LegIk leg;
   SolveLegs(m, TiltMatrix(c_b, s_b, c_e, s_e), leg);
   out.tilt = tilt;

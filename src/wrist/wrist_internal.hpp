@@ -86,6 +86,18 @@ inline double ReachMargin(const WristModel& m, const Mat3& R) {
   return margin;
 }
 
+/// J = B⁻¹A from the proximal axes w_i and the platform orientation: row i of A is w_i × v_i,
+/// B_ii = (e_z × w_i)·v_i (math.md §3.5). No trigonometry.
+inline Mat3 JacobianFromAxes(const WristModel& m, const std::array<Vec3, 3>& w, const Mat3& R) {
+  Mat3 J;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3& wi = w[static_cast<std::size_t>(i)];
+    const Vec3 v = LegAxis(m, i, R);
+    J.row(i) = wi.cross(v).transpose() / (wi.x() * v.y() - wi.y() * v.x());
+  }
+  return J;
+}
+
 /// 1/κ₂ of J = B⁻¹A from the eigenvalues of JᵀJ (closed-form 3×3 solver).
 double InverseCondition(const Mat3& J);
 

@@ -30,10 +30,8 @@ LegMatrices Legs(const WristModel& m, const Vec3& theta, const Mat3& R) {
 }  // namespace
 
 Mat3 CalcJacobian(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
-  const LegMatrices L = Legs(m, theta, R_sp);
-  Mat3 J;
-  for (int i = 0; i < 3; ++i) J.row(i) = L.a[i].transpose() / L.b_diag[i];  // B⁻¹ A
-  return J;
+  const std::array<Vec3, 3> w{ProximalAxis(m, theta[0]), ProximalAxis(m, theta[1]), ProximalAxis(m, theta[2])};
+  return wrist_internal::JacobianFromAxes(m, w, R_sp);
 }
 
 Vec3 CalcJointTorques(const WristModel& m, const Vec3& theta, const Mat3& R_sp, const Vec3& m_s) {

@@ -11,6 +11,7 @@ constexpr double RadToDeg(double rad) { return rad * (180.0 / kPi); }
 
 /// Wraps an angle into (−π, π].
 inline double WrapPi(double a) {
+  if (a > -kPi && a <= kPi) return a;    // the common case, and the same bits remainder() gives
   double r = std::remainder(a, kTwoPi);  // [−π, π]
   return r <= -kPi ? r + kTwoPi : r;
 }

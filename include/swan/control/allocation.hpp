@@ -50,6 +50,13 @@ class ThrustAllocator {
   AllocationParams p_;
   AllocationOutput out_;
   AllocationCounters counters_;
+  // The last request, its limited value and its trigonometry: a request changes at the vehicle
+  // rate, the allocator runs at the servo rate.
+  Deflection cached_request_{};
+  ThrustAxisTrig cached_axis_{};
+  LimitStatus cached_limit_{LimitStatus::kInside};
+  bool cache_valid_{false};
+  double filter_dt_{0.0}, filter_gain_{0.0};  // rate filter 1 − exp(−dt/T) for the last dt
 };
 
 }  // namespace swan

@@ -102,6 +102,8 @@ struct PlantState {
   Mat3 R_sp{Mat3::Identity()};            ///< platform orientation in {s}
   Deflection deflection{};                ///< (δd, δr) [rad]
   double duct_angle{0.0};                 ///< σ [rad]
+  Mat3 J_inv{Mat3::Zero()};               ///< ω_s = J⁻¹ θ̇ at `theta` (zero when singular)
+  bool wrist_singular{false};             ///< J could not be inverted at `theta`
   // Gauss–Markov current variation (world axes) and its random-number state.
   Vec3 current_variation{Vec3::Zero()};   ///< δv_c in {0} [m/s]
   std::uint64_t rng_state{0};             ///< splitmix64 state

@@ -155,6 +155,20 @@ IkResult SolveIk(const WristModel& m, const Mat3& R_sp, const Vec3* prev_theta =
 IkResult SolveThrustIk(const WristModel& m, const Deflection& d, double duct_angle, double roll,
                        const Vec3* prev_theta = nullptr);
 
+/// The trigonometry of a thrust direction, done once for repeated SolveThrustIk calls (a servo
+/// loop re-solves the same direction at every tick while the duct angle and roll move).
+struct ThrustAxisTrig {
+  double c_a{1.0}, s_a{0.0};  ///< cos, sin of the azimuth a_L
+  double c_e{1.0}, s_e{0.0};  ///< cos, sin of the tilt ε
+  double tilt{0.0};           ///< ε [rad]
+  bool finite{true};          ///< false when a deflection was NaN/inf
+};
+ThrustAxisTrig PrepareThrustAxis(const Deflection& d);
+
+/// SolveThrustIk with the direction prepared by PrepareThrustAxis (bit-identical results).
+IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, double duct_angle,
+                               double roll, const Vec3* prev_theta = nullptr);
+
 /// Platform orientation R_sp commanded by SolveThrustIk for the tilt actually used.
 Mat3 ThrustIkOrientation(const Deflection& d, double tilt_used, double duct_angle, double roll);
 
@@ -176,6 +190,7 @@ struct FkResult {
   Deflection deflection{};      ///< thrust-axis deflections (δd, δr) [rad]
   double duct_angle{0.0};       ///< duct (torsion) angle σ [rad], multi-turn consistent with θ
   double residual{0.0};         ///< max |g_i| at the solution
+  Mat3 jacobian{Mat3::Zero()};  ///< J = B⁻¹A at the solution (as CalcJacobian); zero if not converged
   int iterations{0};
   FkStatus status{FkStatus::kOk};
 };
