@@ -321,13 +321,17 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
 
   // Propeller speed: first-order lag (exact) then rate limit.
   const double n_target = std::clamp(cmd.prop_speed, -pp.max_speed, pp.max_speed);
+  const double n_start = s.prop_speed;
   const double n_lag = n_target + (s.prop_speed - n_target) * m.prop_decay();
   s.prop_speed += std::clamp(n_lag - s.prop_speed, -pp.rate_limit * dt, pp.rate_limit * dt);
 
   // Water current in {0} used over this step.
   const Vec3 current_0 = m.environment().current + s.current_variation;
   const Vec3 v_c_b = s.q_0b.conjugate() * current_0;
-  const PropellerForces prop = CalcPropeller(m, s.prop_speed, (s.v_b - v_c_b).dot(t_b));
+  // Thrust and torque averaged over the step's start and end speeds (trapezoidal in n).
+  const double axial = (s.v_b - v_c_b).dot(t_b);
+  const PropellerForces p0 = CalcPropeller(m, n_start, axial), p1 = CalcPropeller(m, s.prop_speed, axial);
+  const PropellerForces prop{0.5 * (p0.thrust + p1.thrust), 0.5 * (p0.torque + p1.torque)};
 
   // Drives: sub-steps coupled through the wrist loads.
   Vec3 u;
@@ -379,23 +383,6 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   const double inv_sub = 1.0 / num.motor_substeps;
   const Vec3 moment_mean_s = moment_sum * inv_sub;
 
-  // Hull wrench in {b}: thrust at P, propeller reaction, wrist (duct + platform) reaction.
-  const Vec3 F_thrust = prop.thrust * t_b;
-  Vec6 tau;
-  tau.head<3>() = F_thrust;
-  tau.tail<3>() = MomentAboutG(F_thrust, hp.thrust_arm) - pp.spin_direction * prop.torque * t_b - BodyFromWrist(moment_mean_s);
-  StepHull(m, tau, current_0, s);
-
-  // Gauss–Markov current variation (exact discretisation of a first-order process).
-  if (m.current_varies()) {
-    const Vec3& sig = m.environment().current_sigma;
-    for (int k = 0; k < 3; ++k) {
-      const double g = Gaussian(s);
-      s.current_variation[k] = m.current_decay() * s.current_variation[k] + m.current_gain() * sig[k] * g;
-    }
-  }
-  s.t += dt;
-
   // FK at the new joint angles, warm-started from the cache; skipped when no joint moved (all
   // drives stuck), because the cache is then exact.
   // The warm start is predicted to first order, R ≈ exp([J⁻¹ Δθ]×) R_start, which leaves Newton
@@ -413,6 +400,23 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
       CacheWrist(fk, s);
     }
   }
+
+  // Hull wrench in {b}: thrust at P, propeller reaction, wrist (duct + platform) reaction.
+  const Vec3 F_thrust = prop.thrust * t_b;
+  Vec6 tau;
+  tau.head<3>() = F_thrust;
+  tau.tail<3>() = MomentAboutG(F_thrust, hp.thrust_arm) - pp.spin_direction * prop.torque * t_b - BodyFromWrist(moment_mean_s);
+  StepHull(m, tau, current_0, s);
+
+  // Gauss–Markov current variation (exact discretisation of a first-order process).
+  if (m.current_varies()) {
+    const Vec3& sig = m.environment().current_sigma;
+    for (int k = 0; k < 3; ++k) {
+      const double g = Gaussian(s);
+      s.current_variation[k] = m.current_decay() * s.current_variation[k] + m.current_gain() * sig[k] * g;
+    }
+  }
+  s.t += dt;
 
   if (out) {
     out->thrust = prop.thrust;
