@@ -130,6 +130,7 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
     v.push_back({"vehicle.added_mass", "", "the mass matrix M_RB + M_A must be positive definite"});
   } else {
     m.mass_inv_ = ldlt.solve(Mat6::Identity());
+    m.mass_inv_diag_ = diag.cwiseInverse();
   }
   m.weight_ = hull.mass * environment.gravity;
   m.buoyancy_ = hull.buoyancy_ratio * m.weight_;

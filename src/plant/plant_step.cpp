@@ -17,6 +17,7 @@ inline double Sgn(double x) { return (x > 0.0) - (x < 0.0); }
 // next step couples the drives with (the same criterion for "singular" as before: |det J| ≤ 1e-9).
 void CacheWrist(const FkResult& fk, PlantState& s) {
   s.R_sp = fk.R_sp;
+  s.q_sp = fk.q_sp;
   s.deflection = fk.deflection;
   s.duct_angle = fk.duct_angle;
   const double det = fk.jacobian.determinant();
@@ -202,7 +203,7 @@ HullDerivative CalcHullDerivative(const PlantModel& m, const HullState& x, const
   Vec6 rhs;
   rhs << force, moment;
   HullDerivative d;
-  d.nu_dot = m.mass_matrix_inverse() * rhs;
+  d.nu_dot = m.mass_inverse_diagonal().cwiseProduct(rhs);  // M is diagonal (plant_model.cpp)
   d.p_dot = R_0b * v;
   const Quat& q = x.q_0b;  // q̇ = ½ q ⊗ (0, ω)
   d.q_dot << -0.5 * (q.x() * w.x() + q.y() * w.y() + q.z() * w.z()),
@@ -391,8 +392,7 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   if (s.theta != theta_start) {
     const Vec3 rot = J_inv * (s.theta - theta_start);
     const Quat dq(1.0, 0.5 * rot.x(), 0.5 * rot.y(), 0.5 * rot.z());
-    const Mat3 R_guess = (dq.normalized() * Quat(R_sp)).normalized().toRotationMatrix();
-    const FkResult fk = SolveFk(m.wrist(), s.theta, &R_guess);
+    const FkResult fk = SolveFk(m.wrist(), s.theta, Quat((dq * s.q_sp).normalized()));
     fk_status = fk.status;
     if (fk.status == FkStatus::kNotConverged) {
       if (status == StepStatus::kOk) status = StepStatus::kFkFailed;

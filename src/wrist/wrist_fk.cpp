@@ -81,9 +81,22 @@ bool Newton(const WristModel& m, const Legs& w, Quat& q, int* iterations, double
   return false;
 }
 
+FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess);
+
 }  // namespace
 
 FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
+  if (R_guess && R_guess->allFinite()) return SolveFk(m, theta, Quat(*R_guess));
+  return SolveFkFrom(m, theta, nullptr);
+}
+
+FkResult SolveFk(const WristModel& m, const Vec3& theta, const Quat& q_guess) {
+  return SolveFkFrom(m, theta, &q_guess);
+}
+
+namespace {
+
+FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess) {
   FkResult out;
   if (!theta.allFinite()) {
     out.status = FkStatus::kNotConverged;
@@ -96,9 +109,8 @@ FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
   double residual = INFINITY;
   bool ok = false;
   Quat q;
-  if (R_guess && R_guess->allFinite()) {
-    q = Quat(*R_guess);
-    q.normalize();
+  if (q_guess && q_guess->coeffs().allFinite() && q_guess->squaredNorm() > 0.0) {
+    q = q_guess->normalized();
     ok = Newton(m, w, q, &iterations, &residual);
   }
   if (!ok) {
@@ -121,10 +133,11 @@ FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
       out.status = FkStatus::kRecovered;
     } else {
       out.status = FkStatus::kNotConverged;
-      q = (R_guess && R_guess->allFinite()) ? Quat(*R_guess) : RzQuat(c_bar);
+      q = (q_guess && q_guess->coeffs().allFinite() && q_guess->squaredNorm() > 0.0) ? *q_guess : RzQuat(c_bar);
       q.normalize();
     }
   }
+  out.q_sp = q;
   out.R_sp = q.toRotationMatrix();
   out.iterations = iterations;
   if (ok) out.jacobian = wrist_internal::JacobianFromAxes(m, w, out.R_sp);
@@ -140,6 +153,8 @@ FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
   out.duct_angle = UnwrapNear(sigma_R, c_bar);
   return out;
 }
+
+}  // namespace
 
 bool IsWorkingMode(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
   return ModeOk(m, ProximalAxes(m, theta), R_sp);

@@ -48,6 +48,8 @@ class PlantModel {
 
   const Mat6& mass_matrix() const { return mass_; }          ///< M_RB + M_A [kg, kg·m²]
   const Mat6& mass_matrix_inverse() const { return mass_inv_; }
+  /// Diagonal of (M_RB + M_A)⁻¹: the mass matrix is diagonal (CG at the origin, principal axes).
+  const Vec6& mass_inverse_diagonal() const { return mass_inv_diag_; }
   double weight() const { return weight_; }                  ///< W = m g [N]
   double buoyancy() const { return buoyancy_; }              ///< B [N]
   double motor_step() const { return motor_step_; }          ///< h = dt / motor_substeps [s]
@@ -71,6 +73,7 @@ class PlantModel {
   WristModel wrist_;
   Mat6 mass_{Mat6::Identity()};
   Mat6 mass_inv_{Mat6::Identity()};
+  Vec6 mass_inv_diag_{Vec6::Ones()};
   double weight_{0.0}, buoyancy_{0.0};
   double motor_step_{0.0}, stick_band_{0.0}, static_friction_{0.0};
   DriveDiscretisation drive_zoh_{};
@@ -100,6 +103,7 @@ struct PlantState {
   double prop_speed{0.0};                 ///< n [rev/s]
   // Cached wrist FK at `theta` (warm start of the next FK).
   Mat3 R_sp{Mat3::Identity()};            ///< platform orientation in {s}
+  Quat q_sp{Quat::Identity()};            ///< R_sp as a unit quaternion (the FK warm start)
   Deflection deflection{};                ///< (δd, δr) [rad]
   double duct_angle{0.0};                 ///< σ [rad]
   Mat3 J_inv{Mat3::Zero()};               ///< ω_s = J⁻¹ θ̇ at `theta` (zero when singular)

@@ -187,6 +187,7 @@ enum class FkStatus {
 
 struct FkResult {
   Mat3 R_sp{Mat3::Identity()};  ///< platform orientation in {s}
+  Quat q_sp{Quat::Identity()};  ///< the same as a unit quaternion
   Deflection deflection{};      ///< thrust-axis deflections (δd, δr) [rad]
   double duct_angle{0.0};       ///< duct (torsion) angle σ [rad], multi-turn consistent with θ
   double residual{0.0};         ///< max |g_i| at the solution
@@ -203,6 +204,10 @@ struct FkResult {
 /// θ_i adds exactly c to σ (math.md §3.4 lemma; see docs/wrist.md). On kNotConverged R_sp is the
 /// start guess and residual tells how far it is from closing; never NaN for finite θ.
 FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess = nullptr);
+
+/// The same with the warm start given as a unit quaternion (no matrix conversion: the plant keeps
+/// FkResult::q_sp between steps).
+FkResult SolveFk(const WristModel& m, const Vec3& theta, const Quat& q_guess);
 
 /// The FK working-mode test (math.md §3.7): signs of every B_ii and of det A equal those at home and
 /// the tilt is at most tilt_reach_max() (+1°). Does not check the closure residual.
