@@ -18,8 +18,6 @@ inline double Sgn(double x) { return (x > 0.0) - (x < 0.0); }
 void CacheWrist(const FkResult& fk, PlantState& s) {
   s.R_sp = fk.R_sp;
   s.q_sp = fk.q_sp;
-  s.deflection = fk.deflection;
-  s.duct_angle = fk.duct_angle;
   const double det = fk.jacobian.determinant();
   s.wrist_singular = !(std::isfinite(det) && std::abs(det) > 1e-9);
   s.J_inv = s.wrist_singular ? Mat3::Zero() : Mat3(fk.jacobian.inverse());
@@ -312,8 +310,6 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
 
   // Wrist at the step start (FK cache of s.theta) and its Jacobian, held over the step.
   const Mat3 R_sp = s.R_sp;
-  const Deflection deflection_used = s.deflection;
-  const double duct_angle_used = s.duct_angle;
   const Vec3 theta_start = s.theta;
   const Vec3 t_s = R_sp.col(2);
   const Vec3 t_b = BodyFromWrist(t_s);
@@ -392,7 +388,7 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   if (s.theta != theta_start) {
     const Vec3 rot = J_inv * (s.theta - theta_start);
     const Quat dq(1.0, 0.5 * rot.x(), 0.5 * rot.y(), 0.5 * rot.z());
-    const FkResult fk = SolveFk(m.wrist(), s.theta, Quat((dq * s.q_sp).normalized()));
+    const FkResult fk = SolveFkPose(m.wrist(), s.theta, Quat((dq * s.q_sp).normalized()));
     fk_status = fk.status;
     if (fk.status == FkStatus::kNotConverged) {
       if (status == StepStatus::kOk) status = StepStatus::kFkFailed;
@@ -423,8 +419,6 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
     out->prop_torque = prop.torque;
     out->duct_torque = duct_torque_sum * inv_sub;
     out->duct_rate = t_s.dot(J_inv * Vec3(s.motor[0].speed, s.motor[1].speed, s.motor[2].speed)) / gear;
-    out->deflection = deflection_used;
-    out->duct_angle = duct_angle_used;
     out->tilt = std::acos(std::clamp(t_b.x(), -1.0, 1.0));
     out->t_b = t_b;
     out->current_0 = current_0;
@@ -449,6 +443,10 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   }
   return status;
 }
+
+Deflection ThrustDeflection(const PlantState& s) { return FkDeflection(s.R_sp); }
+
+double DuctAngle(const PlantModel& m, const PlantState& s) { return FkDuctAngle(m.wrist(), s.theta, s.R_sp); }
 
 SensorData Measure(const PlantModel& m, const PlantState& s, double t) {
   SensorData d;

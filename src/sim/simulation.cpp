@@ -99,7 +99,7 @@ class MetricsAccumulator {
   double path_length_{0.0};
 };
 
-void FillRow(double t, const PlantState& s, const PlantOutputs& out, const SensorData& meas,
+void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOutputs& out, const SensorData& meas,
              const ControlTelemetry& c, const ActuatorCommand& cmd, double axis_error,
              TelemetryRow& row) {
   auto set = [&row](Col col, double x) { row[static_cast<std::size_t>(col)] = x; };
@@ -118,11 +118,12 @@ void FillRow(double t, const PlantState& s, const PlantOutputs& out, const Senso
   set(Col::kRoll, meas.roll);
   set(Col::kThrust, out.thrust);
   set(Col::kPropSpeed, s.prop_speed);
-  set(Col::kDeltaD, s.deflection.delta_d);
-  set(Col::kDeltaR, s.deflection.delta_r);
+  const Deflection live = ThrustDeflection(s);
+  set(Col::kDeltaD, live.delta_d);
+  set(Col::kDeltaR, live.delta_r);
   set(Col::kDeltaDRef, c.delta_d_ref);
   set(Col::kDeltaRRef, c.delta_r_ref);
-  set(Col::kDuctAngle, s.duct_angle);
+  set(Col::kDuctAngle, DuctAngle(pm, s));
   set(Col::kTheta1, s.theta.x());
   set(Col::kTheta2, s.theta.y());
   set(Col::kTheta3, s.theta.z());
@@ -170,8 +171,6 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   std::unique_ptr<Controller> ctrl = MakeController(m);
   PlantState s = MakeInitialState(m.plant, p.initial);
   PlantOutputs out{};
-  out.deflection = s.deflection;
-  out.duct_angle = s.duct_angle;
   SensorData meas = Measure(m.plant, s, 0.0);
   ActuatorCommand cmd{};
   MetricsAccumulator metrics(p, sc.duration);
@@ -180,14 +179,14 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   ctrl->Start(meas);
   auto axis_error_now = [&]() {
     const Vec3 t_ref = ReferenceAxisBody(ctrl->telemetry(), meas.roll);
-    const Vec3 t_s = s.R_sp.col(2);  // the live axis, t_b = R_bs t_s (= ThrustAxisBody(s.deflection))
+    const Vec3 t_s = s.R_sp.col(2);  // the live axis, t_b = R_bs t_s
     return std::acos(std::clamp(t_ref.dot(Vec3(t_s.z(), t_s.x(), t_s.y())), -1.0, 1.0));
   };
 
   bool recorded_last = false;
   auto record = [&](double t) {
     if (sink == nullptr) return;
-    FillRow(t, s, out, meas, ctrl->telemetry(), cmd, axis_error_now(), row);
+    FillRow(m.plant, t, s, out, meas, ctrl->telemetry(), cmd, axis_error_now(), row);
     sink->Write(row);
     ++r.rows;
   };

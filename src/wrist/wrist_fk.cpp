@@ -86,12 +86,28 @@ FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess
 }  // namespace
 
 FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
-  if (R_guess && R_guess->allFinite()) return SolveFk(m, theta, Quat(*R_guess));
-  return SolveFkFrom(m, theta, nullptr);
+  const Quat q = R_guess && R_guess->allFinite() ? Quat(*R_guess) : Quat::Identity();
+  FkResult out = SolveFkFrom(m, theta, R_guess && R_guess->allFinite() ? &q : nullptr);
+  out.deflection = FkDeflection(out.R_sp);
+  out.duct_angle = FkDuctAngle(m, theta, out.R_sp);
+  return out;
 }
 
-FkResult SolveFk(const WristModel& m, const Vec3& theta, const Quat& q_guess) {
+FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Quat& q_guess) {
   return SolveFkFrom(m, theta, &q_guess);
+}
+
+Deflection FkDeflection(const Mat3& R_sp) {
+  const Vec3 t_s = R_sp.col(2);
+  return DeflectionFromAxisBody(Vec3(t_s.z(), t_s.x(), t_s.y()));  // t_b = R_bs t_s
+}
+
+double FkDuctAngle(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
+  // Multi-turn duct angle: σ(R) is known mod 2π; c̄ tracks σ within the wobble of the mean
+  // orientation term (< 11° for 45°/90°), so the representative nearest c̄ is the continuous one,
+  // and adding c to all θ_i adds exactly c to both c̄ and σ.
+  const double sigma_R = std::atan2(R_sp(1, 0) - R_sp(0, 1), R_sp(0, 0) + R_sp(1, 1));
+  return UnwrapNear(sigma_R, CommonMode(m, theta));
 }
 
 namespace {
@@ -103,16 +119,17 @@ FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess
     out.residual = INFINITY;
     return out;
   }
-  const double c_bar = CommonMode(m, theta);
   const Legs w = ProximalAxes(m, theta);
   int iterations = 0;
   double residual = INFINITY;
   bool ok = false;
   Quat q;
-  if (q_guess && q_guess->coeffs().allFinite() && q_guess->squaredNorm() > 0.0) {
+  const bool has_guess = q_guess && q_guess->coeffs().allFinite() && q_guess->squaredNorm() > 0.0;
+  if (has_guess) {
     q = q_guess->normalized();
     ok = Newton(m, w, q, &iterations, &residual);
   }
+  const double c_bar = ok ? 0.0 : CommonMode(m, theta);  // needed by the fallbacks only
   if (!ok) {
     // Cold start: exact whenever the platform is untilted (common-mode lemma).
     q = RzQuat(c_bar);
@@ -133,7 +150,7 @@ FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess
       out.status = FkStatus::kRecovered;
     } else {
       out.status = FkStatus::kNotConverged;
-      q = (q_guess && q_guess->coeffs().allFinite() && q_guess->squaredNorm() > 0.0) ? *q_guess : RzQuat(c_bar);
+      q = has_guess ? *q_guess : RzQuat(c_bar);
       q.normalize();
     }
   }
@@ -144,13 +161,6 @@ FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess
   // Converged: the last Newton residual (the continuation's last step uses θ itself up to 2π
   // copies per leg). Otherwise the residual of the returned guess.
   out.residual = ok ? residual : ClosureResidual(m, theta, out.R_sp).cwiseAbs().maxCoeff();
-  const Vec3 t_s = out.R_sp.col(2);
-  out.deflection = DeflectionFromAxisBody(Vec3(t_s.z(), t_s.x(), t_s.y()));  // t_b = R_bs t_s
-  // Multi-turn duct angle: σ(R) is known mod 2π; c̄ tracks σ within the wobble of the mean
-  // orientation term (< 11° for 45°/90°), so the representative nearest c̄ is the continuous one,
-  // and adding c to all θ_i adds exactly c to both c̄ and σ.
-  const double sigma_R = std::atan2(out.R_sp(1, 0) - out.R_sp(0, 1), out.R_sp(0, 0) + out.R_sp(1, 1));
-  out.duct_angle = UnwrapNear(sigma_R, c_bar);
   return out;
 }
 

@@ -104,8 +104,6 @@ struct PlantState {
   // Cached wrist FK at `theta` (warm start of the next FK).
   Mat3 R_sp{Mat3::Identity()};            ///< platform orientation in {s}
   Quat q_sp{Quat::Identity()};            ///< R_sp as a unit quaternion (the FK warm start)
-  Deflection deflection{};                ///< (δd, δr) [rad]
-  double duct_angle{0.0};                 ///< σ [rad]
   Mat3 J_inv{Mat3::Zero()};               ///< ω_s = J⁻¹ θ̇ at `theta` (zero when singular)
   bool wrist_singular{false};             ///< J could not be inverted at `theta`
   // Gauss–Markov current variation (world axes) and its random-number state.
@@ -128,8 +126,6 @@ struct PlantOutputs {
   double prop_torque{0.0};         ///< Q_T = ρD⁵K_Q n|n| (reaction on the vehicle is −s Q_T t_b) [N·m]
   double duct_torque{0.0};         ///< water torque on the duct about t, Q_d = −K_d σ̇|σ̇| (step mean) [N·m]
   double duct_rate{0.0};           ///< σ̇ = t_s·ω_s at the end of the step [rad/s]
-  Deflection deflection{};         ///< actual (δd, δr) from FK used for the forces [rad]
-  double duct_angle{0.0};          ///< σ from FK [rad]
   double tilt{0.0};                ///< ε = acos(t_bx) [rad]
   Vec3 t_b{1.0, 0.0, 0.0};         ///< thrust axis used, body axes
   Vec3 current_0{Vec3::Zero()};    ///< water velocity in {0} used this step [m/s]
@@ -151,6 +147,12 @@ PlantState MakeInitialState(const PlantModel& m, const InitialConditions& ic);
 /// Advances the plant by numerics.dt. Never throws, never allocates.
 [[nodiscard]] StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState& s,
                                    PlantOutputs* out = nullptr);
+
+/// The live thrust-axis deflections (δd, δr) of the wrist pose in s [rad].
+Deflection ThrustDeflection(const PlantState& s);
+
+/// The live multi-turn duct angle σ of the wrist pose in s [rad].
+double DuctAngle(const PlantModel& m, const PlantState& s);
 
 /// Ideal sensors at state s (time stamp t).
 SensorData Measure(const PlantModel& m, const PlantState& s, double t);

@@ -205,9 +205,16 @@ struct FkResult {
 /// start guess and residual tells how far it is from closing; never NaN for finite θ.
 FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess = nullptr);
 
-/// The same with the warm start given as a unit quaternion (no matrix conversion: the plant keeps
-/// FkResult::q_sp between steps).
-FkResult SolveFk(const WristModel& m, const Vec3& theta, const Quat& q_guess);
+/// The pose part of SolveFk alone, warm-started from a unit quaternion: R_sp, q_sp, jacobian,
+/// residual, iterations and status as SolveFk gives them; `deflection` and `duct_angle` are NOT
+/// filled (FkDeflection / FkDuctAngle give them when needed). For a simulator's step loop.
+FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Quat& q_guess);
+
+/// Thrust-axis deflections of a platform orientation (what SolveFk reports).
+Deflection FkDeflection(const Mat3& R_sp);
+
+/// The multi-turn duct angle of a closed pose (θ, R_sp), as SolveFk reports it.
+double FkDuctAngle(const WristModel& m, const Vec3& theta, const Mat3& R_sp);
 
 /// The FK working-mode test (math.md §3.7): signs of every B_ii and of det A equal those at home and
 /// the tilt is at most tilt_reach_max() (+1°). Does not check the closure residual.

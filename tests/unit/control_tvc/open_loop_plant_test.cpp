@@ -46,7 +46,7 @@ PlantRun RunOpenLoop(const OpenLoopParams& op, const TvcParams& tvc, double seco
       // Request in the roll-free frame vs the FK axis rotated by the measured roll.
       const Deflection want = ScheduledDeflection(op, s.t - dt);
       const Vec3 tb_want = ThrustAxisBody(want);
-      const Vec3 tb_have = ThrustAxisBody(out.deflection);
+      const Vec3 tb_have = out.t_b;
       const Vec3 tb_level = Eigen::AngleAxisd(s.roll, Vec3::UnitX()) * tb_have;
       r.max_axis_error = std::max(r.max_axis_error,
                                   std::atan2(tb_want.cross(tb_level).norm(), tb_want.dot(tb_level)));

@@ -97,8 +97,9 @@ TEST(Plant, PositiveDeltaRTurnsLeftAndNegativeDeltaDPitchesNoseUp) {
     cmd.prop_speed = 12.0;
     PlantOutputs out;
     ASSERT_EQ(RunSteps(m, cmd, s, 500, &out), StepStatus::kOk);
-    EXPECT_NEAR(out.deflection.delta_d, d.delta_d, 1e-9);
-    EXPECT_NEAR(out.deflection.delta_r, d.delta_r, 1e-9);
+    const Deflection used = DeflectionFromAxisBody(out.t_b);
+    EXPECT_NEAR(used.delta_d, d.delta_d, 1e-9);
+    EXPECT_NEAR(used.delta_r, d.delta_r, 1e-9);
     const EulerAngles e = EulerFromRotation(s.q_0b.toRotationMatrix());
     if (d.delta_r > 0.0) {
       EXPECT_GT(e.heading, 0.01);
