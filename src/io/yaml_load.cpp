@@ -439,15 +439,16 @@ bool YamlLoadVisitor::ReadNumber(const Slot& s, const FieldInfo& info, double& o
   return true;
 }
 
-bool YamlLoadVisitor::ReadVec3(const Slot& s, const FieldInfo& info, Vec3& out) {
-  if (!s.node.IsSequence() || s.node.size() != 3) {
-    Report(s, RenderNode(s.node),
-           s.node.IsNull() ? "missing value; expected a sequence of 3 numbers" : "a sequence of 3 numbers");
+template <int N>
+bool YamlLoadVisitor::ReadFixed(const Slot& s, const FieldInfo& info, Eigen::Matrix<double, N, 1>& out) {
+  const std::string what = "a sequence of " + std::to_string(N) + " numbers";
+  if (!s.node.IsSequence() || s.node.size() != static_cast<std::size_t>(N)) {
+    Report(s, RenderNode(s.node), s.node.IsNull() ? "missing value; expected " + what : what);
     return false;
   }
-  Vec3 v = out;
+  Eigen::Matrix<double, N, 1> v = out;
   bool ok = true;
-  for (std::size_t i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
     double x = 0.0;
     if (ReadNumber(Element(s, s.node[i], i), info, x)) {
       v[static_cast<Eigen::Index>(i)] = x;
@@ -457,6 +458,21 @@ bool YamlLoadVisitor::ReadVec3(const Slot& s, const FieldInfo& info, Vec3& out) 
   }
   if (ok) out = v;
   return ok;
+}
+
+template <int N>
+void YamlLoadVisitor::ReadFixedList(const Slot& s, const FieldInfo& info, const char* what,
+                                    std::vector<Eigen::Matrix<double, N, 1>>& out) {
+  if (!s.node.IsSequence()) {
+    Report(s, RenderNode(s.node),
+           s.node.IsNull() ? Cat({"missing value; expected a sequence of ", what, " ([] for none)"})
+                           : Cat({"a sequence of ", what}));
+    return;
+  }
+  std::vector<Eigen::Matrix<double, N, 1>> v(s.node.size(), Eigen::Matrix<double, N, 1>::Zero());
+  bool ok = true;
+  for (std::size_t i = 0; i < v.size(); ++i) ok = ReadFixed<N>(Element(s, s.node[i], i), info, v[i]) && ok;
+  if (ok) out = std::move(v);
 }
 
 bool YamlLoadVisitor::ReadEnumIndex(const Slot& s, const std::vector<std::string_view>& names,
@@ -527,22 +543,17 @@ void YamlLoadVisitor::Field(std::string_view name, std::string& x, const FieldIn
 
 void YamlLoadVisitor::Field(std::string_view name, Vec3& x, const FieldInfo& info) {
   Slot s = Take(name);
-  if (s.present) ReadVec3(s, info, x);
+  if (s.present) ReadFixed<3>(s, info, x);
 }
 
 void YamlLoadVisitor::Field(std::string_view name, std::vector<Vec3>& x, const FieldInfo& info) {
   Slot s = Take(name);
-  if (!s.present) return;
-  if (!s.node.IsSequence()) {
-    Report(s, RenderNode(s.node),
-           s.node.IsNull() ? "missing value; expected a sequence of [x, y, z] triples ([] for none)"
-                           : "a sequence of [x, y, z] triples");
-    return;
-  }
-  std::vector<Vec3> v(s.node.size(), Vec3::Zero());
-  bool ok = true;
-  for (std::size_t i = 0; i < v.size(); ++i) ok = ReadVec3(Element(s, s.node[i], i), info, v[i]) && ok;
-  if (ok) x = std::move(v);
+  if (s.present) ReadFixedList<3>(s, info, "[x, y, z] triples", x);
+}
+
+void YamlLoadVisitor::Field(std::string_view name, std::vector<Vec4>& x, const FieldInfo& info) {
+  Slot s = Take(name);
+  if (s.present) ReadFixedList<4>(s, info, "rows of 4 numbers", x);
 }
 
 void YamlLoadVisitor::Field(std::string_view name, std::vector<double>& x, const FieldInfo& info) {

@@ -169,6 +169,7 @@ class YamlLoadVisitor {
   void Field(std::string_view name, std::string& x, const FieldInfo& info);
   void Field(std::string_view name, Vec3& x, const FieldInfo& info);
   void Field(std::string_view name, std::vector<Vec3>& x, const FieldInfo& info);
+  void Field(std::string_view name, std::vector<Vec4>& x, const FieldInfo& info);
   void Field(std::string_view name, std::vector<double>& x, const FieldInfo& info);
   void Angle(std::string_view name, double& radians, const FieldInfo& info);
 
@@ -217,7 +218,11 @@ class YamlLoadVisitor {
   Slot Element(const Slot& parent, const YAML::Node& elem, std::size_t index) const;
   void Report(const Slot& s, std::string value, std::string allowed);
   bool ReadNumber(const Slot& s, const FieldInfo& info, double& out);
-  bool ReadVec3(const Slot& s, const FieldInfo& info, Vec3& out);
+  template <int N>
+  bool ReadFixed(const Slot& s, const FieldInfo& info, Eigen::Matrix<double, N, 1>& out);
+  template <int N>
+  void ReadFixedList(const Slot& s, const FieldInfo& info, const char* what,
+                     std::vector<Eigen::Matrix<double, N, 1>>& out);
   bool ReadEnumIndex(const Slot& s, const std::vector<std::string_view>& names, std::size_t& index);
 
   LoadContext& ctx_;

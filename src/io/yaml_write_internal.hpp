@@ -26,6 +26,10 @@ inline std::string ValueText(const std::string& x) { return QuoteYamlString(x); 
 inline std::string ValueText(const Vec3& x) {
   return Cat({"[", FormatDouble(x.x()), ", ", FormatDouble(x.y()), ", ", FormatDouble(x.z()), "]"});
 }
+inline std::string ValueText(const Vec4& x) {
+  return Cat({"[", FormatDouble(x[0]), ", ", FormatDouble(x[1]), ", ", FormatDouble(x[2]), ", ",
+              FormatDouble(x[3]), "]"});
+}
 inline std::string ValueText(const std::vector<double>& x) {
   std::string out = "[";
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -34,7 +38,8 @@ inline std::string ValueText(const std::vector<double>& x) {
   }
   return out + "]";
 }
-inline std::string ValueText(const std::vector<Vec3>& x) {
+template <int N>
+std::string ValueText(const std::vector<Eigen::Matrix<double, N, 1>>& x) {
   std::string out = "[";
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (i > 0) out += ", ";
@@ -71,13 +76,14 @@ class YamlWriteVisitor {
 
   template <class X>
   void Field(std::string_view name, X& x, const FieldInfo& info) { Line(name, ValueText(x), info.unit); }
-  void Field(std::string_view name, std::vector<Vec3>& x, const FieldInfo& info) {
+  template <int N>
+  void Field(std::string_view name, std::vector<Eigen::Matrix<double, N, 1>>& x, const FieldInfo& info) {
     if (x.empty()) {
       Line(name, "[]", info.unit);
       return;
     }
     Line(name, "", info.unit);
-    for (const Vec3& p : x) {
+    for (const auto& p : x) {
       Indent(depth_ + 1);
       out_ += "- ";
       out_ += ValueText(p);
@@ -162,6 +168,9 @@ class KeyReferenceVisitor {
   }
   void Field(std::string_view name, std::vector<Vec3>& x, const FieldInfo& info) {
     Row(name, info, ValueText(x), Cat({"list of [x, y, z]", Each(info)}));
+  }
+  void Field(std::string_view name, std::vector<Vec4>& x, const FieldInfo& info) {
+    Row(name, info, ValueText(x), Cat({"list of rows of 4 numbers", Each(info)}));
   }
   void Field(std::string_view name, std::vector<double>& x, const FieldInfo& info) {
     Row(name, info, ValueText(x), Cat({"list of numbers", Each(info)}));

@@ -49,6 +49,14 @@ class BoundsChecker {
       Check(std::string(name) + "[" + std::to_string(k) + "]", x[k], info.bounds, info.unit);
     }
   }
+  void Field(std::string_view name, std::vector<Vec4>& rows, const FieldInfo& info) {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      for (int k = 0; k < 4; ++k) {
+        Check(std::string(name) + "[" + std::to_string(i) + "][" + std::to_string(k) + "]", rows[i][k],
+              info.bounds, "");
+      }
+    }
+  }
   template <class E>
   void Enum(std::string_view, E&, std::span<const EnumName<E>>, const FieldInfo&) {}
   template <class Sub>
@@ -65,6 +73,26 @@ class BoundsChecker {
   std::string prefix_;
   std::vector<Violation>& out_;
 };
+
+/// environment.current_profile: heights strictly increasing, currents as bounded as `current`.
+/// Non-finite entries are left to the BoundsChecker (one message each).
+void CheckCurrentProfile(const std::vector<Vec4>& rows, std::vector<Violation>& out) {
+  constexpr double kMaxCurrent = 10.0;  // [m/s], the bound of environment.current
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string row = "environment.current_profile[" + std::to_string(i) + "]";
+    if (i > 0 && std::isfinite(rows[i][0]) && std::isfinite(rows[i - 1][0]) && !(rows[i][0] > rows[i - 1][0])) {
+      out.push_back({row + "[0]", FormatNumber(rows[i][0]),
+                     "must be > the height of the row before (" + FormatNumber(rows[i - 1][0]) +
+                         " m): rows must be strictly increasing in y"});
+    }
+    for (int k = 1; k < 4; ++k) {
+      if (std::isfinite(rows[i][k]) && !(std::abs(rows[i][k]) <= kMaxCurrent)) {
+        out.push_back({row + "[" + std::to_string(k) + "]", FormatNumber(rows[i][k]),
+                       "must be in [-10, 10] m/s"});
+      }
+    }
+  }
+}
 
 template <class P>
 void CheckBounds(const char* prefix, P p, std::vector<Violation>& out) {
@@ -106,6 +134,8 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
   CheckBounds("drives", drives, v);
   CheckBounds("environment", environment, v);
   CheckBounds("simulation", numerics, v);
+
+  CheckCurrentProfile(environment.current_profile, v);
 
   if (propeller.spin_direction != 1 && propeller.spin_direction != -1) {
     v.push_back({"propeller.spin_direction", std::to_string(propeller.spin_direction), "must be +1 or -1"});

@@ -201,6 +201,19 @@ HullDerivative CalcHullDerivative(const PlantModel& m, const HullState& x, const
   return d;
 }
 
+Vec3 CalcCurrentProfile(std::span<const Vec4> rows, double y) {
+  if (rows.empty()) return Vec3::Zero();
+  if (!(y > rows.front()[0])) return rows.front().tail<3>();
+  if (!(y < rows.back()[0])) return rows.back().tail<3>();
+  // First row above y (exists and is not the first, by the two tests above).
+  const auto hi = std::upper_bound(rows.begin(), rows.end(), y,
+                                   [](double value, const Vec4& row) { return value < row[0]; });
+  const Vec4& b = *hi;
+  const Vec4& a = *(hi - 1);
+  const double f = (y - a[0]) / (b[0] - a[0]);
+  return a.tail<3>() + f * (b.tail<3>() - a.tail<3>());
+}
+
 double CalcHullKineticEnergy(const PlantModel& m, const Vec3& v_b, const Vec3& w_b) {
   Vec6 nu;
   nu << v_b, w_b;
@@ -323,8 +336,11 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   const double n_lag = n_target + (s.prop_speed - n_target) * m.prop_decay();
   s.prop_speed += std::clamp(n_lag - s.prop_speed, -pp.rate_limit * dt, pp.rate_limit * dt);
 
-  // Water current in {0} used over this step.
-  const Vec3 current_0 = m.environment().current + s.current_variation;
+  // Water current in {0} used over this step (the depth profile at the step-start height).
+  Vec3 current_0 = m.environment().current + s.current_variation;
+  if (!m.environment().current_profile.empty()) {
+    current_0 += CalcCurrentProfile(m.environment().current_profile, s.p_0G.y());
+  }
   const Vec3 v_c_b = s.q_0b.conjugate() * current_0;
   const PropellerForces prop = CalcPropeller(m, s.prop_speed, (s.v_b - v_c_b).dot(t_b));
 

@@ -49,6 +49,8 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
     }
   }
 
+  CheckSensorParams(p.sensors, violations);
+
   const SchedulerParams& sc = p.simulation.scheduler;
   const double dt = p.simulation.numerics.dt;
   m.servo_every = StepsPerPeriod(sc.servo_rate, dt, "simulation.servo_rate", violations);

@@ -172,12 +172,15 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   PlantOutputs out{};
   out.deflection = s.deflection;
   out.duct_angle = s.duct_angle;
-  SensorData meas = Measure(m.plant, s, 0.0);
+  SensorData meas = Measure(m.plant, s, 0.0);  // the truth (telemetry, metrics)
+  SensorModel sensors(p.sensors);
+  SensorData sensed = meas;  // what the controller sees: sensors.* noise, drawn once per servo sample
+  sensors.Apply(sensed);
   ActuatorCommand cmd{};
   MetricsAccumulator metrics(p, sc.duration);
   TelemetryRow row{};
 
-  ctrl->Start(meas);
+  ctrl->Start(sensed);
   auto axis_error_now = [&]() {
     const Vec3 t_ref = ReferenceAxisBody(ctrl->telemetry(), meas.roll);
     return std::acos(std::clamp(t_ref.dot(ThrustAxisBody(s.deflection)), -1.0, 1.0));
@@ -198,17 +201,21 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   long k = 0;
   for (; k < m.total_steps; ++k) {
     if (k % m.vehicle_every == 0) {
-      ctrl->TickVehicle(meas);
+      ctrl->TickVehicle(sensed);
       ++r.vehicle_ticks;
     }
     if (k % m.servo_every == 0) {
-      ctrl->TickServo(meas, cmd);
+      ctrl->TickServo(sensed, cmd);
       ++r.servo_ticks;
     }
     const StepStatus st = StepPlant(m.plant, cmd, s, &out);
     ++r.plant_steps;
     const double t = static_cast<double>(k + 1) * dt;
     meas = Measure(m.plant, s, t);
+    if ((k + 1) % m.servo_every == 0) {  // the controller samples next at step k + 1
+      sensed = meas;
+      sensors.Apply(sensed);
+    }
     recorded_last = false;
 
     if (st == StepStatus::kNonFinite || Exploding(s)) {

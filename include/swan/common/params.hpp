@@ -17,6 +17,7 @@
 ///   Field(name, int&, FieldInfo), Field(name, bool&, FieldInfo), Field(name, std::string&, FieldInfo)
 ///   Field(name, Vec3&, FieldInfo)            YAML sequence of 3 numbers, bounds per component
 ///   Field(name, std::vector<Vec3>&, FieldInfo)  YAML sequence of 3-sequences
+///   Field(name, std::vector<Vec4>&, FieldInfo)  YAML sequence of 4-sequences (table rows)
 ///   Field(name, std::vector<double>&, FieldInfo)
 ///   Enum(name, E&, std::span<const EnumName<E>>, FieldInfo)
 ///   Group(name, Sub&)                        nested mapping, calls Sub::Visit

@@ -6,6 +6,7 @@
 namespace swan {
 
 using Vec3 = Eigen::Vector3d;
+using Vec4 = Eigen::Vector4d;
 using Mat3 = Eigen::Matrix3d;
 using Quat = Eigen::Quaterniond;
 using Vec6 = Eigen::Matrix<double, 6, 1>;

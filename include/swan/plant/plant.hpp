@@ -9,6 +9,7 @@
 ///        loop { status = StepPlant(model, cmd, s, &out); sensors = Measure(model, s, t); }
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "swan/common/rotation.hpp"
 #include "swan/common/signals.hpp"
@@ -170,6 +171,11 @@ HullDerivative CalcHullDerivative(const PlantModel& m, const HullState& x, const
                                   const Vec3& current_0);
 /// Hull kinetic energy ½ νᵀ (M_RB+M_A) ν [J].
 double CalcHullKineticEnergy(const PlantModel& m, const Vec3& v_b, const Vec3& w_b);
+
+/// Water velocity that environment.current_profile adds at world height y of G [m/s]: linear in
+/// y between rows (y, c_x, c_y, c_z), the first/last row's value beyond the ends, zero for no
+/// rows. Rows must be strictly increasing in y (PlantModel::Build checks). Never allocates.
+Vec3 CalcCurrentProfile(std::span<const Vec4> rows, double y);
 
 /// Loads of the wrist drives (math.md §3.5, §4.2, §5).
 struct WristLoads {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "swan/common/params.hpp"
 #include "swan/common/types.hpp"
@@ -146,6 +147,10 @@ struct DriveParams {
 /// Water and gravity (YAML block `environment`).
 struct EnvironmentParams {
   Vec3 current{Vec3::Zero()};            ///< mean water velocity in world {0} [m/s]
+  /// Depth profile added to `current`: rows (Y, c_x, c_y, c_z) with Y the world height of G [m]
+  /// (strictly increasing) and c the extra water velocity there [m/s]; linear in Y between rows,
+  /// held beyond the first and last row. Empty = no profile.
+  std::vector<Vec4> current_profile{};
   double current_time_constant{60.0};    ///< Gauss–Markov correlation time [s]
   Vec3 current_sigma{Vec3::Zero()};      ///< stationary std of the variation, per world axis [m/s]
   int seed{1};                           ///< seed of the current variation
@@ -155,6 +160,7 @@ struct EnvironmentParams {
   template <class V>
   void Visit(V& v) {
     v.Field("current", current, {.unit = "m/s", .bounds = {-10.0, 10.0}, .doc = "mean water current velocity in world axes (X0, Y0 up, Z0)", .source = "scenario"});
+    v.Field("current_profile", current_profile, {.unit = "m, m/s", .doc = "depth profile added to current: rows [y, cx, cy, cz] (world height y of G, strictly increasing; extra current in world axes, each in [-10, 10] m/s), linear in y, held beyond the ends ([] = none)", .source = "docs/plant.md"});
     v.Field("current_time_constant", current_time_constant, {.unit = "s", .bounds = Bounds::Positive(), .doc = "correlation time of the first-order Gauss-Markov current variation", .source = "docs/plant.md [proposed]"});
     v.Field("current_sigma", current_sigma, {.unit = "m/s", .bounds = {0.0, 10.0}, .doc = "stationary standard deviation of the current variation per world axis (0 = constant current)", .source = "scenario"});
     v.Field("seed", seed, {.bounds = {0.0, 2147483647.0}, .doc = "seed of the current-variation random sequence", .source = "scenario"});

@@ -16,6 +16,7 @@
 #include "swan/plant/plant.hpp"
 #include "swan/plant/plant_params.hpp"
 #include "swan/sim/metrics.hpp"
+#include "swan/sim/sensors.hpp"
 #include "swan/sim/simulation.hpp"
 #include "swan/wrist/wrist.hpp"
 
@@ -75,6 +76,7 @@ struct ScenarioParams {
   WristParams wrist{};
   DriveParams drives{};
   EnvironmentParams environment{};
+  SensorParams sensors{};
   InitialConditions initial{};
   ControlParams controller{};
   MissionParams mission{};
@@ -93,6 +95,7 @@ struct ScenarioParams {
     v.Group("wrist", wrist);
     v.Group("drives", drives);
     v.Group("environment", environment);
+    v.Group("sensors", sensors);
     v.Group("initial", initial);
     v.Group("controller", controller);
     v.Group("mission", mission);

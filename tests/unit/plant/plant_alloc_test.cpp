@@ -39,5 +39,20 @@ TEST(PlantAllocation, StepPlantNeverAllocates) {
   EXPECT_EQ(g_allocations.load() - before, 0);
 }
 
+TEST(PlantAllocation, StepPlantWithADepthProfileOfTheCurrentNeverAllocates) {
+  test::PlantConfig c;
+  c.hull.buoyancy_ratio = 0.98;  // sinks through the rows
+  c.environment.current_profile = {Vec4(-5.0, 0.2, 0.0, 0.1), Vec4(-1.0, 0.0, 0.05, 0.0), Vec4(2.0, -0.1, 0.0, 0.0)};
+  const PlantModel m = c.Build();
+  PlantState s = MakeInitialState(m, {});
+  ActuatorCommand cmd;
+  cmd.prop_speed = 12.0;
+  PlantOutputs out;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 2000; ++k) (void)StepPlant(m, cmd, s, &out);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_NE(out.current_0, Vec3::Zero());
+}
+
 }  // namespace
 }  // namespace swan
