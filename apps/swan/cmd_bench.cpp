@@ -33,6 +33,7 @@ const std::vector<std::string> kDefaultMissions = {
 
 struct BenchOptions {
   std::vector<std::string> missions;
+  std::vector<std::string> overrides;
   int repeat{5};
   int factor{10};
   bool accuracy{false};
@@ -55,10 +56,10 @@ nlohmann::ordered_json ToJson(const Stats& s) {
 }
 
 /// A preset name, the built-in open-loop run, or a scenario file.
-ScenarioModel LoadMission(const std::string& name) {
-  if (name == kOpenLoopName) return LoadAndBuildScenarioText(kOpenLoopYaml, name, {});
-  if (const Preset* p = FindPreset(name)) return LoadAndBuildScenarioText(std::string(p->yaml), name, {});
-  return LoadAndBuildScenario(name, {});
+ScenarioModel LoadMission(const std::string& name, const std::vector<std::string>& overrides) {
+  if (name == kOpenLoopName) return LoadAndBuildScenarioText(kOpenLoopYaml, name, overrides);
+  if (const Preset* p = FindPreset(name)) return LoadAndBuildScenarioText(std::string(p->yaml), name, overrides);
+  return LoadAndBuildScenario(name, overrides);
 }
 
 std::string CpuModel() {
@@ -93,7 +94,7 @@ int RunBench(const BenchOptions& o) {
       return 2;
     }
     try {
-      models.push_back(LoadMission(n));
+      models.push_back(LoadMission(n, o.overrides));
     } catch (const ConfigError& e) {
       std::cerr << e.what() << "\nswan bench: " << n << " is not a valid scenario; nothing was run\n";
       return 2;
@@ -106,6 +107,7 @@ int RunBench(const BenchOptions& o) {
                   {"load_average_1min_at_start", LoadAverage()},
                   {"compiler", __VERSION__}};
   j["repeat"] = o.repeat;
+  j["overrides"] = o.overrides;
   j["missions"] = nlohmann::ordered_json::array();
 
   std::printf("%-20s %9s %10s %20s %22s %14s %14s\n", "mission", "sim [s]", "status", "wall [ms] med (min-max)",
@@ -187,6 +189,7 @@ void AddBenchCommand(CLI::App& app, int& exit_code) {
       "bench", "Whole-mission speed: wall time, real-time factor, plant steps/s and controller ticks/s");
   cmd->add_option("--mission", opt->missions,
                   "preset name, open_loop_120s or scenario file (repeatable; default: the paper missions)");
+  cmd->add_option("--set", opt->overrides, "key.path=value override applied to every mission (repeatable)");
   cmd->add_option("--repeat", opt->repeat, "runs per mission (median, min, max over them)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--json", opt->json_path, "also write the results as JSON to this file ('-' = stdout)");
