@@ -39,6 +39,12 @@ endforeach()
 add_custom_target(swan_python_package ALL DEPENDS ${SWAN_PY_COPIES})
 add_dependencies(_swan swan_python_package)
 
+# `swan sweep` (apps/swan/cmd_sweep.cpp) runs `-m swan.sweep` with this interpreter and finds the
+# package in the build tree (SWAN_BUILD_PYTHON_DIR) or here once installed.
+target_compile_definitions(swan_cli PRIVATE
+  SWAN_PYTHON3="${Python3_EXECUTABLE}"
+  SWAN_INSTALL_PYTHON_DIR="${CMAKE_INSTALL_PREFIX}/${SWAN_PYTHON_INSTALL_DIR}")
+
 install(TARGETS _swan LIBRARY DESTINATION ${SWAN_PYTHON_INSTALL_DIR}/swan)
 install(FILES ${SWAN_PY_FILES} DESTINATION ${SWAN_PYTHON_INSTALL_DIR}/swan)
 

@@ -14,6 +14,7 @@ namespace swan::cli {
 void AddWristCommand(CLI::App& app, int& exit_code);  // cmd_wrist.cpp
 void AddRunCommands(CLI::App& app, int& exit_code);   // cmd_run.cpp: run, validate
 void AddReproduceCommand(CLI::App& app, int& exit_code);  // cmd_reproduce.cpp: reproduce, plot
+void AddSweepCommand(CLI::App& app, int& exit_code);  // cmd_sweep.cpp: sweep (python3 -m swan.sweep)
 
 /// Loads and validates a scenario file with overrides; prints every violation to stderr and
 /// returns false on bad input.

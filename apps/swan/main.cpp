@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   swan::cli::AddRunCommands(app, exit_code);
   swan::cli::AddWristCommand(app, exit_code);
   swan::cli::AddReproduceCommand(app, exit_code);
+  swan::cli::AddSweepCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

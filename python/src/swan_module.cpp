@@ -153,7 +153,23 @@ py::dict ResultDict(const ScenarioModel& m, const RunResult& r, const std::strin
   return d;
 }
 
-py::dict Run(const Scenario& s, const py::object& progress) {
+/// A run that keeps no telemetry: RunScenario with a null sink, so nothing is buffered or copied
+/// (what a sweep needs: status, metrics, criteria). The GIL is released while it runs.
+py::dict RunWithoutTelemetry(const Scenario& s, const py::object& progress) {
+  const ScenarioModel& m = *s.model;
+  ProgressBridge bridge{progress, std::nullopt};
+  RunResult r;
+  {
+    ProgressFn fn = bridge.Make();
+    py::gil_scoped_release release;
+    r = RunScenario(m, nullptr, fn);
+  }
+  bridge.RethrowIfFailed();
+  return ResultDict(m, r, s.file);
+}
+
+py::dict Run(const Scenario& s, const py::object& progress, bool telemetry) {
+  if (!telemetry) return RunWithoutTelemetry(s, progress);
   const ScenarioModel& m = *s.model;
   ProgressBridge bridge{progress, std::nullopt};
   BufferSink sink(MaxRows(m));
@@ -178,6 +194,18 @@ py::dict Run(const Scenario& s, const py::object& progress) {
   py::dict d = ResultDict(m, r, s.file);
   d["telemetry"] = table;
   return d;
+}
+
+/// The metrics a run of the scenario reports, as (name, unit) in summary.json order, without
+/// simulating: RunScenario on a copy of the model whose step count is zero (the list depends on
+/// the scenario, e.g. docking metrics only for a dock mission, never on the run itself).
+py::list MetricNames(const Scenario& s) {
+  ScenarioModel m = *s.model;
+  m.total_steps = 0;
+  const RunResult r = RunScenario(m, nullptr, {});
+  py::list out;
+  for (const Metric& x : r.metrics) out.append(py::make_tuple(std::string(x.name), std::string(x.unit)));
+  return out;
 }
 
 py::dict RunToDir(const Scenario& s, const std::string& out_dir, const py::object& progress) {
@@ -579,11 +607,15 @@ PYBIND11_MODULE(_swan, mod) {
   mod.def("load_scenario_text", &LoadText, py::arg("text"), py::arg("name"),
           py::arg("overrides") = std::vector<std::string>{},
           "Loads and validates YAML text (LoadAndBuildScenarioText); messages name `name`.");
-  mod.def("run", &Run, py::arg("scenario"), py::arg("progress") = py::none(),
+  mod.def("run", &Run, py::arg("scenario"), py::arg("progress") = py::none(), py::arg("telemetry") = true,
           "Runs the scenario to its end with the GIL released (RunScenario). Returns a dict: status, "
           "success, message, sim_time, wall_time, step counts, rows, metrics [(name, value, unit)], "
           "failed_criteria, summary_json and telemetry (array of shape (len(COLUMNS), rows)). "
-          "`progress(fraction)` is called now and then with the GIL held.");
+          "`progress(fraction)` is called now and then with the GIL held. With telemetry=False no "
+          "sink is attached (rows = 0, no 'telemetry' entry): metrics and status only.");
+  mod.def("metric_names", &MetricNames, py::arg("scenario"),
+          "[(name, unit)] of the metrics a run of the scenario reports, in summary.json order, "
+          "without running it.");
   mod.def("run_to_dir", &RunToDir, py::arg("scenario"), py::arg("out_dir"), py::arg("progress") = py::none(),
           "Runs the scenario and writes telemetry.csv, summary.json and scenario.resolved.yaml into "
           "out_dir atomically (RunToDirectory), GIL released. Raises OSError when out_dir cannot be written.");

@@ -199,7 +199,7 @@ class Result:
 
 
 def run(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = None, *,
-        progress: Optional[ProgressFn] = None, **kwargs: Any) -> Result:
+        progress: Optional[ProgressFn] = None, telemetry: bool = True, **kwargs: Any) -> Result:
     """Runs a scenario to its end and returns a :class:`Result` with telemetry in memory.
 
     ``scenario`` is anything :func:`load_scenario` accepts. Overrides use the CLI's ``--set``
@@ -207,11 +207,21 @@ def run(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = None, *
     or ``swan.run(sc, vehicle__mass=85)``. The GIL is released while the C++ loop runs, so other
     Python threads keep running. ``progress(fraction)`` (optional) is called now and then.
 
+    ``telemetry=False`` runs without a telemetry sink (C++ ``RunScenario(model, nullptr)``):
+    status, metrics and criteria are the same bit for bit, nothing is buffered, ``rows`` is 0 and
+    ``telemetry`` is empty. :func:`swan.sweep` runs this way.
+
     Raises ``ValueError`` (ConfigError text) for bad input. The run itself never raises: a failed
     mission is a status.
     """
     sc = load_scenario(scenario, overrides, **kwargs)
-    return Result(_swan.run(sc, progress), sc)
+    return Result(_swan.run(sc, progress, bool(telemetry)), sc)
+
+
+def metric_names(scenario: ScenarioLike) -> List[Tuple[str, str]]:
+    """``[(name, unit), ...]`` of the metrics a run of ``scenario`` reports, in summary.json
+    order, without running it (the list depends on the mission type only)."""
+    return [(str(n), str(u)) for n, u in _swan.metric_names(load_scenario(scenario))]
 
 
 def run_to_dir(scenario: ScenarioLike, out_dir: Union[str, "os.PathLike[str]"],

@@ -15,6 +15,12 @@ reproduction.json::
 
 Missing experiments, files or columns never stop the report: each becomes a note next to the
 figure it would have fed, and in the experiments table.
+
+Sweeps (docs/sweeps.md): every sub-directory of DIR holding a sweep.json, and every directory
+given with ``--sweep SWEEP_DIR`` (repeatable), gets a section with its spec, its success rate,
+the percentiles of its metrics of interest and its plots (:mod:`swan.sweep_plot`, drawn into
+DIR/figures/sweep-NAME/). When DIR holds sweep.json and no reproduction.json, the page is a
+sweep report alone: ``python3 -m swan.report SWEEP_DIR`` writes SWEEP_DIR/report.html.
 """
 from __future__ import annotations
 
@@ -495,8 +501,98 @@ figcaption{font-size:14px;color:#333;margin-top:4px}.summary{font-size:16px}
 """
 
 
-def render_html(root: str, reproduction: Dict[str, Any], figs: ReportOutput) -> str:
-    """The report page: claims table, experiments table, figures as data URIs, notes."""
+# ---- sweeps ------------------------------------------------------------------------------------
+
+def find_sweeps(root: str) -> List[str]:
+    """Sub-directories of root that hold a sweep (sweep.json), sorted by name."""
+    try:
+        names = sorted(os.listdir(root))
+    except OSError:
+        return []
+    return [os.path.join(root, n) for n in names if os.path.isfile(os.path.join(root, n, "sweep.json"))]
+
+
+def _png_tag(path: str, title: str, caption: str) -> str:
+    with open(path, "rb") as fh:
+        data = fh.read()
+    width, height = int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+    b64 = base64.b64encode(data).decode("ascii")
+    return (f"<figure><img alt=\"{html.escape(title)}\" width=\"{width}\" height=\"{height}\" "
+            f"src=\"data:image/png;base64,{b64}\">\n<figcaption>{html.escape(caption)}</figcaption></figure>\n")
+
+
+def sweep_section(sweep_dir: str, fig_root: str) -> str:
+    """HTML of one sweep: spec, outcome, percentiles of the metrics of interest, plots. Anything
+    that cannot be read or drawn becomes a warning in the section, never an exception."""
+    from .sweep import read_sweep
+    from .sweep_plot import file_stem, sweep_figures
+    name = os.path.basename(os.path.normpath(sweep_dir))
+    parts: List[str] = [f"<section class=\"sweep\" id=\"sweep-{html.escape(file_stem(name))}\">\n"
+                        f"<h3>Sweep <code>{html.escape(name)}</code></h3>\n"]
+    w = parts.append
+    try:
+        res = read_sweep(sweep_dir)
+    except (OSError, ValueError) as e:
+        w(f"<p class=\"warn\">Sweep not read: {html.escape(str(e))}</p>\n</section>\n")
+        return "".join(parts)
+    spec, stats = res.spec, res.stats
+    w(f"<p>Base scenario <code>{html.escape(str(spec.get('base', '?')))}</code>; {spec.get('grid_points', '?')} grid "
+      f"point(s) × n = {html.escape(str(spec.get('n')))}; seed {html.escape(str(spec.get('seed')))}"
+      + (f"; per-row seeds for {html.escape(', '.join(spec['seed_keys']))}" if spec.get("seed_keys") else "")
+      + f". Source: <code>{html.escape(os.path.abspath(sweep_dir))}</code>.</p>\n")
+    w("<table class=\"sweep-params\">\n<thead><tr><th>parameter</th><th>spec</th></tr></thead>\n<tbody>\n")
+    for key, p in (spec.get("parameters") or {}).items():
+        w(f"<tr><td><code>{html.escape(key)}</code></td><td><code>{html.escape(json.dumps(p))}</code></td></tr>\n")
+    w("</tbody>\n</table>\n")
+    total = int(spec.get("rows", len(res)))
+    if len(res) < total:
+        w(f"<p class=\"warn\">Only {len(res)} of {total} rows are in rows.csv (the sweep was interrupted; "
+          f"continue it with --resume).</p>\n")
+    counts = ", ".join(f"{html.escape(k)} {v}" for k, v in res.status_counts().items())
+    w(f"<p class=\"summary\" data-success-rate=\"{res.success_rate():.6g}\">{len(res)} rows; success rate "
+      f"<b>{res.success_rate():.3g}</b> ({counts}).")
+    if stats:
+        w(f" Ran on {html.escape(str(stats.get('executor')))} with {stats.get('workers')} worker(s): "
+          f"{_num(stats.get('wall_time_s'))} s wall, {_num(stats.get('runs_per_s'))} runs/s"
+          + (f", load average {html.escape(str(stats.get('load_average_start')))} at the start" if stats.get(
+              "load_average_start") else "") + ".")
+    w("</p>\n")
+    metrics = [m for m in spec.get("metrics", []) if m in res.columns]
+    if metrics:
+        w("<table class=\"sweep-metrics\">\n<thead><tr><th>metric</th><th>unit</th><th>p5</th><th>p50</th>"
+          "<th>p95</th><th>max</th><th>rows with a value</th></tr></thead>\n<tbody>\n")
+        for m in metrics:
+            q = res.percentiles(m)
+            unit = (spec.get("metric_units") or {}).get(m, "")
+            w(f"<tr><td><code>{html.escape(m)}</code></td><td>{html.escape(unit)}</td><td class=\"num\">{_num(q['p5'])}</td>"
+              f"<td class=\"num\">{_num(q['p50'])}</td><td class=\"num\">{_num(q['p95'])}</td>"
+              f"<td class=\"num\">{_num(q['max'])}</td><td class=\"num\">{q['finite']}</td></tr>\n")
+        w("</tbody>\n</table>\n")
+    if not res.rows:
+        w("<p class=\"warn\">No rows to plot.</p>\n</section>\n")
+        return "".join(parts)
+    out_dir = os.path.join(fig_root, "sweep-" + file_stem(name))
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+        for stem, title, fig in sweep_figures(res):
+            path = save_figure(fig, os.path.join(out_dir, stem + ".png"))
+            w(_png_tag(path, title, f"{title} ({os.path.relpath(path, os.path.dirname(fig_root))})"))
+    except Exception as e:  # noqa: BLE001 - a broken sweep must not stop the report
+        plt.close("all")
+        traceback.print_exc(file=sys.stderr)
+        w(f"<p class=\"warn\">Sweep plots not drawn: {html.escape(type(e).__name__ + ': ' + str(e))}</p>\n")
+    w("</section>\n")
+    return "".join(parts)
+
+
+def _sweeps_html(sweeps: List[str], fig_root: str) -> str:
+    if not sweeps:
+        return ""
+    return "<h2>Sweeps</h2>\n" + "".join(sweep_section(d, fig_root) for d in sweeps)
+
+
+def render_html(root: str, reproduction: Dict[str, Any], figs: ReportOutput, sweeps_html: str = "") -> str:
+    """The report page: claims table, experiments table, figures as data URIs, notes, sweeps."""
     ctx = Context(root=root, reproduction=reproduction)
     claims = ctx.claims
     n_pass = sum(1 for c in claims if c.get("pass") is True)
@@ -553,18 +649,52 @@ def render_html(root: str, reproduction: Dict[str, Any], figs: ReportOutput) -> 
         for n in figs.notes.get(f.name, []):
             w(f"<p class=\"note\">Note: {html.escape(n)}</p>\n")
         w("</section>\n")
+    w(sweeps_html)
     w("<h2>Conventions</h2>\n<p class=\"note\">Angles in degrees in the figures (radians in the files). "
       "Horizontal plane drawn with X0 to the right and −Z0 up, so headings are counter-clockwise from X0. "
       "Y0 points up.</p>\n</body>\n</html>\n")
     return "".join(parts)
 
 
-def write_report(root: str) -> ReportOutput:
-    """Figures into DIR/figures/ and DIR/report.html. Raises FileNotFoundError/ValueError only
-    when reproduction.json itself is missing or unreadable."""
-    reproduction = load_reproduction(root)
-    figs = make_figures(root, reproduction)
-    page = render_html(root, reproduction, figs)
+def render_sweep_page(root: str, sweeps_html: str) -> str:
+    """A page with sweep sections only (DIR holds a sweep, no reproduction.json)."""
+    stamp = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
+    return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+            "<title>SWAN sweep report</title>\n<style>" + CSS + "</style>\n</head>\n<body>\n"
+            "<h1>SWAN: sweep report</h1>\n"
+            f"<p class=\"summary\">Generated {html.escape(stamp)} from <code>{html.escape(os.path.abspath(root))}</code>.</p>\n"
+            + sweeps_html + "</body>\n</html>\n")
+
+
+def _sweep_list(root: str, sweeps: Optional[List[str]]) -> List[str]:
+    """Sweeps of the report: those given, then those found in root, each once."""
+    out: List[str] = []
+    seen = set()
+    for d in list(sweeps or []) + find_sweeps(root):
+        key = os.path.realpath(d)
+        if key not in seen:
+            seen.add(key)
+            out.append(d)
+    return out
+
+
+def write_report(root: str, sweeps: Optional[List[str]] = None) -> ReportOutput:
+    """Figures into DIR/figures/ and DIR/report.html, with a section per sweep (``sweeps`` plus
+    those found in DIR). Raises FileNotFoundError/ValueError only when reproduction.json itself is
+    missing or unreadable (a DIR that is itself a sweep needs none) or a given sweep directory has
+    no sweep.json."""
+    for d in sweeps or []:
+        if not os.path.isfile(os.path.join(d, "sweep.json")):
+            raise FileNotFoundError(f"--sweep {d}: no sweep.json (not a sweep directory)")
+    fig_root = os.path.join(root, "figures")
+    if not os.path.exists(os.path.join(root, "reproduction.json")) and os.path.isfile(os.path.join(root, "sweep.json")):
+        html_path = os.path.join(root, "report.html")
+        page = render_sweep_page(root, _sweeps_html(_sweep_list(root, [root] + list(sweeps or [])), fig_root))
+        figs = ReportOutput(html_path=html_path, figures={}, notes={}, errors={})
+    else:
+        reproduction = load_reproduction(root)
+        figs = make_figures(root, reproduction)
+        page = render_html(root, reproduction, figs, _sweeps_html(_sweep_list(root, sweeps), fig_root))
     tmp = figs.html_path + ".tmp"
     with open(tmp, "w", encoding="utf-8") as f:
         f.write(page)
@@ -574,11 +704,15 @@ def write_report(root: str) -> ReportOutput:
 
 def main(argv: Optional[Iterable[str]] = None) -> int:
     ap = argparse.ArgumentParser(prog="python3 -m swan.report",
-                                 description="Figures and report.html of a `swan reproduce` output directory.")
-    ap.add_argument("dir", help="output directory of `swan reproduce` (holds reproduction.json)")
+                                 description="Figures and report.html of a `swan reproduce` output directory "
+                                             "(and of sweeps: docs/sweeps.md).")
+    ap.add_argument("dir", help="output directory of `swan reproduce` (holds reproduction.json), or a sweep directory")
+    ap.add_argument("--sweep", action="append", default=[], metavar="SWEEP_DIR",
+                    help="add a section for this sweep directory (repeatable; sub-directories of DIR holding "
+                         "sweep.json are added anyway)")
     args = ap.parse_args(list(argv) if argv is not None else None)
     try:
-        out = write_report(args.dir)
+        out = write_report(args.dir, args.sweep)
     except (FileNotFoundError, ValueError, OSError) as e:
         print(f"swan report: {e}", file=sys.stderr)
         return 2

@@ -170,6 +170,9 @@ TEST(ConfigCorpus, EveryShippedScenarioValidates) {
   int files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(Source("scenarios"))) {
     if (entry.path().extension() != ".yaml") continue;
+    // Sweep specs (scenarios/studies/*.sweep.yaml) are not scenarios; tests/python/test_sweep.py
+    // loads each of them as a sweep spec.
+    if (entry.path().filename().string().ends_with(".sweep.yaml")) continue;
     ++files;
     const auto r = RunSwan("validate " + entry.path().string());
     EXPECT_EQ(r.exit_code, 0) << entry.path() << ": " << r.err;

@@ -14,3 +14,16 @@ cmake -S "$src/tests/install/consumer" -B "$work/build" -G Ninja -DCMAKE_BUILD_T
       -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/build" >/dev/null
 "$work/build/consumer"
+
+# `swan sweep` from the prefix runs the installed Python package (found through SWAN_PYTHONPATH,
+# since the compiled-in install path is that of the configured prefix).
+site="$(echo "$work"/prefix/lib/python3*/site-packages)"
+if [ -f "$site/swan/sweep.py" ]; then
+  cat >"$work/tiny.sweep.yaml" <<SPEC
+base: preset:fig4_sine_comp
+parameters: {simulation.duration: 0.5, controller.servo.k_y: [200, 400]}
+SPEC
+  (cd "$work" && env -u PYTHONPATH SWAN_PYTHONPATH="$site" "$work/prefix/bin/swan" sweep tiny.sweep.yaml --serial \
+     --out "$work/sweep" >/dev/null)
+  test "$(wc -l <"$work/sweep/rows.csv")" -eq 3
+fi
