@@ -1103,7 +1103,8 @@ def run_plan(plan: SweepPlan, *, client: Any = None, out: Optional[Union[str, "o
     try:
         if out_dir is not None:
             os.makedirs(out_dir, exist_ok=True)
-            for name in ((SUMMARY_JSON, ROWS_PARQUET) if continuing else (ROWS_CSV, SUMMARY_JSON, ROWS_PARQUET)):
+            stale = [SUMMARY_JSON, ROWS_PARQUET] + ([] if continuing else [ROWS_CSV] + _plot_files(out_dir))
+            for name in stale:
                 if os.path.exists(os.path.join(out_dir, name)):
                     os.remove(os.path.join(out_dir, name))
             if continuing:  # the kept rows only (drops a line cut short by a kill), then append
@@ -1156,6 +1157,15 @@ def run_plan(plan: SweepPlan, *, client: Any = None, out: Optional[Union[str, "o
         _write_atomic(os.path.join(out_dir, SUMMARY_JSON), json.dumps(_json_safe(stats), indent=2) + "\n")
         _write_parquet(out_dir, result)
     return result
+
+
+def _plot_files(out_dir: str) -> List[str]:
+    """PNG files swan.sweep_plot wrote into a sweep directory (removed when it is overwritten)."""
+    try:
+        names = os.listdir(out_dir)
+    except OSError:
+        return []
+    return [n for n in names if n.endswith(".png") and (n.startswith(("hist_", "scatter_")) or n == "success_rate.png")]
 
 
 def _loadavg() -> Optional[List[float]]:

@@ -196,6 +196,47 @@ def test_resume_reruns_nothing_that_finished(tmp_path, monkeypatch):
     assert all(same_row(a, b) for a, b in zip(res.rows, whole.rows))
 
 
+def test_resume_after_a_sigkill(tmp_path):
+    """The CLI killed with SIGKILL in the middle of a sweep, then resumed."""
+    spec = tmp_path / "kill.sweep.yaml"
+    spec.write_text(f"base: {BASE}\nparameters:\n  simulation.duration: 30\n"
+                    f"  controller.open_loop.sine_amplitude_deg: {{uniform: [3, 9]}}\nn: 30\nseed: 8\n")
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "swan.sweep", str(spec), "--serial", "--out", str(out)]
+    proc = subprocess.Popen(cmd, env=python_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "rows.csv").exists() or read(out / "rows.csv").count("\n") < 4:  # header + 3 rows
+            assert proc.poll() is None and time.monotonic() < deadline
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait(timeout=30)
+    text = read(out / "rows.csv")
+    kept = {int(r["row"]): r["wall_time"] for r in csv.DictReader(io.StringIO(text[: text.rfind("\n") + 1]))}
+    assert 3 <= len(kept) < 30, "the sweep was not killed in the middle"
+    p = subprocess.run(cmd + ["--resume"], env=python_env(), capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert f"({30 - len(kept)} run now, {len(kept)} kept from before)" in p.stdout
+    final = list(csv.DictReader(io.StringIO(read(out / "rows.csv"))))
+    assert [int(r["row"]) for r in final] == list(range(30))
+    assert all(r["wall_time"] == kept[int(r["row"])] for r in final if int(r["row"]) in kept)
+    whole = swan.run_plan(swan.load_sweep_spec(spec).plan(), client="serial", out=tmp_path / "whole", progress=False)
+    assert len(whole) == 30
+    assert strip_wall_time(read(out / "rows.csv")) == strip_wall_time(read(tmp_path / "whole" / "rows.csv"))
+
+
+def test_overwrite_replaces_the_sweep_files_only(tmp_path):
+    out = tmp_path / "s"
+    swan.sweep(BASE, {"vehicle.mass": [80, 90]}, client="serial", out=out, progress=False)
+    (out / "hist_x.png").write_bytes(b"old plot")
+    (out / "notes.txt").write_text("mine")
+    res = swan.sweep(BASE, {"vehicle.mass": [85]}, client="serial", out=out, overwrite=True, progress=False)
+    assert len(res) == 1 and read(out / "rows.csv").count("\n") == 2
+    assert json.loads(read(out / "sweep.json"))["parameters"] == {"vehicle.mass": [85]}
+    assert not (out / "hist_x.png").exists() and read(out / "notes.txt") == "mine"
+
+
 def test_progress_callback_sees_every_row(tmp_path):
     seen = []
     swan.sweep(BASE, {"vehicle.mass": [80, 85, 90]}, client="serial", progress=lambda d, t: seen.append((d, t)))
