@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   swan::cli::AddWristCommand(app, exit_code);
   swan::cli::AddReproduceCommand(app, exit_code);
   swan::cli::AddBenchCommand(app, exit_code);
+  swan::cli::AddSweepCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
