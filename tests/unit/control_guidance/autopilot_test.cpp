@@ -10,17 +10,9 @@
 
 #include "swan/control/autopilot.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
+#include "support/allocation_counter.hpp"  // replaces operator new in this binary
 
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using swan::testing::AllocationCount;
 
 namespace swan {
 namespace {
@@ -79,7 +71,7 @@ RunResult Fly(const MissionParams& m, double t_max, ToyVehicle v = {}) {
   EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
   RunResult out;
   const double dt = 0.01;
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   for (int k = 0; k * dt < t_max; ++k) {
     const AutopilotOutput o = ap.Update(v.Sense(k * dt), dt);
     // Thrust and deflection are applied directly (ideal servo and propeller).
@@ -99,7 +91,7 @@ RunResult Fly(const MissionParams& m, double t_max, ToyVehicle v = {}) {
     if (o.state != MissionState::kRunning && m.type != MissionType::kDock) break;
     if (o.state == MissionState::kComplete && o.phase == AutopilotPhase::kHolding && out.t_end > t_max - 1) break;
   }
-  out.allocations = g_allocations.load() - before;
+  out.allocations = AllocationCount() - before;
   out.v = v;
   return out;
 }

@@ -22,26 +22,9 @@
 
 #include "swan/io/output.hpp"
 
-// Counts every operator new of this test binary, for the no-allocation check of WriteRow.
-// (GCC cannot see that these replacements pair malloc with free.)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/allocation_counter.hpp"  // replaces operator new in this binary
+
+using swan::testing::AllocationCount;
 
 namespace swan {
 namespace {
@@ -132,18 +115,18 @@ TEST_F(CsvWriterTest, RowsReadBackWithStrtodEqualBitForBit) {
 TEST_F(CsvWriterTest, WritingRowsDoesNotAllocate) {
   CsvWriter w(root_ / "t.csv", {"a", "b", "c", "d", "e", "f"});
   std::array<double, 6> row{0.1, -2.5e-300, 1.0 / 3.0, 123456.789, -0.0, 7.0};
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   for (int k = 0; k < 20000; ++k) {  // about 1.6 MB: many buffer flushes
     row[0] = k * 0.001;
     w.WriteRow(row);
   }
-  const long after = g_allocations.load();
+  const long after = AllocationCount();
   EXPECT_EQ(after - before, 0);
   // Control: the counter does see an allocation.
   std::vector<double> probe(1000, 1.0);
   volatile double sink = probe[999];
   (void)sink;
-  EXPECT_GT(g_allocations.load(), after);
+  EXPECT_GT(AllocationCount(), after);
   w.Close();
   EXPECT_EQ(w.rows(), 20000u);
 }

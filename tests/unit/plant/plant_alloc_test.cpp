@@ -7,17 +7,9 @@
 
 #include "unit/plant/plant_test_util.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
+#include "support/allocation_counter.hpp"  // replaces operator new in this binary
 
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using swan::testing::AllocationCount;
 
 namespace swan {
 namespace {
@@ -31,12 +23,12 @@ TEST(PlantAllocation, StepPlantNeverAllocates) {
   cmd.prop_speed = 12.0;
   cmd.motor_voltage = Vec3(3.0, -2.0, 1.0);
   PlantOutputs out;
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   for (int k = 0; k < 2000; ++k) {
     (void)StepPlant(m, cmd, s, &out);
     (void)Measure(m, s, s.t);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(AllocationCount() - before, 0);
 }
 
 TEST(PlantAllocation, StepPlantWithADepthProfileOfTheCurrentNeverAllocates) {
@@ -48,9 +40,9 @@ TEST(PlantAllocation, StepPlantWithADepthProfileOfTheCurrentNeverAllocates) {
   ActuatorCommand cmd;
   cmd.prop_speed = 12.0;
   PlantOutputs out;
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   for (int k = 0; k < 2000; ++k) (void)StepPlant(m, cmd, s, &out);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(AllocationCount() - before, 0);
   EXPECT_NE(out.current_0, Vec3::Zero());
 }
 

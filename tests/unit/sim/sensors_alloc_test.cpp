@@ -9,17 +9,9 @@
 #include "swan/common/angles.hpp"
 #include "swan/sim/sensors.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
+#include "support/allocation_counter.hpp"  // replaces operator new in this binary
 
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using swan::testing::AllocationCount;
 
 namespace swan {
 namespace {
@@ -38,14 +30,14 @@ TEST(SensorAllocation, ApplyNeverAllocates) {
   SensorModel m(p);
   SensorData d;
   d.pitch = DegToRad(9.5);
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   double sum = 0.0;
   for (int k = 0; k < 5000; ++k) {
     SensorData x = d;
     m.Apply(x);
     sum += x.heading + x.pitch + x.theta.sum() + x.p_0G.sum();
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(AllocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
 }
 
