@@ -38,9 +38,22 @@ std::string Fmt(const char* fmt, double a, double b = 0.0) {
 /// The thrust axis the controller asked for, in body axes: the reference deflections are given
 /// in the roll-free frame, so the body-frame axis is that one rotated by −roll about x_b
 /// (math.md §3.4, D2).
-Vec3 ReferenceAxisBody(const ControlTelemetry& c, double roll) {
-  return Rx(-roll) * ThrustAxisBody({c.delta_d_ref, c.delta_r_ref});
-}
+/// The roll-free axis is kept between calls: the references change at the vehicle rate only.
+class ReferenceAxis {
+ public:
+  Vec3 Body(const ControlTelemetry& c, double roll) {
+    if (!(c.delta_d_ref == delta_d_ && c.delta_r_ref == delta_r_)) {
+      delta_d_ = c.delta_d_ref;
+      delta_r_ = c.delta_r_ref;
+      free_ = ThrustAxisBody({delta_d_, delta_r_});
+    }
+    return Rx(-roll) * free_;
+  }
+
+ private:
+  double delta_d_{NAN}, delta_r_{NAN};
+  Vec3 free_{Vec3::UnitX()};
+};
 
 /// Statistics gathered during the run.
 class MetricsAccumulator {
@@ -180,8 +193,9 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   TelemetryRow row{};
 
   ctrl->Start(sensed);
+  ReferenceAxis reference_axis;
   auto axis_error_now = [&]() {
-    const Vec3 t_ref = ReferenceAxisBody(ctrl->telemetry(), meas.roll);
+    const Vec3 t_ref = reference_axis.Body(ctrl->telemetry(), meas.roll);
     const Vec3 t_s = s.R_sp.col(2);  // the live axis, t_b = R_bs t_s
     return std::acos(std::clamp(t_ref.dot(Vec3(t_s.z(), t_s.x(), t_s.y())), -1.0, 1.0));
   };
