@@ -12,6 +12,9 @@ constexpr double RadToDeg(double rad) { return rad * (180.0 / kPi); }
 /// Wraps an angle into (−π, π].
 inline double WrapPi(double a) {
   if (a > -kPi && a <= kPi) return a;    // the common case, and the same bits remainder() gives
+  // One turn out: a ∓ 2π is exact for π ≤ |a| ≤ 4π (Sterbenz), so again the bits of remainder().
+  if (a > kPi && a <= 3.0 * kPi) return a - kTwoPi;
+  if (a <= -kPi && a > -3.0 * kPi) return a + kTwoPi;
   double r = std::remainder(a, kTwoPi);  // [−π, π]
   return r <= -kPi ? r + kTwoPi : r;
 }

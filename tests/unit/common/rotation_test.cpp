@@ -45,5 +45,24 @@ TEST(Angles, WrapPiStaysInHalfOpenInterval) {
   EXPECT_NEAR(WrapTwoPi(-0.1), kTwoPi - 0.1, 1e-12);
 }
 
+// The fast paths of WrapPi (in range, one turn out) give the very bits of the remainder()
+// definition, so using them changed no result anywhere.
+TEST(Angles, WrapPiFastPathsMatchRemainderBitwise) {
+  auto reference = [](double a) {
+    const double r = std::remainder(a, kTwoPi);
+    return r <= -kPi ? r + kTwoPi : r;
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> wide(-40.0, 40.0);
+  for (int k = 0; k < 200000; ++k) {
+    const double a = wide(rng);
+    ASSERT_EQ(WrapPi(a), reference(a)) << a;
+  }
+  for (double edge : {kPi, -kPi, 3.0 * kPi, -3.0 * kPi, std::nextafter(kPi, 10.0), std::nextafter(-kPi, -10.0),
+                      std::nextafter(3.0 * kPi, 0.0), std::nextafter(3.0 * kPi, 20.0), 0.0, -0.0}) {
+    EXPECT_EQ(WrapPi(edge), reference(edge)) << edge;
+  }
+}
+
 }  // namespace
 }  // namespace swan
