@@ -1,0 +1,81 @@
+// Controller and recorder kernels: one servo tick and one vehicle tick of the paper's docking
+// controller (mid-mission state), and one telemetry row written to CSV.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swan/io/output.hpp"
+#include "swan/io/presets.hpp"
+#include "swan/io/scenario_io.hpp"
+#include "swan/sim/scenario.hpp"
+#include "swan/sim/telemetry.hpp"
+
+namespace {
+
+/// The docking controller and the sensor data it sees after `seconds` of the mission.
+struct MidMission {
+  swan::ScenarioModel model;
+  std::unique_ptr<swan::Controller> ctrl;
+  swan::SensorData meas;
+  swan::ActuatorCommand cmd;
+
+  explicit MidMission(double seconds) {
+    const swan::Preset* p = swan::FindPreset("fig8_dock_plus90");
+    model = swan::LoadAndBuildScenarioText(std::string(p->yaml), std::string(p->name), {});
+    ctrl = swan::MakeController(model);
+    swan::PlantState s = swan::MakeInitialState(model.plant, model.params.initial);
+    meas = swan::Measure(model.plant, s, 0.0);
+    ctrl->Start(meas);
+    const long steps = static_cast<long>(seconds / model.params.simulation.numerics.dt);
+    for (long k = 0; k < steps; ++k) {
+      if (k % model.vehicle_every == 0) ctrl->TickVehicle(meas);
+      if (k % model.servo_every == 0) ctrl->TickServo(meas, cmd);
+      (void)swan::StepPlant(model.plant, cmd, s);
+      meas = swan::Measure(model.plant, s, s.t);
+    }
+  }
+};
+
+void BM_ServoTick(benchmark::State& st) {
+  MidMission m(30.0);
+  for (auto _ : st) {
+    m.ctrl->TickServo(m.meas, m.cmd);
+    benchmark::DoNotOptimize(m.cmd);
+  }
+}
+BENCHMARK(BM_ServoTick);
+
+void BM_VehicleTick(benchmark::State& st) {
+  MidMission m(30.0);
+  for (auto _ : st) {
+    m.ctrl->TickVehicle(m.meas);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_VehicleTick);
+
+void BM_RecorderRow(benchmark::State& st) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "swan_bench_row.csv";
+  std::vector<std::string> header(swan::kColumnNames.begin(), swan::kColumnNames.end());
+  swan::TelemetryRow row{};
+  for (std::size_t k = 0; k < row.size(); ++k) row[k] = 0.1234567891 * static_cast<double>(k + 1);
+  {
+    swan::CsvWriter w(path, header);
+    for (auto _ : st) {
+      row[0] += 0.02;
+      w.WriteRow(row);
+    }
+    w.Close();
+  }
+  std::filesystem::remove(path);
+  st.counters["columns"] = static_cast<double>(row.size());
+}
+BENCHMARK(BM_RecorderRow);
+
+}  // namespace
+
+BENCHMARK_MAIN();
