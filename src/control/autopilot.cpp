@@ -13,6 +13,12 @@ namespace {
 constexpr double kHoldGain = 0.5;  // [1/s] speed set-point per metre of along-track error when holding
 constexpr int kMaxDockRetries = 3;  // back-off-and-retry attempts before the docking is declared failed
 constexpr double kBackOffSpeedRatio = 0.5;  // reverse speed while backing off, times cruise speed
+// Cross-axis drift monitor while stopping at P0 (docs/guidance.md §5, "Current"): the drift over
+// ground is low-pass filtered with this time constant, and a drift above the speed tolerance that
+// lasts kDriftWindow without docking means a current across the axis that cannot be held.
+constexpr double kDriftFilterTime = 3.0;  // [s]
+constexpr double kDriftWindow = 12.0;     // [s]
+constexpr double kDriftRange = 3.0;       // the monitor runs within this many braking-leg lengths of P0
 
 std::string Format(const char* fmt, double a = 0, double b = 0, double c = 0, double d = 0,
                    double e = 0) {
@@ -199,6 +205,9 @@ PlanReport Autopilot::Start(const SensorData& s) {
   dock_retries_ = 0;
   backing_off_ = false;
   started_ = true;
+  drift_ = 0.0;
+  stop_time_ = 0.0;
+  failure_[0] = '\0';
   start_y_ = s.p_0G.y();
   transit_speed_ = mission_.dock.cruise_speed;
   sideslip_ = 0.0;
@@ -226,7 +235,7 @@ bool Autopilot::Docked(const SensorData& s) const {
   return true;
 }
 
-void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
+void Autopilot::UpdateDock(const SensorData& s, double dt, AutopilotOutput& out) {
   const DockParams& d = mission_.dock;
   const Vec3& p = s.p_0G;
   const Vec2 q = ToPlane(p);
@@ -329,7 +338,23 @@ void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
         out.speed_ref = s_rem > stop_zone
                             ? std::max(d.creep_speed, v_brake * std::sqrt(std::min(1.0, s_rem / tr.length)))
                             : hold;
+        // Creeping backwards to P0 (after an overshoot, or pushed past it by a current) the
+        // cross-track law flips sign, as when backing off.
+        if (out.speed_ref < 0.0) out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
         out.phase = AutopilotPhase::kBraking;
+        // Drift across the axis while stopping: at rest the only lateral force, the deflected
+        // thrust, also turns the vehicle, so a current across the axis carries it off sideways
+        // (docs/guidance.md §5, "Current").
+        const Vec3 v_0 = RotationFromEuler({s.heading, s.pitch, s.roll}) * s.v_b;
+        const double drift = Vec2(v_0.x(), -v_0.z()).dot(LeftNormal(tr.course));
+        // Only near P0: a vehicle swept far off by a current stronger than it is not "stopping".
+        if (s_rem <= stop_zone && (q - leg.to).norm() <= kDriftRange * tr.length) {
+          drift_ += (1.0 - std::exp(-dt / kDriftFilterTime)) * (drift - drift_);
+          stop_time_ += dt;
+        } else {
+          drift_ = 0.0;
+          stop_time_ = 0.0;
+        }
         if (Docked(s)) {
           state_ = MissionState::kComplete;
           out.phase = AutopilotPhase::kHolding;
@@ -342,9 +367,26 @@ void Autopilot::UpdateDock(const SensorData& s, AutopilotOutput& out) {
           if (++dock_retries_ > kMaxDockRetries) {
             state_ = MissionState::kFailed;
             phase_ = AutopilotPhase::kDone;
+            std::snprintf(failure_, sizeof failure_,
+                          "docking: %d approaches stopped at P0 outside the tolerances (position error "
+                          "%.2f m, heading error %.1f deg, drift across the docking axis %.3f m/s)",
+                          dock_retries_, (p - d.target).norm(),
+                          RadToDeg(std::abs(WrapPi(s.heading - dock_.final_heading))), drift_);
           } else {
             backing_off_ = true;
+            drift_ = 0.0;
+            stop_time_ = 0.0;
           }
+        } else if (stop_time_ >= kDriftWindow && std::abs(drift_) > d.speed_tolerance) {
+          state_ = MissionState::kFailed;
+          phase_ = AutopilotPhase::kDone;
+          std::snprintf(failure_, sizeof failure_,
+                        "docking: stopping at P0, the vehicle drifts across the docking axis at %.3f m/s "
+                        "over ground (speed_tolerance %.3f m/s) for %.0f s without docking, as a water current "
+                        "across the axis makes it: at rest the only lateral force, the deflected thrust, "
+                        "also turns the vehicle, so it can hold a point only heading into the current, "
+                        "and not with the final heading %.1f deg",
+                        std::abs(drift_), d.speed_tolerance, stop_time_, RadToDeg(dock_.final_heading));
         }
       }
       break;
@@ -435,7 +477,7 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
     return out;
   }
   switch (mission_.type) {
-    case MissionType::kDock: UpdateDock(s, out); break;
+    case MissionType::kDock: UpdateDock(s, dt, out); break;
     case MissionType::kWaypoints: UpdateWaypoints(s, out); break;
     case MissionType::kPath: UpdatePath(s, out); break;
     case MissionType::kOpenLoop: break;

@@ -246,6 +246,8 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
     if (ms == MissionState::kFailed) {
       r.status = RunStatus::kMissionFailed;
       r.message = Fmt("the controller reported a failed mission at t = %.6g s", t);
+      const char* why = ctrl->failure_reason();
+      if (why != nullptr && why[0] != '\0') r.message += std::string(": ") + why;
       ++k;
       break;
     }

@@ -76,6 +76,12 @@ class Autopilot {
   MissionState mission_state() const { return state_; }
   const MissionParams& mission() const { return mission_; }
   int dock_retries() const { return dock_retries_; }
+  /// Why the mission failed, one sentence ("" while it has not failed or for a failed plan, whose
+  /// reason is plan_report().message). Filled without allocation.
+  const char* failure_reason() const { return failure_; }
+  /// Filtered velocity over ground across the docking axis while stopping at P0 [m/s]
+  /// (positive to the left of the axis; docs/guidance.md §5, "Current").
+  double dock_drift() const { return drift_; }
   /// Largest |ψ*| holdable at speed v with the guidance margin [rad] (math.md §7).
   double PitchLimit(double speed) const;
   /// Surge speed needed for a steady climb or dive at flight-path angle γ with the guidance
@@ -92,7 +98,7 @@ class Autopilot {
  private:
   PlanReport Plan(const Vec3& start);
   PlanReport CheckPitch(const Vec3& from, const Vec3& to, double speed, const char* what) const;
-  void UpdateDock(const SensorData& s, AutopilotOutput& out);
+  void UpdateDock(const SensorData& s, double dt, AutopilotOutput& out);
   void UpdateWaypoints(const SensorData& s, AutopilotOutput& out);
   void UpdatePath(const SensorData& s, AutopilotOutput& out);
   void UpdateSlip(const SensorData& s, double dt, bool climbing);
@@ -124,6 +130,9 @@ class Autopilot {
   int dock_retries_{0};
   bool backing_off_{false};
   bool started_{false};
+  double drift_{0.0};          ///< filtered cross-axis velocity over ground while stopping [m/s]
+  double stop_time_{0.0};      ///< time spent stopping at P0 without docking [s]
+  char failure_[384]{};        ///< failure_reason()
 };
 
 /// Plans a mission from `start` without running it (for validation before a run).

@@ -36,6 +36,8 @@ class Controller {
   virtual void TickServo(const SensorData& s, ActuatorCommand& out) = 0;
   virtual const ControlTelemetry& telemetry() const = 0;
   virtual MissionState mission_state() const { return MissionState::kRunning; }
+  /// One sentence on why the mission failed ("" when not known).
+  virtual const char* failure_reason() const { return ""; }
 };
 
 }  // namespace swan

@@ -19,6 +19,7 @@ class VehicleController final : public Controller {
   void TickServo(const SensorData& s, ActuatorCommand& out) override;
   const ControlTelemetry& telemetry() const override { return telemetry_; }
   MissionState mission_state() const override { return autopilot_.mission_state(); }
+  const char* failure_reason() const override { return autopilot_.failure_reason(); }
 
   const Autopilot& autopilot() const { return autopilot_; }
   const ThrustVectorControl& tvc() const { return tvc_; }

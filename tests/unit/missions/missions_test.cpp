@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "swan/common/angles.hpp"
 #include "swan/common/types.hpp"
@@ -35,8 +36,9 @@ constexpr double kDockSpeedBound = 0.05;     // [m/s]
 constexpr double kDockHeadingBound = 3.0;    // [deg]
 constexpr double kPathDeviationBound = 0.8;  // [m]
 
-void ExpectDocked(const char* scenario, bool heading_constrained) {
-  const ScenarioModel model = LoadAndBuildScenario(PaperScenario(scenario), {});
+void ExpectDocked(const char* scenario, bool heading_constrained,
+                  const std::vector<std::string>& overrides = {}) {
+  const ScenarioModel model = LoadAndBuildScenario(PaperScenario(scenario), overrides);
   const RunResult r = RunScenario(model, nullptr);
   EXPECT_EQ(r.status, RunStatus::kCompleted) << scenario << ": " << r.message;
   EXPECT_LE(MetricValue(r, "dock_position_error_m"), kDockPositionBound) << scenario;
@@ -69,6 +71,49 @@ TEST(Missions, DockingWithFinalHeadingMinus90StopsAtTheObjectAligned) {
 
 TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) {
   ExpectDocked("dock_behind", true);
+}
+
+// A steady current as an `environment.current` override: `along` m/s along the docking axis
+// h(phi0) (negative: against the vehicle, i.e. a head current) plus `across` m/s along its left
+// normal, converted from the plane (xi, zeta) = (X0, -Z0) to world (X0, Y0, Z0).
+std::string DockCurrent(const char* scenario, double along, double across) {
+  const ScenarioModel base = LoadAndBuildScenario(PaperScenario(scenario), {});
+  const double phi0 = base.params.mission.dock.final_heading;
+  const double xi = along * std::cos(phi0) - across * std::sin(phi0);
+  const double zeta = along * std::sin(phi0) + across * std::cos(phi0);
+  return "environment.current=[" + std::to_string(xi) + ",0," + std::to_string(-zeta) + "]";
+}
+
+// A current along the docking axis, against the vehicle, is held at P0 with the final heading:
+// the relative flow is along the hull, so the speed loop's thrust alone balances it.
+TEST(Missions, DockingUnderAHeadCurrentAlongTheAxisStopsAtTheObjectAligned) {
+  for (const double c : {0.1, 0.2}) {
+    SCOPED_TRACE("head current " + std::to_string(c) + " m/s");
+    ExpectDocked("fig8_dock_plus90", true, {DockCurrent("fig8_dock_plus90", -c, 0.0)});
+  }
+}
+
+// A current across the docking axis cannot be held at rest with the final heading (at rest the
+// deflected thrust gives no lateral force without a yaw moment, and the plant has no other yaw
+// moment then). The controller must say so: a failed mission that names the drift, measured
+// from the velocity over ground, before the time runs out, rather than wandering until time_up.
+TEST(Missions, DockingUnderACurrentAcrossTheAxisFailsNamingTheDrift) {
+  for (const double c : {0.1, 0.2}) {
+    SCOPED_TRACE("cross current " + std::to_string(c) + " m/s");
+    const ScenarioModel model =
+        LoadAndBuildScenario(PaperScenario("fig8_dock_plus90"), {DockCurrent("fig8_dock_plus90", 0.0, -c)});
+    const RunResult r = RunScenario(model, nullptr);
+    EXPECT_EQ(r.status, RunStatus::kMissionFailed) << r.message;
+    EXPECT_LT(r.sim_time, model.params.simulation.scheduler.duration);
+    const std::string key = "drifts across the docking axis at ";
+    const std::size_t at = r.message.find(key);
+    ASSERT_NE(at, std::string::npos) << r.message;
+    const double drift = std::stod(r.message.substr(at + key.size()));
+    // The drift over ground cannot exceed the current by much (the thrust is along the hull),
+    // and it is above the speed tolerance, which is why the dock is refused.
+    EXPECT_GT(drift, model.params.mission.dock.speed_tolerance) << r.message;
+    EXPECT_LE(drift, 1.1 * c) << r.message;
+  }
 }
 
 TEST(Missions, ClimbingTurningPathIsFollowedWithinTheBound) {
