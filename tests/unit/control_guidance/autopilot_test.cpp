@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <string>
 
+#include "swan/common/rotation.hpp"
 #include "swan/control/autopilot.hpp"
 
 namespace {
@@ -155,6 +157,50 @@ TEST(AutopilotToy, DocksFromAStartBehindAndCloseToTheTargetViaTheStagingPoint) {
   EXPECT_TRUE(probe.docking_plan().staged);
   const RunResult r = Fly(m, 300.0, v);
   ExpectDocked(r, m);
+}
+
+// A steady current across the docking axis on the toy (which, like the plant, has no lateral
+// force at rest): the toy moves through the water along its body axis, and over ground with the
+// current added. The autopilot must stop on the axis, see the drift over ground and fail with
+// that reason, its drift estimate matching the current's cross-axis component.
+TEST(AutopilotToy, ACurrentAcrossTheDockingAxisEndsTheDockingWithTheMeasuredDrift) {
+  const MissionParams m = Dock(DockMethod::kBrokenLine, 90.0);
+  const double c = 0.1;                      // [m/s], along +X0, i.e. to the right of phi0 = 90 deg
+  const Vec3 current(c, 0.0, 0.0);
+  Autopilot ap(AttitudeParams{}, SpeedParams{}, ToyGuidance(), m, VehicleModelParams{});
+  ToyVehicle v;
+  auto sense = [&](double t) {
+    SensorData s = v.Sense(t);
+    const Vec3 dir(std::cos(v.heading) * std::cos(v.pitch), std::sin(v.pitch),
+                   -std::sin(v.heading) * std::cos(v.pitch));
+    s.v_b = RotationFromEuler({v.heading, v.pitch, 0.0}).transpose() * (v.u * dir + current);
+    return s;
+  };
+  ASSERT_EQ(ap.Start(sense(0.0)).status, PlanStatus::kOk);
+  const double dt = 0.01;
+  MissionState state = MissionState::kRunning;
+  for (int k = 0; k * dt < 400.0 && state == MissionState::kRunning; ++k) {
+    const AutopilotOutput o = ap.Update(sense(k * dt), dt);
+    state = o.state;
+    for (int i = 0; i < 5; ++i) {
+      v.Step(o.thrust_ref, o.deflection_ref, dt / 5);
+      v.p += (dt / 5) * current;
+    }
+  }
+  EXPECT_EQ(state, MissionState::kFailed);
+  EXPECT_NE(std::string(ap.failure_reason()).find("drifts across the docking axis"), std::string::npos)
+      << ap.failure_reason();
+  // The estimate is the filtered velocity over ground across the axis (the left normal of
+  // phi0 = 90 deg is -X0): compare with the toy's own at the end, and with the current, which
+  // bounds it (the toy's thrust along its axis can only take some of the drift away).
+  const Vec3 dir(std::cos(v.heading) * std::cos(v.pitch), std::sin(v.pitch),
+                 -std::sin(v.heading) * std::cos(v.pitch));
+  const double cross_now = -(v.u * dir + current).x();
+  EXPECT_NEAR(ap.dock_drift(), cross_now, 0.01);
+  EXPECT_LT(ap.dock_drift(), -m.dock.speed_tolerance);
+  EXPECT_GE(ap.dock_drift(), -c - 1e-6);
+  // It failed where it stopped, near P0, not somewhere on the way.
+  EXPECT_LE((ToPlane(v.p) - ToPlane(m.dock.target)).norm(), 3.0 * m.dock.braking_length);
 }
 
 TEST(AutopilotToy, FollowsAClimbingHelixWithinAMetre) {
