@@ -33,7 +33,7 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Seque
 import numpy as np
 
 from . import _swan
-from .core import format_value, load_scenario
+from .core import _plain, format_value, load_scenario
 
 FORMAT = "swan-sweep/1"
 """The ``format`` entry of sweep.json."""
@@ -114,18 +114,6 @@ def _show(v: Any) -> str:
         return json.dumps(_plain(v))
     except (TypeError, ValueError):
         return repr(v)
-
-
-def _plain(x: Any) -> Any:
-    if isinstance(x, Mapping):
-        return {str(k): _plain(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return _plain(x.tolist())
-    if isinstance(x, np.generic):
-        return x.item()
-    return x
 
 
 def _is_number(x: Any) -> bool:
