@@ -141,7 +141,7 @@ int RunBench(const BenchOptions& o) {
                               {"plant_steps_per_s", ToJson(sp)},
                               {"controller_ticks_per_s", ToJson(st)}};
     if (o.accuracy) {
-      const AccuracyReport rep = CompareWithRefined(m, o.factor);
+      const AccuracyReport rep = CompareWithRefined(m, last, o.factor);
       all_ok = all_ok && rep.ok;
       nlohmann::ordered_json ja{{"factor", o.factor},
                                 {"ok", rep.ok},

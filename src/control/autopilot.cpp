@@ -165,14 +165,6 @@ PlanReport Autopilot::Plan(const Vec3& start) {
       }
       for (int i = 0; i < path_.segment_count(); ++i) {
         const Vec3 t = path_.SegmentTangent(i);
-        if (pp.speed_mode == PathSpeedMode::kX0Component && t.x() * pp.speed_max <= pp.speed) {
-          PlanReport r{PlanStatus::kSpeedBeyondLimit, ""};
-          r.message = Format(
-              "mission.path: at s = %.1f m the path's direction has an X0 component of %.2f, so holding "
-              "%.2f m/s along X0 would need more than speed_max = %.2f m/s along the path",
-              path_.arc()[static_cast<std::size_t>(i)], t.x(), pp.speed, pp.speed_max);
-          return r;
-        }
         // Surge speed is the along-path speed times cos α; the check uses the along-path speed
         // (the difference is under 3 % at α ≤ 14°).
         const double v = PathSpeedRef(pp, t);

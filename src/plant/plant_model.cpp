@@ -6,73 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "swan/common/bounds_check.hpp"
 #include "swan/common/error.hpp"
 #include "swan/plant/plant.hpp"
 
 namespace swan {
 namespace {
-
-std::string BoundsText(const Bounds& b, std::string_view unit) {
-  std::string out;
-  const bool has_min = std::isfinite(b.min), has_max = std::isfinite(b.max);
-  if (has_min && has_max) {
-    out.append("in ").append(b.min_open ? "(" : "[").append(FormatNumber(b.min)).append(", ");
-    out.append(FormatNumber(b.max)).append(b.max_open ? ")" : "]");
-  } else if (has_min) {
-    out.append(b.min_open ? "> " : ">= ").append(FormatNumber(b.min));
-  } else if (has_max) {
-    out.append(b.max_open ? "< " : "<= ").append(FormatNumber(b.max));
-  } else {
-    out.append("finite");
-  }
-  if (!unit.empty()) out.append(" ").append(unit);
-  return out;
-}
-
-/// Visitor that re-checks every field against its declared bounds (the loader already does this;
-/// Build must also be safe for params set from C++ or Python).
-class BoundsChecker {
- public:
-  BoundsChecker(std::string prefix, std::vector<Violation>& out) : prefix_(std::move(prefix)), out_(out) {}
-
-  void Field(std::string_view name, double& x, const FieldInfo& info) { Check(name, x, info.bounds, info.unit); }
-  void Angle(std::string_view name, double& rad, const FieldInfo& info) {
-    Check(name, rad * (180.0 / kPi), info.bounds, "deg");
-  }
-  void Field(std::string_view name, int& x, const FieldInfo& info) {
-    Check(name, static_cast<double>(x), info.bounds, info.unit);
-  }
-  void Field(std::string_view, bool&, const FieldInfo&) {}
-  void Field(std::string_view, std::string&, const FieldInfo&) {}
-  void Field(std::string_view name, Vec3& x, const FieldInfo& info) {
-    for (int k = 0; k < 3; ++k) {
-      Check(std::string(name) + "[" + std::to_string(k) + "]", x[k], info.bounds, info.unit);
-    }
-  }
-  void Field(std::string_view name, std::vector<Vec4>& rows, const FieldInfo& info) {
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      for (int k = 0; k < 4; ++k) {
-        Check(std::string(name) + "[" + std::to_string(i) + "][" + std::to_string(k) + "]", rows[i][k],
-              info.bounds, "");
-      }
-    }
-  }
-  template <class E>
-  void Enum(std::string_view, E&, std::span<const EnumName<E>>, const FieldInfo&) {}
-  template <class Sub>
-  void Group(std::string_view name, Sub& sub) {
-    BoundsChecker inner(prefix_ + "." + std::string(name), out_);
-    sub.Visit(inner);
-  }
-
- private:
-  void Check(std::string_view name, double x, const Bounds& b, std::string_view unit) {
-    if (std::isfinite(x) && b.Contains(x)) return;
-    out_.push_back({prefix_ + "." + std::string(name), FormatNumber(x), "must be " + BoundsText(b, unit)});
-  }
-  std::string prefix_;
-  std::vector<Violation>& out_;
-};
 
 /// environment.current_profile: heights strictly increasing, currents as bounded as `current`.
 /// Non-finite entries are left to the BoundsChecker (one message each).
@@ -94,11 +33,6 @@ void CheckCurrentProfile(const std::vector<Vec4>& rows, std::vector<Violation>& 
   }
 }
 
-template <class P>
-void CheckBounds(const char* prefix, P p, std::vector<Violation>& out) {
-  BoundsChecker c(prefix, out);
-  p.Visit(c);
-}
 
 /// exp(M) for a small matrix by scaling and squaring with a Taylor series (Build time only).
 template <int N>

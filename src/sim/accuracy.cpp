@@ -20,10 +20,13 @@ ScenarioModel RefinedModel(const ScenarioModel& m, int factor) {
 }
 
 AccuracyReport CompareWithRefined(const ScenarioModel& m, int factor, double rel_tol) {
+  return CompareWithRefined(m, RunScenario(m, nullptr), factor, rel_tol);
+}
+
+AccuracyReport CompareWithRefined(const ScenarioModel& m, const RunResult& run, int factor, double rel_tol) {
   AccuracyReport rep;
-  const ScenarioModel fine = RefinedModel(m, factor);
-  rep.run = RunScenario(m, nullptr);
-  rep.reference = RunScenario(fine, nullptr);
+  rep.run = run;
+  rep.reference = RunScenario(RefinedModel(m, factor), nullptr);
   rep.ok = rep.run.status == rep.reference.status && rep.run.metrics.size() == rep.reference.metrics.size();
   for (const Metric& ref : rep.reference.metrics) {
     MetricAgreement a;

@@ -2,43 +2,12 @@
 #include "swan/sim/sensors.hpp"
 
 #include <cmath>
-#include <string_view>
 
 #include "swan/common/angles.hpp"
+#include "swan/common/bounds_check.hpp"
 
 namespace swan {
 namespace {
-
-/// "in [0, 90] deg" for a closed interval (the only kind the sensors block declares).
-std::string RangeText(const Bounds& b, std::string_view unit) {
-  std::string out = "must be in ";
-  out.append(b.min_open ? "(" : "[").append(FormatNumber(b.min)).append(", ").append(FormatNumber(b.max));
-  out.append(b.max_open ? ")" : "]");
-  if (!unit.empty()) out.append(" ").append(unit);
-  return out;
-}
-
-/// Re-checks every field of the block against its declared bounds.
-class SensorBoundsChecker {
- public:
-  explicit SensorBoundsChecker(std::vector<Violation>& out) : out_(out) {}
-
-  void Field(std::string_view name, double& x, const FieldInfo& info) { Check(name, x, info.bounds, info.unit); }
-  void Field(std::string_view name, int& x, const FieldInfo& info) {
-    Check(name, static_cast<double>(x), info.bounds, info.unit);
-  }
-  void Field(std::string_view name, Vec3& x, const FieldInfo& info) {
-    for (int k = 0; k < 3; ++k) Check(std::string(name) + "[" + std::to_string(k) + "]", x[k], info.bounds, info.unit);
-  }
-  void Angle(std::string_view name, double& rad, const FieldInfo& info) { Check(name, RadToDeg(rad), info.bounds, "deg"); }
-
- private:
-  void Check(std::string_view name, double x, const Bounds& b, std::string_view unit) {
-    if (std::isfinite(x) && b.Contains(x)) return;
-    out_.push_back({"sensors." + std::string(name), FormatNumber(x), RangeText(b, unit)});
-  }
-  std::vector<Violation>& out_;
-};
 
 /// Folds a pitch outside [−π/2, π/2] back into it; returns true when heading and roll must turn
 /// by π to describe the same attitude ((φ, ψ, ϑ) and (φ+π, π−ψ, ϑ+π) are one rotation for the
@@ -58,11 +27,7 @@ bool FoldPitch(double& pitch) {
 
 }  // namespace
 
-void CheckSensorParams(const SensorParams& p, std::vector<Violation>& out) {
-  SensorParams copy = p;  // Visit is non-const by protocol
-  SensorBoundsChecker checker(out);
-  copy.Visit(checker);
-}
+void CheckSensorParams(const SensorParams& p, std::vector<Violation>& out) { CheckBounds("sensors", p, out); }
 
 // ---- Gaussian numbers -----------------------------------------------------------------------
 

@@ -37,8 +37,8 @@ std::string Fmt(const char* fmt, double a, double b = 0.0) {
 
 /// The thrust axis the controller asked for, in body axes: the reference deflections are given
 /// in the roll-free frame, so the body-frame axis is that one rotated by −roll about x_b
-/// (math.md §3.4, D2).
-/// The roll-free axis is kept between calls: the references change at the vehicle rate only.
+/// (math.md §3.4, D2). The roll-free axis is kept between calls: the references change at the
+/// vehicle rate only.
 class ReferenceAxis {
  public:
   Vec3 Body(const ControlTelemetry& c, double roll) {
@@ -196,8 +196,7 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   ReferenceAxis reference_axis;
   auto axis_error_now = [&]() {
     const Vec3 t_ref = reference_axis.Body(ctrl->telemetry(), meas.roll);
-    const Vec3 t_s = s.R_sp.col(2);  // the live axis, t_b = R_bs t_s
-    return std::acos(std::clamp(t_ref.dot(Vec3(t_s.z(), t_s.x(), t_s.y())), -1.0, 1.0));
+    return std::acos(std::clamp(t_ref.dot(FkThrustAxisBody(s.R_sp)), -1.0, 1.0));
   };
 
   bool recorded_last = false;

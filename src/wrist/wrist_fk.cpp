@@ -81,37 +81,7 @@ bool Newton(const WristModel& m, const Legs& w, Quat& q, int* iterations, double
   return false;
 }
 
-FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess);
-
-}  // namespace
-
-FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
-  const Quat q = R_guess && R_guess->allFinite() ? Quat(*R_guess) : Quat::Identity();
-  FkResult out = SolveFkFrom(m, theta, R_guess && R_guess->allFinite() ? &q : nullptr);
-  out.deflection = FkDeflection(out.R_sp);
-  out.duct_angle = FkDuctAngle(m, theta, out.R_sp);
-  return out;
-}
-
-FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Quat& q_guess) {
-  return SolveFkFrom(m, theta, &q_guess);
-}
-
-Deflection FkDeflection(const Mat3& R_sp) {
-  const Vec3 t_s = R_sp.col(2);
-  return DeflectionFromAxisBody(Vec3(t_s.z(), t_s.x(), t_s.y()));  // t_b = R_bs t_s
-}
-
-double FkDuctAngle(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
-  // Multi-turn duct angle: σ(R) is known mod 2π; c̄ tracks σ within the wobble of the mean
-  // orientation term (< 11° for 45°/90°), so the representative nearest c̄ is the continuous one,
-  // and adding c to all θ_i adds exactly c to both c̄ and σ.
-  const double sigma_R = std::atan2(R_sp(1, 0) - R_sp(0, 1), R_sp(0, 0) + R_sp(1, 1));
-  return UnwrapNear(sigma_R, CommonMode(m, theta));
-}
-
-namespace {
-
+// Newton from the guess (if any), then the cold start, then continuation; the pose part of SolveFk.
 FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess) {
   FkResult out;
   if (!theta.allFinite()) {
@@ -165,6 +135,35 @@ FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess
 }
 
 }  // namespace
+
+FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
+  const bool use_guess = R_guess && R_guess->allFinite();
+  const Quat q = use_guess ? Quat(*R_guess) : Quat::Identity();
+  FkResult out = SolveFkFrom(m, theta, use_guess ? &q : nullptr);
+  out.deflection = FkDeflection(out.R_sp);
+  out.duct_angle = FkDuctAngle(m, theta, out.R_sp);
+  return out;
+}
+
+FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Quat& q_guess) {
+  return SolveFkFrom(m, theta, &q_guess);
+}
+
+Vec3 FkThrustAxisBody(const Mat3& R_sp) {
+  const Vec3 t_s = R_sp.col(2);
+  return {t_s.z(), t_s.x(), t_s.y()};  // t_b = R_bs t_s
+}
+
+Deflection FkDeflection(const Mat3& R_sp) { return DeflectionFromAxisBody(FkThrustAxisBody(R_sp)); }
+
+double FkDuctAngle(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
+  // Multi-turn duct angle: σ(R) is known mod 2π; c̄ tracks σ within the wobble of the mean
+  // orientation term (< 11° for 45°/90°), so the representative nearest c̄ is the continuous one,
+  // and adding c to all θ_i adds exactly c to both c̄ and σ.
+  const double sigma_R = std::atan2(R_sp(1, 0) - R_sp(0, 1), R_sp(0, 0) + R_sp(1, 1));
+  return UnwrapNear(sigma_R, CommonMode(m, theta));
+}
+
 
 bool IsWorkingMode(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
   return ModeOk(m, ProximalAxes(m, theta), R_sp);

@@ -41,4 +41,8 @@ ScenarioModel RefinedModel(const ScenarioModel& m, int factor);
 /// max(rel_tol·|reference|, MetricFloor(unit)).
 AccuracyReport CompareWithRefined(const ScenarioModel& m, int factor = 10, double rel_tol = 0.01);
 
+/// The same with `run` = RunScenario(m) already done (runs are deterministic, so it is not rerun).
+AccuracyReport CompareWithRefined(const ScenarioModel& m, const RunResult& run, int factor = 10,
+                                  double rel_tol = 0.01);
+
 }  // namespace swan

@@ -210,6 +210,9 @@ FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess = n
 /// filled (FkDeflection / FkDuctAngle give them when needed). For a simulator's step loop.
 FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Quat& q_guess);
 
+/// The thrust axis t_b (body axes) of a platform orientation R_sp.
+Vec3 FkThrustAxisBody(const Mat3& R_sp);
+
 /// Thrust-axis deflections of a platform orientation (what SolveFk reports).
 Deflection FkDeflection(const Mat3& R_sp);
 
