@@ -20,6 +20,9 @@ constexpr double kDriftFilterTime = 3.0;  // [s]
 constexpr double kDriftWindow = 12.0;     // [s]
 constexpr double kDriftRange = 3.0;       // the monitor runs within this many braking-leg lengths of P0
 
+/// Measured velocity over ground in world axes.
+Vec3 GroundVelocityWorld(const SensorData& s) { return RotationFromEuler({s.heading, s.pitch, s.roll}) * s.v_b; }
+
 std::string Format(const char* fmt, double a = 0, double b = 0, double c = 0, double d = 0,
                    double e = 0) {
   char buf[512];
@@ -337,7 +340,7 @@ void Autopilot::UpdateDock(const SensorData& s, double dt, AutopilotOutput& out)
         // Drift across the axis while stopping: at rest the only lateral force, the deflected
         // thrust, also turns the vehicle, so a current across the axis carries it off sideways
         // (docs/guidance.md §5, "Current").
-        const Vec3 v_0 = RotationFromEuler({s.heading, s.pitch, s.roll}) * s.v_b;
+        const Vec3 v_0 = GroundVelocityWorld(s);
         const double drift = Vec2(v_0.x(), -v_0.z()).dot(LeftNormal(tr.course));
         // Only near P0: a vehicle swept far off by a current stronger than it is not "stopping".
         if (s_rem <= stop_zone && (q - leg.to).norm() <= kDriftRange * tr.length) {
@@ -443,7 +446,7 @@ void Autopilot::UpdatePath(const SensorData& s, AutopilotOutput& out) {
 // low-pass filtered (docs/guidance.md §4.1). Moving slowly or backwards the angles are not
 // defined, and the estimates decay to zero.
 void Autopilot::UpdateSlip(const SensorData& s, double dt, bool climbing) {
-  const Vec3 v_0 = RotationFromEuler({s.heading, s.pitch, s.roll}) * s.v_b;
+  const Vec3 v_0 = GroundVelocityWorld(s);
   const double horizontal = std::hypot(v_0.x(), v_0.z());
   double beta = 0.0;
   double alpha = 0.0;
