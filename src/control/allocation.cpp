@@ -58,11 +58,8 @@ const AllocationOutput& ThrustAllocator::Update(const Deflection& request, doubl
 
   const Vec3 raw_rate = step / dt;
   if (p_.rate_filter_time > 0.0) {
-    if (dt != filter_dt_) {
-      filter_dt_ = dt;
-      filter_gain_ = 1.0 - std::exp(-dt / p_.rate_filter_time);
-    }
-    out_.theta_ref_rate += filter_gain_ * (raw_rate - out_.theta_ref_rate);
+    const double gain = 1.0 - rate_decay_(dt, p_.rate_filter_time);
+    out_.theta_ref_rate += gain * (raw_rate - out_.theta_ref_rate);
   } else {
     out_.theta_ref_rate = raw_rate;
   }

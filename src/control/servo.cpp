@@ -34,7 +34,7 @@ ServoOutput StepServo(const ServoParams& p, const ControllerModelParams& m, doub
     // Filtered derivative ė_f: first-order low-pass of the backward difference, discretised
     // exactly for a piecewise-constant input.
     const double raw = (e - state.prev_error) / dt;
-    const double a = 1.0 - std::exp(-dt / p.t_f);
+    const double a = 1.0 - state.filter_decay(dt, p.t_f);
     state.error_rate += a * (raw - state.error_rate);
     state.prev_error = e;
   }

@@ -18,9 +18,9 @@ inline double Sgn(double x) { return (x > 0.0) - (x < 0.0); }
 void CacheWrist(const FkResult& fk, PlantState& s) {
   s.R_sp = fk.R_sp;
   s.q_sp = fk.q_sp;
-  const double det = fk.jacobian.determinant();
+  const double det = fk.jacobian_det;
   s.wrist_singular = !(std::isfinite(det) && std::abs(det) > 1e-9);
-  s.J_inv = s.wrist_singular ? Mat3::Zero() : Mat3(fk.jacobian.inverse());
+  s.J_inv = s.wrist_singular ? Mat3::Zero() : fk.jacobian_inverse;
 }
 
 /// Body vector from a wrist-frame vector: (v_bx, v_by, v_bz) = (v_sz, v_sx, v_sy). math.md §1.4.
@@ -48,55 +48,94 @@ double Gaussian(PlantState& s) {
   return r * std::cos(phi);
 }
 
-// ---- hull -------------------------------------------------------------------------------------
-struct HullVec {  // integration vector (p, q as 4 numbers, ν)
+// ---- hull ---------------------------------------------------------------------------------------
+struct HullVec {  // integration vector (p, q as 4 numbers, v, ω)
   Vec3 p;
-  Eigen::Vector4d q;  // (w, x, y, z)
-  Vec6 nu;
+  Eigen::Vector4d q;  // (w, x, y, z); unit only up to the integration error inside a step
+  Vec3 v;
+  Vec3 w;
 };
 
 inline Quat ToQuat(const Eigen::Vector4d& q) { return Quat(q[0], q[1], q[2], q[3]); }
 
-HullVec Derivative(const PlantModel& m, const HullVec& x, const Vec6& tau, const Vec3& current_0) {
-  HullState hs;
-  hs.p_0G = x.p;
-  hs.q_0b = ToQuat(x.q);
-  hs.v_b = x.nu.head<3>();
-  hs.w_b = x.nu.tail<3>();
-  const HullDerivative d = CalcHullDerivative(m, hs, tau, current_0);
-  return {d.p_dot, d.q_dot, d.nu_dot};
+// The hull's right-hand side (math.md §2); the one implementation behind CalcHullDerivative and
+// both integrators. `current` says whether current_0 is non-zero: without a current the relative
+// velocity is the velocity and the M_A ν̇_c term vanishes, which saves a third of the work.
+HullVec HullRate(const PlantModel& m, const HullVec& x, const Vec6& tau_ext, const Vec3& current_0,
+                 bool current) {
+  const HullParams& h = m.hull();
+  const Mat3 R_0b = ToQuat(x.q).toRotationMatrix();
+  const Vec3& v = x.v;
+  const Vec3& w = x.w;
+  Vec3 v_c = Vec3::Zero();
+  if (current) v_c = R_0b.transpose() * current_0;  // current in body axes
+  const Vec3 v_r = v - v_c;
+
+  // Coriolis–centripetal: rigid body on ν, added mass on ν_r (math.md §2, Fossen 2011 §10.3).
+  Vec3 force = tau_ext.head<3>() - w.cross(h.mass * v);
+  Vec3 moment = tau_ext.tail<3>() - w.cross((h.inertia + h.added_inertia).cwiseProduct(w));
+  if (h.munk_moment) {
+    const Vec3 p_a = h.added_mass.cwiseProduct(v_r);
+    force -= w.cross(p_a);
+    moment -= v_r.cross(p_a);
+  }
+  // M_A ν̇_c with ν̇_c = −ω × v_c for a current constant in {0}.
+  if (current) force -= h.added_mass.cwiseProduct(w.cross(v_c));
+
+  // Quadratic damping on the relative velocity; roll linear + quadratic.
+  force -= Vec3(h.d2x * v_r.x() * std::abs(v_r.x()), h.d2y * v_r.y() * std::abs(v_r.y()),
+                h.d2z * v_r.z() * std::abs(v_r.z()));
+  moment -= Vec3(h.roll_damping_linear * w.x() + h.roll_damping_quadratic * w.x() * std::abs(w.x()),
+                 h.rotational_damping_quadratic * w.y() * std::abs(w.y()),
+                 h.rotational_damping_quadratic * w.z() * std::abs(w.z()));
+
+  // Restoring: weight at G, buoyancy at r_B = (0, Y_c, 0); k_b = world up in {b}.
+  const Vec3 k_b = R_0b.row(1).transpose();
+  force += (m.buoyancy() - m.weight()) * k_b;
+  moment += Vec3(0.0, h.metacentric_height, 0.0).cross(m.buoyancy() * k_b);
+
+  const Vec6& m_inv = m.mass_inverse_diagonal();  // M is diagonal (plant_model.cpp)
+  HullVec d;
+  d.v = m_inv.head<3>().cwiseProduct(force);
+  d.w = m_inv.tail<3>().cwiseProduct(moment);
+  d.p = R_0b * v;
+  const Eigen::Vector4d& q = x.q;  // q̇ = ½ q ⊗ (0, ω)
+  d.q << -0.5 * (q[1] * w.x() + q[2] * w.y() + q[3] * w.z()),
+      0.5 * (q[0] * w.x() + q[2] * w.z() - q[3] * w.y()),
+      0.5 * (q[0] * w.y() + q[3] * w.x() - q[1] * w.z()),
+      0.5 * (q[0] * w.z() + q[1] * w.y() - q[2] * w.x());
+  return d;
 }
 
-HullVec Axpy(const HullVec& x, double a, const HullVec& d) {
-  return {x.p + a * d.p, x.q + a * d.q, x.nu + a * d.nu};
+inline HullVec Axpy(const HullVec& x, double a, const HullVec& d) {
+  return {x.p + a * d.p, x.q + a * d.q, x.v + a * d.v, x.w + a * d.w};
 }
 
 void StepHull(const PlantModel& m, const Vec6& tau, const Vec3& current_0, PlantState& s) {
   const double dt = m.numerics().dt;
-  HullVec x{s.p_0G, Eigen::Vector4d(s.q_0b.w(), s.q_0b.x(), s.q_0b.y(), s.q_0b.z()), Vec6()};
-  x.nu << s.v_b, s.w_b;
+  const bool current = !current_0.isZero(0.0);
+  HullVec x{s.p_0G, Eigen::Vector4d(s.q_0b.w(), s.q_0b.x(), s.q_0b.y(), s.q_0b.z()), s.v_b, s.w_b};
   if (m.numerics().hull_integrator == HullIntegrator::kRk4) {
-    const HullVec k1 = Derivative(m, x, tau, current_0);
-    const HullVec k2 = Derivative(m, Axpy(x, 0.5 * dt, k1), tau, current_0);
-    const HullVec k3 = Derivative(m, Axpy(x, 0.5 * dt, k2), tau, current_0);
-    const HullVec k4 = Derivative(m, Axpy(x, dt, k3), tau, current_0);
-    x.p += (dt / 6.0) * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
-    x.q += (dt / 6.0) * (k1.q + 2.0 * k2.q + 2.0 * k3.q + k4.q);
-    x.nu += (dt / 6.0) * (k1.nu + 2.0 * k2.nu + 2.0 * k3.nu + k4.nu);
-    s.q_0b = ToQuat(x.q).normalized();
+    const HullVec k1 = HullRate(m, x, tau, current_0, current);
+    const HullVec k2 = HullRate(m, Axpy(x, 0.5 * dt, k1), tau, current_0, current);
+    const HullVec k3 = HullRate(m, Axpy(x, 0.5 * dt, k2), tau, current_0, current);
+    const HullVec k4 = HullRate(m, Axpy(x, dt, k3), tau, current_0, current);
+    const double h6 = dt / 6.0;
+    s.p_0G = x.p + h6 * (k1.p + 2.0 * (k2.p + k3.p) + k4.p);
+    s.q_0b = ToQuat(x.q + h6 * (k1.q + 2.0 * (k2.q + k3.q) + k4.q)).normalized();
+    s.v_b = x.v + h6 * (k1.v + 2.0 * (k2.v + k3.v) + k4.v);
+    s.w_b = x.w + h6 * (k1.w + 2.0 * (k2.w + k3.w) + k4.w);
   } else {
     // Semi-implicit Euler: velocities first, then pose with the new velocities.
-    const HullVec k = Derivative(m, x, tau, current_0);
-    x.nu += dt * k.nu;
-    const Vec3 w = x.nu.tail<3>();
+    const HullVec k = HullRate(m, x, tau, current_0, current);
+    s.v_b = x.v + dt * k.v;
+    s.w_b = x.w + dt * k.w;
+    const Vec3& w = s.w_b;
     const double angle = w.norm() * dt;
     const Quat dq = angle > 0.0 ? Quat(Eigen::AngleAxisd(angle, w / w.norm())) : Quat::Identity();
     s.q_0b = (s.q_0b * dq).normalized();
-    x.p += dt * (s.q_0b * Vec3(x.nu.head<3>()));
+    s.p_0G = x.p + dt * (s.q_0b * s.v_b);
   }
-  s.p_0G = x.p;
-  s.v_b = x.nu.head<3>();
-  s.w_b = x.nu.tail<3>();
 }
 
 // ---- drives -----------------------------------------------------------------------------------
@@ -168,47 +207,13 @@ void IntegrateStuckCurrent(const PlantModel& m, double u, MotorState& s) {
 
 HullDerivative CalcHullDerivative(const PlantModel& m, const HullState& x, const Vec6& tau_ext,
                                   const Vec3& current_0) {
-  const HullParams& h = m.hull();
-  const Mat3 R_0b = x.q_0b.toRotationMatrix();
-  const Vec3& v = x.v_b;
-  const Vec3& w = x.w_b;
-  const Vec3 v_c = R_0b.transpose() * current_0;  // current in body axes
-  const Vec3 v_r = v - v_c;
-
-  // Coriolis–centripetal: rigid body on ν, added mass on ν_r (math.md §2, Fossen 2011 §10.3).
-  Vec3 force = tau_ext.head<3>() - w.cross(h.mass * v);
-  Vec3 moment = tau_ext.tail<3>() - w.cross(h.inertia.cwiseProduct(w)) - w.cross(h.added_inertia.cwiseProduct(w));
-  const Vec3 p_a = h.added_mass.cwiseProduct(v_r);
-  if (h.munk_moment) {
-    force -= w.cross(p_a);
-    moment -= v_r.cross(p_a);
-  }
-  // M_A ν̇_c with ν̇_c = −ω × v_c for a current constant in {0}.
-  force -= h.added_mass.cwiseProduct(w.cross(v_c));
-
-  // Quadratic damping on the relative velocity; roll linear + quadratic.
-  force -= Vec3(h.d2x * v_r.x() * std::abs(v_r.x()), h.d2y * v_r.y() * std::abs(v_r.y()),
-                h.d2z * v_r.z() * std::abs(v_r.z()));
-  moment -= Vec3(h.roll_damping_linear * w.x() + h.roll_damping_quadratic * w.x() * std::abs(w.x()),
-                 h.rotational_damping_quadratic * w.y() * std::abs(w.y()),
-                 h.rotational_damping_quadratic * w.z() * std::abs(w.z()));
-
-  // Restoring: weight at G, buoyancy at r_B = (0, Y_c, 0); k_b = world up in {b}.
-  const Vec3 k_b = R_0b.row(1).transpose();
-  force += (m.buoyancy() - m.weight()) * k_b;
-  moment += Vec3(0.0, h.metacentric_height, 0.0).cross(m.buoyancy() * k_b);
-
-  Vec6 rhs;
-  rhs << force, moment;
-  HullDerivative d;
-  d.nu_dot = m.mass_inverse_diagonal().cwiseProduct(rhs);  // M is diagonal (plant_model.cpp)
-  d.p_dot = R_0b * v;
-  const Quat& q = x.q_0b;  // q̇ = ½ q ⊗ (0, ω)
-  d.q_dot << -0.5 * (q.x() * w.x() + q.y() * w.y() + q.z() * w.z()),
-      0.5 * (q.w() * w.x() + q.y() * w.z() - q.z() * w.y()),
-      0.5 * (q.w() * w.y() + q.z() * w.x() - q.x() * w.z()),
-      0.5 * (q.w() * w.z() + q.x() * w.y() - q.y() * w.x());
-  return d;
+  const HullVec hv{x.p_0G, Eigen::Vector4d(x.q_0b.w(), x.q_0b.x(), x.q_0b.y(), x.q_0b.z()), x.v_b, x.w_b};
+  const HullVec d = HullRate(m, hv, tau_ext, current_0, !current_0.isZero(0.0));
+  HullDerivative out;
+  out.p_dot = d.p;
+  out.q_dot = d.q;
+  out.nu_dot << d.v, d.w;
+  return out;
 }
 
 Vec3 CalcCurrentProfile(std::span<const Vec4> rows, double y) {
@@ -400,17 +405,25 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   // drives stuck), because the cache is then exact.
   // The warm start is predicted to first order, R ≈ exp([J⁻¹ Δθ]×) R_start, which leaves Newton
   // a residual of O(|Δθ|²) instead of O(|Δθ|).
+  // The O(|Δθ|²) part of that residual changes little from one step to the next, so the rotation
+  // Newton had to add last step (fk_correction) is added to the guess as well: Newton then
+  // starts from O(|Δθ|³) and mostly needs a single iteration.
   FkStatus fk_status = FkStatus::kOk;
   if (s.theta != theta_start) {
-    const Vec3 rot = J_inv * (s.theta - theta_start);
+    const Vec3 rot = J_inv * (s.theta - theta_start) + s.fk_correction;
     const Quat dq(1.0, 0.5 * rot.x(), 0.5 * rot.y(), 0.5 * rot.z());
     const FkResult fk = SolveFkPose(m.wrist(), s.theta, Quat((dq * s.q_sp).normalized()));
     fk_status = fk.status;
     if (fk.status == FkStatus::kNotConverged) {
       if (status == StepStatus::kOk) status = StepStatus::kFkFailed;
+      s.fk_correction.setZero();
     } else {
       CacheWrist(fk, s);
+      // A recovered FK did not start from the guess: its steps say nothing about the next one.
+      if (fk.status == FkStatus::kOk) s.fk_correction += fk.correction; else s.fk_correction.setZero();
     }
+  } else {
+    s.fk_correction.setZero();
   }
 
   // Hull wrench in {b}: thrust at P, propeller reaction, wrist (duct + platform) reaction.
@@ -435,7 +448,6 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
     out->prop_torque = prop.torque;
     out->duct_torque = duct_torque_sum * inv_sub;
     out->duct_rate = t_s.dot(J_inv * Vec3(s.motor[0].speed, s.motor[1].speed, s.motor[2].speed)) / gear;
-    out->tilt = std::acos(std::clamp(t_b.x(), -1.0, 1.0));
     out->t_b = t_b;
     out->current_0 = current_0;
     out->motor_voltage = u_applied;

@@ -212,20 +212,26 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   const long hold_steps = std::lround(sc.hold_after_complete / dt);
   r.status = RunStatus::kTimeUp;
   long k = 0;
+  // The step indices of the next vehicle tick, servo tick and record (multiples of their periods;
+  // kept as counters because an integer division per rate per step is measurable here).
+  long next_vehicle = 0, next_servo = 0, next_record = m.record_every;
   for (; k < m.total_steps; ++k) {
-    if (k % m.vehicle_every == 0) {
+    if (k == next_vehicle) {
       ctrl->TickVehicle(sensed);
       ++r.vehicle_ticks;
+      next_vehicle += m.vehicle_every;
     }
-    if (k % m.servo_every == 0) {
+    if (k == next_servo) {
       ctrl->TickServo(sensed, cmd);
       ++r.servo_ticks;
+      next_servo += m.servo_every;
     }
+    const bool servo_sample = k + 1 == next_servo;  // the controller samples next at step k + 1
     const StepStatus st = StepPlant(m.plant, cmd, s, &out);
     ++r.plant_steps;
     const double t = static_cast<double>(k + 1) * dt;
     meas = Measure(m.plant, s, t);
-    if ((k + 1) % m.servo_every == 0) {  // the controller samples next at step k + 1
+    if (servo_sample) {
       sensed = meas;
       sensors.Apply(sensed);
     }
@@ -247,12 +253,13 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
     }
     // Metrics are sampled at the servo rate, at the same phase as the servo's own sampling, so
     // they do not change when the plant step is refined under a fixed control law.
-    if ((k + 1) % m.servo_every == 0) {
+    if (servo_sample) {
       metrics.Update(t, servo_dt, s, out, meas, ctrl->telemetry(), axis_error_now());
     }
-    if ((k + 1) % m.record_every == 0) {
+    if (k + 1 == next_record) {
       record(t);
       recorded_last = true;
+      next_record += m.record_every;
     }
 
     const MissionState ms = ctrl->mission_state();

@@ -217,6 +217,7 @@ WristModel WristModel::Build(const WristParams& p, const char* key_prefix) {
   const ScanResult reach = ScanBoundary(p.eta0, eps_hi, reachable, true, 120, DegToRad(1.0));
   m.tilt_workspace_ = reach.min_tilt;
   m.tilt_reach_max_ = reach.max_tilt;
+  m.fk_min_cos_tilt_ = std::cos(m.tilt_reach_max_ + DegToRad(1.0));
 
   // Usable tilt: the singularity policy of math.md §3.6 holds at every torsion.
   auto policy = [&m](const Mat3& R) {

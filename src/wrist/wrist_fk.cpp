@@ -16,7 +16,6 @@ constexpr double kResidualTol = 1e-13;
 constexpr double kMinParallelIndex = 1e-6;  // |det Â| below this: Newton step refused
 constexpr double kMaxStep = 0.5;            // [rad] step clamp, inactive near convergence
 constexpr int kContinuationSteps = 20;
-constexpr double kTiltMargin = DegToRad(1.0);
 
 using Legs = std::array<Vec3, 3>;  // w_i(θ_i) in {s}
 
@@ -34,51 +33,83 @@ double CommonMode(const WristModel& m, const Vec3& theta) {
 
 Quat RzQuat(double c) { return Quat(std::cos(0.5 * c), 0.0, 0.0, std::sin(0.5 * c)); }
 
-bool ModeOk(const WristModel& m, const Legs& w, const Mat3& R) {
-  Vec3 rows[3];
+// One evaluation of the closure at R: the distal axes v_i, the rows w_i × v_i of A, the B_ii
+// and the largest |f_i|. Newton's last evaluation is reused by the mode check and the Jacobian.
+struct LegEval {
+  Mat3 R;
+  Vec3 v[3];
+  Vec3 rows[3];  // row i of A
+  Vec3 b;        // B_ii = (e_z × w_i)·v_i
+  Vec3 f;        // f_i = w_i·v_i − cos α2
+  double max_f;
+};
+
+void EvalLegs(const WristModel& m, const Legs& w, const Mat3& R, LegEval& e) {
+  e.R = R;
+  const double c2 = m.cos_a2();
+  e.max_f = 0.0;
   for (int i = 0; i < 3; ++i) {
-    const Vec3 v = LegAxis(m, i, R);
+    const Vec3 v = LegAxis(m, i, e.R);
     const Vec3& wi = w[static_cast<std::size_t>(i)];
-    if (!((wi.x() * v.y() - wi.y() * v.x()) * m.home_b_sign() > 0.0)) return false;  // (u × w_i)·v_i
-    rows[i] = wi.cross(v);
+    e.v[i] = v;
+    e.f[i] = wi.dot(v) - c2;
+    e.max_f = std::max(e.max_f, std::fabs(e.f[i]));
+    e.rows[i] = wi.cross(v);
+    e.b[i] = wi.x() * v.y() - wi.y() * v.x();
   }
-  if (!(rows[0].dot(rows[1].cross(rows[2])) * m.home_det_sign() > 0.0)) return false;
-  return R(2, 2) >= std::cos(m.tilt_reach_max() + kTiltMargin);  // tilt within the reach
+}
+
+// Working mode: the signs of B_ii and det A as at home, and the tilt within the reach.
+bool ModeOk(const WristModel& m, const LegEval& e) {
+  for (int i = 0; i < 3; ++i) {
+    if (!(e.b[i] * m.home_b_sign() > 0.0)) return false;
+  }
+  if (!(e.rows[0].dot(e.rows[1].cross(e.rows[2])) * m.home_det_sign() > 0.0)) return false;
+  return e.R(2, 2) >= m.fk_min_cos_tilt();  // tilt within the reach + 1°
+}
+
+bool ModeOk(const WristModel& m, const Legs& w, const Mat3& R) {
+  LegEval e;
+  EvalLegs(m, w, R, e);
+  return ModeOk(m, e);
 }
 
 // Newton on f_i(R) = w_i·R v_i⁰ − cos α2 with the left update R ← exp([δ]×) R, ∂f/∂δ = −A, so
 // δ = A⁻¹ f (math.md §3.7). The rotation is carried as a unit quaternion (first-order retraction,
 // which keeps the quadratic convergence). Returns true when converged AND in the working mode.
-bool Newton(const WristModel& m, const Legs& w, Quat& q, int* iterations, double* residual) {
-  const double c2 = m.cos_a2();
+bool Newton(const WristModel& m, const Legs& w, Quat& q, int* iterations, double* residual, LegEval& e,
+            Vec3* correction = nullptr) {
   for (int it = 0; it <= kMaxNewton; ++it) {
-    const Mat3 R = q.toRotationMatrix();
-    Vec3 f, rows[3];
-    double max_f = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 v = LegAxis(m, i, R);
-      const Vec3& wi = w[static_cast<std::size_t>(i)];
-      f[i] = wi.dot(v) - c2;
-      max_f = std::max(max_f, std::fabs(f[i]));
-      rows[i] = wi.cross(v);
-    }
-    *residual = max_f;
-    if (max_f < kResidualTol) return ModeOk(m, w, R);
-    if (it == kMaxNewton || !std::isfinite(max_f)) return false;
+    EvalLegs(m, w, q.toRotationMatrix(), e);
+    *residual = e.max_f;
+    if (e.max_f < kResidualTol) return ModeOk(m, e);
+    if (it == kMaxNewton || !std::isfinite(e.max_f)) return false;
     // A⁻¹ has the columns (a2 × a3, a3 × a1, a1 × a2) / det A.
-    const Vec3 c0 = rows[1].cross(rows[2]), c1 = rows[2].cross(rows[0]), c2v = rows[0].cross(rows[1]);
-    const double det = rows[0].dot(c0);
-    const double norms = rows[0].squaredNorm() * rows[1].squaredNorm() * rows[2].squaredNorm();
+    const Vec3 c0 = e.rows[1].cross(e.rows[2]), c1 = e.rows[2].cross(e.rows[0]), c2v = e.rows[0].cross(e.rows[1]);
+    const double det = e.rows[0].dot(c0);
+    const double norms = e.rows[0].squaredNorm() * e.rows[1].squaredNorm() * e.rows[2].squaredNorm();
     if (!(std::fabs(det) >= kMinParallelIndex * std::sqrt(norms))) return false;
-    Vec3 delta = (f[0] * c0 + f[1] * c1 + f[2] * c2v) / det;
+    Vec3 delta = (e.f[0] * c0 + e.f[1] * c1 + e.f[2] * c2v) / det;
     const double n = delta.norm();
     if (n > kMaxStep) delta *= kMaxStep / n;
     const Quat dq(1.0, 0.5 * delta.x(), 0.5 * delta.y(), 0.5 * delta.z());
     q = dq * q;
     q.normalize();
+    if (correction) *correction += delta;
     ++*iterations;
   }
   return false;
+}
+
+// J = B⁻¹A and, in closed form, J⁻¹ = A⁻¹B with A⁻¹ = (a2 × a3, a3 × a1, a1 × a2) / det A, from
+// the evaluation at the solution (the same J as wrist_internal::JacobianFromAxes).
+void FillJacobian(const LegEval& e, FkResult& out) {
+  for (int i = 0; i < 3; ++i) out.jacobian.row(i) = e.rows[i].transpose() / e.b[i];
+  const double det_a = e.rows[0].dot(e.rows[1].cross(e.rows[2]));
+  out.jacobian_det = det_a / (e.b[0] * e.b[1] * e.b[2]);
+  out.jacobian_inverse.col(0) = e.rows[1].cross(e.rows[2]) * (e.b[0] / det_a);
+  out.jacobian_inverse.col(1) = e.rows[2].cross(e.rows[0]) * (e.b[1] / det_a);
+  out.jacobian_inverse.col(2) = e.rows[0].cross(e.rows[1]) * (e.b[2] / det_a);
 }
 
 // Newton from the guess (if any), then the cold start, then continuation; the pose part of SolveFk.
@@ -94,16 +125,19 @@ FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess
   double residual = INFINITY;
   bool ok = false;
   Quat q;
+  LegEval e;
   const bool has_guess = q_guess && q_guess->coeffs().allFinite() && q_guess->squaredNorm() > 0.0;
   if (has_guess) {
     q = q_guess->normalized();
-    ok = Newton(m, w, q, &iterations, &residual);
+    out.correction.setZero();
+    ok = Newton(m, w, q, &iterations, &residual, e, &out.correction);
+    if (!ok) out.correction.setZero();
   }
   const double c_bar = ok ? 0.0 : CommonMode(m, theta);  // needed by the fallbacks only
   if (!ok) {
     // Cold start: exact whenever the platform is untilted (common-mode lemma).
     q = RzQuat(c_bar);
-    ok = Newton(m, w, q, &iterations, &residual);
+    ok = Newton(m, w, q, &iterations, &residual, e);
   }
   if (!ok) {
     // Continuation from the home pose rotated by c̄; per-leg 2π copies are the same geometry.
@@ -114,7 +148,7 @@ FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess
     ok = true;
     for (int k = 1; k <= kContinuationSteps && ok; ++k) {
       const Vec3 th_k = base + (static_cast<double>(k) / kContinuationSteps) * dq;
-      ok = Newton(m, ProximalAxes(m, th_k), q, &iterations, &residual);
+      ok = Newton(m, ProximalAxes(m, th_k), q, &iterations, &residual, e);
     }
     if (ok) {
       out.status = FkStatus::kRecovered;
@@ -125,9 +159,14 @@ FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess
     }
   }
   out.q_sp = q;
-  out.R_sp = q.toRotationMatrix();
   out.iterations = iterations;
-  if (ok) out.jacobian = wrist_internal::JacobianFromAxes(m, w, out.R_sp);
+  if (ok) {
+    // The continuation's last evaluation is at θ up to 2π copies per leg, the same axes w.
+    out.R_sp = e.R;
+    FillJacobian(e, out);
+  } else {
+    out.R_sp = q.toRotationMatrix();
+  }
   // Converged: the last Newton residual (the continuation's last step uses θ itself up to 2π
   // copies per leg). Otherwise the residual of the returned guess.
   out.residual = ok ? residual : ClosureResidual(m, theta, out.R_sp).cwiseAbs().maxCoeff();

@@ -5,6 +5,7 @@
 /// plus the reference joint rates θ̇_i* for the servo feed-forward.
 #include <cstdint>
 
+#include "swan/common/decay.hpp"
 #include "swan/control/tvc_params.hpp"
 #include "swan/wrist/wrist.hpp"
 
@@ -56,7 +57,7 @@ class ThrustAllocator {
   ThrustAxisTrig cached_axis_{};
   LimitStatus cached_limit_{LimitStatus::kInside};
   bool cache_valid_{false};
-  double filter_dt_{0.0}, filter_gain_{0.0};  // rate filter 1 − exp(−dt/T) for the last dt
+  DecayFactor rate_decay_;  // exp(−dt/T) of the reference-rate filter
 };
 
 }  // namespace swan

@@ -2,6 +2,7 @@
 /// Joint-angle servo of one wrist motor (math.md §5): PID on the joint (output) angle with a
 /// filtered derivative, conditional-integration anti-windup, voltage saturation, and the
 /// friction / back-EMF feed-forward computed from the REFERENCE motor speed.
+#include "swan/common/decay.hpp"
 #include "swan/control/tvc_params.hpp"
 
 namespace swan {
@@ -20,6 +21,7 @@ struct ServoState {
   double prev_error{0.0};      ///< previous error [rad]
   double error_rate{0.0};      ///< filtered error derivative [rad/s]
   bool primed{false};          ///< false until the first update (no derivative kick)
+  DecayFactor filter_decay;    ///< exp(−dt/T_f) of the derivative filter, cached
 };
 
 /// Feed-forward voltage u_ff = (R/K_m)(M̂_r sat(ω_m*/ω_ε) + b̂ ω_m*) + K_ω ω_m* with

@@ -106,6 +106,7 @@ struct PlantState {
   Mat3 R_sp{Mat3::Identity()};            ///< platform orientation in {s}
   Quat q_sp{Quat::Identity()};            ///< R_sp as a unit quaternion (the FK warm start)
   Mat3 J_inv{Mat3::Zero()};               ///< ω_s = J⁻¹ θ̇ at `theta` (zero when singular)
+  Vec3 fk_correction{Vec3::Zero()};       ///< last step's second-order FK predictor term [rad]
   bool wrist_singular{false};             ///< J could not be inverted at `theta`
   // Gauss–Markov current variation (world axes) and its random-number state.
   Vec3 current_variation{Vec3::Zero()};   ///< δv_c in {0} [m/s]
@@ -127,8 +128,7 @@ struct PlantOutputs {
   double prop_torque{0.0};         ///< Q_T = ρD⁵K_Q n|n| (reaction on the vehicle is −s Q_T t_b) [N·m]
   double duct_torque{0.0};         ///< water torque on the duct about t, Q_d = −K_d σ̇|σ̇| (step mean) [N·m]
   double duct_rate{0.0};           ///< σ̇ = t_s·ω_s at the end of the step [rad/s]
-  double tilt{0.0};                ///< ε = acos(t_bx) [rad]
-  Vec3 t_b{1.0, 0.0, 0.0};         ///< thrust axis used, body axes
+  Vec3 t_b{1.0, 0.0, 0.0};         ///< thrust axis used, body axes (its tilt is acos(t_b.x()))
   Vec3 current_0{Vec3::Zero()};    ///< water velocity in {0} used this step [m/s]
   Vec3 motor_voltage{Vec3::Zero()};///< voltages applied after saturation (last sub-step) [V]
   Vec3 motor_load{Vec3::Zero()};   ///< load torque at each shaft τ_i/(i_g η_g) (last sub-step) [N·m]

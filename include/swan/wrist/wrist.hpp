@@ -63,6 +63,8 @@ class WristModel {
   double tilt_usable() const { return tilt_usable_; }
   /// Largest tilt reachable at SOME torsion [rad]; FK rejects solutions tilted beyond it.
   double tilt_reach_max() const { return tilt_reach_max_; }
+  /// cos(tilt_reach_max() + 1°): FK's acceptance bound on R_sp(2, 2), computed once.
+  double fk_min_cos_tilt() const { return fk_min_cos_tilt_; }
   /// Largest tilt the active user limit allows (cone: tilt_max; box: the corner tilt) [rad].
   double tilt_limit() const { return tilt_limit_; }
   /// Signs of B_ii and det A at home; FK accepts only solutions with the same signs.
@@ -78,6 +80,7 @@ class WristModel {
   double tilt_workspace_{};
   double tilt_usable_{};
   double tilt_reach_max_{};
+  double fk_min_cos_tilt_{};
   double tilt_limit_{};
   double home_b_sign_{-1.0};
   double home_det_sign_{-1.0};
@@ -192,6 +195,12 @@ struct FkResult {
   double duct_angle{0.0};       ///< duct (torsion) angle σ [rad], multi-turn consistent with θ
   double residual{0.0};         ///< max |g_i| at the solution
   Mat3 jacobian{Mat3::Zero()};  ///< J = B⁻¹A at the solution (as CalcJacobian); zero if not converged
+  Mat3 jacobian_inverse{Mat3::Zero()};  ///< J⁻¹ = A⁻¹B in closed form (non-finite at a singularity)
+  double jacobian_det{0.0};             ///< det J = det A / Π B_ii; 0 if not converged
+  /// Sum of the Newton steps δ (left rotation vectors, R ← exp([δ]×) R) taken from the warm start
+  /// to the solution; zero unless the warm start converged. A step loop uses it to refine its
+  /// next guess.
+  Vec3 correction{Vec3::Zero()};
   int iterations{0};
   FkStatus status{FkStatus::kOk};
 };

@@ -2,6 +2,7 @@
 // sticking and break-away, and the coupling of the three drives through J⁻ᵀ.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "unit/plant/plant_test_util.hpp"
@@ -155,7 +156,7 @@ TEST(Drive, EqualVoltagesSpinTheCentredDuctAndEveryMotorCarriesAThirdOfItsTorque
   // The hull feels the water torque on the duct about x_b (steady spin: no inertial part).
   EXPECT_NEAR(out.moment_b.x(), out.duct_torque, 1e-3 * std::abs(out.duct_torque));
   EXPECT_NEAR(out.duct_torque, -q, 1e-3 * std::abs(q));
-  EXPECT_NEAR(out.tilt, 0.0, 1e-9);
+  EXPECT_NEAR(std::acos(std::clamp(out.t_b.x(), -1.0, 1.0)), 0.0, 1e-9);  // untilted
 }
 
 }  // namespace

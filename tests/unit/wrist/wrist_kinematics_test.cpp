@@ -121,6 +121,24 @@ TEST(WristFk, ColdStartConvergesWithinSixIterationsUpToTheTiltLimit) {
   EXPECT_LE(worst, 6);
 }
 
+TEST(WristFk, TheClosedFormJacobianInverseAndDeterminantMatchAGeneralInverseOfCalcJacobian) {
+  // FK fills J⁻¹ = A⁻¹B and det J = det A / Π B_ii from its last evaluation; the independent
+  // route is CalcJacobian at the converged pose, inverted and expanded by Eigen's LU.
+  const WristModel m = DefaultWrist();
+  Sampler s(91);
+  for (int k = 0; k < 300; ++k) {
+    const Mat3 R = TiltTorsion(s.Uniform(-kPi, kPi), s.Uniform(0, m.tilt_limit()), s.Uniform(-kPi, kPi));
+    const FkResult fk = SolveFk(m, SolveIk(m, R).theta);
+    ASSERT_EQ(fk.status, FkStatus::kOk);
+    const Mat3 J = CalcJacobian(m, SolveIk(m, R).theta, fk.R_sp);
+    EXPECT_LT((fk.jacobian - J).norm(), 1e-12 * J.norm());
+    EXPECT_NEAR(fk.jacobian_det, J.determinant(), 1e-10 * std::abs(J.determinant()));
+    const Mat3 J_inv = J.inverse();
+    EXPECT_LT((fk.jacobian_inverse - J_inv).norm(), 1e-9 * J_inv.norm());
+    EXPECT_LT((fk.jacobian_inverse * J - Mat3::Identity()).norm(), 1e-12);
+  }
+}
+
 TEST(WristFk, AddingTheSameAngleToAllJointsRotatesThePlatformAboutTheHullAxis) {
   const WristModel m = DefaultWrist();
   Sampler s(9);
