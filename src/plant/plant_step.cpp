@@ -125,6 +125,14 @@ void StepHull(const PlantModel& m, const Vec6& tau, const Vec3& current_0, Plant
     s.q_0b = ToQuat(x.q + h6 * (k1.q + 2.0 * (k2.q + k3.q) + k4.q)).normalized();
     s.v_b = x.v + h6 * (k1.v + 2.0 * (k2.v + k3.v) + k4.v);
     s.w_b = x.w + h6 * (k1.w + 2.0 * (k2.w + k3.w) + k4.w);
+  } else if (m.numerics().hull_integrator == HullIntegrator::kRk2) {
+    // Explicit midpoint: the rate at the half step carries the whole step.
+    const HullVec k1 = HullRate(m, x, tau, current_0, current);
+    const HullVec k2 = HullRate(m, Axpy(x, 0.5 * dt, k1), tau, current_0, current);
+    s.p_0G = x.p + dt * k2.p;
+    s.q_0b = ToQuat(x.q + dt * k2.q).normalized();
+    s.v_b = x.v + dt * k2.v;
+    s.w_b = x.w + dt * k2.w;
   } else {
     // Semi-implicit Euler: velocities first, then pose with the new velocities.
     const HullVec k = HullRate(m, x, tau, current_0, current);

@@ -114,7 +114,7 @@ const std::map<std::string, std::string> kExpected = {
     {"inertia_negative", "vehicle.inertia[1] = -10"},
     {"inertia_scalar", "vehicle.inertia = 10: a sequence of 3 numbers"},
     {"inertia_wrong_length", "a sequence of 3 numbers"},
-    {"integrator_unknown", "one of: rk4, semi_implicit_euler"},
+    {"integrator_unknown", "one of: rk4, rk2, semi_implicit_euler"},
     {"limit_unknown", "wrist.limit = sphere: one of: cone, box"},
     {"mass_huge", ":2:9: vehicle.mass = 1e300"},
     {"mass_inf", "vehicle.mass = .inf"},

@@ -169,9 +169,11 @@ struct EnvironmentParams {
   }
 };
 
-enum class HullIntegrator { kRk4, kSemiImplicitEuler };
-inline constexpr std::array<EnumName<HullIntegrator>, 2> kHullIntegratorNames{{
-    {HullIntegrator::kRk4, "rk4"}, {HullIntegrator::kSemiImplicitEuler, "semi_implicit_euler"}}};
+enum class HullIntegrator { kRk4, kRk2, kSemiImplicitEuler };
+inline constexpr std::array<EnumName<HullIntegrator>, 3> kHullIntegratorNames{{
+    {HullIntegrator::kRk4, "rk4"},
+    {HullIntegrator::kRk2, "rk2"},
+    {HullIntegrator::kSemiImplicitEuler, "semi_implicit_euler"}}};
 
 enum class MotorIntegrator { kExact, kSemiImplicitEuler, kRk4 };
 inline constexpr std::array<EnumName<MotorIntegrator>, 3> kMotorIntegratorNames{{
@@ -184,14 +186,14 @@ inline constexpr std::array<EnumName<MotorIntegrator>, 3> kMotorIntegratorNames{
 struct PlantNumerics {
   double dt{1e-3};                                        ///< plant step [s]
   int motor_substeps{2};                                  ///< motor sub-steps per plant step [-]
-  HullIntegrator hull_integrator{HullIntegrator::kRk4};
+  HullIntegrator hull_integrator{HullIntegrator::kRk2};
   MotorIntegrator motor_integrator{MotorIntegrator::kExact};
 
   template <class V>
   void Visit(V& v) {
     v.Field("dt", dt, {.unit = "s", .bounds = {0.0, 0.1, true, false}, .doc = "plant step (hull, propeller, wrist FK)", .source = "docs/plant.md"});
     v.Field("motor_substeps", motor_substeps, {.bounds = {1, 100000}, .doc = "motor sub-steps per plant step (motor step h = dt / motor_substeps)", .source = "docs/plant.md"});
-    v.Enum("hull_integrator", hull_integrator, std::span<const EnumName<HullIntegrator>>(kHullIntegratorNames), {.doc = "hull 6-DoF integrator: rk4 or semi_implicit_euler", .source = "docs/plant.md"});
+    v.Enum("hull_integrator", hull_integrator, std::span<const EnumName<HullIntegrator>>(kHullIntegratorNames), {.doc = "hull 6-DoF integrator: rk4, rk2 (explicit midpoint) or semi_implicit_euler", .source = "docs/plant.md"});
     v.Enum("motor_integrator", motor_integrator, std::span<const EnumName<MotorIntegrator>>(kMotorIntegratorNames), {.doc = "motor (i, omega) integrator: exact (zero-order-hold discretisation), semi_implicit_euler or rk4", .source = "docs/plant.md"});
   }
 };

@@ -2,6 +2,7 @@
 // period, drift in a current) and against conservation (kinetic energy of free tumbling).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -82,26 +83,47 @@ TEST(Hull, FreeRollAndPitchOscillateWithTheLinearisedMetacentricPeriod) {
   }
 }
 
+// Free tumbling without damping or restoring: the kinetic energy is a constant of the motion, so
+// its relative change is the integrator's error alone. Returns the worst change over `seconds`.
+double FreeTumblingEnergyError(HullIntegrator integrator, double dt, bool munk, double seconds) {
+  PlantConfig c;
+  c.hull.d2x = c.hull.d2y = c.hull.d2z = 0.0;
+  c.hull.roll_damping_linear = c.hull.roll_damping_quadratic = 0.0;
+  c.hull.rotational_damping_quadratic = 0.0;
+  c.hull.metacentric_height = 0.0;
+  c.hull.munk_moment = munk;
+  c.numerics.hull_integrator = integrator;
+  c.numerics.dt = dt;
+  const PlantModel m = c.Build();
+  PlantState s = MakeInitialState(m, {});
+  s.v_b = Vec3(0.8, -0.3, 0.4);
+  s.w_b = Vec3(0.7, -0.5, 0.9);
+  const double e0 = CalcHullKineticEnergy(m, s.v_b, s.w_b);
+  double worst = 0.0;
+  const long steps = std::lround(seconds / dt);
+  for (long k = 0; k < steps; ++k) {
+    EXPECT_EQ(StepPlant(m, {}, s, nullptr), StepStatus::kOk);
+    worst = std::max(worst, std::abs(CalcHullKineticEnergy(m, s.v_b, s.w_b) - e0) / e0);
+  }
+  EXPECT_GT(s.w_b.cwiseAbs().minCoeff(), 0.0);  // it really tumbles
+  return worst;
+}
+
 TEST(Hull, Rk4ConservesKineticEnergyOfFreeTumblingWithAndWithoutMunkTerms) {
   for (const bool munk : {false, true}) {
-    PlantConfig c;
-    c.hull.d2x = c.hull.d2y = c.hull.d2z = 0.0;
-    c.hull.roll_damping_linear = c.hull.roll_damping_quadratic = 0.0;
-    c.hull.rotational_damping_quadratic = 0.0;
-    c.hull.metacentric_height = 0.0;
-    c.hull.munk_moment = munk;
-    const PlantModel m = c.Build();
-    PlantState s = MakeInitialState(m, {});
-    s.v_b = Vec3(0.8, -0.3, 0.4);
-    s.w_b = Vec3(0.7, -0.5, 0.9);
-    const double e0 = CalcHullKineticEnergy(m, s.v_b, s.w_b);
-    double worst = 0.0;
-    for (int k = 0; k < 20000; ++k) {  // 20 s
-      ASSERT_EQ(StepPlant(m, {}, s, nullptr), StepStatus::kOk);
-      worst = std::max(worst, std::abs(CalcHullKineticEnergy(m, s.v_b, s.w_b) - e0) / e0);
-    }
-    EXPECT_LT(worst, 1e-9) << "munk=" << munk;
-    EXPECT_GT(s.w_b.cwiseAbs().minCoeff(), 0.0);
+    EXPECT_LT(FreeTumblingEnergyError(HullIntegrator::kRk4, 1e-3, munk, 20.0), 1e-9) << "munk=" << munk;
+  }
+}
+
+TEST(Hull, Rk2EnergyErrorIsSmallAndShrinksAtSecondOrder) {
+  // The default hull integrator (explicit midpoint): over 20 s at dt = 1 ms the energy moves by
+  // less than 1e-6, and halving dt divides that error by about 2² = 4 (RK4 would give 16).
+  for (const bool munk : {false, true}) {
+    const double e1 = FreeTumblingEnergyError(HullIntegrator::kRk2, 1e-3, munk, 20.0);
+    const double e2 = FreeTumblingEnergyError(HullIntegrator::kRk2, 0.5e-3, munk, 20.0);
+    EXPECT_LT(e1, 1e-6) << "munk=" << munk;
+    EXPECT_GT(e1 / e2, 3.5) << "munk=" << munk;
+    EXPECT_LT(e1 / e2, 4.5) << "munk=" << munk;
   }
 }
 
