@@ -26,6 +26,43 @@ void CacheWrist(const FkResult& fk, PlantState& s) {
 /// Body vector from a wrist-frame vector: (v_bx, v_by, v_bz) = (v_sz, v_sx, v_sy). math.md §1.4.
 inline Vec3 BodyFromWrist(const Vec3& v_s) { return {v_s.z(), v_s.x(), v_s.y()}; }
 
+// ---- joint trigonometry ------------------------------------------------------------------------
+// sin d and cos d of a small angle by their Taylor series: for |d| ≤ 1/16 the first omitted terms,
+// d¹¹/11! and d¹²/12!, are below 1e-20, far under one rounding.
+constexpr double kSmallAngle = 1.0 / 16.0;
+constexpr int kTrigRefresh = 1024;  // steps between direct evaluations (bounds the rounding walk)
+
+inline void SinCosSmall(double d, double& s, double& c) {
+  const double d2 = d * d;
+  s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+  c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+}
+
+// Brings cos θ_i, sin θ_i of the state to its current θ: by the angle-addition formula over the
+// increment since they were last valid (θ_new − θ_old is exact when the increment is small), or
+// directly when the increment is large, the cache belongs to another θ, or kTrigRefresh steps of
+// rounding have accumulated. Either way they agree with std::cos/std::sin of θ to ~1e-15.
+void UpdateJointTrig(PlantState& s) {
+  const Vec3 d = s.theta - s.trig_theta;  // NaN when never set
+  const bool direct = !(d.cwiseAbs().maxCoeff() <= kSmallAngle) || ++s.trig_age >= kTrigRefresh;
+  if (direct) {
+    for (int k = 0; k < 3; ++k) {
+      s.cos_theta[k] = std::cos(s.theta[k]);
+      s.sin_theta[k] = std::sin(s.theta[k]);
+    }
+    s.trig_age = 0;
+  } else {
+    for (int k = 0; k < 3; ++k) {
+      double sd, cd;
+      SinCosSmall(d[k], sd, cd);
+      const double c = s.cos_theta[k], sn = s.sin_theta[k];
+      s.cos_theta[k] = c * cd - sn * sd;
+      s.sin_theta[k] = sn * cd + c * sd;
+    }
+  }
+  s.trig_theta = s.theta;
+}
+
 // ---- random numbers (portable: splitmix64 + Box–Muller) ---------------------------------------
 inline std::uint64_t SplitMix64(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
@@ -420,7 +457,9 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   if (s.theta != theta_start) {
     const Vec3 rot = J_inv * (s.theta - theta_start) + s.fk_correction;
     const Quat dq(1.0, 0.5 * rot.x(), 0.5 * rot.y(), 0.5 * rot.z());
-    const FkResult fk = SolveFkPose(m.wrist(), s.theta, Quat((dq * s.q_sp).normalized()));
+    UpdateJointTrig(s);
+    const FkResult fk =
+        SolveFkPose(m.wrist(), s.theta, s.cos_theta, s.sin_theta, Quat((dq * s.q_sp).normalized()));
     fk_status = fk.status;
     if (fk.status == FkStatus::kNotConverged) {
       if (status == StepStatus::kOk) status = StepStatus::kFkFailed;

@@ -113,14 +113,15 @@ void FillJacobian(const LegEval& e, FkResult& out) {
 }
 
 // Newton from the guess (if any), then the cold start, then continuation; the pose part of SolveFk.
-FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess) {
+FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess,
+                     const Legs* axes = nullptr) {
   FkResult out;
   if (!theta.allFinite()) {
     out.status = FkStatus::kNotConverged;
     out.residual = INFINITY;
     return out;
   }
-  const Legs w = ProximalAxes(m, theta);
+  const Legs w = axes ? *axes : ProximalAxes(m, theta);
   int iterations = 0;
   double residual = INFINITY;
   bool ok = false;
@@ -186,6 +187,15 @@ FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess) {
 
 FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Quat& q_guess) {
   return SolveFkFrom(m, theta, &q_guess);
+}
+
+FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Vec3& cos_theta,
+                     const Vec3& sin_theta, const Quat& q_guess) {
+  Legs w;
+  for (int i = 0; i < 3; ++i) {
+    w[static_cast<std::size_t>(i)] = Vec3(m.sin_a1() * cos_theta[i], m.sin_a1() * sin_theta[i], m.cos_a1());
+  }
+  return SolveFkFrom(m, theta, &q_guess, &w);
 }
 
 Vec3 FkThrustAxisBody(const Mat3& R_sp) {

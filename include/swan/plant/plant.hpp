@@ -9,6 +9,7 @@
 ///        loop { status = StepPlant(model, cmd, s, &out); sensors = Measure(model, s, t); }
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "swan/common/rotation.hpp"
@@ -107,6 +108,12 @@ struct PlantState {
   Quat q_sp{Quat::Identity()};            ///< R_sp as a unit quaternion (the FK warm start)
   Mat3 J_inv{Mat3::Zero()};               ///< ω_s = J⁻¹ θ̇ at `theta` (zero when singular)
   Vec3 fk_correction{Vec3::Zero()};       ///< last step's second-order FK predictor term [rad]
+  // cos θ_i, sin θ_i of the proximal axes, carried from step to step by the angle-addition formula
+  // (plant_step.cpp, JointTrig); valid for theta == trig_theta, recomputed otherwise.
+  Vec3 trig_theta{Vec3::Constant(std::numeric_limits<double>::quiet_NaN())};
+  Vec3 cos_theta{Vec3::Ones()};
+  Vec3 sin_theta{Vec3::Zero()};
+  int trig_age{0};                        ///< steps since cos/sin θ were computed directly
   bool wrist_singular{false};             ///< J could not be inverted at `theta`
   // Gauss–Markov current variation (world axes) and its random-number state.
   Vec3 current_variation{Vec3::Zero()};   ///< δv_c in {0} [m/s]

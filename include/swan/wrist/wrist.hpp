@@ -218,6 +218,11 @@ FkResult SolveFk(const WristModel& m, const Vec3& theta, const Mat3* R_guess = n
 /// residual, iterations and status as SolveFk gives them; `deflection` and `duct_angle` are NOT
 /// filled (FkDeflection / FkDuctAngle give them when needed). For a simulator's step loop.
 FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Quat& q_guess);
+/// The same with the proximal-axis trigonometry supplied: cos_theta[i], sin_theta[i] are cos θ_i,
+/// sin θ_i to rounding (a step loop that carries them saves three sincos per step). The cold-start
+/// and continuation fallbacks still work from theta.
+FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Vec3& cos_theta,
+                     const Vec3& sin_theta, const Quat& q_guess);
 
 /// The thrust axis t_b (body axes) of a platform orientation R_sp.
 Vec3 FkThrustAxisBody(const Mat3& R_sp);

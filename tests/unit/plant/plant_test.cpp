@@ -1,6 +1,7 @@
 // Whole-plant properties: determinism, step-size convergence, bad numbers, validation, sensors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -228,6 +229,30 @@ TEST(Plant, ThrustAtTheControllersSpeedForAThrustDemandIsThatThrust) {
   const PlantModel ma = c.Build();
   EXPECT_LT(CalcPropeller(ma, 10.0, 1.0).thrust, CalcPropeller(ma, 10.0, 0.0).thrust);
   EXPECT_EQ(CalcPropeller(ma, 0.0, 1.0).thrust, 0.0);
+}
+
+TEST(Plant, TheCarriedJointTrigonometryStaysWithinRoundingOfCosAndSinOfTheJointAngles) {
+  // StepPlant carries cos θ_i, sin θ_i by the angle-addition formula (three sincos saved per
+  // step). Spin the duct for several turns with unequal voltages, so each joint moves by its own
+  // increments, and compare with std::cos / std::sin of the state's θ after every step.
+  PlantConfig c;
+  const PlantModel m = c.Build();
+  PlantState s = MakeInitialState(m, {});
+  ActuatorCommand cmd;
+  double worst = 0.0;
+  int carried = 0;
+  for (int k = 0; k < 30000; ++k) {
+    cmd.motor_voltage = Vec3(6.0, 6.0 + 0.5 * std::sin(0.9 * s.t), 6.0 - 0.5 * std::cos(1.3 * s.t));
+    ASSERT_EQ(StepPlant(m, cmd, s, nullptr), StepStatus::kOk);
+    for (int i = 0; i < 3; ++i) {
+      worst = std::max({worst, std::abs(s.cos_theta[i] - std::cos(s.theta[i])),
+                        std::abs(s.sin_theta[i] - std::sin(s.theta[i]))});
+    }
+    if (s.trig_age > 0) ++carried;
+  }
+  EXPECT_GT((s.theta - m.wrist().theta_home()).cwiseAbs().minCoeff(), 4.0 * kPi);  // > 2 turns each
+  EXPECT_GT(carried, 25000);  // the angle-addition path, not the direct one, did the work
+  EXPECT_LT(worst, 1e-14);
 }
 
 TEST(Plant, TheDuctCounterRotatesToCancelTheScrewTorque) {
