@@ -55,8 +55,8 @@ EulerAngles EulerFromRotation(const Mat3& R) {
   EulerAngles e;
   const double s_pitch = std::clamp(R(1, 0), -1.0, 1.0);
   e.pitch = std::asin(s_pitch);
-  const double c_pitch = std::hypot(R(0, 0), R(2, 0));
-  if (c_pitch < 1e-12) {
+  // cos ψ below 1e-12, tested on its square (no hypot: the entries are bounded by 1).
+  if (R(0, 0) * R(0, 0) + R(2, 0) * R(2, 0) < 1e-24) {
     // Gimbal lock: only heading ± roll is defined; put it all in heading.
     e.roll = 0.0;
     e.heading = std::atan2(R(0, 2), R(2, 2));

@@ -41,13 +41,21 @@ std::string Fmt(const char* fmt, double a, double b = 0.0) {
 /// vehicle rate only.
 class ReferenceAxis {
  public:
-  Vec3 Body(const ControlTelemetry& c, double roll) {
+  /// The roll-free reference axis turned into body axes by the hull's roll ϑ, Rx(−ϑ)·t_free.
+  /// cos ϑ and sin ϑ come from the attitude itself (ϑ = atan2(−R₁₂, R₁₁), the Euler convention of
+  /// EulerFromRotation), which spares a sincos per servo tick.
+  Vec3 Body(const ControlTelemetry& c, const Quat& q_0b) {
     if (!(c.delta_d_ref == delta_d_ && c.delta_r_ref == delta_r_)) {
       delta_d_ = c.delta_d_ref;
       delta_r_ = c.delta_r_ref;
       free_ = ThrustAxisBody({delta_d_, delta_r_});
     }
-    return Rx(-roll) * free_;
+    const double r11 = 1.0 - 2.0 * (q_0b.x() * q_0b.x() + q_0b.z() * q_0b.z());
+    const double r12 = 2.0 * (q_0b.y() * q_0b.z() - q_0b.w() * q_0b.x());
+    const double h = std::sqrt(r11 * r11 + r12 * r12);
+    if (!(h > 1e-12)) return free_;  // pitch ±90°: the roll is not defined (EulerFromRotation: 0)
+    const double c_r = r11 / h, s_r = -r12 / h;
+    return {free_.x(), c_r * free_.y() + s_r * free_.z(), -s_r * free_.y() + c_r * free_.z()};
   }
 
  private:
@@ -195,7 +203,7 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   ctrl->Start(sensed);
   ReferenceAxis reference_axis;
   auto axis_error_now = [&]() {
-    const Vec3 t_ref = reference_axis.Body(ctrl->telemetry(), meas.roll);
+    const Vec3 t_ref = reference_axis.Body(ctrl->telemetry(), s.q_0b);
     return std::acos(std::clamp(t_ref.dot(FkThrustAxisBody(s.R_sp)), -1.0, 1.0));
   };
 
