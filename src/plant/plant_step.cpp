@@ -70,19 +70,26 @@ inline std::uint64_t SplitMix64(std::uint64_t& state) {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
 }
-inline double UniformOpenZero(std::uint64_t& state) {  // (0, 1]
-  return (static_cast<double>(SplitMix64(state) >> 11) + 1.0) * 0x1.0p-53;
+inline double UniformSymmetric(std::uint64_t& state) {  // [−1, 1)
+  return static_cast<double>(SplitMix64(state) >> 11) * 0x1.0p-52 - 1.0;
 }
+// Standard normal pairs by Marsaglia's polar method: exact like Box–Muller, without its sine and
+// cosine (a point of the unit disc is accepted with probability π/4).
 double Gaussian(PlantState& s) {
   if (s.rng_has_spare) {
     s.rng_has_spare = false;
     return s.rng_spare;
   }
-  const double r = std::sqrt(-2.0 * std::log(UniformOpenZero(s.rng_state)));
-  const double phi = kTwoPi * UniformOpenZero(s.rng_state);
-  s.rng_spare = r * std::sin(phi);
+  double u, v, r2;
+  do {
+    u = UniformSymmetric(s.rng_state);
+    v = UniformSymmetric(s.rng_state);
+    r2 = u * u + v * v;
+  } while (!(r2 < 1.0 && r2 > 0.0));
+  const double f = std::sqrt(-2.0 * std::log(r2) / r2);
+  s.rng_spare = v * f;
   s.rng_has_spare = true;
-  return r * std::cos(phi);
+  return u * f;
 }
 
 // ---- hull ---------------------------------------------------------------------------------------
