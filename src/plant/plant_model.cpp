@@ -9,6 +9,7 @@
 #include "swan/common/bounds_check.hpp"
 #include "swan/common/error.hpp"
 #include "swan/plant/plant.hpp"
+#include "drive_internal.hpp"
 
 namespace swan {
 namespace {
@@ -124,18 +125,12 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
   }
   const double j_m = drives.rotor_inertia;
   m.static_friction_ = drives.coulomb_friction * drives.static_friction_ratio;
-  const double band_min = drives.coulomb_friction * h / j_m;  // speed change by M_c in one sub-step
-  if (drives.stick_band > 0.0) {
-    if (drives.stick_band < band_min) {
-      v.push_back({"drives.stick_band", FormatNumber(drives.stick_band),
-                   "must be >= M_c h / J = " + FormatNumber(band_min) + " rad/s at this motor sub-step (or 0 for the automatic 2 M_c h / J)"});
-    }
-    m.stick_band_ = drives.stick_band;
-  } else {
-    m.stick_band_ = 2.0 * band_min;
-  }
+  // Stops and break-aways are located inside the sub-step, so no band is needed to catch them; a
+  // user's band adds the classic Karnopp rest test |ω| < D_v on top (docs/plant.md "Friction").
+  m.stick_band_ = drives.stick_band;
 
-  // Exact ZOH discretisation of (i, ω, θ_m) with inputs (u, d), math.md §5.
+  // Exact ZOH discretisation of (i, ω, θ_m) with inputs (u, d), math.md §5, and the maps over
+  // h / 2^j that locate the stick–slip switches (piece[0] is the whole sub-step).
   Eigen::Matrix<double, 5, 5> aug = Eigen::Matrix<double, 5, 5>::Zero();
   aug(0, 0) = -drives.resistance / drives.inductance;
   aug(0, 1) = -drives.k_omega / drives.inductance;
@@ -150,6 +145,26 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
     m.drive_zoh_.gamma = e.topRightCorner<3, 2>();
     m.drive_zoh_.stuck_a = std::exp(-h / tau_e);
     m.drive_zoh_.stuck_b = (1.0 - m.drive_zoh_.stuck_a) / drives.resistance;
+    for (int j = 0; j <= kDriveEventLevels; ++j) {
+      const double tau = std::ldexp(h, -j);
+      DrivePiece& piece = m.drive_zoh_.piece[static_cast<std::size_t>(j)];
+      if (numerics.motor_integrator == MotorIntegrator::kExact) {
+        const Eigen::Matrix<double, 5, 5> ej = j == 0 ? e : ExpMatrix<5>(aug * tau);
+        piece.map << ej.block<3, 2>(0, 0), ej.block<3, 2>(0, 3);
+        piece.stuck_a = std::exp(-tau / tau_e);
+        piece.stuck_b = (1.0 - piece.stuck_a) / drives.resistance;
+      } else {
+        // The explicit integrators are affine in (i, ω, u, d) too: their map, column by column.
+        const double unit[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+        for (int c = 0; c < 4; ++c) {
+          const internal::DriveIncrement x = internal::ExplicitDriveStep(
+              drives, numerics.motor_integrator, tau, unit[c][0], unit[c][1], unit[c][2], unit[c][3]);
+          piece.map.col(c) << x.current, x.speed, x.angle;
+        }
+        piece.stuck_a = internal::ExplicitStuckCurrent(drives, numerics.motor_integrator, tau, 1.0, 0.0);
+        piece.stuck_b = internal::ExplicitStuckCurrent(drives, numerics.motor_integrator, tau, 0.0, 1.0);
+      }
+    }
   }
 
   // Explicit inertial coupling of the platform: the reflected platform inertia must stay small

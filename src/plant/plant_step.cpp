@@ -7,6 +7,7 @@
 
 #include "swan/plant/plant.hpp"
 #include "swan/wrist/thrust.hpp"
+#include "drive_internal.hpp"
 
 namespace swan {
 namespace {
@@ -25,6 +26,13 @@ void CacheWrist(const FkResult& fk, PlantState& s) {
 
 /// Body vector from a wrist-frame vector: (v_bx, v_by, v_bz) = (v_sz, v_sx, v_sy). math.md §1.4.
 inline Vec3 BodyFromWrist(const Vec3& v_s) { return {v_s.z(), v_s.x(), v_s.y()}; }
+
+/// Angular momentum about O of the moving frame, in {s}: I_s ω_s with ω_s = J⁻¹ θ̇ and the
+/// axisymmetric I_s = I_t 1 + (I_a − I_t) t tᵀ (as CalcWristLoads).
+inline Vec3 FrameMomentum(const DuctParams& d, const Mat3& J_inv, const Vec3& t_s, const Vec3& theta_rate) {
+  const Vec3 w = J_inv * theta_rate;
+  return d.inertia_transverse * w + (d.inertia_axial - d.inertia_transverse) * t_s.dot(w) * t_s;
+}
 
 // ---- random numbers (portable: splitmix64 + Box–Muller) ---------------------------------------
 inline std::uint64_t SplitMix64(std::uint64_t& state) {
@@ -100,66 +108,91 @@ void StepHull(const PlantModel& m, const Vec6& tau, const Vec3& current_0, Plant
 }
 
 // ---- drives -----------------------------------------------------------------------------------
-struct DriveRate {
-  double di, dw;
-};
-inline DriveRate DriveOde(const DriveParams& p, double i, double w, double u, double d) {
-  return {(u - p.resistance * i - p.k_omega * w) / p.inductance,
-          (p.k_m * i - p.viscous_friction * w - d) / p.rotor_inertia};
-}
 
 /// Integrates (i, ω, θ_m) over h with constant (u, d); returns Δθ_m.
 double IntegrateDrive(const PlantModel& m, double u, double d, MotorState& s) {
-  const double h = m.motor_step();
-  const DriveParams& p = m.drives();
-  switch (m.numerics().motor_integrator) {
-    case MotorIntegrator::kExact: {
-      const DriveDiscretisation& z = m.drive_discretisation();
-      const double i = s.current, w = s.speed;
-      s.current = z.phi(0, 0) * i + z.phi(0, 1) * w + z.gamma(0, 0) * u + z.gamma(0, 1) * d;
-      s.speed = z.phi(1, 0) * i + z.phi(1, 1) * w + z.gamma(1, 0) * u + z.gamma(1, 1) * d;
-      return z.phi(2, 0) * i + z.phi(2, 1) * w + z.gamma(2, 0) * u + z.gamma(2, 1) * d;
-    }
-    case MotorIntegrator::kSemiImplicitEuler: {
-      s.current += h * (u - p.resistance * s.current - p.k_omega * s.speed) / p.inductance;
-      s.speed += h * (p.k_m * s.current - p.viscous_friction * s.speed - d) / p.rotor_inertia;
-      return h * s.speed;
-    }
-    case MotorIntegrator::kRk4:
-    default: {
-      const double i = s.current, w = s.speed;
-      const DriveRate k1 = DriveOde(p, i, w, u, d);
-      const DriveRate k2 = DriveOde(p, i + 0.5 * h * k1.di, w + 0.5 * h * k1.dw, u, d);
-      const DriveRate k3 = DriveOde(p, i + 0.5 * h * k2.di, w + 0.5 * h * k2.dw, u, d);
-      const DriveRate k4 = DriveOde(p, i + h * k3.di, w + h * k3.dw, u, d);
-      const double w2 = w + 0.5 * h * k1.dw, w3 = w + 0.5 * h * k2.dw, w4 = w + h * k3.dw;
-      s.current = i + (h / 6.0) * (k1.di + 2.0 * k2.di + 2.0 * k3.di + k4.di);
-      s.speed = w + (h / 6.0) * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
-      return (h / 6.0) * (w + 2.0 * w2 + 2.0 * w3 + w4);
-    }
+  const MotorIntegrator integrator = m.numerics().motor_integrator;
+  if (integrator == MotorIntegrator::kExact) {
+    const DriveDiscretisation& z = m.drive_discretisation();
+    const double i = s.current, w = s.speed;
+    s.current = z.phi(0, 0) * i + z.phi(0, 1) * w + z.gamma(0, 0) * u + z.gamma(0, 1) * d;
+    s.speed = z.phi(1, 0) * i + z.phi(1, 1) * w + z.gamma(1, 0) * u + z.gamma(1, 1) * d;
+    return z.phi(2, 0) * i + z.phi(2, 1) * w + z.gamma(2, 0) * u + z.gamma(2, 1) * d;
   }
+  const internal::DriveIncrement x =
+      internal::ExplicitDriveStep(m.drives(), integrator, m.motor_step(), s.current, s.speed, u, d);
+  s.current = x.current;
+  s.speed = x.speed;
+  return x.angle;
 }
 
 /// Electrical part alone while the shaft is stuck (ω ≡ 0).
 void IntegrateStuckCurrent(const PlantModel& m, double u, MotorState& s) {
+  const MotorIntegrator integrator = m.numerics().motor_integrator;
+  if (integrator == MotorIntegrator::kExact) {
+    s.current = m.drive_discretisation().stuck_a * s.current + m.drive_discretisation().stuck_b * u;
+  } else {
+    s.current = internal::ExplicitStuckCurrent(m.drives(), integrator, m.motor_step(), s.current, u);
+  }
+}
+
+/// A drive sub-step in which the friction phase changes: the shaft comes to rest, reverses or
+/// breaks away. The sub-step is split in units of h / 2^K (K = kDriveEventLevels); each phase is
+/// marched with the pieces h, h/2, h/4, ... of the integrator's own map that fit in the time left,
+/// taking a piece only when the phase still holds at its end (a bisection), so the switch is
+/// located to one unit, where the next phase starts. Phases: stuck (ω ≡ 0 while |K_m i − τ_load| ≤ M_s), or slipping in
+/// direction `dir` against M_c until ω changes sign. Starts from the state at the sub-step start.
+double StepDriveWithSwitches(const PlantModel& m, double u, double load, bool stuck, double dir,
+                             MotorState& s, double* friction_out) {
+  constexpr std::uint32_t kUnits = 1u << kDriveEventLevels;
+  constexpr int kMaxPhases = 4;  // after three switches the 4th phase runs to the end unchecked
   const DriveParams& p = m.drives();
-  const double h = m.motor_step();
-  switch (m.numerics().motor_integrator) {
-    case MotorIntegrator::kExact:
-      s.current = m.drive_discretisation().stuck_a * s.current + m.drive_discretisation().stuck_b * u;
-      break;
-    case MotorIntegrator::kSemiImplicitEuler:
-      s.current += h * (u - p.resistance * s.current) / p.inductance;
-      break;
-    case MotorIntegrator::kRk4:
-    default: {
-      const double a = -p.resistance / p.inductance, b = u / p.inductance;
-      const double ha = h * a;  // RK4 of the scalar linear ODE i' = a i + b
-      const double g = 1.0 + ha + ha * ha / 2.0 + ha * ha * ha / 6.0 + ha * ha * ha * ha / 24.0;
-      s.current = g * s.current + (g - 1.0) / a * b;
-      break;
+  const std::array<DrivePiece, kDriveEventLevels + 1>& pieces = m.drive_discretisation().piece;
+  const double m_c = p.coulomb_friction, m_s = m.static_friction();
+  double i = s.current, w = s.speed, dtheta = 0.0;
+  std::uint32_t left = kUnits;
+  for (int phase = 1; left > 0; ++phase) {
+    const bool check = phase < kMaxPhases;
+    const double d = m_c * dir + load;
+    std::uint32_t done = 0;
+    for (int j = 0; j <= kDriveEventLevels; ++j) {
+      const std::uint32_t size = kUnits >> j;
+      if (done + size > left) continue;
+      const DrivePiece& pc = pieces[static_cast<std::size_t>(j)];
+      if (stuck) {
+        const double i1 = pc.stuck_a * i + pc.stuck_b * u;
+        if (check && std::abs(p.k_m * i1 - load) > m_s) continue;  // broke away within the piece
+        i = i1;
+      } else {
+        const double w1 = pc.map(1, 0) * i + pc.map(1, 1) * w + pc.map(1, 2) * u + pc.map(1, 3) * d;
+        if (check && Sgn(w1) == -dir) continue;  // came to rest within the piece
+        dtheta += pc.map(2, 0) * i + pc.map(2, 1) * w + pc.map(2, 2) * u + pc.map(2, 3) * d;
+        i = pc.map(0, 0) * i + pc.map(0, 1) * w + pc.map(0, 2) * u + pc.map(0, 3) * d;
+        w = w1;
+      }
+      done += size;
+    }
+    left -= done;
+    if (left == 0) break;
+    // The phase ends within the next unit.
+    const double tau_a = p.k_m * i - load;  // ω = 0 at the switch
+    w = 0.0;
+    if (!stuck && std::abs(tau_a) <= m_s) {
+      stuck = true;  // rest: the friction holds
+    } else {
+      stuck = false;  // break-away, or a reversal the drive torque forces through the stop
+      dir = Sgn(tau_a);
     }
   }
+  if (!stuck && Sgn(w) == -dir) {  // only in an unchecked phase: friction cannot reverse a motion
+    w = 0.0;
+    stuck = true;
+  }
+  s.current = i;
+  s.speed = w;
+  s.stuck = stuck;
+  if (friction_out) *friction_out = stuck ? p.k_m * i - load : m_c * dir;
+  return dtheta;
 }
 
 }  // namespace
@@ -254,26 +287,34 @@ double StepDrive(const PlantModel& m, double u, double load_shaft, MotorState& s
   const DriveParams& p = m.drives();
   const double m_c = p.coulomb_friction, m_s = m.static_friction();
   const double tau_a = p.k_m * s.current - p.viscous_friction * s.speed - load_shaft;
-  double tau_f;
-  if (std::abs(s.speed) < m.stick_band()) {  // Karnopp stick band, math.md §5
-    if (std::abs(tau_a) <= m_s) {
+  double dir, tau_f;
+  const bool in_band = std::abs(s.speed) < m.stick_band();  // a user's Karnopp band, math.md §5
+  if (m_s > 0.0 && (s.speed == 0.0 || in_band)) {
+    if (std::abs(tau_a) <= m_s) {  // at rest and held
+      const double i0 = s.current;
       s.speed = 0.0;
       s.stuck = true;
       IntegrateStuckCurrent(m, u, s);
+      if (std::abs(p.k_m * s.current - load_shaft) > m_s) {  // breaks away inside the sub-step
+        s.current = i0;
+        return StepDriveWithSwitches(m, u, load_shaft, true, 0.0, s, friction_out);
+      }
       if (friction_out) *friction_out = tau_a;
       return 0.0;
     }
-    tau_f = m_s * Sgn(tau_a);
+    dir = Sgn(tau_a);
+    tau_f = (in_band ? m_s : m_c) * dir;
   } else {
-    tau_f = m_c * Sgn(s.speed);
+    dir = Sgn(s.speed);
+    tau_f = m_c * dir;
   }
-  const double w_old = s.speed;
+  const double i0 = s.current, w0 = s.speed;
   const double dtheta = IntegrateDrive(m, u, tau_f + load_shaft, s);
   s.stuck = false;
-  // Friction cannot reverse the motion: a zero crossing while slipping ends at rest.
-  if (w_old != 0.0 && Sgn(s.speed) == -Sgn(w_old) && m_c > 0.0) {
-    s.speed = 0.0;
-    s.stuck = true;
+  if (m_c > 0.0 && Sgn(s.speed) == -dir) {  // the speed reached zero inside the sub-step
+    s.current = i0;
+    s.speed = w0;
+    return StepDriveWithSwitches(m, u, load_shaft, false, dir, s, friction_out);
   }
   if (friction_out) *friction_out = tau_f;
   return dtheta;
@@ -302,7 +343,7 @@ PlantState MakeInitialState(const PlantModel& m, const InitialConditions& ic) {
   s.v_b = Vec3(ic.speed, 0.0, 0.0);
   s.theta = m.wrist().theta_home() + ic.motor_q;
   s.prop_speed = ic.prop_speed;
-  for (MotorState& ms : s.motor) ms.stuck = m.stick_band() > 0.0;
+  for (MotorState& ms : s.motor) ms.stuck = m.drives().coulomb_friction > 0.0;
   const FkResult fk = SolveFk(m.wrist(), s.theta, nullptr);
   if (fk.status == FkStatus::kNotConverged) {
     throw std::invalid_argument("MakeInitialState: wrist FK failed for the initial joint angles");
@@ -346,21 +387,23 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   const PropellerForces p0 = CalcPropeller(m, n_start, axial), p1 = CalcPropeller(m, s.prop_speed, axial);
   const PropellerForces prop{0.5 * (p0.thrust + p1.thrust), 0.5 * (p0.torque + p1.torque)};
 
-  // Drives: sub-steps coupled through the wrist loads.
+  // Drives: sub-steps coupled through the wrist loads. The loads are held over a sub-step at the
+  // joint rates predicted for its middle, θ̇ + ½ h θ̈ with the last sub-step's θ̈ (0 for a stuck
+  // drive): the midpoint rule, second order in h, where the rates at the sub-step start gave first.
   Vec3 u;
   for (int k = 0; k < 3; ++k) u[k] = std::clamp(cmd.motor_voltage[k], -dp.voltage_limit, dp.voltage_limit);
   const double h = m.motor_step();
   const double gear = dp.gear_ratio;
-  Vec3 moment_sum = Vec3::Zero();
+  const Vec3 rate_start(s.motor[0].speed / gear, s.motor[1].speed / gear, s.motor[2].speed / gear);
   double duct_torque_sum = 0.0;
   WristLoads loads;
   Vec3 u_applied = u, friction = Vec3::Zero();
   // Injected drive fault (docs/reliability.md): index of the failed drive, -1 when none acts.
   const int fault_k = (dp.fault_motor > 0 && s.t >= dp.fault_time) ? dp.fault_motor - 1 : -1;
   for (int j = 0; j < num.motor_substeps; ++j) {
-    const Vec3 theta_rate(s.motor[0].speed / gear, s.motor[1].speed / gear, s.motor[2].speed / gear);
-    loads = CalcWristLoads(m, R_sp, J_inv, theta_rate, s.theta_accel);
-    moment_sum += loads.moment_s;
+    const Vec3 theta_rate_mid =
+        Vec3(s.motor[0].speed / gear, s.motor[1].speed / gear, s.motor[2].speed / gear) + 0.5 * h * s.theta_accel;
+    loads = CalcWristLoads(m, R_sp, J_inv, theta_rate_mid, s.theta_accel);
     duct_torque_sum += loads.duct_torque;
     for (int k = 0; k < 3; ++k) {
       MotorState& ms = s.motor[static_cast<std::size_t>(k)];
@@ -390,11 +433,10 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
       friction[k] = fr;
       if (dp.current_limit > 0.0) ms.current = std::clamp(ms.current, -dp.current_limit, dp.current_limit);
       s.theta[k] += dtheta_m / gear;
-      s.theta_accel[k] = (ms.speed - w_old) / (gear * h);
+      s.theta_accel[k] = ms.stuck ? 0.0 : (ms.speed - w_old) / (gear * h);
     }
   }
   const double inv_sub = 1.0 / num.motor_substeps;
-  const Vec3 moment_mean_s = moment_sum * inv_sub;
 
   // FK at the new joint angles, warm-started from the cache; skipped when no joint moved (all
   // drives stuck), because the cache is then exact.
@@ -412,6 +454,17 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
       CacheWrist(fk, s);
     }
   }
+
+  // Mean wrist reaction over the step, in {s}: the water torque on the duct (mean of the
+  // sub-steps) and the rate of change of the moving frame's angular momentum H = I_s J⁻¹ θ̇
+  // between the poses at the step's start and end. The momentum balance carries the inertial and
+  // gyroscopic terms and the change of J⁻¹ along the step, which a sum of I_s J⁻¹ θ̈ misses.
+  const Vec3 rate_end(s.motor[0].speed / gear, s.motor[1].speed / gear, s.motor[2].speed / gear);
+  const bool end_pose = !s.wrist_singular && fk_status != FkStatus::kNotConverged;
+  const Vec3 moment_mean_s =
+      (FrameMomentum(m.duct(), end_pose ? s.J_inv : J_inv, end_pose ? Vec3(s.R_sp.col(2)) : t_s, rate_end) -
+       FrameMomentum(m.duct(), J_inv, t_s, rate_start)) / dt -
+      duct_torque_sum * inv_sub * t_s;
 
   // Hull wrench in {b}: thrust at P, propeller reaction, wrist (duct + platform) reaction.
   const Vec3 F_thrust = prop.thrust * t_b;

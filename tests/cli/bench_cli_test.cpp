@@ -81,12 +81,14 @@ TEST(BenchCli, AccuracyAgreesForTheFig4Experiment) {
   }
 }
 
-// The exit code is 1 when a metric differs: the docking mode 2 has two known deviations
-// (docs/performance.md, "Accuracy held").
+// The exit code is 1 when a metric differs. The paper missions all agree now, so the deviation is
+// made on purpose: a current varying at random is drawn once per plant step, and the run at dt/10
+// meets another realisation of it, which carries the vehicle elsewhere.
 TEST(BenchCli, AccuracyDeviationExitsOne) {
-  const auto r = RunSwan("bench --repeat 1 --mission fig8_dock_plus90 --accuracy");
+  const auto r = RunSwan(
+      "bench --repeat 1 --mission fig4_sine_comp --accuracy --set 'environment.current_sigma=[0.05,0.05,0.05]'");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_NE(r.out.find("dock_heading_error_deg"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final_z_m"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("DIFFERS"), std::string::npos) << r.out;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 /// The simulated vehicle: hull 6-DoF (Fossen form) with added mass, quadratic damping on the
 /// velocity relative to the water, metacentric restoring; screw propeller with a speed lag; finned
-/// duct; three DC drives with Karnopp stick–slip, coupled through the wrist Jacobian; wrist FK for
+/// duct; three DC drives with stick–slip friction, coupled through the wrist Jacobian; wrist FK for
 /// the live thrust axis. math.md §1, §2, §4, §5; full description in docs/plant.md.
 ///
 /// Frames: world {0} Y up; body {b} at G, x forward, y up, z starboard; wrist {s} with z_s = x_b.
@@ -19,14 +19,29 @@
 
 namespace swan {
 
+/// Stick–slip switches inside a drive sub-step are located to h / 2^kDriveEventLevels.
+inline constexpr int kDriveEventLevels = 20;
+
+/// One drive's linear map over a piece of the sub-step, of length h / 2^j, with the motor
+/// integrator in use: (i, ω_m, Δθ_m)⁺ = map · (i, ω_m, u, d)ᵀ while slipping, and
+/// i⁺ = stuck_a i + stuck_b u while stuck (ω_m ≡ 0).
+struct DrivePiece {
+  Eigen::Matrix<double, 3, 4> map{Eigen::Matrix<double, 3, 4>::Zero()};
+  double stuck_a{1.0};
+  double stuck_b{0.0};
+};
+
 /// Exact zero-order-hold discretisation of one drive's linear part over the motor sub-step h.
 /// State x = (i, ω_m, θ_m), inputs (u, d) with d = friction + load torque at the shaft:
 ///   x⁺ = Φ x + Γ (u, d)ᵀ.  While stuck (ω_m ≡ 0): i⁺ = stuck_a i + stuck_b u.
+/// `piece[j]` is the map over h / 2^j of whichever integrator is in use (piece[0] = the full
+/// sub-step); the sub-steps with a stop, a reversal or a break-away are composed from them.
 struct DriveDiscretisation {
   Eigen::Matrix3d phi{Eigen::Matrix3d::Identity()};
   Eigen::Matrix<double, 3, 2> gamma{Eigen::Matrix<double, 3, 2>::Zero()};
   double stuck_a{1.0};
   double stuck_b{0.0};
+  std::array<DrivePiece, kDriveEventLevels + 1> piece{};
 };
 
 /// Validated, immutable plant. Build() throws ConfigError listing every inconsistency.
@@ -199,8 +214,10 @@ WristLoads CalcWristLoads(const PlantModel& m, const Mat3& R_sp, const Mat3& J_i
                           const Vec3& theta_rate, const Vec3& theta_accel);
 
 /// One drive sub-step of length m.motor_step() with voltage u (already saturated) and load torque
-/// at the shaft; Karnopp friction. Returns the shaft angle increment [rad]; writes the friction
-/// torque used.
+/// at the shaft; dry friction with stiction (docs/plant.md "Friction"): a stop, a reversal or a
+/// break-away inside the sub-step is located to h / 2^kDriveEventLevels and the sub-step goes on
+/// in the new phase. Returns the shaft angle increment [rad]; writes the friction torque of the
+/// phase the sub-step ends in (while stuck: the torque the friction holds).
 double StepDrive(const PlantModel& m, double u, double load_shaft, MotorState& s,
                  double* friction_out = nullptr);
 

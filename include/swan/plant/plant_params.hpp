@@ -114,7 +114,7 @@ struct DriveParams {
   double viscous_friction{1e-4};     ///< b [N·m·s/rad]
   double coulomb_friction{0.01};     ///< M_c = M_r [N·m]
   double static_friction_ratio{1.0}; ///< M_s / M_c [-]
-  double stick_band{0.0};            ///< Karnopp band D_v at the shaft [rad/s]; 0 = 2 M_c h / J
+  double stick_band{0.0};            ///< optional Karnopp band D_v at the shaft [rad/s]; 0 = none (stops located)
   double voltage_limit{24.0};        ///< |u| ≤ U_max [V]
   double current_limit{0.0};         ///< |i| ≤ I_max [A]; 0 = off
   int fault_motor{0};                ///< drive with an injected fault: 1..3, 0 = none [-]
@@ -134,7 +134,7 @@ struct DriveParams {
     v.Field("viscous_friction", viscous_friction, {.unit = "N*m*s/rad", .bounds = Bounds::NonNegative(), .doc = "viscous friction b at the shaft", .source = "paper"});
     v.Field("coulomb_friction", coulomb_friction, {.unit = "N*m", .bounds = Bounds::NonNegative(), .doc = "dry (Coulomb) friction M_c = M_r at the shaft", .source = "paper"});
     v.Field("static_friction_ratio", static_friction_ratio, {.unit = "", .bounds = {1.0, 10.0}, .doc = "static/Coulomb friction ratio M_s/M_c", .source = "math.md §5"});
-    v.Field("stick_band", stick_band, {.unit = "rad/s", .bounds = Bounds::NonNegative(), .doc = "Karnopp stick band D_v at the shaft; 0 = automatic 2 M_c h / J (h = motor sub-step)", .source = "math.md §5"});
+    v.Field("stick_band", stick_band, {.unit = "rad/s", .bounds = Bounds::NonNegative(), .doc = "optional Karnopp stick band D_v at the shaft: a slipping shaft slower than D_v whose torque the stiction holds is set to rest; 0 = no band (stops, reversals and break-aways are located inside the motor sub-step)", .source = "math.md §5, docs/plant.md"});
     v.Field("voltage_limit", voltage_limit, {.unit = "V", .bounds = Bounds::Positive(), .doc = "amplifier output limit U_max", .source = "math.md §9 [proposed]"});
     v.Field("current_limit", current_limit, {.unit = "A", .bounds = Bounds::NonNegative(), .doc = "amplifier current limit I_max (0 = off)", .source = "math.md §5 [proposed]"});
     v.Field("fault_motor", fault_motor, {.bounds = {0, 3}, .doc = "fault injection: drive 1..3 that fails at fault_time (0 = no fault)", .source = "docs/reliability.md"});

@@ -1,13 +1,11 @@
 // Step-size accuracy of the paper experiments (performance issue: "mission metrics agree with a
 // reference run at 10x smaller steps within 1 %"): every metric within max(1 % of the reference,
-// the unit's residual floor of MetricFloor), same final status. The deviations that remain are
-// listed below by name, measured, and explained in docs/performance.md; they are not hidden in a
-// wider tolerance.
+// the unit's residual floor of MetricFloor), same final status, for the seven missions of
+// `swan bench --accuracy`. No metric is exempt; docs/performance.md lists the measured values.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
-#include <set>
 #include <string>
 
 #include "swan/io/presets.hpp"
@@ -17,40 +15,40 @@
 namespace swan {
 namespace {
 
-AccuracyReport Compare(const char* preset) {
-  const Preset* p = FindPreset(preset);
-  EXPECT_NE(p, nullptr) << preset;
-  const ScenarioModel m = LoadAndBuildScenarioText(p ? std::string(p->yaml) : "", preset, {});
-  return CompareWithRefined(m, 10, 0.01);
-}
-
-void ExpectAgreement(const char* preset, const std::set<std::string>& known_deviations = {}) {
-  const AccuracyReport rep = Compare(preset);
-  EXPECT_EQ(rep.run.status, rep.reference.status) << preset;
-  ASSERT_FALSE(rep.metrics.empty()) << preset;
+void ExpectAgreement(const std::string& name, const std::string& yaml) {
+  const ScenarioModel m = LoadAndBuildScenarioText(yaml, name, {});
+  const AccuracyReport rep = CompareWithRefined(m, 10, 0.01);
+  EXPECT_EQ(rep.run.status, rep.reference.status) << name;
+  ASSERT_FALSE(rep.metrics.empty()) << name;
   for (const MetricAgreement& a : rep.metrics) {
     const double rel = a.reference != 0.0 ? (a.value - a.reference) / std::abs(a.reference) : 0.0;
-    std::printf("%-18s %-26s %12.6g vs %12.6g (%+.2f %%, allowed %.3g %s)%s\n", preset, a.name.c_str(),
-                a.value, a.reference, 100.0 * rel, a.allowed, a.unit.c_str(),
-                a.ok ? "" : (known_deviations.count(a.name) ? "  known deviation" : "  DIFFERS"));
-    if (known_deviations.count(a.name) == 0) {
-      EXPECT_TRUE(a.ok) << preset << " " << a.name << " = " << a.value << " vs " << a.reference
-                        << " at dt/10 (allowed +-" << a.allowed << " " << a.unit << ")";
-    }
+    std::printf("%-18s %-26s %12.6g vs %12.6g (%+.2f %%, allowed %.3g %s)%s\n", name.c_str(), a.name.c_str(),
+                a.value, a.reference, 100.0 * rel, a.allowed, a.unit.c_str(), a.ok ? "" : "  DIFFERS");
+    EXPECT_TRUE(a.ok) << name << " " << a.name << " = " << a.value << " vs " << a.reference
+                      << " at dt/10 (allowed +-" << a.allowed << " " << a.unit << ")";
   }
 }
 
-TEST(StepAccuracy, Fig4SineWithCompensation) { ExpectAgreement("fig4_sine_comp"); }
-TEST(StepAccuracy, WobbleWithDuctRotation) { ExpectAgreement("wobble_duct"); }
-TEST(StepAccuracy, Fig11PathFollowing) { ExpectAgreement("fig11_path"); }
-TEST(StepAccuracy, Fig8FreeDocking) { ExpectAgreement("fig8_dock_free"); }
-
-// Known: the heading 30 s after docking (the vehicle holds at zero speed with no heading
-// authority, so it keeps the residual yaw of the stop) and the mission's RMS thrust-axis error
-// converge only at first order in the motor sub-step; docs/performance.md gives the numbers.
-TEST(StepAccuracy, Fig8DockingPlus90) {
-  ExpectAgreement("fig8_dock_plus90", {"dock_heading_error_deg", "axis_error_rms_deg"});
+void ExpectPresetAgreement(const char* preset) {
+  const Preset* p = FindPreset(preset);
+  ASSERT_NE(p, nullptr) << preset;
+  ExpectAgreement(preset, std::string(p->yaml));
 }
+
+// The open-loop mission of `swan bench` (apps/swan/cmd_bench.cpp): a steady 50 N turn, 120 s.
+TEST(StepAccuracy, OpenLoopTurn) {
+  ExpectAgreement("open_loop_120s",
+                  "name: open_loop_120s\nmission: {type: open_loop}\nsimulation: {duration: 120}\n"
+                  "controller: {open_loop: {prop_mode: thrust, thrust0: 50, thrust1: 50, delta_r_deg: 5}}\n");
+}
+TEST(StepAccuracy, Fig4SineWithCompensation) { ExpectPresetAgreement("fig4_sine_comp"); }
+TEST(StepAccuracy, WobbleWithDuctRotation) { ExpectPresetAgreement("wobble_duct"); }
+TEST(StepAccuracy, Fig11PathFollowing) { ExpectPresetAgreement("fig11_path"); }
+TEST(StepAccuracy, Fig8FreeDocking) { ExpectPresetAgreement("fig8_dock_free"); }
+// The heading 30 s after docking is taken while the vehicle holds at zero thrust, where the duct's
+// roll loop chatters: the most sensitive metric of the set (docs/performance.md).
+TEST(StepAccuracy, Fig8DockingPlus90) { ExpectPresetAgreement("fig8_dock_plus90"); }
+TEST(StepAccuracy, Fig8DockingMinus90) { ExpectPresetAgreement("fig8_dock_minus90"); }
 
 }  // namespace
 }  // namespace swan

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "unit/plant/plant_test_util.hpp"
 
@@ -30,6 +31,46 @@ Analytic StepResponse(const DriveParams& p, double u, double t) {
   const double theta = w_ss * (t - (l2 / l1 * (std::exp(l1 * t) - 1.0) - l1 / l2 * (std::exp(l2 * t) - 1.0)) / (l2 - l1));
   return {i, w, theta};
 }
+
+/// Closed form of L i' = u − R i − K_ω ω, J ω' = K_m i − b ω − d with constant (u, d) from any
+/// (i0, ω0), by Sylvester's formula e^{At} = P1 e^{λ1 t} + P2 e^{λ2 t} (two real poles); θ is the
+/// integral of ω from t = 0. Independent of the code's series for the matrix exponential.
+class LinearDrive {
+ public:
+  LinearDrive(const DriveParams& p, double u, double d)
+      : a11_(-p.resistance / p.inductance), a12_(-p.k_omega / p.inductance),
+        a21_(p.k_m / p.rotor_inertia), a22_(-p.viscous_friction / p.rotor_inertia) {
+    const double tr = a11_ + a22_, det = a11_ * a22_ - a12_ * a21_;
+    const double disc = std::sqrt(tr * tr - 4.0 * det);
+    l1_ = 0.5 * (tr + disc);
+    l2_ = 0.5 * (tr - disc);
+    const double c1 = u / p.inductance, c2 = -d / p.rotor_inertia;  // x' = A x + c
+    ip_ = -(a22_ * c1 - a12_ * c2) / det;
+    wp_ = -(-a21_ * c1 + a11_ * c2) / det;
+  }
+  Analytic At(double t, double i0, double w0) const {
+    const double di = i0 - ip_, dw = w0 - wp_;
+    const double e1 = std::exp(l1_ * t), e2 = std::exp(l2_ * t);
+    const double g1 = (e1 - 1.0) / l1_, g2 = (e2 - 1.0) / l2_;
+    // Rows of P1 = (A − λ2)/(λ1 − λ2) and P2 = (A − λ1)/(λ2 − λ1) applied to (di, dw).
+    const double p1i = ((a11_ - l2_) * di + a12_ * dw) / (l1_ - l2_), p1w = (a21_ * di + (a22_ - l2_) * dw) / (l1_ - l2_);
+    const double p2i = ((a11_ - l1_) * di + a12_ * dw) / (l2_ - l1_), p2w = (a21_ * di + (a22_ - l1_) * dw) / (l2_ - l1_);
+    return {ip_ + p1i * e1 + p2i * e2, wp_ + p1w * e1 + p2w * e2, wp_ * t + p1w * g1 + p2w * g2};
+  }
+  /// First t in (0, t_max] with ω(t) = 0 (ω0 ≠ 0), by bisection to machine precision.
+  double ZeroOfSpeed(double i0, double w0, double t_max) const {
+    double lo = 0.0, hi = t_max;
+    EXPECT_LT(At(hi, i0, w0).w * w0, 0.0) << "no zero crossing of the speed before t_max";
+    for (int k = 0; k < 200 && hi - lo > 1e-16; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (At(mid, i0, w0).w * w0 > 0.0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+
+ private:
+  double a11_, a12_, a21_, a22_, l1_{0.0}, l2_{0.0}, ip_{0.0}, wp_{0.0};
+};
 
 TEST(Drive, FrictionlessStepResponseMatchesTheClosedFormForEveryIntegrator) {
   struct Case {
@@ -93,6 +134,192 @@ TEST(Drive, TorqueBelowDryFrictionKeepsTheShaftExactlyStillAndAboveItBreaksAway)
   MotorState driven{0.0, 0.0, true};
   for (int j = 0; j < 4000; ++j) (void)StepDrive(m, 0.0, 0.011, driven);
   EXPECT_LT(driven.speed, 0.0);
+}
+
+// A coasting drive (u = 0, no load) brakes against Coulomb friction and its own back-EMF current
+// and stops at t*, then stays stuck while the current decays. The sub-step (none of them divides
+// t*) must find the stop far inside one sub-step: the stop angle to a millionth of the angle
+// travelled in the last sub-step before t*, and the current after the stop decaying over exactly
+// the time left after t*. Semi-implicit Euler, first order, only has to stop exactly and within
+// its own integration error.
+TEST(Drive, ACoastingDriveStopsAtTheClosedFormTimeAndAngleInsideTheSubStep) {
+  struct Case {
+    MotorIntegrator integrator;
+    int substeps;
+    double angle_tol;    // × the angle travelled in [t* − h, t*]
+    double current_tol;  // relative
+  };
+  const Case cases[] = {{MotorIntegrator::kExact, 2, 1e-6, 1e-9},
+                        {MotorIntegrator::kExact, 3, 1e-6, 1e-9},
+                        {MotorIntegrator::kRk4, 20, 1e-4, 1e-7}};  // RK4 at h = 50 µs: O((h λ)^4)
+  const double w0 = 28.0;  // t* = 0.122 s, no multiple of any h here
+  for (const Case& k : cases) {
+    PlantConfig c;
+    c.numerics.motor_integrator = k.integrator;
+    c.numerics.motor_substeps = k.substeps;
+    const PlantModel m = c.Build();
+    const DriveParams& p = c.drives;
+    const double h = m.motor_step();
+    const LinearDrive slip(p, 0.0, p.coulomb_friction);
+    const double t_stop = slip.ZeroOfSpeed(0.0, w0, 1.0);
+    const Analytic at_stop = slip.At(t_stop, 0.0, w0);
+    ASSERT_LT(std::abs(p.k_m * at_stop.i), m.static_friction()) << "the friction must hold the shaft at t*";
+    const double frac = t_stop / h - std::floor(t_stop / h);
+    ASSERT_GT(frac, 0.1) << "h must not divide t*";
+    ASSERT_LT(frac, 0.9) << "h must not divide t*";
+    const double last_sub_step = at_stop.theta - slip.At(t_stop - h, 0.0, w0).theta;
+
+    MotorState ms{0.0, w0, false};
+    double theta = 0.0;
+    const int n_stop = static_cast<int>(std::ceil(t_stop / h));
+    for (int j = 1; j < n_stop; ++j) {
+      theta += StepDrive(m, 0.0, 0.0, ms);
+      ASSERT_GT(ms.speed, 0.0) << "stopped before t* at sub-step " << j;
+    }
+    theta += StepDrive(m, 0.0, 0.0, ms);  // the sub-step holding t*
+    EXPECT_EQ(ms.speed, 0.0);
+    EXPECT_TRUE(ms.stuck);
+    EXPECT_LT(std::abs(theta - at_stop.theta), k.angle_tol * last_sub_step)
+        << static_cast<int>(k.integrator) << " h=" << h << ": " << theta << " vs " << at_stop.theta;
+    std::printf("coasting stop, integrator %d, h = %.4g ms: stop-angle error %.2e rad (last sub-step %.2e rad)\n",
+                static_cast<int>(k.integrator), 1e3 * h, std::abs(theta - at_stop.theta), last_sub_step);
+    const int n_end = n_stop + 40;
+    for (int j = n_stop + 1; j <= n_end; ++j) {
+      theta += StepDrive(m, 0.0, 0.0, ms);
+      ASSERT_EQ(ms.speed, 0.0);
+    }
+    const double i_end = at_stop.i * std::exp(-(n_end * h - t_stop) * p.resistance / p.inductance);
+    EXPECT_LT(std::abs(ms.current - i_end), k.current_tol * std::abs(at_stop.i))
+        << static_cast<int>(k.integrator) << ": " << ms.current << " vs " << i_end;
+  }
+
+  PlantConfig c;
+  c.numerics.motor_integrator = MotorIntegrator::kSemiImplicitEuler;
+  c.numerics.motor_substeps = 20;
+  const PlantModel m = c.Build();
+  const LinearDrive slip(c.drives, 0.0, c.drives.coulomb_friction);
+  const double t_stop = slip.ZeroOfSpeed(0.0, w0, 1.0);
+  MotorState ms{0.0, w0, false};
+  double theta = 0.0;
+  int j = 0;
+  while (!ms.stuck && j < 10000) {
+    theta += StepDrive(m, 0.0, 0.0, ms);
+    ++j;
+  }
+  EXPECT_EQ(ms.speed, 0.0);
+  EXPECT_NEAR(j * m.motor_step(), t_stop, 0.01 * t_stop);  // O(h λ) with h λ_max ≈ 4.4e-3
+  EXPECT_NEAR(theta, slip.At(t_stop, 0.0, w0).theta, 0.005 * theta);
+}
+
+// A drive turning at +30 rad/s is reversed by −6 V: its speed passes zero where the drive torque
+// is 30 times the stiction, so it must go straight on into the other direction with the friction
+// reversed (no sub-step at rest), along the two-phase closed form. Located switches make the error
+// independent of h, where ending the crossing sub-step at rest lost up to |ω̇| h ≈ 1.5 rad/s.
+TEST(Drive, AForcedReversalFollowsTheTwoPhaseClosedFormAtAnySubStep) {
+  for (const int substeps : {2, 4}) {
+    PlantConfig c;
+    c.numerics.motor_substeps = substeps;
+    const PlantModel m = c.Build();
+    const DriveParams& p = c.drives;
+    const double h = m.motor_step(), u = -6.0, w0 = 30.0;
+    const LinearDrive forward(p, u, p.coulomb_friction), backward(p, u, -p.coulomb_friction);
+    const double t1 = forward.ZeroOfSpeed(0.0, w0, 1.0);
+    const Analytic at_t1 = forward.At(t1, 0.0, w0);
+    ASSERT_GT(std::abs(p.k_m * at_t1.i), 10.0 * m.static_friction());
+    const int n = static_cast<int>(std::ceil(t1 / h)) + 7;  // a few sub-steps after the reversal
+    MotorState ms{0.0, w0, false};
+    double theta = 0.0, worst_w = 0.0;
+    for (int j = 1; j <= n; ++j) {
+      theta += StepDrive(m, u, 0.0, ms);
+      const double t = j * h;
+      const Analytic a = t < t1 ? forward.At(t, 0.0, w0) : backward.At(t - t1, at_t1.i, 0.0);
+      worst_w = std::max(worst_w, std::abs(ms.speed - a.w));
+      EXPECT_FALSE(ms.stuck) << "sub-step " << j;
+    }
+    const Analytic end = backward.At(n * h - t1, at_t1.i, 0.0);
+    EXPECT_LT(end.w, -1.0);  // well into the reverse motion
+    // Ending the crossing sub-step at rest would lose up to |ω̇(t1)| h of speed, and that times the
+    // time since of angle; the switch located to h/2^20 leaves a millionth of it.
+    const double loss = std::abs(p.k_m * at_t1.i + p.coulomb_friction) / p.rotor_inertia * h;
+    EXPECT_LT(worst_w, 1e-5 * loss) << "h = " << h;
+    EXPECT_LT(std::abs(theta - (at_t1.theta + end.theta)), 1e-5 * loss * (n * h - t1)) << "h = " << h;
+    EXPECT_LT(std::abs(ms.current - end.i), 1e-6) << "h = " << h;
+    std::printf("reversal h = %g ms: speed error %.2e rad/s (clamp scale %.3g), angle error %.2e rad\n", 1e3 * h,
+                worst_w, loss, std::abs(theta - (at_t1.theta + end.theta)));
+  }
+}
+
+// Stuck at first, the current of a step voltage lifts K_m i above M_s at a time t_b that the
+// sub-step does not divide: the break-away must happen at t_b, not at the next sub-step start.
+TEST(Drive, ABreakAwayHappensInsideTheSubStepAtTheClosedFormTime) {
+  PlantConfig c;
+  c.drives.static_friction_ratio = 1.5;  // the friction drops from M_s to M_c at break-away
+  const PlantModel m = c.Build();
+  const DriveParams& p = c.drives;
+  const double h = m.motor_step(), u = 0.5;
+  // While stuck: i(t) = (u/R)(1 − e^{−R t/L}); K_m i(t_b) = M_s.
+  const double i_b = m.static_friction() / p.k_m;
+  const double t_b = -p.inductance / p.resistance * std::log(1.0 - i_b * p.resistance / u);
+  const double frac = t_b / h - std::floor(t_b / h);
+  ASSERT_GT(frac, 0.1);
+  ASSERT_LT(frac, 0.9);
+  const LinearDrive slip(p, u, p.coulomb_friction);
+  const int n = static_cast<int>(std::ceil(t_b / h)) + 5;
+  MotorState ms{0.0, 0.0, true};
+  double theta = 0.0;
+  for (int j = 1; j <= n; ++j) {
+    theta += StepDrive(m, u, 0.0, ms);
+    EXPECT_EQ(ms.stuck, j * h < t_b) << "sub-step " << j;
+  }
+  const Analytic a = slip.At(n * h - t_b, i_b, 0.0);
+  EXPECT_LT(std::abs(ms.speed - a.w), 1e-6 * a.w) << ms.speed << " vs " << a.w;
+  EXPECT_LT(std::abs(theta - a.theta), 1e-6 * a.theta) << theta << " vs " << a.theta;
+}
+
+/// The three coupled drives of the full plant for 0.3 s under open-loop voltages
+/// u_j = u0 + 3 V sin(2π 4 Hz t + 2.1 j), with the duct free to spin; around u0 = 1 V the drives
+/// stop, stick, break away and reverse, at u0 = 6 V they run one way against a large duct torque.
+/// Returns the joint-angle error against the same run at 256 sub-steps per plant step.
+double CoupledDriveError(int substeps, double platform_inertia, double u0) {
+  auto run = [&](int n) {
+    PlantConfig c;
+    c.numerics.motor_substeps = n;
+    c.duct.inertia_axial = c.duct.inertia_transverse = platform_inertia;
+    const PlantModel m = c.Build();
+    PlantState s = MakeInitialState(m, {});
+    ActuatorCommand cmd;
+    for (int k = 0; k < 300; ++k) {
+      const double t = k * c.numerics.dt;
+      for (int j = 0; j < 3; ++j) cmd.motor_voltage[j] = u0 + 3.0 * std::sin(kTwoPi * 4.0 * t + 2.1 * j);
+      EXPECT_EQ(StepPlant(m, cmd, s, nullptr), StepStatus::kOk);
+    }
+    return Vec3(s.theta);
+  };
+  return (run(substeps) - run(256)).norm();
+}
+
+// The loads are held over each sub-step at its midpoint and the stick–slip switches are located,
+// so with a massless moving frame the sub-step error is second order: halving h quarters it.
+// The platform inertia enters the loads with the last sub-step's θ̈, the one first-order term
+// left; its reflected inertia is 0.3 % of the rotor's, and the error stays at a few µrad.
+// (The earlier step, with the loads at the sub-step start, a crossing sub-step ended at rest and a
+// stick band of 2 M_c h/J, gave 1.4e-5, 3.2e-4 and 3.4e-4 rad at 2 sub-steps in the three cases.)
+TEST(Drive, TheCoupledDriveSubStepIsSecondOrderInTheLoadsAndFrictionSwitches) {
+  const double e1 = CoupledDriveError(1, 0.0, 6.0), e2 = CoupledDriveError(2, 0.0, 6.0),
+               e4 = CoupledDriveError(4, 0.0, 6.0);
+  std::printf("massless frame, 6 V: joint-angle error %.3e / %.3e / %.3e rad at 1 / 2 / 4 sub-steps\n", e1, e2, e4);
+  EXPECT_GT(e1 / e2, 3.5);
+  EXPECT_GT(e2 / e4, 3.5);
+  EXPECT_LT(e2, 1e-7);
+
+  const double s2 = CoupledDriveError(2, 0.0, 1.0);  // stops and reversals
+  std::printf("massless frame, 1 V: joint-angle error %.3e rad at 2 sub-steps\n", s2);
+  EXPECT_LT(s2, 1e-8);
+
+  const double d2 = CoupledDriveError(2, 0.01, 1.0), d4 = CoupledDriveError(4, 0.01, 1.0);
+  std::printf("default frame inertia, 1 V: joint-angle error %.3e / %.3e rad at 2 / 4 sub-steps\n", d2, d4);
+  EXPECT_LT(d2, 1e-5);
+  EXPECT_GT(d2 / d4, 1.8);
 }
 
 TEST(Drive, AVoltageBelowBreakAwayLeavesTheWristExactlyWhereItIsInTheFullPlant) {

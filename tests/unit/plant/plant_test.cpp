@@ -167,7 +167,7 @@ TEST(Plant, BuildListsEveryViolationWithItsKey) {
   c.hull.mass = -3.0;
   c.numerics.motor_integrator = MotorIntegrator::kSemiImplicitEuler;
   c.numerics.motor_substeps = 1;  // h = 1 ms > L/(20R) = 0.5 ms
-  c.drives.stick_band = 1e-6;
+  c.drives.static_friction_ratio = 0.5;  // below 1: stiction weaker than the Coulomb friction
   c.propeller.spin_direction = 0;
   try {
     (void)c.Build();
@@ -176,17 +176,19 @@ TEST(Plant, BuildListsEveryViolationWithItsKey) {
     const std::string what = e.what();
     EXPECT_NE(what.find("vehicle.mass"), std::string::npos) << what;
     EXPECT_NE(what.find("simulation.motor_substeps"), std::string::npos) << what;
-    EXPECT_NE(what.find("drives.stick_band"), std::string::npos) << what;
+    EXPECT_NE(what.find("drives.static_friction_ratio"), std::string::npos) << what;
     EXPECT_NE(what.find("propeller.spin_direction"), std::string::npos) << what;
   }
 }
 
-TEST(Plant, DefaultParametersBuildAndAUserStickBandIsUsedAsGiven) {
+TEST(Plant, DefaultParametersBuildWithoutAStickBandAndAUserBandIsUsedAsGiven) {
   PlantConfig c;
   const PlantModel m = c.Build();
-  EXPECT_DOUBLE_EQ(m.stick_band(), 2.0 * c.drives.coulomb_friction * m.motor_step() / c.drives.rotor_inertia);
+  EXPECT_EQ(m.stick_band(), 0.0);  // stops are located inside the sub-step instead
   c.drives.stick_band = 0.123;
   EXPECT_EQ(c.Build().stick_band(), 0.123);
+  c.drives.stick_band = 1e-9;  // any band is consistent now: a stop can no longer be missed
+  EXPECT_EQ(c.Build().stick_band(), 1e-9);
 }
 
 TEST(Plant, IdealSensorsReportTheState) {
