@@ -10,7 +10,8 @@ namespace {
 
 using namespace swan;
 
-PlantModel DefaultModel(MotorIntegrator integrator = MotorIntegrator::kExact, int substeps = 4) {
+PlantModel DefaultModel(MotorIntegrator integrator = MotorIntegrator::kExact,
+                        int substeps = PlantNumerics{}.motor_substeps) {
   PlantNumerics num;
   num.motor_integrator = integrator;
   num.motor_substeps = substeps;
@@ -55,9 +56,9 @@ void BM_StepPlant(benchmark::State& st, MotorIntegrator integrator, int substeps
   st.counters["sim_s_per_cpu_s"] = benchmark::Counter(static_cast<double>(st.iterations()) * m.numerics().dt,
                                                       benchmark::Counter::kIsRate);
 }
-BENCHMARK_CAPTURE(BM_StepPlant, exact_2_substeps_default, MotorIntegrator::kExact, 2);
+BENCHMARK_CAPTURE(BM_StepPlant, exact_1_substep_default, MotorIntegrator::kExact, 1);
+BENCHMARK_CAPTURE(BM_StepPlant, exact_2_substeps, MotorIntegrator::kExact, 2);
 BENCHMARK_CAPTURE(BM_StepPlant, exact_4_substeps, MotorIntegrator::kExact, 4);
-BENCHMARK_CAPTURE(BM_StepPlant, exact_1_substep, MotorIntegrator::kExact, 1);
 BENCHMARK_CAPTURE(BM_StepPlant, rk4_20_substeps, MotorIntegrator::kRk4, 20);
 BENCHMARK_CAPTURE(BM_StepPlant, semi_implicit_euler_20_substeps, MotorIntegrator::kSemiImplicitEuler, 20);
 

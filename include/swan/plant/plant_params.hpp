@@ -185,7 +185,7 @@ inline constexpr std::array<EnumName<MotorIntegrator>, 3> kMotorIntegratorNames{
 /// scenario layout (the scenario puts it in `simulation`).
 struct PlantNumerics {
   double dt{1e-3};                                        ///< plant step [s]
-  int motor_substeps{2};                                  ///< motor sub-steps per plant step [-]
+  int motor_substeps{1};                                  ///< motor sub-steps per plant step [-]
   HullIntegrator hull_integrator{HullIntegrator::kRk2};
   MotorIntegrator motor_integrator{MotorIntegrator::kExact};
 
