@@ -14,6 +14,7 @@ void ThrustAllocator::Reset(const Vec3& theta_measured) {
   out_ = AllocationOutput{};
   out_.theta_ref = theta_measured;
   cache_valid_ = false;
+  ik_carry_ = ThrustIkCarry{};
   counters_ = AllocationCounters{};
 }
 
@@ -34,7 +35,7 @@ const AllocationOutput& ThrustAllocator::Update(const Deflection& request, doubl
   // math.md §3.4 (D2): θ_i* = θ_i^IK(Tilt(a_L − σ, ε)) + σ − ϑ, unwrapped leg by leg next to
   // the previous reference so the multi-turn set-points stay continuous.
   const Vec3 prev = out_.theta_ref;
-  const IkResult ik = SolvePreparedThrustIk(wrist_, cached_axis_, duct_angle, roll, &prev);
+  const IkResult ik = SolvePreparedThrustIk(wrist_, cached_axis_, duct_angle, roll, &prev, &ik_carry_);
   out_.ik = ik.status;
   if (ik.status != IkStatus::kOk) ++counters_.scaled_back;
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swan/common/angles.hpp"
 #include "swan/plant/plant.hpp"
 #include "swan/wrist/thrust.hpp"
 #include "drive_internal.hpp"
@@ -28,16 +29,7 @@ void CacheWrist(const FkResult& fk, PlantState& s) {
 inline Vec3 BodyFromWrist(const Vec3& v_s) { return {v_s.z(), v_s.x(), v_s.y()}; }
 
 // ---- joint trigonometry ------------------------------------------------------------------------
-// sin d and cos d of a small angle by their Taylor series: for |d| ≤ 1/16 the first omitted terms,
-// d¹¹/11! and d¹²/12!, are below 1e-20, far under one rounding.
-constexpr double kSmallAngle = 1.0 / 16.0;
 constexpr int kTrigRefresh = 1024;  // steps between direct evaluations (bounds the rounding walk)
-
-inline void SinCosSmall(double d, double& s, double& c) {
-  const double d2 = d * d;
-  s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-  c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
-}
 
 // Brings cos θ_i, sin θ_i of the state to its current θ: by the angle-addition formula over the
 // increment since they were last valid (θ_new − θ_old is exact when the increment is small), or

@@ -1,6 +1,7 @@
 // Closed-form inverse kinematics and the exact three-term command (math.md §3.3, §3.4).
 #include <cmath>
 
+#include "swan/common/angles.hpp"
 #include "swan/common/rotation.hpp"
 #include "swan/wrist/wrist.hpp"
 #include "wrist/wrist_internal.hpp"
@@ -112,16 +113,28 @@ IkResult SolveThrustIk(const WristModel& m, const Deflection& d, double duct_ang
 }
 
 IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, double duct_angle,
-                               double roll, const Vec3* prev_theta) {
+                               double roll, const Vec3* prev_theta, ThrustIkCarry* carry) {
   IkResult out;
   if (!axis.finite || !std::isfinite(duct_angle) || !std::isfinite(roll)) {
     out.theta = prev_theta ? *prev_theta : m.theta_home();
     out.status = IkStatus::kUnreachable;
+    if (carry) carry->valid = false;
     return out;
   }
+  const bool carried = carry && carry->valid && carry->age < ThrustIkCarry::kRefresh &&
+                       std::abs(duct_angle - carry->duct_angle) <= kSmallAngle;
   const double c_a = axis.c_a, s_a = axis.s_a, c_e = axis.c_e, s_e = axis.s_e, tilt = axis.tilt;
   // math.md §3.4 (D2): orientation term at the relative azimuth b = a_L − σ, then + σ − ϑ.
-  const double c_s = std::cos(duct_angle), s_s = std::sin(duct_angle);
+  double c_s, s_s;
+  if (carried) {  // σ moved by a small step since the last call: angle addition
+    double sd, cd;
+    SinCosSmall(duct_angle - carry->duct_angle, sd, cd);
+    c_s = carry->cos_duct * cd - carry->sin_duct * sd;
+    s_s = carry->sin_duct * cd + carry->cos_duct * sd;
+  } else {
+    c_s = std::cos(duct_angle);
+    s_s = std::sin(duct_angle);
+  }
   const double c_b = c_a * c_s + s_a * s_s, s_b = s_a * c_s - c_a * s_s;
   LegIk leg;
   SolveLegs(m, TiltMatrix(c_b, s_b, c_e, s_e), leg);
@@ -129,6 +142,7 @@ IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, 
   if (!Accept(m, leg, tilt)) {
     const TiltRay ray{c_b, s_b, Mat3::Identity()};
     double eps_used = 0.0;
+    if (carry) carry->valid = false;
     if (!ScaleBack(m, ray, tilt, leg, &eps_used)) {
       out.theta = prev_theta ? *prev_theta : m.theta_home();
       out.status = IkStatus::kUnreachable;
@@ -140,10 +154,35 @@ IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, 
   // The orientation term stays within ±π of θ_home over the whole workspace (its wobble is below
   // 80° peak for 45°/90°), so taking it near θ_home makes θ multi-turn through σ alone.
   const double common = duct_angle - roll;
+  const bool carry_legs = carried && out.status == IkStatus::kOk;
   for (int i = 0; i < 3; ++i) {
-    double th = UnwrapNear(std::atan2(leg.sin_theta[i], leg.cos_theta[i]), m.theta_home()[i]) + common;
+    const double ct = leg.cos_theta[i], st = leg.sin_theta[i];
+    double orient = 0.0;
+    bool done = false;
+    if (carry_legs) {  // the angle from the last call's (cos, sin) to this one, by its tangent
+      const double cp = carry->cos_orient[i], sp = carry->sin_orient[i];
+      const double x = ct * cp + st * sp, y = st * cp - ct * sp;
+      if (x > 0.0 && std::abs(y) <= kSmallAngle * x) {
+        orient = carry->orient[i] + AtanSmall(y / x);
+        done = true;
+      }
+    }
+    if (!done) orient = UnwrapNear(std::atan2(st, ct), m.theta_home()[i]);
+    double th = orient + common;
     if (prev_theta) th = UnwrapNear(th, (*prev_theta)[i]);
     out.theta[i] = th;
+    if (carry) {
+      carry->orient[i] = orient;
+      carry->cos_orient[i] = ct;
+      carry->sin_orient[i] = st;
+    }
+  }
+  if (carry) {
+    carry->duct_angle = duct_angle;
+    carry->cos_duct = c_s;
+    carry->sin_duct = s_s;
+    carry->age = carry_legs ? carry->age + 1 : 0;
+    carry->valid = out.status == IkStatus::kOk;
   }
   return out;
 }

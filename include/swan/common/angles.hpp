@@ -26,6 +26,24 @@ inline double WrapTwoPi(double a) {
   return r >= kTwoPi ? 0.0 : r;
 }
 
+/// Largest |d| the small-angle series below are used for: their first omitted terms (d¹¹/11!,
+/// d¹²/12!, d¹⁵/15) are then below 1e-19, far under one rounding of an angle of order 1.
+inline constexpr double kSmallAngle = 1.0 / 16.0;
+
+/// sin d and cos d of |d| ≤ kSmallAngle by their Taylor series (no libm call). Step loops use it to
+/// carry cos/sin of a slowly moving angle by angle addition.
+inline void SinCosSmall(double d, double& s, double& c) {
+  const double d2 = d * d;
+  s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+  c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+}
+
+/// atan u of |u| ≤ kSmallAngle by its series u − u³/3 + u⁵/5 − … (terms to u¹³).
+inline double AtanSmall(double u) {
+  const double u2 = u * u;
+  return u * (1.0 - u2 * (1.0 / 3.0 - u2 * (1.0 / 5.0 - u2 * (1.0 / 7.0 - u2 * (1.0 / 9.0 - u2 * (1.0 / 11.0 - u2 / 13.0))))));
+}
+
 /// Continuous unwrapping: the representative of `a` (mod 2π) closest to `prev`.
 inline double UnwrapNear(double a, double prev) { return prev + WrapPi(a - prev); }
 

@@ -58,6 +58,7 @@ class ThrustAllocator {
   LimitStatus cached_limit_{LimitStatus::kInside};
   bool cache_valid_{false};
   DecayFactor rate_decay_;  // exp(−dt/T) of the reference-rate filter
+  ThrustIkCarry ik_carry_;  // σ and orientation-term trigonometry carried between ticks
 };
 
 }  // namespace swan

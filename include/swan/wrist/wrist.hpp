@@ -168,9 +168,27 @@ struct ThrustAxisTrig {
 };
 ThrustAxisTrig PrepareThrustAxis(const Deflection& d);
 
-/// SolveThrustIk with the direction prepared by PrepareThrustAxis (bit-identical results).
+/// What a fixed-rate caller of SolvePreparedThrustIk may keep from one call to the next: the duct
+/// angle σ and the legs' orientation terms with their cosines and sines. With it, the next call
+/// moves them by exact small-angle increments (SinCosSmall, AtanSmall, common/angles.hpp) instead
+/// of one sincos and three atan2. They are computed directly again after kRefresh carried calls,
+/// after an increment above kSmallAngle, and after a scaled-back or unreachable call; the joint
+/// angles agree with those of a call without carry to a few ulps (1.1e-13 rad over 40 000 calls
+/// and ten duct turns in the test).
+struct ThrustIkCarry {
+  static constexpr int kRefresh = 1024;
+  bool valid{false};
+  int age{0};  ///< carried calls since the last direct evaluation
+  double duct_angle{0.0}, cos_duct{1.0}, sin_duct{0.0};
+  Vec3 orient{Vec3::Zero()};  ///< orientation terms θ_i − (σ − ϑ), each within π of θ_i^home [rad]
+  Vec3 cos_orient{Vec3::Ones()}, sin_orient{Vec3::Zero()};
+};
+
+/// SolveThrustIk with the direction prepared by PrepareThrustAxis (bit-identical results without
+/// a carry; with one, see ThrustIkCarry).
 IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, double duct_angle,
-                               double roll, const Vec3* prev_theta = nullptr);
+                               double roll, const Vec3* prev_theta = nullptr,
+                               ThrustIkCarry* carry = nullptr);
 
 /// Platform orientation R_sp commanded by SolveThrustIk for the tilt actually used.
 Mat3 ThrustIkOrientation(const Deflection& d, double tilt_used, double duct_angle, double roll);

@@ -235,6 +235,44 @@ TEST(WristIk, TheThreeTermCommandScalesBackAnUnreachableThrustKeepingItsLevelAzi
   EXPECT_NEAR(fk.duct_angle, sigma, 1e-9);
 }
 
+TEST(WristIk, TheCarriedThreeTermCommandAgreesWithTheDirectOneOverManyTurns) {
+  // A servo-rate sequence: the duct spins (σ steps of up to 0.03 rad), the roll wanders, the
+  // request changes every 10 ticks by a small amount and now and then jumps (a new leg), and once
+  // it asks for an unreachable tilt. The carried call must give the joint angles of the direct one
+  // to rounding, and must really run on the carried path most of the time.
+  const WristModel m = DefaultWrist();
+  Sampler rng(123);
+  ThrustIkCarry carry;
+  Vec3 prev_direct = m.theta_home(), prev_carried = m.theta_home();
+  double sigma = 0.0, worst = 0.0;
+  Deflection d{DegToRad(-6.0), DegToRad(9.0)};
+  int carried_calls = 0, scaled = 0;
+  for (int k = 0; k < 40000; ++k) {
+    sigma += rng.Uniform(0.0, 0.03);
+    const double roll = 0.05 * std::sin(1e-3 * k);
+    if (k % 10 == 0) {
+      d.delta_d += rng.Uniform(-2e-3, 2e-3);
+      d.delta_r += rng.Uniform(-2e-3, 2e-3);
+    }
+    if (k % 5000 == 2500) d = {rng.Uniform(-0.3, 0.3), rng.Uniform(-0.3, 0.3)};  // a new leg
+    const bool unreachable = k == 30000;
+    const Deflection req = unreachable ? ToDeflection({DegToRad(55), 2.2}) : d;
+    const ThrustAxisTrig axis = PrepareThrustAxis(req);
+    const IkResult a = SolvePreparedThrustIk(m, axis, sigma, roll, &prev_direct);
+    const IkResult b = SolvePreparedThrustIk(m, axis, sigma, roll, &prev_carried, &carry);
+    ASSERT_EQ(a.status, b.status) << "tick " << k;
+    if (b.status != IkStatus::kOk) ++scaled;
+    if (carry.age > 0) ++carried_calls;
+    worst = std::max(worst, (a.theta - b.theta).cwiseAbs().maxCoeff());
+    prev_direct = a.theta;
+    prev_carried = b.theta;
+  }
+  EXPECT_GT(sigma, 20.0 * kPi);   // more than ten duct turns
+  EXPECT_EQ(scaled, 1);
+  EXPECT_GT(carried_calls, 35000);
+  EXPECT_LT(worst, 5e-13);  // measured 1.1e-13: a few ulps of joint angles of ~100 rad
+}
+
 TEST(WristIk, NonFiniteInputGivesUnreachableAndNoNan) {
   const WristModel m = DefaultWrist();
   Mat3 R = Mat3::Identity();
