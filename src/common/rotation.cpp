@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swan/common/angles.hpp"
+
 namespace swan {
 
 Mat3 Rx(double a) {
@@ -66,6 +68,42 @@ EulerAngles EulerFromRotation(const Mat3& R) {
   // Row 1 holds (sψ, cψ cϑ, −cψ sϑ).
   e.roll = std::atan2(-R(1, 2), R(1, 1));
   return e;
+}
+
+namespace {
+// The angle from the direction (xp, yp) to (x, y) when it is small: atan of its tangent.
+bool SmallTurn(double xp, double yp, double x, double y, double* angle) {
+  const double c = x * xp + y * yp, s = y * xp - x * yp;
+  if (!(c > 0.0 && std::abs(s) <= kSmallAngle * c)) return false;
+  *angle = AtanSmall(s / c);
+  return true;
+}
+}  // namespace
+
+EulerAngles EulerFromRotation(const Mat3& R, EulerCarry& carry) {
+  // The pairs of EulerFromRotation: heading (R00, −R20), pitch (hypot(R00, R20), R10), roll
+  // (R11, −R12); the first and last are scaled by cos ψ, which the angle between pairs ignores.
+  const double hx = R(0, 0), hy = -R(2, 0), rx = R(1, 1), ry = -R(1, 2);
+  const double py = R(1, 0), px = std::sqrt(hx * hx + hy * hy);
+  double dh = 0.0, dp = 0.0, dr = 0.0;
+  const bool carried = carry.valid && carry.age < EulerCarry::kRefresh && px > 0.1 &&
+                       SmallTurn(carry.heading_x, carry.heading_y, hx, hy, &dh) &&
+                       SmallTurn(carry.pitch_x, carry.pitch_y, px, py, &dp) &&
+                       SmallTurn(carry.roll_x, carry.roll_y, rx, ry, &dr);
+  if (carried) {
+    carry.e.heading = WrapPi(carry.e.heading + dh);
+    carry.e.pitch += dp;
+    carry.e.roll = WrapPi(carry.e.roll + dr);
+    ++carry.age;
+  } else {
+    carry.e = EulerFromRotation(R);
+    carry.age = 0;
+  }
+  carry.valid = px > 0.1;  // away from gimbal lock the pairs define the angles
+  carry.heading_x = hx, carry.heading_y = hy;
+  carry.pitch_x = px, carry.pitch_y = py;
+  carry.roll_x = rx, carry.roll_y = ry;
+  return carry.e;
 }
 
 Mat3 Orthonormalize(const Mat3& R) {

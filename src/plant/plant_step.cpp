@@ -575,7 +575,7 @@ Deflection ThrustDeflection(const PlantState& s) { return FkDeflection(s.R_sp); 
 
 double DuctAngle(const PlantModel& m, const PlantState& s) { return FkDuctAngle(m.wrist(), s.theta, s.R_sp); }
 
-SensorData Measure(const PlantModel& m, const PlantState& s, double t) {
+SensorData Measure(const PlantModel& m, const PlantState& s, double t, EulerCarry* euler) {
   SensorData d;
   d.t = t;
   d.theta = s.theta;
@@ -587,7 +587,8 @@ SensorData Measure(const PlantModel& m, const PlantState& s, double t) {
   d.prop_speed = s.prop_speed;
   d.p_0G = s.p_0G;
   d.v_b = s.v_b;
-  const EulerAngles e = EulerFromRotation(s.q_0b.toRotationMatrix());
+  const Mat3 R = s.q_0b.toRotationMatrix();
+  const EulerAngles e = euler ? EulerFromRotation(R, *euler) : EulerFromRotation(R);
   d.heading = e.heading;
   d.pitch = e.pitch;
   d.roll = e.roll;

@@ -192,7 +192,8 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   std::unique_ptr<Controller> ctrl = MakeController(m);
   PlantState s = MakeInitialState(m.plant, p.initial);
   PlantOutputs out{};
-  SensorData meas = Measure(m.plant, s, 0.0);  // the truth (telemetry, metrics)
+  EulerCarry euler;  // the attitude angles move by small increments from step to step
+  SensorData meas = Measure(m.plant, s, 0.0, &euler);  // the truth (telemetry, metrics)
   SensorModel sensors(p.sensors);
   SensorData sensed = meas;  // what the controller sees: sensors.* noise, drawn once per servo sample
   sensors.Apply(sensed);
@@ -238,7 +239,7 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
     const StepStatus st = StepPlant(m.plant, cmd, s, &out);
     ++r.plant_steps;
     const double t = static_cast<double>(k + 1) * dt;
-    meas = Measure(m.plant, s, t);
+    meas = Measure(m.plant, s, t, &euler);
     if (servo_sample) {
       sensed = meas;
       sensors.Apply(sensed);

@@ -27,6 +27,20 @@ Mat3 RotationFromEuler(const EulerAngles& e);
 /// Inverse of RotationFromEuler; pitch in [−π/2, π/2]. At |pitch| = π/2 the roll is set to 0.
 EulerAngles EulerFromRotation(const Mat3& R_0b);
 
+/// What a fixed-rate caller of EulerFromRotation may keep from one call to the next: the angles
+/// and the (cos, sin) pairs they came from, unnormalised. With it, each angle moves by the small
+/// angle between its previous and current pair (AtanSmall) instead of an atan2 or asin; the direct
+/// extraction runs again after kRefresh carried calls, after an increment above kSmallAngle, and
+/// within 0.1 rad of gimbal lock. The angles agree with EulerFromRotation to a few ulps.
+struct EulerCarry {
+  static constexpr int kRefresh = 1024;
+  bool valid{false};
+  int age{0};
+  EulerAngles e{};
+  double heading_x{1.0}, heading_y{0.0}, pitch_x{1.0}, pitch_y{0.0}, roll_x{1.0}, roll_y{0.0};
+};
+EulerAngles EulerFromRotation(const Mat3& R_0b, EulerCarry& carry);
+
 /// Projects a nearly orthonormal matrix back onto SO(3) (SVD polar factor).
 Mat3 Orthonormalize(const Mat3& R);
 

@@ -177,8 +177,9 @@ Deflection ThrustDeflection(const PlantState& s);
 /// The live multi-turn duct angle σ of the wrist pose in s [rad].
 double DuctAngle(const PlantModel& m, const PlantState& s);
 
-/// Ideal sensors at state s (time stamp t).
-SensorData Measure(const PlantModel& m, const PlantState& s, double t);
+/// Ideal sensors at state s (time stamp t). A step loop may pass an EulerCarry so that the
+/// attitude angles are carried from its previous call (common/rotation.hpp).
+SensorData Measure(const PlantModel& m, const PlantState& s, double t, EulerCarry* euler = nullptr);
 
 // ---- building blocks (public for tests, benchmarks and diagnostics) --------------------------
 

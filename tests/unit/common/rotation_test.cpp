@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "swan/common/angles.hpp"
@@ -15,6 +17,39 @@ TEST(Rotation, BodyXAxisMatchesHeadingAndPitchFormula) {
   EXPECT_NEAR(x_b.x(), std::cos(phi) * std::cos(psi), 1e-15);
   EXPECT_NEAR(x_b.y(), std::sin(psi), 1e-15);
   EXPECT_NEAR(x_b.z(), -std::sin(phi) * std::cos(psi), 1e-15);
+}
+
+TEST(Rotation, CarriedEulerAnglesAgreeWithTheDirectExtraction) {
+  // A tumbling attitude, integrated in 1 ms steps: the heading and the roll wrap through ±π, and
+  // the pitch passes close to 90° (inside the 0.1 rad gimbal guard the carry falls back to the
+  // direct extraction). Every carried call must match the direct one to a few ulps.
+  EulerCarry carry;
+  Quat q = Quat::Identity();
+  const double dt = 1e-3;
+  double worst = 0.0;
+  int carried = 0, wraps = 0;
+  double last_heading = 0.0, maxp = 0.0;
+  for (int k = 0; k < 100000; ++k) {
+    const double t = k * dt;
+    const Vec3 w(2.0 + std::sin(0.3 * t), 1.3 * std::cos(0.21 * t), 3.0);  // body rates [rad/s]
+    const Quat dq(Eigen::AngleAxisd(w.norm() * dt, w.normalized()));
+    q = (q * dq).normalized();
+    const Mat3 R = q.toRotationMatrix();
+    const EulerAngles a = EulerFromRotation(R);
+    const EulerAngles b = EulerFromRotation(R, carry);
+    if (carry.age > 0) ++carried;
+    if (std::abs(a.heading - last_heading) > kPi) ++wraps;
+    last_heading = a.heading;
+    maxp = std::max(maxp, std::abs(a.pitch));
+    worst = std::max({worst, std::abs(WrapPi(a.heading - b.heading)), std::abs(a.pitch - b.pitch),
+                      std::abs(WrapPi(a.roll - b.roll))});
+    ASSERT_LE(b.heading, kPi);
+    ASSERT_GT(b.heading, -kPi);
+  }
+  EXPECT_GT(wraps, 5);                // 8 heading wraps through ±π
+  EXPECT_GT(maxp, DegToRad(89.0));    // reaches 89.7°: the gimbal guard is exercised
+  EXPECT_GT(carried, 90000);          // 98 989 of 100 000 calls carried
+  EXPECT_LT(worst, 1e-13);            // measured 9.8e-15
 }
 
 TEST(Rotation, EulerRoundTripsOverRandomAttitudes) {
