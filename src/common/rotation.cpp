@@ -70,16 +70,6 @@ EulerAngles EulerFromRotation(const Mat3& R) {
   return e;
 }
 
-namespace {
-// The angle from the direction (xp, yp) to (x, y) when it is small: atan of its tangent.
-bool SmallTurn(double xp, double yp, double x, double y, double* angle) {
-  const double c = x * xp + y * yp, s = y * xp - x * yp;
-  if (!(c > 0.0 && std::abs(s) <= kSmallAngle * c)) return false;
-  *angle = AtanSmall(s / c);
-  return true;
-}
-}  // namespace
-
 EulerAngles EulerFromRotation(const Mat3& R, EulerCarry& carry) {
   // The pairs of EulerFromRotation: heading (R00, −R20), pitch (hypot(R00, R20), R10), roll
   // (R11, −R12); the first and last are scaled by cos ψ, which the angle between pairs ignores.

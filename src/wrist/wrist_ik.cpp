@@ -159,13 +159,10 @@ IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, 
     const double ct = leg.cos_theta[i], st = leg.sin_theta[i];
     double orient = 0.0;
     bool done = false;
-    if (carry_legs) {  // the angle from the last call's (cos, sin) to this one, by its tangent
-      const double cp = carry->cos_orient[i], sp = carry->sin_orient[i];
-      const double x = ct * cp + st * sp, y = st * cp - ct * sp;
-      if (x > 0.0 && std::abs(y) <= kSmallAngle * x) {
-        orient = carry->orient[i] + AtanSmall(y / x);
-        done = true;
-      }
+    double turn = 0.0;  // from the last call's (cos, sin) to this one
+    if (carry_legs && SmallTurn(carry->cos_orient[i], carry->sin_orient[i], ct, st, &turn)) {
+      orient = carry->orient[i] + turn;
+      done = true;
     }
     if (!done) orient = UnwrapNear(std::atan2(st, ct), m.theta_home()[i]);
     double th = orient + common;

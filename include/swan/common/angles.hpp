@@ -44,6 +44,15 @@ inline double AtanSmall(double u) {
   return u * (1.0 - u2 * (1.0 / 3.0 - u2 * (1.0 / 5.0 - u2 * (1.0 / 7.0 - u2 * (1.0 / 9.0 - u2 * (1.0 / 11.0 - u2 / 13.0))))));
 }
 
+/// The angle from the direction (xp, yp) to the direction (x, y), neither need be unit, when it is
+/// at most kSmallAngle (then true, with *angle = atan of its tangent); false otherwise.
+inline bool SmallTurn(double xp, double yp, double x, double y, double* angle) {
+  const double c = x * xp + y * yp, s = y * xp - x * yp;
+  if (!(c > 0.0 && std::abs(s) <= kSmallAngle * c)) return false;
+  *angle = AtanSmall(s / c);
+  return true;
+}
+
 /// Continuous unwrapping: the representative of `a` (mod 2π) closest to `prev`.
 inline double UnwrapNear(double a, double prev) { return prev + WrapPi(a - prev); }
 
