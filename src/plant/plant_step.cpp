@@ -25,6 +25,11 @@ void CacheWrist(const FkResult& fk, PlantState& s) {
   s.J_inv = s.wrist_singular ? Mat3::Zero() : fk.jacobian_inverse;
 }
 
+/// Joint rates θ̇_i = ω_m,i / i_g of the three drives [rad/s].
+inline Vec3 JointRates(const PlantState& s, double gear) {
+  return Vec3(s.motor[0].speed, s.motor[1].speed, s.motor[2].speed) / gear;
+}
+
 /// Body vector from a wrist-frame vector: (v_bx, v_by, v_bz) = (v_sz, v_sx, v_sy). math.md §1.4.
 inline Vec3 BodyFromWrist(const Vec3& v_s) { return {v_s.z(), v_s.x(), v_s.y()}; }
 
@@ -34,7 +39,7 @@ constexpr int kTrigRefresh = 1024;  // steps between direct evaluations (bounds 
 // Brings cos θ_i, sin θ_i of the state to its current θ: by the angle-addition formula over the
 // increment since they were last valid (θ_new − θ_old is exact when the increment is small), or
 // directly when the increment is large, the cache belongs to another θ, or kTrigRefresh steps of
-// rounding have accumulated. Either way they agree with std::cos/std::sin of θ to ~1e-15.
+// rounding have accumulated. Either way they agree with std::cos/std::sin of θ to 1e-14 (tested).
 void UpdateJointTrig(PlantState& s) {
   const Vec3 d = s.theta - s.trig_theta;  // NaN when never set
   const bool direct = !(d.cwiseAbs().maxCoeff() <= kSmallAngle) || ++s.trig_age >= kTrigRefresh;
@@ -443,15 +448,14 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   for (int k = 0; k < 3; ++k) u[k] = std::clamp(cmd.motor_voltage[k], -dp.voltage_limit, dp.voltage_limit);
   const double h = m.motor_step();
   const double gear = dp.gear_ratio;
-  const Vec3 rate_start(s.motor[0].speed / gear, s.motor[1].speed / gear, s.motor[2].speed / gear);
+  const Vec3 rate_start = JointRates(s, gear);
   double duct_torque_sum = 0.0;
   WristLoads loads;
   Vec3 u_applied = u, friction = Vec3::Zero();
   // Injected drive fault (docs/reliability.md): index of the failed drive, -1 when none acts.
   const int fault_k = (dp.fault_motor > 0 && s.t >= dp.fault_time) ? dp.fault_motor - 1 : -1;
   for (int j = 0; j < num.motor_substeps; ++j) {
-    const Vec3 theta_rate_mid =
-        Vec3(s.motor[0].speed / gear, s.motor[1].speed / gear, s.motor[2].speed / gear) + 0.5 * h * s.theta_accel;
+    const Vec3 theta_rate_mid = JointRates(s, gear) + 0.5 * h * s.theta_accel;
     loads = CalcWristLoads(m, R_sp, J_inv, theta_rate_mid, s.theta_accel);
     duct_torque_sum += loads.duct_torque;
     for (int k = 0; k < 3; ++k) {
@@ -518,7 +522,7 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   // sub-steps) and the rate of change of the moving frame's angular momentum H = I_s J⁻¹ θ̇
   // between the poses at the step's start and end. The momentum balance carries the inertial and
   // gyroscopic terms and the change of J⁻¹ along the step, which a sum of I_s J⁻¹ θ̈ misses.
-  const Vec3 rate_end(s.motor[0].speed / gear, s.motor[1].speed / gear, s.motor[2].speed / gear);
+  const Vec3 rate_end = JointRates(s, gear);
   const bool end_pose = !s.wrist_singular && fk_status != FkStatus::kNotConverged;
   const Vec3 moment_mean_s =
       (FrameMomentum(m.duct(), end_pose ? s.J_inv : J_inv, end_pose ? Vec3(s.R_sp.col(2)) : t_s, rate_end) -
@@ -546,7 +550,7 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
     out->thrust = prop.thrust;
     out->prop_torque = prop.torque;
     out->duct_torque = duct_torque_sum * inv_sub;
-    out->duct_rate = t_s.dot(J_inv * Vec3(s.motor[0].speed, s.motor[1].speed, s.motor[2].speed)) / gear;
+    out->duct_rate = t_s.dot(J_inv * rate_end);
     out->t_b = t_b;
     out->current_0 = current_0;
     out->motor_voltage = u_applied;

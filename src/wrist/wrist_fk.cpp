@@ -33,11 +33,10 @@ double CommonMode(const WristModel& m, const Vec3& theta) {
 
 Quat RzQuat(double c) { return Quat(std::cos(0.5 * c), 0.0, 0.0, std::sin(0.5 * c)); }
 
-// One evaluation of the closure at R: the distal axes v_i, the rows w_i × v_i of A, the B_ii
-// and the largest |f_i|. Newton's last evaluation is reused by the mode check and the Jacobian.
+// One evaluation of the closure at R: the rows w_i × v_i of A, the B_ii and the residuals.
+// Newton's last evaluation is reused by the mode check and the Jacobian.
 struct LegEval {
   Mat3 R;
-  Vec3 v[3];
   Vec3 rows[3];  // row i of A
   Vec3 b;        // B_ii = (e_z × w_i)·v_i
   Vec3 f;        // f_i = w_i·v_i − cos α2
@@ -51,12 +50,22 @@ void EvalLegs(const WristModel& m, const Legs& w, const Mat3& R, LegEval& e) {
   for (int i = 0; i < 3; ++i) {
     const Vec3 v = LegAxis(m, i, e.R);
     const Vec3& wi = w[static_cast<std::size_t>(i)];
-    e.v[i] = v;
     e.f[i] = wi.dot(v) - c2;
     e.max_f = std::max(e.max_f, std::fabs(e.f[i]));
     e.rows[i] = wi.cross(v);
     e.b[i] = wi.x() * v.y() - wi.y() * v.x();
   }
+}
+
+// A⁻¹ = (a2 × a3, a3 × a1, a1 × a2) / det A from the rows a_i of A: the Newton step and J⁻¹.
+struct Adjugate {
+  Vec3 col[3];
+  double det;
+};
+inline Adjugate AdjugateOfRows(const Vec3 (&a)[3]) {
+  Adjugate r{{a[1].cross(a[2]), a[2].cross(a[0]), a[0].cross(a[1])}, 0.0};
+  r.det = a[0].dot(r.col[0]);
+  return r;
 }
 
 // Working mode: the signs of B_ii and det A as at home, and the tilt within the reach.
@@ -84,12 +93,10 @@ bool Newton(const WristModel& m, const Legs& w, Quat& q, int* iterations, double
     *residual = e.max_f;
     if (e.max_f < kResidualTol) return ModeOk(m, e);
     if (it == kMaxNewton || !std::isfinite(e.max_f)) return false;
-    // A⁻¹ has the columns (a2 × a3, a3 × a1, a1 × a2) / det A.
-    const Vec3 c0 = e.rows[1].cross(e.rows[2]), c1 = e.rows[2].cross(e.rows[0]), c2v = e.rows[0].cross(e.rows[1]);
-    const double det = e.rows[0].dot(c0);
+    const Adjugate adj = AdjugateOfRows(e.rows);
     const double norms = e.rows[0].squaredNorm() * e.rows[1].squaredNorm() * e.rows[2].squaredNorm();
-    if (!(std::fabs(det) >= kMinParallelIndex * std::sqrt(norms))) return false;
-    Vec3 delta = (e.f[0] * c0 + e.f[1] * c1 + e.f[2] * c2v) / det;
+    if (!(std::fabs(adj.det) >= kMinParallelIndex * std::sqrt(norms))) return false;
+    Vec3 delta = (e.f[0] * adj.col[0] + e.f[1] * adj.col[1] + e.f[2] * adj.col[2]) / adj.det;
     const double n = delta.norm();
     if (n > kMaxStep) delta *= kMaxStep / n;
     const Quat dq(1.0, 0.5 * delta.x(), 0.5 * delta.y(), 0.5 * delta.z());
@@ -101,15 +108,15 @@ bool Newton(const WristModel& m, const Legs& w, Quat& q, int* iterations, double
   return false;
 }
 
-// J = B⁻¹A and, in closed form, J⁻¹ = A⁻¹B with A⁻¹ = (a2 × a3, a3 × a1, a1 × a2) / det A, from
-// the evaluation at the solution (the same J as wrist_internal::JacobianFromAxes).
+// J = B⁻¹A and, in closed form, J⁻¹ = A⁻¹B, from the evaluation at the solution (the same J as
+// wrist_internal::JacobianFromAxes).
 void FillJacobian(const LegEval& e, FkResult& out) {
-  for (int i = 0; i < 3; ++i) out.jacobian.row(i) = e.rows[i].transpose() / e.b[i];
-  const double det_a = e.rows[0].dot(e.rows[1].cross(e.rows[2]));
-  out.jacobian_det = det_a / (e.b[0] * e.b[1] * e.b[2]);
-  out.jacobian_inverse.col(0) = e.rows[1].cross(e.rows[2]) * (e.b[0] / det_a);
-  out.jacobian_inverse.col(1) = e.rows[2].cross(e.rows[0]) * (e.b[1] / det_a);
-  out.jacobian_inverse.col(2) = e.rows[0].cross(e.rows[1]) * (e.b[2] / det_a);
+  const Adjugate adj = AdjugateOfRows(e.rows);
+  for (int i = 0; i < 3; ++i) {
+    out.jacobian.row(i) = e.rows[i].transpose() / e.b[i];
+    out.jacobian_inverse.col(i) = adj.col[i] * (e.b[i] / adj.det);
+  }
+  out.jacobian_det = adj.det / (e.b[0] * e.b[1] * e.b[2]);
 }
 
 // Newton from the guess (if any), then the cold start, then continuation; the pose part of SolveFk.
