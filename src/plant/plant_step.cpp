@@ -34,15 +34,13 @@ inline Vec3 JointRates(const PlantState& s, double gear) {
 inline Vec3 BodyFromWrist(const Vec3& v_s) { return {v_s.z(), v_s.x(), v_s.y()}; }
 
 // ---- joint trigonometry ------------------------------------------------------------------------
-constexpr int kTrigRefresh = 1024;  // steps between direct evaluations (bounds the rounding walk)
-
 // Brings cos θ_i, sin θ_i of the state to its current θ: by the angle-addition formula over the
 // increment since they were last valid (θ_new − θ_old is exact when the increment is small), or
-// directly when the increment is large, the cache belongs to another θ, or kTrigRefresh steps of
+// directly when the increment is large, the cache belongs to another θ, or kCarryRefresh steps of
 // rounding have accumulated. Either way they agree with std::cos/std::sin of θ to 1e-14 (tested).
 void UpdateJointTrig(PlantState& s) {
   const Vec3 d = s.theta - s.trig_theta;  // NaN when never set
-  const bool direct = !(d.cwiseAbs().maxCoeff() <= kSmallAngle) || ++s.trig_age >= kTrigRefresh;
+  const bool direct = !(d.cwiseAbs().maxCoeff() <= kSmallAngle) || ++s.trig_age >= kCarryRefresh;
   if (direct) {
     for (int k = 0; k < 3; ++k) {
       s.cos_theta[k] = std::cos(s.theta[k]);
@@ -50,13 +48,7 @@ void UpdateJointTrig(PlantState& s) {
     }
     s.trig_age = 0;
   } else {
-    for (int k = 0; k < 3; ++k) {
-      double sd, cd;
-      SinCosSmall(d[k], sd, cd);
-      const double c = s.cos_theta[k], sn = s.sin_theta[k];
-      s.cos_theta[k] = c * cd - sn * sd;
-      s.sin_theta[k] = sn * cd + c * sd;
-    }
+    for (int k = 0; k < 3; ++k) AddSmallAngle(d[k], s.cos_theta[k], s.sin_theta[k]);
   }
   s.trig_theta = s.theta;
 }

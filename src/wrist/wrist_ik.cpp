@@ -127,10 +127,9 @@ IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, 
   // math.md §3.4 (D2): orientation term at the relative azimuth b = a_L − σ, then + σ − ϑ.
   double c_s, s_s;
   if (carried) {  // σ moved by a small step since the last call: angle addition
-    double sd, cd;
-    SinCosSmall(duct_angle - carry->duct_angle, sd, cd);
-    c_s = carry->cos_duct * cd - carry->sin_duct * sd;
-    s_s = carry->sin_duct * cd + carry->cos_duct * sd;
+    c_s = carry->cos_duct;
+    s_s = carry->sin_duct;
+    AddSmallAngle(duct_angle - carry->duct_angle, c_s, s_s);
   } else {
     c_s = std::cos(duct_angle);
     s_s = std::sin(duct_angle);

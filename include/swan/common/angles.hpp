@@ -38,6 +38,20 @@ inline void SinCosSmall(double d, double& s, double& c) {
   c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
 }
 
+/// Turns the pair (c, s) = (cos a, sin a) into (cos(a + d), sin(a + d)) for |d| ≤ kSmallAngle, by
+/// angle addition with SinCosSmall.
+inline void AddSmallAngle(double d, double& c, double& s) {
+  double sd, cd;
+  SinCosSmall(d, sd, cd);
+  const double c0 = c;
+  c = c0 * cd - s * sd;
+  s = s * cd + c0 * sd;
+}
+
+/// Calls between direct evaluations for the loops that carry angles or their cos/sin by small
+/// increments: it bounds the random walk of the rounding (a few ulps in the tests).
+inline constexpr int kCarryRefresh = 1024;
+
 /// atan u of |u| ≤ kSmallAngle by its series u − u³/3 + u⁵/5 − … (terms to u¹³).
 inline double AtanSmall(double u) {
   const double u2 = u * u;

@@ -1,6 +1,7 @@
 #pragma once
 /// Elementary rotations and the attitude convention of docs/conventions.md (math.md §1.3):
 /// R_0b = Ry(heading) · Rz(pitch) · Rx(roll), world Y up, body x forward, y up, z starboard.
+#include "swan/common/angles.hpp"
 #include "swan/common/types.hpp"
 
 namespace swan {
@@ -33,7 +34,7 @@ EulerAngles EulerFromRotation(const Mat3& R_0b);
 /// extraction runs again after kRefresh carried calls, after an increment above kSmallAngle, and
 /// within 0.1 rad of gimbal lock. The angles agree with EulerFromRotation to a few ulps.
 struct EulerCarry {
-  static constexpr int kRefresh = 1024;
+  static constexpr int kRefresh = kCarryRefresh;
   bool valid{false};
   int age{0};
   EulerAngles e{};

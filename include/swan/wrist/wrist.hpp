@@ -176,7 +176,7 @@ ThrustAxisTrig PrepareThrustAxis(const Deflection& d);
 /// angles agree with those of a call without carry to a few ulps (1.1e-13 rad over 40 000 calls
 /// and ten duct turns in the test).
 struct ThrustIkCarry {
-  static constexpr int kRefresh = 1024;
+  static constexpr int kRefresh = kCarryRefresh;
   bool valid{false};
   int age{0};  ///< carried calls since the last direct evaluation
   double duct_angle{0.0}, cos_duct{1.0}, sin_duct{0.0};
