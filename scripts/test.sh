@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds SWAN and runs every test: the C++ suite under ASan + UBSan (build/asan), a bounded
-# libFuzzer run on the scenario loader (build/fuzz, clang), then the release C++ suite (CTest).
+# libFuzzer run on the scenario loader (build/fuzz, clang), then the release suite (CTest, the
+# Python suite included) slowed, sped and as is.
 # Quiet on success, loud on failure; the last lines printed are the release ctest summary.
 #   SWAN_FUZZ_SECONDS=60 (fuzzing time, 0 = skip)   SWAN_SKIP_SANITIZERS=1 (release suite only)
 set -euo pipefail
@@ -53,6 +54,9 @@ if [ "${SWAN_SKIP_SANITIZERS:-0}" != 1 ]; then
   unset ASAN_OPTIONS UBSAN_OPTIONS
 fi
 
-# 3. The release build and its C++ suite (the README's numbers come from this build).
-scripts/build.sh release
+# 3. The release build; its suite once on one core shared with a busy loop and once with the
+#    simulator made relatively faster (docs/reliability.md "Tests and machine speed"), then as is
+#    (the README's numbers come from this build).
+quiet release-build scripts/build.sh release
+quiet timing-slowed-sped scripts/test_timing.sh both
 ctest --preset release -j"$jobs"

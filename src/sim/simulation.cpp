@@ -180,9 +180,13 @@ bool Exploding(const PlantState& s) {
 
 }  // namespace
 
-RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const ProgressFn& progress) {
-  using Clock = std::chrono::steady_clock;
-  const auto wall_start = Clock::now();
+RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const ProgressFn& progress,
+                      const WallClockFn& wall_clock) {
+  auto now = [&wall_clock]() {
+    if (wall_clock) return wall_clock();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  };
+  const double wall_start = now();
   const ScenarioParams& p = m.params;
   const SchedulerParams& sc = p.simulation.scheduler;
   const double dt = p.simulation.numerics.dt;
@@ -288,8 +292,7 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
     }
     if (((k + 1) & 1023) == 0) {
       if (progress) progress(static_cast<double>(k + 1) / static_cast<double>(m.total_steps));
-      const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-      if (wall > sc.wall_time_limit) {
+      if (now() - wall_start > sc.wall_time_limit) {
         r.status = RunStatus::kWallTimeout;
         r.message = Fmt("wall-clock limit of %.6g s exceeded at simulated t = %.6g s",
                         sc.wall_time_limit, t);
@@ -319,7 +322,7 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   check(cr.dock_final_speed_mps, "dock_final_speed_mps");
   check(cr.dock_heading_error_deg, "dock_heading_error_deg");
   check(cr.cross_track_max_m, "cross_track_max_m");
-  r.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  r.wall_time = now() - wall_start;
   return r;
 }
 

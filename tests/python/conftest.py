@@ -21,6 +21,17 @@ except ImportError:
     import swan  # noqa: F401
 
 
+# Every timeout in this suite is a hang guard, never a measurement: it only ends a test that would
+# otherwise never return, and it is set at 10x or more of what the step takes on a slow machine.
+# SWAN_TEST_TIMEOUT_SCALE multiplies them all (scripts/test_timing.sh raises it for its slowed run).
+TIMEOUT_SCALE = float(os.environ.get("SWAN_TEST_TIMEOUT_SCALE", "1"))
+
+
+def hang_guard(seconds: float) -> float:
+    """A hang guard of `seconds` on this machine, scaled by SWAN_TEST_TIMEOUT_SCALE."""
+    return seconds * TIMEOUT_SCALE
+
+
 def cli_path() -> str:
     return os.environ.get("SWAN_CLI") or os.path.join(SOURCE_DIR, "build", "release", "apps", "swan", "swan")
 
@@ -37,7 +48,7 @@ def swan_cli():
 def run_cli(swan_cli):
     """Runs the CLI with arguments; returns the CompletedProcess (text mode)."""
     def _run(*args, cwd=None):
-        return subprocess.run([swan_cli, *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=600)
+        return subprocess.run([swan_cli, *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=hang_guard(600))
     return _run
 
 

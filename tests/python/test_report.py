@@ -17,7 +17,7 @@ import tempfile
 import pytest
 
 import swan
-from conftest import png_is_not_blank, png_size, python_env
+from conftest import hang_guard, png_is_not_blank, png_size, python_env
 
 # The pixel sizes docs/python.md promises for the report's figures.
 EXPECTED_FIGURES = {
@@ -72,7 +72,7 @@ def repro_dir(tmp_path_factory):
     (root / "reproduction.json").write_text(json.dumps(repro, indent=2))
 
     p = subprocess.run([sys.executable, "-m", "swan.report", str(root)], capture_output=True, text=True,
-                       env=python_env(), timeout=600)
+                       env=python_env(), timeout=hang_guard(600))
     assert p.returncode == 0, p.stderr
     return root, repro, p
 
@@ -162,7 +162,7 @@ def test_the_report_draws_the_planned_path_and_docking_plan(repro_dir):
 
 def test_a_missing_reproduction_json_fails_cleanly(tmp_path):
     p = subprocess.run([sys.executable, "-m", "swan.report", str(tmp_path)], capture_output=True, text=True,
-                       env=python_env(), timeout=120)
+                       env=python_env(), timeout=hang_guard(120))
     assert p.returncode == 2
     assert "reproduction.json" in p.stderr
     assert not (tmp_path / "report.html").exists()
@@ -172,7 +172,7 @@ def test_the_report_renders_in_headless_chromium_without_console_errors(repro_di
     exe = shutil.which("chromium") or shutil.which("chromium-browser")
     if exe is None:
         subprocess.run(["apt-get", "install", "-y", "-qq", "--no-install-recommends", "chromium"],
-                       capture_output=True, timeout=900)
+                       capture_output=True, timeout=hang_guard(900))
         exe = shutil.which("chromium")
     if exe is None:
         pytest.skip("chromium is not installed and `apt-get install chromium` failed")
@@ -185,7 +185,7 @@ def test_the_report_renders_in_headless_chromium_without_console_errors(repro_di
                             f"--user-data-dir={profile}", "--enable-logging=stderr", "--v=0",
                             f"--screenshot={shot}", "--window-size=1200,2000",
                             "file://" + str(root / "report.html")],
-                           capture_output=True, text=True, timeout=300)
+                           capture_output=True, text=True, timeout=hang_guard(300))
     finally:
         shutil.rmtree(profile, ignore_errors=True)
     assert p.returncode == 0, p.stderr[-2000:]
@@ -200,7 +200,7 @@ def test_swan_plot_writes_the_standard_panel(open_loop_yaml, tmp_path):
     run_dir = tmp_path / "run"
     swan.run_to_dir(open_loop_yaml, run_dir)
     p = subprocess.run([sys.executable, "-m", "swan.plot", str(run_dir)], capture_output=True, text=True,
-                       env=python_env(), timeout=300)
+                       env=python_env(), timeout=hang_guard(300))
     assert p.returncode == 0, p.stderr
     panel = run_dir / "panel.png"
     assert png_size(panel) == (1200, 1300)
@@ -209,6 +209,6 @@ def test_swan_plot_writes_the_standard_panel(open_loop_yaml, tmp_path):
 
 def test_swan_plot_on_a_missing_directory_exits_2(tmp_path):
     p = subprocess.run([sys.executable, "-m", "swan.plot", str(tmp_path / "nope")], capture_output=True, text=True,
-                       env=python_env(), timeout=120)
+                       env=python_env(), timeout=hang_guard(120))
     assert p.returncode == 2
     assert "not a directory" in p.stderr

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 import swan
-from conftest import DATA_DIR, SOURCE_DIR, png_is_not_blank, png_size, python_env
+from conftest import DATA_DIR, SOURCE_DIR, hang_guard, png_is_not_blank, png_size, python_env
 
 # distributed 2022.12 on Debian's tornado warns when a LocalCluster starts its event loop.
 pytestmark = pytest.mark.filterwarnings("ignore:make_current is deprecated:DeprecationWarning")
@@ -196,26 +196,45 @@ def test_resume_reruns_nothing_that_finished(tmp_path, monkeypatch):
     assert all(same_row(a, b) for a, b in zip(res.rows, whole.rows))
 
 
+# Runs `python -m swan.sweep ARGS` with the row writer wrapped so that the process SIGKILLs itself
+# in the middle of writing row KILL_AT (half of the line flushed): the kill lands at a known point
+# whatever the machine's speed (no polling race with a sweep that may finish first).
+KILLING_SWEEP = """
+import os, signal, sys
+import importlib
+sw = importlib.import_module("swan.sweep")  # the module (swan.sweep is also a function)
+kill_at = int(sys.argv[1])
+written = []
+plain_write = sw._RowWriter.write
+def write(self, row):
+    if len(written) == kill_at:
+        text = sw._csv_text(self._columns, [row], header=False)
+        self._f.write(text[: len(text) // 2])
+        self._f.flush()
+        os.kill(os.getpid(), signal.SIGKILL)
+    plain_write(self, row)
+    written.append(row)
+sw._RowWriter.write = write
+sys.exit(sw.main(sys.argv[2:]))
+"""
+
+
 def test_resume_after_a_sigkill(tmp_path):
-    """The CLI killed with SIGKILL in the middle of a sweep, then resumed."""
+    """The CLI killed with SIGKILL in the middle of a sweep (and of a row's line), then resumed."""
     spec = tmp_path / "kill.sweep.yaml"
     spec.write_text(f"base: {BASE}\nparameters:\n  simulation.duration: 30\n"
                     f"  controller.open_loop.sine_amplitude_deg: {{uniform: [3, 9]}}\nn: 30\nseed: 8\n")
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "swan.sweep", str(spec), "--serial", "--out", str(out)]
-    proc = subprocess.Popen(cmd, env=python_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
-        deadline = time.monotonic() + 120
-        while not (out / "rows.csv").exists() or read(out / "rows.csv").count("\n") < 4:  # header + 3 rows
-            assert proc.poll() is None and time.monotonic() < deadline
-            time.sleep(0.01)
-        proc.send_signal(signal.SIGKILL)
-    finally:
-        proc.wait(timeout=30)
+    args = [str(spec), "--serial", "--out", str(out)]
+    killed = subprocess.run([sys.executable, "-c", KILLING_SWEEP, "5", *args], env=python_env(),
+                            capture_output=True, text=True, timeout=hang_guard(600))
+    assert killed.returncode == -signal.SIGKILL, killed.stderr
     text = read(out / "rows.csv")
+    assert not text.endswith("\n"), "the kill was meant to cut the last line"
     kept = {int(r["row"]): r["wall_time"] for r in csv.DictReader(io.StringIO(text[: text.rfind("\n") + 1]))}
-    assert 3 <= len(kept) < 30, "the sweep was not killed in the middle"
-    p = subprocess.run(cmd + ["--resume"], env=python_env(), capture_output=True, text=True, timeout=300)
+    assert len(kept) == 5
+    cmd = [sys.executable, "-m", "swan.sweep", *args]
+    p = subprocess.run(cmd + ["--resume"], env=python_env(), capture_output=True, text=True, timeout=hang_guard(600))
     assert p.returncode == 0, p.stderr
     assert f"({30 - len(kept)} run now, {len(kept)} kept from before)" in p.stdout
     final = list(csv.DictReader(io.StringIO(read(out / "rows.csv"))))
@@ -395,7 +414,7 @@ def test_a_bad_spec_file_exits_2_and_writes_nothing(run_cli, tmp_path, text, nee
 def test_the_cli_refuses_a_missing_interpreter(swan_cli, tmp_path):
     spec = write_spec(tmp_path / "s.sweep.yaml", GOOD_SPEC)
     env = dict(os.environ, SWAN_PYTHON=str(tmp_path / "no-python"))
-    p = subprocess.run([swan_cli, "sweep", str(spec)], capture_output=True, text=True, env=env, timeout=60)
+    p = subprocess.run([swan_cli, "sweep", str(spec)], capture_output=True, text=True, env=env, timeout=hang_guard(60))
     assert p.returncode == 2 and "no-python" in p.stderr and "not there" in p.stderr
 
 
@@ -407,10 +426,10 @@ def stop(proc):
     if proc.poll() is None:
         os.killpg(proc.pid, signal.SIGTERM)
         try:
-            proc.wait(timeout=15)
+            proc.wait(timeout=hang_guard(15))
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait(timeout=15)
+            proc.wait(timeout=hang_guard(15))
 
 
 @pytest.fixture
@@ -423,16 +442,16 @@ def dask_cluster(tmp_path):
     try:
         procs.append(start([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
                             "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file),
-                            "--idle-timeout", "300"], env, log))
-        deadline = time.monotonic() + 60
+                            "--idle-timeout", str(hang_guard(300))], env, log))
+        deadline = time.monotonic() + hang_guard(60)  # a readiness wait, bounded against a hang
         while not sched_file.exists() or not sched_file.read_text().strip():
             assert procs[0].poll() is None, read(tmp_path / "dask.log")
-            assert time.monotonic() < deadline, "the scheduler did not start in 60 s"
+            assert time.monotonic() < deadline, f"the scheduler did not start in {hang_guard(60):g} s"
             time.sleep(0.2)
         address = json.loads(sched_file.read_text())["address"]
         assert address.startswith("tcp://127.0.0.1:")
         procs.append(start([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1",
-                            "--nworkers", "1", "--no-dashboard", "--death-timeout", "60"], env, log))
+                            "--nworkers", "1", "--no-dashboard", "--death-timeout", str(hang_guard(60))], env, log))
         yield address
     finally:
         for p in reversed(procs):
@@ -500,7 +519,7 @@ def test_sweep_plots_and_report_section(serial_and_dask, tmp_path):
     import shutil
     shutil.copytree(serial.out_dir, root / "friction_sweep")
     p = subprocess.run([sys.executable, "-m", "swan.report", str(root)], capture_output=True, text=True,
-                       env=python_env(), timeout=300)
+                       env=python_env(), timeout=hang_guard(300))
     assert p.returncode == 0, p.stderr
     page = read(root / "report.html")
     assert "<h2>Claims</h2>" in page and 'id="sweep-friction_sweep"' in page

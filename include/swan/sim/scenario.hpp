@@ -127,9 +127,15 @@ std::unique_ptr<Controller> MakeController(const ScenarioModel& m);
 /// Called now and then during a run with the fraction of the duration done (0..1).
 using ProgressFn = std::function<void(double)>;
 
+/// A monotonic clock in seconds from an arbitrary origin. RunScenario reads it for the wall-clock
+/// limit and RunResult::wall_time; empty means std::chrono::steady_clock. Tests give their own to
+/// exercise the limit without depending on the machine's speed.
+using WallClockFn = std::function<double()>;
+
 /// Runs the scenario to its end (mission complete, time up, divergence, wall-clock limit).
 /// Telemetry rows go to `sink` (may be null). Deterministic: the same model gives bitwise the
-/// same rows and metrics.
-RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const ProgressFn& progress = {});
+/// same rows and metrics (a wall-clock timeout aside, which depends on the clock).
+RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const ProgressFn& progress = {},
+                      const WallClockFn& wall_clock = {});
 
 }  // namespace swan

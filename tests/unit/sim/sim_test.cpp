@@ -92,14 +92,30 @@ TEST(Simulation, RatesThatAreNotWholeMultiplesOfThePlantStepAreRejected) {
 }
 
 TEST(Simulation, TheWallClockLimitEndsALongRunWithItsStatus) {
+  // A fake clock that advances 1 s per reading makes the test independent of the machine's
+  // speed: the loop reads it once at the start and once every 1024 plant steps, so a 5.5 s limit
+  // is crossed at the sixth check, after exactly 6 * 1024 steps.
   ScenarioParams p = LoadPreset("wobble_noduct");
   p.simulation.scheduler.duration = 1e5;
-  p.simulation.scheduler.wall_time_limit = 0.05;
-  const RunResult r = RunScenario(ScenarioModel::Build(p), nullptr);
+  p.simulation.scheduler.wall_time_limit = 5.5;
+  double reading = 0.0;
+  const WallClockFn fake = [&reading]() { return reading++; };
+  const ScenarioModel m = ScenarioModel::Build(p);
+  const RunResult r = RunScenario(m, nullptr, {}, fake);
   EXPECT_EQ(r.status, RunStatus::kWallTimeout);
-  EXPECT_LT(r.sim_time, 1e5);
-  EXPECT_GT(r.sim_time, 0.0);
+  EXPECT_EQ(r.plant_steps, 6 * 1024);
+  EXPECT_DOUBLE_EQ(r.sim_time, 6 * 1024 * p.simulation.numerics.dt);
+  EXPECT_DOUBLE_EQ(r.wall_time, 7.0);  // the final reading, for RunResult::wall_time
   EXPECT_NE(r.message.find("wall-clock"), std::string::npos);
+
+  // The same clock with a limit it never reaches in a short run: the run is not cut.
+  ScenarioParams q = p;
+  q.simulation.scheduler.duration = 2.0;
+  q.simulation.scheduler.wall_time_limit = 1e6;
+  reading = 0.0;
+  const RunResult full = RunScenario(ScenarioModel::Build(q), nullptr, {}, fake);
+  EXPECT_EQ(full.status, RunStatus::kTimeUp);
+  EXPECT_DOUBLE_EQ(full.sim_time, 2.0);
 }
 
 TEST(Simulation, TelemetryHasTheRecordRateAndEndsOnTheFinalState) {

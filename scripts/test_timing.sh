@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Runs the tests that touch threads, processes, signals or clocks (the Python suite and the C++
+# simulation tests) with the machine made slower and then "faster" than it is, to show that no
+# test depends on the machine's speed (docs/reliability.md, "Tests and machine speed").
+#   slowed: everything pinned to one core that a busy loop competes for, hang guards x4;
+#   sped:   SWAN_TEST_SPEED=8, the Python observers 8x heavier, so that relative to them the
+#           simulator runs 8x faster than on this machine.
+# Needs the release build (scripts/build.sh release). Usage: scripts/test_timing.sh [slowed|sped|both]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode="${1:-both}"
+build=build/release
+[ -x "$build/apps/swan/swan" ] || { echo "test_timing: build first (scripts/build.sh release)" >&2; exit 2; }
+select="${SWAN_TIMING_TESTS:-.}"  # a ctest -R regex; the whole release suite by default
+
+slowed() {
+  taskset -c 0 bash -c 'while :; do :; done' &
+  local hog=$!
+  trap 'kill $hog 2>/dev/null || true' RETURN
+  echo "test_timing: slowed (one core shared with a busy loop)"
+  SWAN_TEST_TIMEOUT_SCALE=4 taskset -c 0 ctest --test-dir "$build" -R "$select" --output-on-failure --timeout 6000
+}
+
+sped() {
+  echo "test_timing: sped (SWAN_TEST_SPEED=8)"
+  SWAN_TEST_SPEED=8 ctest --test-dir "$build" -R "$select" --output-on-failure
+}
+
+case "$mode" in
+  slowed) slowed ;;
+  sped) sped ;;
+  both) slowed; sped ;;
+  *) echo "test_timing: unknown mode '$mode' (slowed, sped, both)" >&2; exit 2 ;;
+esac
