@@ -4,7 +4,7 @@ file(GLOB SWAN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_ben
 foreach(src ${SWAN_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE swan::sim swan::io benchmark::benchmark swan_warnings)
+  target_link_libraries(${name} PRIVATE swan::sim swan::io swan::nav benchmark::benchmark swan_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   if(SWAN_BUILD_TESTS)
     add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.001)

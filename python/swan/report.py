@@ -21,6 +21,12 @@ given with ``--sweep SWEEP_DIR`` (repeatable), gets a section with its spec, its
 the percentiles of its metrics of interest and its plots (:mod:`swan.sweep_plot`, drawn into
 DIR/figures/sweep-NAME/). When DIR holds sweep.json and no reproduction.json, the page is a
 sweep report alone: ``python3 -m swan.report SWEEP_DIR`` writes SWEEP_DIR/report.html.
+
+Navigation (docs/navigation.md): every experiment whose run flew on a non-trivial navigation
+estimate (some ``*_err`` telemetry column non-zero, i.e. sensors.profile ``exact`` or
+``mems_nav``) gets a figure "Navigation: estimate vs truth" (:func:`swan.plot.navigation_figure`,
+DIR/figures/navigation_NAME.png) captioned with the RMS and max of its position, heading and
+current errors; ``fig11_path_mems_nav`` comes first when present.
 """
 from __future__ import annotations
 
@@ -42,7 +48,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .plot import deg, draw_plane_trajectory, no_data, plane, save_figure, unwrapped_deg  # noqa: E402
+from .plot import (NAV_HEALTH_BITS, NAV_SIZE_IN, deg, draw_plane_trajectory, navigation_figure,  # noqa: E402
+                   navigation_skip_reason, navigation_stats, no_data, plane, save_figure, unwrapped_deg)
 from .rundata import RunData, read_run  # noqa: E402
 
 DPI = 100
@@ -61,6 +68,7 @@ class Figure:
     title: str
     size_in: Tuple[float, float]
     draw: Callable[["Context"], Tuple[Any, List[str]]]
+    caption: str = ""   # text after the title in the figure's caption (empty: the title alone)
 
     @property
     def size_px(self) -> Tuple[int, int]:
@@ -342,7 +350,7 @@ def draw_path3d(ctx: Context):
     notes: List[str] = []
     fig = plt.figure(figsize=FIGURES_BY_NAME["fig11_path"].size_in, dpi=DPI)
     names = ctx.names_for_figure("fig11") or ["fig11_path"]
-    name = names[0]
+    name = "fig11_path" if "fig11_path" in names else names[0]   # the paper's run, not a variant of it
     r = ctx.run(name)
     ax3 = fig.add_subplot(2, 2, 1, projection="3d")
     axes = [fig.add_subplot(2, 2, k) for k in (2, 3, 4)]
@@ -434,6 +442,88 @@ FIGURES: List[Figure] = [
 FIGURES_BY_NAME = {f.name: f for f in FIGURES}
 
 
+# ---- navigation: estimate vs truth (one figure per experiment that flew on the filter) ---------
+
+NAV_TITLE = "Navigation: estimate vs truth"
+# Experiments listed first when present (the reproduction's Fig. 11 path through the filter);
+# every other experiment with a non-trivial estimate follows in reproduction.json order.
+NAV_PREFERRED = ("fig11_path_mems_nav",)
+
+
+def nav_experiments(ctx: Context) -> List[str]:
+    """Experiments whose run has a non-trivial navigation estimate (some *_err column non-zero),
+    NAV_PREFERRED first, then in reproduction.json order. Runs without the navigation columns
+    (older telemetry) or flown on the ideal profile (every error 0) are left out."""
+    names = []
+    for e in ctx.experiments:
+        name = str(e.get("name", ""))
+        r = ctx.run(name)
+        if name and name not in names and r is not None and navigation_skip_reason(r) is None:
+            names.append(name)
+    rank = {n: k for k, n in enumerate(NAV_PREFERRED)}
+    return sorted(names, key=lambda n: (rank.get(n, len(rank)), names.index(n)))
+
+
+def _file_stem(name: str) -> str:
+    return "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in name) or "run"
+
+
+def nav_caption(run: RunData) -> str:
+    """RMS and max of the position, heading and current errors, from the telemetry rows."""
+    s = navigation_stats(run)
+
+    def pair(key: str, unit: str) -> str:
+        return f"RMS {_num(s[key + '_rms'])} {unit}, max {_num(s[key + '_max'])} {unit}"
+
+    n = int(run.telemetry["t"].size) if "t" in run.telemetry else 0
+    text = (f"position error {pair('position', 'm')}; heading error {pair('heading', 'deg')}; "
+            f"current error {pair('current', 'm/s')} (estimate − truth; norms of the world-axis "
+            f"vectors for position and current; over the {n} telemetry rows)")
+    # summary.json's nav_* metrics are taken on every control step, so their max can exceed the rows'.
+    keys = (("position", "nav_position_error_{}_m", "m"), ("heading", "nav_heading_error_{}_deg", "deg"),
+            ("current", "nav_current_error_{}_mps", "m/s"))
+    got = [(what, run.metric(k.format("rms")), run.metric(k.format("max")), unit) for what, k, unit in keys]
+    got = [g for g in got if math.isfinite(g[1]) or math.isfinite(g[2])]
+    if got:
+        text += "; summary.json (every step): " + ", ".join(
+            f"{what} RMS {_num(r)}, max {_num(m)} {unit}" for what, r, m, unit in got)
+    return text
+
+
+def draw_navigation(ctx: Context, name: str):
+    """The navigation figure of one experiment's run (:func:`swan.plot.navigation_figure`)."""
+    r = ctx.run(name)
+    if r is None:
+        why = ctx.why_missing(name)
+        fig, ax = plt.subplots(1, 1, figsize=NAV_SIZE_IN, dpi=DPI)
+        no_data(ax, why)
+        return fig, [why]
+    notes: List[str] = []
+    if "nav_health" in r.telemetry and r.telemetry["nav_health"].size:
+        h = np.asarray(r.telemetry["nav_health"], dtype=np.float64)
+        bits = np.where(np.isfinite(h), h, 0.0).astype(np.int64)
+        seen = [f"{label} in {int(np.count_nonzero(bits & bit))} rows" for bit, label in NAV_HEALTH_BITS
+                if np.any(bits & bit)]
+        notes.append(f"{name}: nav_health " + ("; ".join(seen) if seen else "clear in every row"))
+    return navigation_figure(r), notes
+
+
+def navigation_figures(ctx: Context) -> List[Figure]:
+    """One Figure per experiment of :func:`nav_experiments`, captioned with its error statistics."""
+    out = []
+    for name in nav_experiments(ctx):
+        r = ctx.run(name)
+        out.append(Figure(f"navigation_{_file_stem(name)}", f"{NAV_TITLE} ({name})", NAV_SIZE_IN,
+                          lambda c, n=name: draw_navigation(c, n),
+                          caption=nav_caption(r) if r is not None else ""))
+    return out
+
+
+def report_figures(ctx: Context) -> List[Figure]:
+    """Every figure of the report: the paper's (FIGURES), then the navigation figures."""
+    return list(FIGURES) + navigation_figures(ctx)
+
+
 # ---- the report -------------------------------------------------------------------------------
 
 @dataclass
@@ -465,7 +555,13 @@ def make_figures(root: str, reproduction: Dict[str, Any], out_dir: Optional[str]
     out_dir = out_dir or os.path.join(root, "figures")
     os.makedirs(out_dir, exist_ok=True)
     out = ReportOutput(html_path=os.path.join(root, "report.html"), figures={}, notes={}, errors={})
-    for f in FIGURES:
+    try:
+        figures = report_figures(ctx)
+    except Exception as e:  # noqa: BLE001 - the navigation figures must not stop the paper's
+        traceback.print_exc(file=sys.stderr)
+        out.errors["navigation"] = f"{type(e).__name__}: {e}"
+        figures = list(FIGURES)
+    for f in figures:
         try:
             fig, notes = f.draw(ctx)
             fig.set_size_inches(*f.size_in)
@@ -636,14 +732,19 @@ def render_html(root: str, reproduction: Dict[str, Any], figs: ReportOutput, swe
     w("</tbody>\n</table>\n")
 
     w("<h2>Figures</h2>\n")
-    for f in FIGURES:
+    try:
+        figures = report_figures(ctx)
+    except Exception:  # noqa: BLE001 - reported by make_figures already
+        figures = list(FIGURES)
+    for f in figures:
         w(f"<section id=\"{f.name}\">\n<h3>{html.escape(f.title)}</h3>\n")
         if f.name in figs.figures:
             with open(figs.figures[f.name], "rb") as fh:
                 b64 = base64.b64encode(fh.read()).decode("ascii")
             w(f"<figure><img alt=\"{html.escape(f.title)}\" data-figure=\"{f.name}\" width=\"{f.size_px[0]}\" "
               f"height=\"{f.size_px[1]}\" src=\"data:image/png;base64,{b64}\">\n"
-              f"<figcaption>{html.escape(f.title)} (<code>figures/{f.name}.png</code>)</figcaption></figure>\n")
+              f"<figcaption>{html.escape(f.title)}{': ' + html.escape(f.caption) if f.caption else ''} "
+              f"(<code>figures/{f.name}.png</code>)</figcaption></figure>\n")
         else:
             w(f"<p class=\"warn\">Figure not drawn: {html.escape(figs.errors.get(f.name, 'unknown error'))}</p>\n")
         for n in figs.notes.get(f.name, []):

@@ -5,9 +5,28 @@
 
 namespace swan {
 
-double AttitudeBlock::UnsaturatedOutput(double e, double integral, double filter) const {
-  const double derivative = (e - filter) / p_.t_f;  // s/(1 + T_f s) applied to e
+double AttitudeBlock::UnsaturatedOutput(double e, double integral, double derivative) const {
   return p_.k_y * (p_.t1 * derivative + p_.t2 * e + integral);
+}
+
+double AttitudeBlock::Finish(double e, double derivative, double dt, bool freeze) {
+  double integral = s_.integral;
+  if (!freeze) {
+    integral += e * dt;
+    // Anti-windup (clamping): the integrator may move towards the limit only until the
+    // unsaturated output reaches it, and never further into saturation than it already was.
+    const double u_new = UnsaturatedOutput(e, integral, derivative);
+    if (p_.k_y > 0.0 && std::abs(u_new) > p_.output_max && e * u_new > 0.0) {
+      const double sign = u_new > 0.0 ? 1.0 : -1.0;
+      const double at_limit = sign * p_.output_max / p_.k_y - p_.t1 * derivative - p_.t2 * e;
+      integral = sign > 0.0 ? std::min(integral, std::max(s_.integral, at_limit))
+                            : std::max(integral, std::min(s_.integral, at_limit));
+    }
+  }
+  s_.integral = integral;
+  const double u = UnsaturatedOutput(e, integral, derivative);
+  s_.saturated = std::abs(u) >= p_.output_max * (1.0 - 1e-12);
+  return std::clamp(u, -p_.output_max, p_.output_max);
 }
 
 double AttitudeBlock::Update(double e, double dt, bool freeze) {
@@ -16,25 +35,32 @@ double AttitudeBlock::Update(double e, double dt, bool freeze) {
     s_.initialised = true;
   }
   // Exact zero-order-hold step of the first-order filter x' = (e − x)/T_f.
-  const double filter = e + (s_.filter - e) * std::exp(-dt / p_.t_f);
-  double integral = s_.integral;
-  if (!freeze) {
-    integral += e * dt;
-    // Anti-windup (clamping): the integrator may move towards the limit only until the
-    // unsaturated output reaches it, and never further into saturation than it already was.
-    const double u_new = UnsaturatedOutput(e, integral, filter);
-    if (p_.k_y > 0.0 && std::abs(u_new) > p_.output_max && e * u_new > 0.0) {
-      const double sign = u_new > 0.0 ? 1.0 : -1.0;
-      const double at_limit = sign * p_.output_max / p_.k_y - p_.t1 * (e - filter) / p_.t_f - p_.t2 * e;
-      integral = sign > 0.0 ? std::min(integral, std::max(s_.integral, at_limit))
-                            : std::max(integral, std::min(s_.integral, at_limit));
-    }
+  s_.filter = e + (s_.filter - e) * std::exp(-dt / p_.t_f);
+  return Finish(e, (e - s_.filter) / p_.t_f, dt, freeze);
+}
+
+double AttitudeBlock::UpdateWithRate(double e, double reference, double rate, double dt, bool freeze) {
+  if (!s_.initialised) {  // no kick: the set-point filter starts at r, the rate filter at ω
+    s_.filter = reference;
+    s_.rate_filter = rate;
+    s_.initialised = true;
   }
-  s_.integral = integral;
-  s_.filter = filter;
-  const double u = UnsaturatedOutput(e, integral, filter);
-  s_.saturated = std::abs(u) >= p_.output_max * (1.0 - 1e-12);
-  return std::clamp(u, -p_.output_max, p_.output_max);
+  const double a = std::exp(-dt / p_.t_f);
+  // The same filter on r (increments wrapped: r is an angle) and on ω: s/(1 + T_f s)·r and
+  // 1/(1 + T_f s)·ω, whose difference is s/(1 + T_f s)·e for e = r − angle.
+  const double lag = WrapPi(reference - s_.filter) * a;
+  s_.filter = WrapPi(reference - lag);
+  s_.rate_filter = rate + (s_.rate_filter - rate) * a;
+  return Finish(e, lag / p_.t_f - s_.rate_filter, dt, freeze);
+}
+
+AttitudeRates HeadingPitchRates(const Vec3& w_b, double pitch, double roll) {
+  const double c_r = std::cos(roll), s_r = std::sin(roll);
+  const double c_p = std::max(std::cos(pitch), 1e-3);
+  AttitudeRates out;
+  out.heading_rate = (w_b.y() * c_r - w_b.z() * s_r) / c_p;
+  out.pitch_rate = w_b.y() * s_r + w_b.z() * c_r;
+  return out;
 }
 
 void AttitudeController::Reset() {
@@ -61,21 +87,36 @@ double AttitudeController::ScheduleFactor(double thrust) const {
 }
 
 // math.md §1.4 / §8: for T > 0, δr > 0 turns left (φ up) and δd < 0 pitches the nose up.
-Deflection AttitudeController::Update(double e_heading, double e_pitch, double thrust, double dt) {
+double AttitudeController::StepHeading(double e, double dt, bool freeze, const AttitudeRates* rates) {
+  if (rates != nullptr && p_.derivative == AttitudeDerivative::kRates) {
+    return heading_.UpdateWithRate(e, rates->heading_ref, rates->heading_rate, dt, freeze);
+  }
+  return heading_.Update(e, dt, freeze);
+}
+
+double AttitudeController::StepPitch(double e, double dt, bool freeze, const AttitudeRates* rates) {
+  if (rates != nullptr && p_.derivative == AttitudeDerivative::kRates) {
+    return pitch_.UpdateWithRate(e, rates->pitch_ref, rates->pitch_rate, dt, freeze);
+  }
+  return pitch_.Update(e, dt, freeze);
+}
+
+Deflection AttitudeController::Update(double e_heading, double e_pitch, double thrust, double dt,
+                                      const AttitudeRates* rates) {
   const bool freeze = UpdateThrustSign(thrust);
   const double k = ScheduleFactor(thrust);
-  const double c_heading = std::clamp(k * heading_.Update(e_heading, dt, freeze),
+  const double c_heading = std::clamp(k * StepHeading(e_heading, dt, freeze, rates),
                                       -p_.heading.output_max, p_.heading.output_max);
-  const double c_pitch = std::clamp(k * pitch_.Update(e_pitch, dt, freeze), -p_.pitch.output_max,
+  const double c_pitch = std::clamp(k * StepPitch(e_pitch, dt, freeze, rates), -p_.pitch.output_max,
                                     p_.pitch.output_max);
   return {.delta_d = -thrust_sign_ * c_pitch, .delta_r = thrust_sign_ * c_heading};
 }
 
 Deflection AttitudeController::UpdateSaturatedTurn(int turn_sign, double e_heading, double e_pitch,
-                                                   double thrust, double dt) {
+                                                   double thrust, double dt, const AttitudeRates* rates) {
   const bool freeze = UpdateThrustSign(thrust);
-  static_cast<void>(heading_.Update(e_heading, dt, true));
-  const double c_pitch = pitch_.Update(e_pitch, dt, freeze);
+  static_cast<void>(StepHeading(e_heading, dt, true, rates));
+  const double c_pitch = StepPitch(e_pitch, dt, freeze, rates);
   const double sign = turn_sign >= 0 ? 1.0 : -1.0;
   return {.delta_d = -thrust_sign_ * c_pitch,
           .delta_r = thrust_sign_ * sign * p_.heading.output_max};

@@ -512,14 +512,18 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   const double e_pitch = pitch_ref - s.pitch;
   const bool manoeuvring = out.phase == AutopilotPhase::kTransit || out.phase == AutopilotPhase::kContour;
   out.target_behind = manoeuvring && std::abs(e_heading) > kPi / 2;
+  // The D terms take the heading and pitch rates from the body rates (AttitudeParams::derivative).
+  AttitudeRates rates = HeadingPitchRates(s.w_b, s.pitch, s.roll);
+  rates.heading_ref = out.heading_ref;
+  rates.pitch_ref = pitch_ref;
   SpeedOutput sp;
   if (out.target_behind) {
     // math.md §6.1: target behind: manoeuvring thrust, δr saturated towards sgn(e_φ).
     sp = speed_.Fixed(guidance_p_.behind_thrust);
-    out.deflection_ref = attitude_.UpdateSaturatedTurn(e_heading > 0.0 ? 1 : -1, e_heading, e_pitch, sp.thrust, dt);
+    out.deflection_ref = attitude_.UpdateSaturatedTurn(e_heading > 0.0 ? 1 : -1, e_heading, e_pitch, sp.thrust, dt, &rates);
   } else {
     sp = speed_.Update(out.speed_ref, u, dt);
-    out.deflection_ref = attitude_.Update(e_heading, e_pitch, sp.thrust, dt);
+    out.deflection_ref = attitude_.Update(e_heading, e_pitch, sp.thrust, dt, &rates);
   }
   out.thrust_ref = sp.thrust;
   out.prop_speed_ref = sp.prop_speed;

@@ -160,6 +160,10 @@ std::string RenderNode(const YAML::Node& node);
 /// Visits one mapping level. Lookups check the --set overrides first, then the file's mapping.
 class YamlLoadVisitor {
  public:
+  /// Marks the visitor that stores values into the struct: a Visit() may react to a value as soon
+  /// as it is read (SensorParams applies its profile before the keys that override it).
+  static constexpr bool kLoadsValues = true;
+
   /// `map` may be null (group absent from the file): then only overrides and defaults apply.
   YamlLoadVisitor(LoadContext& ctx, std::string prefix, const YAML::Node* map, bool from_override);
 

@@ -49,7 +49,8 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
     }
   }
 
-  CheckSensorParams(p.sensors, violations);
+  CheckSensorParams(p.sensors, p.simulation.scheduler.vehicle_rate, violations);
+  CheckNavParams(p.navigation, violations);
 
   const SchedulerParams& sc = p.simulation.scheduler;
   const double dt = p.simulation.numerics.dt;

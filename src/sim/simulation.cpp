@@ -2,6 +2,7 @@
 // plant step -> metrics -> telemetry, in fixed plant steps with integer rate ratios.
 #include "swan/sim/simulation.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,8 @@
 
 #include "swan/common/angles.hpp"
 #include "swan/common/rotation.hpp"
+#include "swan/nav/navigation_filter.hpp"
+#include "swan/wrist/thrust.hpp"
 #include "swan/sim/scenario.hpp"
 
 namespace swan {
@@ -45,11 +48,7 @@ class ReferenceAxis {
   /// cos ϑ and sin ϑ come from the attitude itself (ϑ = atan2(−R₁₂, R₁₁), the Euler convention of
   /// EulerFromRotation), which spares a sincos per servo tick.
   Vec3 Body(const ControlTelemetry& c, const Quat& q_0b) {
-    if (!(c.delta_d_ref == delta_d_ && c.delta_r_ref == delta_r_)) {
-      delta_d_ = c.delta_d_ref;
-      delta_r_ = c.delta_r_ref;
-      free_ = ThrustAxisBody({delta_d_, delta_r_});
-    }
+    Refresh(c);
     const double r11 = 1.0 - 2.0 * (q_0b.x() * q_0b.x() + q_0b.z() * q_0b.z());
     const double r12 = 2.0 * (q_0b.y() * q_0b.z() - q_0b.w() * q_0b.x());
     const double h = std::sqrt(r11 * r11 + r12 * r12);
@@ -58,7 +57,22 @@ class ReferenceAxis {
     return {free_.x(), c_r * free_.y() + s_r * free_.z(), -s_r * free_.y() + c_r * free_.z()};
   }
 
+  /// The same axis turned by a given roll (the vehicle's estimate).
+  Vec3 BodyWithRoll(const ControlTelemetry& c, double roll) {
+    Refresh(c);
+    const double c_r = std::cos(roll), s_r = std::sin(roll);
+    return {free_.x(), c_r * free_.y() + s_r * free_.z(), -s_r * free_.y() + c_r * free_.z()};
+  }
+
  private:
+  void Refresh(const ControlTelemetry& c) {
+    if (!(c.delta_d_ref == delta_d_ && c.delta_r_ref == delta_r_)) {
+      delta_d_ = c.delta_d_ref;
+      delta_r_ = c.delta_r_ref;
+      free_ = ThrustAxisBody({delta_d_, delta_r_});
+    }
+  }
+
   double delta_d_{NAN}, delta_r_{NAN};
   Vec3 free_{Vec3::UnitX()};
 };
@@ -70,7 +84,14 @@ class MetricsAccumulator {
       : p_(p), steady_start_(duration - p.metrics.roll_steady_window) {}
 
   void Update(double t, double dt, const PlantState& s, const PlantOutputs& out,
-              const SensorData& meas, const ControlTelemetry& c, double axis_error) {
+              const SensorData& meas, const NavigationState& nav, const ControlTelemetry& c,
+              double axis_error) {
+    // Estimation error of the navigation solution the controllers used (0 with the ideal profile).
+    nav_position_.Add((nav.p_0G - s.p_0G).norm());
+    nav_velocity_.Add((nav.v_b - s.v_b).norm());
+    nav_heading_.Add(RadToDeg(WrapPi(nav.heading - meas.heading)));
+    nav_tilt_.Add(RadToDeg(std::max(std::abs(nav.pitch - meas.pitch), std::abs(WrapPi(nav.roll - meas.roll)))));
+    nav_current_.Add((nav.current_0 - out.current_0).norm());
     if (t >= p_.metrics.axis_error_start) axis_error_.Add(RadToDeg(axis_error));
     const double roll_deg = RadToDeg(meas.roll);
     roll_all_.Add(roll_deg);
@@ -111,18 +132,28 @@ class MetricsAccumulator {
       add("cross_track_max_m", cross_track_.max_abs, "m");
       add("cross_track_rms_m", cross_track_.rms(), "m");
     }
+    add("nav_position_error_rms_m", nav_position_.rms(), "m");
+    add("nav_position_error_max_m", nav_position_.max_abs, "m");
+    add("nav_velocity_error_rms_mps", nav_velocity_.rms(), "m/s");
+    add("nav_velocity_error_max_mps", nav_velocity_.max_abs, "m/s");
+    add("nav_heading_error_rms_deg", nav_heading_.rms(), "deg");
+    add("nav_heading_error_max_deg", nav_heading_.max_abs, "deg");
+    add("nav_tilt_error_max_deg", nav_tilt_.max_abs, "deg");
+    add("nav_current_error_rms_mps", nav_current_.rms(), "m/s");
+    add("nav_current_error_max_mps", nav_current_.max_abs, "m/s");
   }
 
  private:
   const ScenarioParams& p_;
   double steady_start_;
   RunningStats axis_error_, roll_all_, roll_steady_, roll_peak_, cross_track_, thrust_;
+  RunningStats nav_position_, nav_velocity_, nav_heading_, nav_tilt_, nav_current_;
   double path_length_{0.0};
 };
 
 void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOutputs& out, const SensorData& meas,
-             const ControlTelemetry& c, const ActuatorCommand& cmd, double axis_error,
-             TelemetryRow& row) {
+             const NavigationState& nav, const ControlTelemetry& c, const ActuatorCommand& cmd,
+             double axis_error, TelemetryRow& row) {
   auto set = [&row](Col col, double x) { row[static_cast<std::size_t>(col)] = x; };
   set(Col::kT, t);
   set(Col::kX, s.p_0G.x());
@@ -171,6 +202,61 @@ void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOut
   set(Col::kCrossTrack, c.cross_track);
   set(Col::kLeg, c.leg);
   set(Col::kSpeed, s.v_b.norm());
+  set(Col::kCurrentX, out.current_0.x());
+  set(Col::kCurrentY, out.current_0.y());
+  set(Col::kCurrentZ, out.current_0.z());
+  // The estimate and its error, estimate − truth (angles wrapped into (−π, π]).
+  const std::array<double, 12> est{nav.p_0G.x(), nav.p_0G.y(), nav.p_0G.z(), nav.v_b.x(), nav.v_b.y(), nav.v_b.z(),
+                                   nav.heading, nav.pitch, nav.roll,
+                                   nav.current_0.x(), nav.current_0.y(), nav.current_0.z()};
+  const std::array<double, 12> truth{s.p_0G.x(), s.p_0G.y(), s.p_0G.z(), s.v_b.x(), s.v_b.y(), s.v_b.z(),
+                                     meas.heading, meas.pitch, meas.roll,
+                                     out.current_0.x(), out.current_0.y(), out.current_0.z()};
+  const auto est0 = static_cast<std::size_t>(Col::kXEst), err0 = static_cast<std::size_t>(Col::kXErr);
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    row[est0 + i] = est[i];
+    const double e = est[i] - truth[i];
+    row[err0 + i] = i >= 6 && i < 9 ? WrapPi(e) : e;
+  }
+  set(Col::kNavHealth, static_cast<double>(nav.health));
+}
+
+/// The drives' own sensors (and the time) of `from`, leaving the navigation solution of `to`.
+void CopyDriveSensors(const SensorData& from, SensorData& to) {
+  to.t = from.t;
+  to.theta = from.theta;
+  to.theta_rate = from.theta_rate;
+  to.motor_current = from.motor_current;
+  to.prop_speed = from.prop_speed;
+}
+
+/// The filter's water-velocity model: the hull's mass, added mass and quadratic drag.
+NavVehicleModel NavModelFromHull(const HullParams& h) {
+  NavVehicleModel m;
+  m.mass = h.mass;
+  m.added_mass = h.added_mass;
+  m.drag = Vec3(h.d2x, h.d2y, h.d2z);
+  return m;
+}
+
+/// The launch state the filter starts from: the truth at t = 0 moved by the navigation block's
+/// initial errors, with its initial sigmas.
+NavigationState InitialGuess(const NavParams& np, const SensorData& truth) {
+  NavigationState g = truth;
+  g.p_0G += np.initial_position_error;
+  g.heading = WrapPi(g.heading + np.initial_heading_error);
+  g.v_water_b = truth.v_b;  // the launch is in still water as far as the vehicle knows
+  g.current_0 = Vec3::Zero();
+  g.sigma_p = Vec3::Constant(np.initial_position_sigma);
+  g.sigma_v = Vec3::Constant(np.initial_velocity_sigma);
+  g.sigma_attitude = Vec3(np.initial_heading_sigma, np.initial_tilt_sigma, np.initial_tilt_sigma);
+  g.sigma_current = Vec3::Constant(np.initial_current_sigma);
+  return g;
+}
+
+/// T = ρ D⁴ K_T n|n|: the thrust per (rev/s)² the vehicle assumes for its propeller [N·s²].
+double ThrustGain(const VehicleModelParams& vm) {
+  return vm.water_density * std::pow(vm.prop_diameter, 4) * vm.prop_kt;
 }
 
 bool Exploding(const PlantState& s) {
@@ -198,9 +284,22 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   PlantOutputs out{};
   EulerCarry euler;  // the attitude angles move by small increments from step to step
   SensorData meas = Measure(m.plant, s, 0.0, &euler);  // the truth (telemetry, metrics)
-  SensorModel sensors(p.sensors);
-  SensorData sensed = meas;  // what the controller sees: sensors.* noise, drawn once per servo sample
-  sensors.Apply(sensed);
+  // What the controller sees: the drives' sensors at every servo sample and, from the navigation
+  // filter at every vehicle tick, the navigation solution (the truth with the ideal profile).
+  SensorSuite sensors(p.sensors, static_cast<double>(m.vehicle_every) * dt);
+  const bool truth_nav = sensors.ideal();
+  SensorData sensed = meas;
+  sensors.ApplyDrive(sensed);
+  std::unique_ptr<NavigationFilter> nav;
+  NavSamples samples;
+  if (!truth_nav) {
+    // The filter starts from the launch state known at t = 0 with the navigation block's initial
+    // sigmas (and its initial errors), then runs on the sensor samples alone.
+    nav = std::make_unique<NavigationFilter>(p.navigation, NavSpecFromSensors(p.sensors), NavModelFromHull(p.vehicle));
+    nav->Reset(InitialGuess(p.navigation, meas), 0.0);
+    static_cast<NavigationState&>(sensed) = nav->state();
+  }
+  const double thrust_gain = ThrustGain(p.controller.vehicle_model);
   ActuatorCommand cmd{};
   MetricsAccumulator metrics(p, sc.duration);
   TelemetryRow row{};
@@ -215,7 +314,7 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   bool recorded_last = false;
   auto record = [&](double t) {
     if (sink == nullptr) return;
-    FillRow(m.plant, t, s, out, meas, ctrl->telemetry(), cmd, axis_error_now(), row);
+    FillRow(m.plant, t, s, out, meas, sensed, ctrl->telemetry(), cmd, axis_error_now(), row);
     sink->Write(row);
     ++r.rows;
   };
@@ -230,6 +329,15 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
   long next_vehicle = 0, next_servo = 0, next_record = m.record_every;
   for (; k < m.total_steps; ++k) {
     if (k == next_vehicle) {
+      if (nav) {
+        // What arrives from the sensors now, fused with the thrust the vehicle believes it made
+        // over the last period (measured propeller speed along the commanded axis).
+        sensors.Sample(k / m.vehicle_every, static_cast<double>(k) * dt, meas, samples);
+        NavInput input;
+        input.thrust_force_b = thrust_gain * sensed.prop_speed * std::abs(sensed.prop_speed) *
+                               reference_axis.BodyWithRoll(ctrl->telemetry(), sensed.roll);
+        static_cast<NavigationState&>(sensed) = nav->Update(samples, input);
+      }
       ctrl->TickVehicle(sensed);
       ++r.vehicle_ticks;
       next_vehicle += m.vehicle_every;
@@ -245,8 +353,14 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
     const double t = static_cast<double>(k + 1) * dt;
     meas = Measure(m.plant, s, t, &euler);
     if (servo_sample) {
-      sensed = meas;
-      sensors.Apply(sensed);
+      if (truth_nav) {
+        sensed = meas;
+        sensed.current_0 = out.current_0;
+        sensed.v_water_b = s.v_b - s.q_0b.conjugate() * out.current_0;
+      } else {
+        CopyDriveSensors(meas, sensed);
+      }
+      sensors.ApplyDrive(sensed);
     }
     recorded_last = false;
 
@@ -267,7 +381,7 @@ RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const Progres
     // Metrics are sampled at the servo rate, at the same phase as the servo's own sampling, so
     // they do not change when the plant step is refined under a fixed control law.
     if (servo_sample) {
-      metrics.Update(t, servo_dt, s, out, meas, ctrl->telemetry(), axis_error_now());
+      metrics.Update(t, servo_dt, s, out, meas, sensed, ctrl->telemetry(), axis_error_now());
     }
     if (k + 1 == next_record) {
       record(t);

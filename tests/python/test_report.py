@@ -212,3 +212,12 @@ def test_swan_plot_on_a_missing_directory_exits_2(tmp_path):
                        env=python_env(), timeout=hang_guard(120))
     assert p.returncode == 2
     assert "not a directory" in p.stderr
+
+
+def test_no_navigation_figure_without_a_nav_run(repro_dir):
+    # Every run of the fake reproduction flies on the ideal profile (or predates the navigation
+    # columns): the report adds no "Navigation: estimate vs truth" figure and no note about it.
+    root, _, _ = repro_dir
+    page = (root / "report.html").read_text(encoding="utf-8")
+    assert "Navigation: estimate vs truth" not in page
+    assert not list((root / "figures").glob("navigation_*.png"))

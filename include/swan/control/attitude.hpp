@@ -36,6 +36,14 @@ struct AttitudeBlockParams {
   }
 };
 
+/// Where the D term of the attitude blocks comes from (docs/guidance.md §2, "Derivative").
+enum class AttitudeDerivative {
+  kRates,  ///< filtered rate of the set-point minus the filtered angle rate from the body rates
+  kError,  ///< filtered derivative of the angle error (the paper's literal W(s) on e)
+};
+inline constexpr std::array<EnumName<AttitudeDerivative>, 2> kAttitudeDerivativeNames{{
+    {AttitudeDerivative::kRates, "rates"}, {AttitudeDerivative::kError, "error"}}};
+
 /// Both attitude blocks plus the thrust-dependent logic (YAML `controller.attitude`).
 struct AttitudeParams {
   AttitudeBlockParams heading{};   ///< block C_φ → δr*
@@ -43,6 +51,7 @@ struct AttitudeParams {
   double freeze_thrust{2.0};       ///< below this |T*| both integrators freeze [N]
   double schedule_thrust{25.0};    ///< T_s: outputs are scaled by T_s/|T*| (gain scheduling) [N]; 0 = off
   double schedule_max{4.0};        ///< largest gain-scheduling factor
+  AttitudeDerivative derivative{AttitudeDerivative::kRates};  ///< source of the D term
 
   /// The paper's gains (T1 = 0.02, T2 = 0.06, K_y = 10) in both blocks. Unstable in this model;
   /// kept for reproducing the paper's set-up and for comparison.
@@ -62,6 +71,7 @@ struct AttitudeParams {
     v.Group("pitch", pitch);
     v.Field("schedule_thrust", schedule_thrust, {.unit = "N", .bounds = Bounds::NonNegative(), .doc = "gain scheduling: the attitude moment per radian of deflection is |PG|*|T|, so both block outputs are multiplied by min(schedule_max, schedule_thrust/|T*|) (then saturated) to keep the loop gain of the design point; 0 disables", .source = "docs/guidance.md §11 (design point 25 N, §2)"});
     v.Field("schedule_max", schedule_max, {.unit = "", .bounds = {1.0, 100.0}, .doc = "largest gain-scheduling factor (the loop stays stable up to a 7.3x gain rise at 25 N, docs/guidance.md §2)", .source = "docs/guidance.md §11"});
+    v.Enum("derivative", derivative, std::span<const EnumName<AttitudeDerivative>>(kAttitudeDerivativeNames), {.doc = "D term of both blocks: rates (rate of the set-point minus the angle rate the navigation solution's body rates give, both through the T_f filter: sensor noise on the angle is not differentiated) or error (the filtered derivative of the angle error, the paper's literal form)", .source = "docs/guidance.md §2"});
     v.Field("freeze_thrust", freeze_thrust, {.unit = "N", .bounds = Bounds::NonNegative(), .doc = "below this thrust magnitude both integrators freeze (no attitude authority at T = 0)", .source = "math.md §8"});
   }
 };
@@ -69,7 +79,8 @@ struct AttitudeParams {
 /// State of one block (plain value; Reset() zeroes it).
 struct AttitudeBlockState {
   double integral{0.0};   ///< ∫e dt [rad·s]
-  double filter{0.0};     ///< low-pass state x of the derivative filter (D = (e − x)/T_f) [rad]
+  double filter{0.0};     ///< low-pass state x of the derivative filter (D = (e − x)/T_f, or of the set-point r with rates) [rad]
+  double rate_filter{0.0};///< low-passed angle rate (derivative from rates) [rad/s]
   bool saturated{false};  ///< the last output was clipped
   bool initialised{false};
 };
@@ -85,15 +96,37 @@ class AttitudeBlock {
   /// e would drive it further into saturation. On the first call the filter starts at e (no
   /// derivative kick from the initial error).
   double Update(double e, double dt, bool freeze);
-  /// The unsaturated output the block would give now for error e, without changing state [rad].
-  double UnsaturatedOutput(double e, double integral, double filter) const;
+  /// The same with the D term taken from rates: D = filtered ṙ − filtered ω, where r is the
+  /// set-point [rad] (an angle: its increments are wrapped) and ω the measured rate of the angle
+  /// [rad/s], both through the first-order filter of time constant T_f. For noise-free signals
+  /// it equals the filtered derivative of e = r − angle.
+  double UpdateWithRate(double e, double reference, double rate, double dt, bool freeze);
+  /// The unsaturated output the block would give for error e, integral and D term, without
+  /// changing state [rad].
+  double UnsaturatedOutput(double e, double integral, double derivative) const;
   const AttitudeBlockState& state() const { return s_; }
   const AttitudeBlockParams& params() const { return p_; }
 
  private:
+  /// Integrator (with anti-windup and freeze) and saturated output for D term `derivative`.
+  double Finish(double e, double derivative, double dt, bool freeze);
+
   AttitudeBlockParams p_;
   AttitudeBlockState s_{};
 };
+
+/// What the rate form of the D term needs besides the errors: the set-points and the measured
+/// rates of heading and pitch (from the body rates by the Euler kinematics, math.md §8).
+struct AttitudeRates {
+  double heading_ref{0.0};   ///< φ* [rad]
+  double pitch_ref{0.0};     ///< ψ* [rad]
+  double heading_rate{0.0};  ///< φ̇ [rad/s]
+  double pitch_rate{0.0};    ///< ψ̇ [rad/s]
+};
+
+/// φ̇ and ψ̇ from the body rates (p, q, r) at pitch ψ and roll ϑ, for R = Ry(φ)Rz(ψ)Rx(ϑ):
+/// φ̇ = (q cos ϑ − r sin ϑ)/cos ψ, ψ̇ = q sin ϑ + r cos ϑ (cos ψ kept away from 0).
+AttitudeRates HeadingPitchRates(const Vec3& w_b, double pitch, double roll);
 
 /// The two blocks and the sign handling of math.md §8:
 ///   δr* = +sgn(T)·sat(C_φ(e_φ)),   δd* = −sgn(T)·sat(C_ψ(e_ψ)).
@@ -103,17 +136,21 @@ class AttitudeController {
   explicit AttitudeController(const AttitudeParams& p) : p_(p), heading_(p.heading), pitch_(p.pitch) {}
   void Reset();
   /// e_heading = wrap_π(φ* − φ), e_pitch = ψ* − ψ [rad]; thrust = T* [N]; dt [s].
-  Deflection Update(double e_heading, double e_pitch, double thrust, double dt);
+  /// With `rates` and AttitudeParams::derivative = rates, the D terms come from them.
+  Deflection Update(double e_heading, double e_pitch, double thrust, double dt,
+                    const AttitudeRates* rates = nullptr);
   /// Target behind (math.md §6.1): δr* = sgn(T)·turn_sign·δr,max. The heading block keeps its
   /// derivative filter tracking e_heading with its integrator frozen, so the hand-back is smooth.
   Deflection UpdateSaturatedTurn(int turn_sign, double e_heading, double e_pitch, double thrust,
-                                 double dt);
+                                 double dt, const AttitudeRates* rates = nullptr);
   int thrust_sign() const { return thrust_sign_; }
   const AttitudeBlock& heading_block() const { return heading_; }
   const AttitudeBlock& pitch_block() const { return pitch_; }
 
  private:
   bool UpdateThrustSign(double thrust);
+  double StepHeading(double e, double dt, bool freeze, const AttitudeRates* rates);
+  double StepPitch(double e, double dt, bool freeze, const AttitudeRates* rates);
   double ScheduleFactor(double thrust) const;
   AttitudeParams p_;
   AttitudeBlock heading_;

@@ -16,6 +16,7 @@
 #include "swan/plant/plant.hpp"
 #include "swan/plant/plant_params.hpp"
 #include "swan/sim/metrics.hpp"
+#include "swan/nav/nav_params.hpp"
 #include "swan/sim/sensors.hpp"
 #include "swan/sim/simulation.hpp"
 #include "swan/wrist/wrist.hpp"
@@ -77,6 +78,7 @@ struct ScenarioParams {
   DriveParams drives{};
   EnvironmentParams environment{};
   SensorParams sensors{};
+  NavParams navigation{};
   InitialConditions initial{};
   ControlParams controller{};
   MissionParams mission{};
@@ -96,6 +98,7 @@ struct ScenarioParams {
     v.Group("drives", drives);
     v.Group("environment", environment);
     v.Group("sensors", sensors);
+    v.Group("navigation", navigation);
     v.Group("initial", initial);
     v.Group("controller", controller);
     v.Group("mission", mission);

@@ -1,12 +1,20 @@
 #pragma once
-/// Sensor disturbances: white Gaussian noise, constant biases and encoder quantisation added by
-/// the simulator to the ideal SensorData of the plant before the controller sees it (YAML block
-/// `sensors`, docs/sensors.md). The telemetry and the metrics keep the true state.
+/// The sensor suite (docs/sensors.md): what the vehicle's instruments make of the true state.
+/// Each navigation sensor (AHRS with gyros, DVL, depth, acoustic position fix) has its own rate,
+/// white noise, bias (constant plus random walk), quantisation, latency, dropout and outlier
+/// probability; the drives' encoders have noise and quantisation. All seeded and deterministic.
 ///
-/// Usage: SensorModel sensors(params);  ...  SensorData seen = Measure(...); sensors.Apply(seen);
-/// Apply draws its normal numbers in a fixed order from one std::mt19937_64 seeded with
-/// `sensors.seed`, turned into Gaussians by the Marsaglia polar method on the engine's raw 64-bit
-/// output (no std:: distribution), so a seed gives the same sequence with every standard library.
+/// Usage, once per run:  SensorSuite suite(params, vehicle_period);
+///   at every servo sample:   suite.ApplyDrive(sensed)            (encoders, in place)
+///   at every vehicle tick k: suite.Sample(k, t, truth, samples)  (what arrives at the filter now)
+/// With the `ideal` profile the simulator gives the controller the true state instead of the
+/// filter's estimate (what the paper assumes) and Sample is not called.
+///
+/// Random numbers: every sensor draws its noise, its dropouts and its outliers from three
+/// std::mt19937_64 of its own (seeded from `sensors.seed` and the stream's index), turned into Gaussians by the Marsaglia polar method on the engine's raw
+/// 64-bit output (no std:: distribution), so a seed gives the same sequence with every standard
+/// library, and configuring one sensor does not shift another's noise.
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -16,48 +24,179 @@
 #include "swan/common/params.hpp"
 #include "swan/common/signals.hpp"
 #include "swan/common/types.hpp"
+#include "swan/nav/nav_params.hpp"
 
 namespace swan {
 
-/// YAML block `sensors`. Every value 0 (the default) is an ideal sensor. Attitude and encoder
-/// values are radians inside (degrees in the file); the rate values are kept in deg/s as written
-/// (their keys end in `_deg_s`), SensorModel converts them.
-struct SensorParams {
-  int seed{1};                      ///< seed of the sensor-noise sequence (independent of environment.seed)
+/// Named sets of sensor figures (docs/sensors.md, "Profiles").
+enum class SensorProfile {
+  kIdeal,    ///< no sensor model: the controller sees the true state (the paper's assumption)
+  kExact,    ///< every sensor at its rate and latency-free, with no error: the filter's own lag
+  kMemsNav,  ///< navigation-grade MEMS AHRS, DVL, pressure sensor, USBL fixes
+};
+inline constexpr std::array<EnumName<SensorProfile>, 3> kSensorProfileNames{{
+    {SensorProfile::kIdeal, "ideal"}, {SensorProfile::kExact, "exact"}, {SensorProfile::kMemsNav, "mems_nav"}}};
+
+/// Attitude and heading reference with its rate gyros (YAML `sensors.ahrs`). Angles in radians
+/// inside (degrees in the file); the gyro figures are kept in deg/s as written.
+struct AhrsParams {
+  double rate{100.0};               ///< samples per second [Hz]
+  double latency{0.0};              ///< delay from measurement to delivery [s]
+  double dropout{0.0};              ///< probability that a sample is lost [-]
   double heading_noise{0.0};        ///< 1-sigma white noise on φ per sample [rad]
-  double pitch_noise{0.0};          ///< 1-sigma on ψ [rad]
-  double roll_noise{0.0};           ///< 1-sigma on ϑ [rad]
-  double heading_bias{0.0};         ///< constant bias on φ [rad]
-  double pitch_bias{0.0};           ///< constant bias on ψ [rad]
-  double roll_bias{0.0};            ///< constant bias on ϑ [rad]
-  double rate_noise_deg_s{0.0};     ///< 1-sigma on each of p, q, r [deg/s]
-  Vec3 rate_bias_deg_s{Vec3::Zero()};  ///< bias of (p, q, r) [deg/s]
-  double encoder_noise{0.0};        ///< 1-sigma on each joint angle θ_i [rad]
-  double encoder_resolution{0.0};   ///< quantisation step of θ_i [rad] (0 = ideal)
-  double position_noise_m{0.0};     ///< 1-sigma on each of x, y, z of p_0G [m]
-  double velocity_noise_mps{0.0};   ///< 1-sigma on each of u, v, w [m/s]
+  double pitch_noise{0.0};          ///< on ψ [rad]
+  double roll_noise{0.0};           ///< on ϑ [rad]
+  double heading_bias{0.0};         ///< constant bias of φ [rad]
+  double pitch_bias{0.0};           ///< [rad]
+  double roll_bias{0.0};            ///< [rad]
+  double heading_bias_walk{0.0};    ///< random walk of the heading bias [rad/√s]
+  double resolution{0.0};           ///< quantisation step of the three angles [rad] (0 = none)
+  double gyro_noise_deg_s{0.0};     ///< 1-sigma white noise on each body rate per sample [deg/s]
+  Vec3 gyro_bias_deg_s{Vec3::Zero()};  ///< constant gyro bias (p, q, r) at the start [deg/s]
+  double gyro_bias_walk_deg_s{0.0}; ///< gyro bias random walk [deg/s/√s]
 
   template <class V>
   void Visit(V& v) {
-    v.Field("seed", seed, {.bounds = {0.0, 2147483647.0}, .doc = "seed of the sensor-noise random sequence (independent of environment.seed)", .source = "docs/sensors.md"});
+    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "AHRS samples per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md"});
+    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "delay from measurement to delivery; a whole number of vehicle periods", .source = "docs/sensors.md"});
+    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is lost", .source = "docs/sensors.md"});
     v.Angle("heading_noise_deg", heading_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on the measured heading, per sample", .source = "docs/sensors.md"});
     v.Angle("pitch_noise_deg", pitch_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on the measured pitch, per sample", .source = "docs/sensors.md"});
     v.Angle("roll_noise_deg", roll_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on the measured roll, per sample", .source = "docs/sensors.md"});
-    v.Angle("heading_bias_deg", heading_bias, {.unit = "deg", .bounds = {-180.0, 180.0}, .doc = "constant bias of the measured heading", .source = "docs/sensors.md"});
+    v.Angle("heading_bias_deg", heading_bias, {.unit = "deg", .bounds = {-180.0, 180.0}, .doc = "constant bias of the measured heading (magnetic deviation)", .source = "docs/sensors.md"});
     v.Angle("pitch_bias_deg", pitch_bias, {.unit = "deg", .bounds = {-90.0, 90.0}, .doc = "constant bias of the measured pitch", .source = "docs/sensors.md"});
     v.Angle("roll_bias_deg", roll_bias, {.unit = "deg", .bounds = {-180.0, 180.0}, .doc = "constant bias of the measured roll", .source = "docs/sensors.md"});
-    v.Field("rate_noise_deg_s", rate_noise_deg_s, {.unit = "deg/s", .bounds = {0.0, 1000.0}, .doc = "1-sigma white noise on each measured body rate p, q, r, per sample", .source = "docs/sensors.md"});
-    v.Field("rate_bias_deg_s", rate_bias_deg_s, {.unit = "deg/s", .bounds = {-1000.0, 1000.0}, .doc = "constant bias of the measured body rates (p, q, r)", .source = "docs/sensors.md"});
-    v.Angle("encoder_noise_deg", encoder_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on each measured joint angle theta_i, per sample (the joint rates are not affected)", .source = "docs/sensors.md"});
-    v.Angle("encoder_resolution_deg", encoder_resolution, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "quantisation step of the measured joint angles (rounded to the nearest multiple; 0 = ideal)", .source = "docs/sensors.md"});
-    v.Field("position_noise_m", position_noise_m, {.unit = "m", .bounds = {0.0, 1000.0}, .doc = "1-sigma white noise on each world coordinate of the measured position of G", .source = "docs/sensors.md"});
-    v.Field("velocity_noise_mps", velocity_noise_mps, {.unit = "m/s", .bounds = {0.0, 100.0}, .doc = "1-sigma white noise on each measured body velocity component u, v, w", .source = "docs/sensors.md"});
+    v.Angle("heading_bias_walk_deg", heading_bias_walk, {.unit = "deg/sqrt(s)", .bounds = {0.0, 10.0}, .doc = "random walk of the heading bias (its standard deviation grows by this per square-root second)", .source = "docs/sensors.md"});
+    v.Angle("resolution_deg", resolution, {.unit = "deg", .bounds = {0.0, 10.0}, .doc = "quantisation step of the three measured angles (0 = none)", .source = "docs/sensors.md"});
+    v.Field("gyro_noise_deg_s", gyro_noise_deg_s, {.unit = "deg/s", .bounds = {0.0, 1000.0}, .doc = "1-sigma white noise on each measured body rate, per sample", .source = "docs/sensors.md"});
+    v.Field("gyro_bias_deg_s", gyro_bias_deg_s, {.unit = "deg/s", .bounds = {-1000.0, 1000.0}, .doc = "gyro bias of (p, q, r) at the start of the run", .source = "docs/sensors.md"});
+    v.Field("gyro_bias_walk_deg_s", gyro_bias_walk_deg_s, {.unit = "deg/s/sqrt(s)", .bounds = {0.0, 10.0}, .doc = "random walk of each gyro bias (bias instability)", .source = "docs/sensors.md"});
+  }
+};
+
+/// Doppler velocity log, bottom track: velocity over ground in body axes (YAML `sensors.dvl`).
+struct DvlParams {
+  double rate{5.0};                 ///< [Hz]
+  double latency{0.0};              ///< [s]
+  double dropout{0.0};              ///< [-]
+  double noise_mps{0.0};            ///< 1-sigma white noise on each component [m/s]
+  Vec3 bias_mps{Vec3::Zero()};      ///< constant bias (u, v, w) [m/s]
+  double bias_walk_mps{0.0};        ///< random walk of each bias component [m/s/√s]
+  double resolution_mps{0.0};       ///< quantisation step [m/s]
+  double outlier{0.0};              ///< probability that a sample is an outlier [-]
+  double outlier_mps{0.0};          ///< size of an outlier (a random direction) [m/s]
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "DVL samples per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md"});
+    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "delay from measurement to delivery; a whole number of vehicle periods", .source = "docs/sensors.md"});
+    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is lost (no bottom lock)", .source = "docs/sensors.md"});
+    v.Field("noise_mps", noise_mps, {.unit = "m/s", .bounds = {0.0, 10.0}, .doc = "1-sigma white noise on each velocity component, per sample", .source = "docs/sensors.md"});
+    v.Field("bias_mps", bias_mps, {.unit = "m/s", .bounds = {-10.0, 10.0}, .doc = "constant bias of (u, v, w)", .source = "docs/sensors.md"});
+    v.Field("bias_walk_mps", bias_walk_mps, {.unit = "m/s/sqrt(s)", .bounds = {0.0, 1.0}, .doc = "random walk of each bias component", .source = "docs/sensors.md"});
+    v.Field("resolution_mps", resolution_mps, {.unit = "m/s", .bounds = {0.0, 1.0}, .doc = "quantisation step of each component (0 = none)", .source = "docs/sensors.md"});
+    v.Field("outlier", outlier, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is an outlier", .source = "docs/sensors.md"});
+    v.Field("outlier_mps", outlier_mps, {.unit = "m/s", .bounds = {0.0, 100.0}, .doc = "size of an outlier, added in a random direction", .source = "docs/sensors.md"});
+  }
+};
+
+/// Pressure (depth) sensor (YAML `sensors.depth`).
+struct DepthParams {
+  double rate{10.0};                ///< [Hz]
+  double latency{0.0};              ///< [s]
+  double dropout{0.0};              ///< [-]
+  double noise_m{0.0};              ///< 1-sigma white noise [m]
+  double bias_m{0.0};               ///< constant bias [m]
+  double bias_walk_m{0.0};          ///< random walk of the bias [m/√s]
+  double resolution_m{0.0};         ///< quantisation step [m]
+  double outlier{0.0};              ///< [-]
+  double outlier_m{0.0};            ///< size of an outlier (random sign) [m]
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "depth samples per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md"});
+    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "delay from measurement to delivery; a whole number of vehicle periods", .source = "docs/sensors.md"});
+    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is lost", .source = "docs/sensors.md"});
+    v.Field("noise_m", noise_m, {.unit = "m", .bounds = {0.0, 100.0}, .doc = "1-sigma white noise on the depth, per sample", .source = "docs/sensors.md"});
+    v.Field("bias_m", bias_m, {.unit = "m", .bounds = {-100.0, 100.0}, .doc = "constant bias of the depth (surface pressure offset)", .source = "docs/sensors.md"});
+    v.Field("bias_walk_m", bias_walk_m, {.unit = "m/sqrt(s)", .bounds = {0.0, 10.0}, .doc = "random walk of the depth bias", .source = "docs/sensors.md"});
+    v.Field("resolution_m", resolution_m, {.unit = "m", .bounds = {0.0, 10.0}, .doc = "quantisation step of the depth (0 = none)", .source = "docs/sensors.md"});
+    v.Field("outlier", outlier, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is an outlier", .source = "docs/sensors.md"});
+    v.Field("outlier_m", outlier_m, {.unit = "m", .bounds = {0.0, 1000.0}, .doc = "size of an outlier (random sign)", .source = "docs/sensors.md"});
+  }
+};
+
+/// Acoustic position fixes of the USBL/LBL kind (YAML `sensors.fix`).
+struct FixParams {
+  double rate{1.0};                 ///< [Hz]
+  double latency{0.0};              ///< the fix describes the position this long before it arrives [s]
+  double dropout{0.0};              ///< [-]
+  double noise_m{0.0};              ///< 1-sigma white noise on each world coordinate [m]
+  double outlier{0.0};              ///< [-]
+  double outlier_m{0.0};            ///< size of an outlier (a random direction) [m]
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "position fixes per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md"});
+    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "the fix describes the position this long before it arrives (acoustic travel and processing); a whole number of vehicle periods", .source = "docs/sensors.md"});
+    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a fix is lost", .source = "docs/sensors.md"});
+    v.Field("noise_m", noise_m, {.unit = "m", .bounds = {0.0, 1000.0}, .doc = "1-sigma white noise on each world coordinate of the fix", .source = "docs/sensors.md"});
+    v.Field("outlier", outlier, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a fix is an outlier (multipath)", .source = "docs/sensors.md"});
+    v.Field("outlier_m", outlier_m, {.unit = "m", .bounds = {0.0, 1e4}, .doc = "size of an outlier, added in a random direction", .source = "docs/sensors.md"});
+  }
+};
+
+/// The drives' encoders, sampled at the servo rate (YAML `sensors.encoders`).
+struct EncoderParams {
+  double noise{0.0};       ///< 1-sigma white noise on each joint angle θ_i [rad]
+  double resolution{0.0};  ///< quantisation step of θ_i [rad] (0 = ideal)
+
+  template <class V>
+  void Visit(V& v) {
+    v.Angle("noise_deg", noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on each measured joint angle theta_i, per servo sample (the joint rates are not affected)", .source = "docs/sensors.md"});
+    v.Angle("resolution_deg", resolution, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "quantisation step of the measured joint angles (rounded to the nearest multiple; 0 = ideal)", .source = "docs/sensors.md"});
+  }
+};
+
+/// YAML block `sensors`. `profile` sets every figure of the navigation sensors; the keys written
+/// after it override single figures (the loader applies the profile as soon as it has read it).
+struct SensorParams {
+  SensorProfile profile{SensorProfile::kIdeal};
+  int seed{1};                      ///< seed of the sensor random sequences (independent of environment.seed)
+  AhrsParams ahrs{};
+  DvlParams dvl{};
+  DepthParams depth{};
+  FixParams fix{};
+  EncoderParams encoders{};
+
+  /// The navigation-sensor figures of a profile (encoders and seed untouched).
+  static SensorParams Profile(SensorProfile profile);
+  /// Replaces the navigation-sensor figures by those of `profile` (keeps seed and encoders).
+  void ApplyProfile(SensorProfile p);
+
+  template <class V>
+  void Visit(V& v) {
+    v.Enum("profile", profile, std::span<const EnumName<SensorProfile>>(kSensorProfileNames), {.doc = "sensor figures: ideal (the controller sees the true state, as in the paper), exact (every sensor at its rate with no error, through the navigation filter) or mems_nav (navigation-grade MEMS AHRS, DVL, depth sensor and USBL fixes); the keys below override single figures", .source = "docs/sensors.md"});
+    if constexpr (requires { V::kLoadsValues; }) ApplyProfile(profile);
+    v.Field("seed", seed, {.bounds = {0.0, 2147483647.0}, .doc = "seed of the sensor random sequences (independent of environment.seed)", .source = "docs/sensors.md"});
+    v.Group("ahrs", ahrs);
+    v.Group("dvl", dvl);
+    v.Group("depth", depth);
+    v.Group("fix", fix);
+    v.Group("encoders", encoders);
   }
 };
 
 /// Appends a violation for every value of `p` outside its declared bounds or not finite (keys
-/// `sensors.*`). The YAML loader checks the same bounds; this also covers params set from C++.
-void CheckSensorParams(const SensorParams& p, std::vector<Violation>& out);
+/// `sensors.*`), for a sensor whose rate exceeds `vehicle_rate` or does not divide it, for a
+/// latency that is not a whole number of vehicle periods, and for navigation-sensor figures given
+/// with the `ideal` profile (which has no sensor model).
+void CheckSensorParams(const SensorParams& p, double vehicle_rate, std::vector<Violation>& out);
+
+/// The noise the navigation filter assumes, from the same figures the suite corrupts the samples
+/// with: each sigma combined with its quantisation (σ² + q²/12) and floored at a small value
+/// (docs/sensors.md, "What the filter is told"), so the `exact` profile has a well-posed filter.
+NavSensorSpec NavSpecFromSensors(const SensorParams& p);
 
 /// Standard normal numbers from a std::mt19937_64 by the Marsaglia polar method. Only the raw
 /// engine output (specified bit for bit by the C++ standard) and IEEE operations plus std::log
@@ -68,6 +207,8 @@ class GaussianSource {
   double Next();
   /// Uniform in (−1, 1) with 53 random bits (never exactly ±1).
   double NextSymmetricUniform();
+  /// Uniform in (0, 1).
+  double NextUniform() { return 0.5 * (NextSymmetricUniform() + 1.0); }
 
  private:
   std::mt19937_64 engine_;
@@ -75,30 +216,65 @@ class GaussianSource {
   bool has_spare_{false};
 };
 
-/// Corrupts SensorData with the configured noise, bias and quantisation. Holds its random state:
-/// one instance per run. Apply never allocates.
-class SensorModel {
+/// The sensor suite of one run. Holds every sensor's random state, bias and pending (delayed)
+/// samples; nothing allocates after construction.
+class SensorSuite {
  public:
-  /// Does not validate (see CheckSensorParams).
-  explicit SensorModel(const SensorParams& p);
+  /// Does not validate (see CheckSensorParams). `vehicle_period` [s] is the interval of Sample().
+  SensorSuite(const SensorParams& p, double vehicle_period);
 
-  /// Adds bias and noise in place, in this order of channels (each drawing only when its sigma is
-  /// non-zero): heading, pitch, roll, p, q, r, θ_1..3, x, y, z, u, v, w. Heading and roll are
-  /// wrapped to (−π, π]; a pitch beyond ±π/2 is folded back with heading and roll turned by π
-  /// (the same attitude). θ is quantised after its noise. With every value zero the data are
-  /// left untouched and nothing is drawn.
-  void Apply(SensorData& d);
+  /// True for the `ideal` profile: the controller is given the true state.
+  bool ideal() const { return p_.profile == SensorProfile::kIdeal; }
 
-  /// False when every value is zero (Apply is then the identity).
-  bool active() const { return active_; }
+  /// The encoders' noise and quantisation on θ, in place (called at every servo sample). Draws
+  /// nothing when both are zero.
+  void ApplyDrive(SensorData& d);
+
+  /// Called at vehicle tick `tick` (time t = tick · vehicle_period) with the true state: every
+  /// sensor due at this tick measures it, and `out` receives what arrives now (samples measured
+  /// `latency` earlier), each with its `fresh` flag; samples lost to dropout are not delivered.
+  void Sample(long tick, double t, const SensorData& truth, NavSamples& out);
+
+  const SensorParams& params() const { return p_; }
 
  private:
+  /// A sensor's timing: it measures every `every` vehicle ticks and delivers `delay` ticks later.
+  struct Timing {
+    long every{1};
+    long delay{0};
+  };
+  /// Fixed-capacity queue of samples waiting for their delivery tick.
+  template <class S>
+  struct Pending {
+    std::vector<S> items;  // ring buffer, capacity fixed at construction
+    std::vector<long> due;
+    std::size_t head{0}, size{0};
+    void Init(std::size_t capacity);
+    void Push(const S& s, long due_tick);
+    bool PopDue(long tick, S& out);
+  };
+
+  AhrsSample MeasureAhrs(double t, const SensorData& truth);
+  DvlSample MeasureDvl(double t, const SensorData& truth);
+  DepthSample MeasureDepth(double t, const SensorData& truth);
+  FixSample MeasureFix(double t, const SensorData& truth);
+  Vec3 RandomDirection(GaussianSource& g);
+
   SensorParams p_;
-  double rate_noise_{0.0};    // [rad/s]
-  Vec3 rate_bias_{Vec3::Zero()};  // [rad/s]
-  bool attitude_{false}, rates_{false}, encoders_{false}, position_{false}, velocity_{false};
-  bool active_{false};
-  GaussianSource gauss_;
+  double vehicle_period_;
+  Timing t_ahrs_, t_dvl_, t_depth_, t_fix_;
+  Pending<AhrsSample> q_ahrs_;
+  Pending<DvlSample> q_dvl_;
+  Pending<DepthSample> q_depth_;
+  Pending<FixSample> q_fix_;
+  GaussianSource g_ahrs_, g_gyro_, g_dvl_, g_depth_, g_fix_, g_enc_;  // noise, one per sensor
+  std::array<GaussianSource, 4> drop_;  // dropout events, one uniform per sample (AHRS, DVL, depth, fix)
+  std::array<GaussianSource, 3> odd_;   // outlier events and their directions (DVL, depth, fix)
+  double heading_walk_{0.0};                // accumulated heading-bias walk [rad]
+  Vec3 gyro_bias_{Vec3::Zero()};            // current gyro bias [rad/s]
+  Vec3 dvl_bias_{Vec3::Zero()};             // current DVL bias [m/s]
+  double depth_bias_{0.0};                  // current depth bias [m]
+  bool encoders_{false};
 };
 
 }  // namespace swan

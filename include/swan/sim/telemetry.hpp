@@ -16,6 +16,12 @@ enum class Col : int {
   kHeadingRef, kPitchRef, kSpeedRef, kThrustRef, kPropSpeedRef, kDuctRate, kDuctAngleRef,
   kDuctRateRef, kPropTorque, kDuctTorque, kVolt1, kVolt2, kVolt3, kCurrent1, kCurrent2, kCurrent3,
   kAxisError, kCrossTrack, kLeg, kSpeed,
+  // The navigation solution the controllers used, its error (estimate − truth) and the true current.
+  kCurrentX, kCurrentY, kCurrentZ,
+  kXEst, kYEst, kZEst, kUEst, kVEst, kWEst, kHeadingEst, kPitchEst, kRollEst,
+  kCurrentXEst, kCurrentYEst, kCurrentZEst,
+  kXErr, kYErr, kZErr, kUErr, kVErr, kWErr, kHeadingErr, kPitchErr, kRollErr,
+  kCurrentXErr, kCurrentYErr, kCurrentZErr, kNavHealth,
   kCount
 };
 
@@ -25,7 +31,12 @@ inline constexpr std::array<std::string_view, static_cast<int>(Col::kCount)> kCo
     "theta1", "theta2", "theta3", "theta1_ref", "theta2_ref", "theta3_ref",
     "heading_ref", "pitch_ref", "speed_ref", "thrust_ref", "prop_speed_ref", "duct_rate",
     "duct_angle_ref", "duct_rate_ref", "prop_torque", "duct_torque", "volt1", "volt2", "volt3",
-    "current1", "current2", "current3", "axis_error", "cross_track", "leg", "speed"};
+    "current1", "current2", "current3", "axis_error", "cross_track", "leg", "speed",
+    "current_x", "current_y", "current_z",
+    "x_est", "y_est", "z_est", "u_est", "v_est", "w_est", "heading_est", "pitch_est", "roll_est",
+    "current_x_est", "current_y_est", "current_z_est",
+    "x_err", "y_err", "z_err", "u_err", "v_err", "w_err", "heading_err", "pitch_err", "roll_err",
+    "current_x_err", "current_y_err", "current_z_err", "nav_health"};
 
 using TelemetryRow = std::array<double, static_cast<int>(Col::kCount)>;
 

@@ -1,3 +1,5 @@
 name: sensor_noise_negative
 sensors:
-  roll_noise_deg: -0.5
+  profile: mems_nav
+  ahrs:
+    roll_noise_deg: -0.5

@@ -80,8 +80,8 @@ TEST(MissionAllocation, PathLoopNeverAllocates) {
 
 TEST(MissionAllocation, DisturbedRunNeverAllocates) {
   ExpectNoAllocationInLoop("fig4_sine_comp",
-                           {"environment.current_sigma=[0.05, 0.05, 0.05]", "sensors.heading_noise_deg=0.2",
-                            "sensors.encoder_resolution_deg=0.01", "environment.current_profile=[[-10, 0.1, 0, 0], [0, 0.2, 0, 0]]",
+                           {"environment.current_sigma=[0.05, 0.05, 0.05]", "sensors.profile=mems_nav",
+                            "sensors.encoders.resolution_deg=0.01", "environment.current_profile=[[-10, 0.1, 0, 0], [0, 0.2, 0, 0]]",
                             "simulation.duration=20"});
 }
 

@@ -1,0 +1,3 @@
+name: sensor_profile_unknown
+sensors:
+  profile: perfect
