@@ -26,10 +26,13 @@
 namespace swan::cli {
 namespace {
 
-/// An experiment of the paper and the figure it answers.
+/// An experiment of the paper and the figure it answers. An experiment that goes beyond the
+/// paper runs a preset with overrides (`preset`, `overrides`; a preset of its own name otherwise).
 struct Experiment {
   const char* name;
   const char* figure;
+  const char* preset{nullptr};
+  const char* overrides{nullptr};  ///< one `key=value`, or null
 };
 
 constexpr Experiment kExperiments[] = {
@@ -40,6 +43,9 @@ constexpr Experiment kExperiments[] = {
     {"duct_spin_tilt", "wobble"},     {"fig8_dock_free", "fig8"},
     {"fig8_dock_plus90", "fig8"},     {"fig8_dock_minus90", "fig8"},
     {"fig11_path", "fig11"},
+    // Beyond the paper: Fig. 11's path flown through the navigation filter on navigation-grade
+    // sensors instead of the true state (docs/navigation.md, docs/sensors.md).
+    {"fig11_path_mems_nav", "fig11", "fig11_path", "sensors.profile=mems_nav"},
 };
 
 struct ExperimentRun {
@@ -153,6 +159,19 @@ std::vector<Claim> EvaluateClaims(const std::map<std::string, ExperimentRun>& ru
   at_most("fig11_path_deviation", "fig11_path",
           "Fig. 11: along the 3-D path at 1 m/s (X0 component) the deviation never exceeds 0.8 m",
           "cross_track_max_m", 0.8, "m", true);
+  {
+    // The true deviation is at most the deviation the controller saw plus its largest position
+    // error, so the bound is checked on that sum.
+    Claim c{"fig11_path_deviation_mems_nav", "fig11_path_mems_nav",
+            "Beyond the paper: Fig. 11's path flown on navigation-grade sensors through the navigation "
+            "filter stays within 0.8 m (measured = estimated deviation + largest position error)",
+            "m", "<=", 0.8};
+    if (const ExperimentRun* e = run("fig11_path_mems_nav")) {
+      c.measured = MetricOf(*e, "cross_track_max_m") + MetricOf(*e, "nav_position_error_max_m");
+      c.pass = c.measured <= 0.8 && e->result.status == RunStatus::kCompleted;
+    }
+    claims.push_back(c);
+  }
   return claims;
 }
 
@@ -202,13 +221,15 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
   std::map<std::string, ExperimentRun> runs;
   for (const Experiment* e : todo) {
     ExperimentRun& r = runs[e->name];
-    const Preset* preset = FindPreset(e->name);
+    const Preset* preset = FindPreset(e->preset != nullptr ? e->preset : e->name);
     if (preset == nullptr) {
       r.error = "no built-in preset";
       continue;
     }
     try {
-      r.model = LoadAndBuildScenarioText(std::string(preset->yaml), "preset " + std::string(e->name), {});
+      std::vector<std::string> overrides;
+      if (e->overrides != nullptr) overrides.emplace_back(e->overrides);
+      r.model = LoadAndBuildScenarioText(std::string(preset->yaml), "preset " + std::string(e->name), overrides);
     } catch (const ConfigError& err) {
       std::cerr << err.what() << "\n";
       exit_code = 2;
@@ -309,7 +330,7 @@ void AddReproduceCommand(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code]() { Reproduce(*o, exit_code); });
 
   auto run_dir = std::make_shared<std::string>();
-  CLI::App* plot = app.add_subcommand("plot", "Standard panel of one run (python3 -m swan.plot RUN_DIR)");
+  CLI::App* plot = app.add_subcommand("plot", "Standard panel of one run, and its navigation figure when it flew on the filter (python3 -m swan.plot RUN_DIR)");
   plot->add_option("run_dir", *run_dir, "output directory of swan run")->required()->check(CLI::ExistingDirectory);
   plot->callback([run_dir, &exit_code]() { exit_code = RunPython("swan.plot", *run_dir) == 0 ? 0 : 1; });
 }
