@@ -362,11 +362,7 @@ void Autopilot::UpdateDock(const SensorData& s, double dt, AutopilotOutput& out)
           if (++dock_retries_ > kMaxDockRetries) {
             state_ = MissionState::kFailed;
             phase_ = AutopilotPhase::kDone;
-            std::snprintf(failure_, sizeof failure_,
-                          "docking: %d approaches stopped at P0 outside the tolerances (position error "
-                          "%.2f m, heading error %.1f deg, drift across the docking axis %.3f m/s)",
-                          dock_retries_, (p - d.target).norm(),
-                          RadToDeg(std::abs(WrapPi(s.heading - dock_.final_heading))), drift_);
+            WriteStoppedOutsideReason(s, tr.course, (p - d.target).norm());
           } else {
             backing_off_ = true;
             drift_ = 0.0;
@@ -375,13 +371,7 @@ void Autopilot::UpdateDock(const SensorData& s, double dt, AutopilotOutput& out)
         } else if (stop_time_ >= kDriftWindow && std::abs(drift_) > d.speed_tolerance) {
           state_ = MissionState::kFailed;
           phase_ = AutopilotPhase::kDone;
-          std::snprintf(failure_, sizeof failure_,
-                        "docking: stopping at P0, the vehicle drifts across the docking axis at %.3f m/s "
-                        "over ground (speed_tolerance %.3f m/s) for %.0f s without docking, as a water current "
-                        "across the axis makes it: at rest the only lateral force, the deflected thrust, "
-                        "also turns the vehicle, so it can hold a point only heading into the current, "
-                        "and not with the final heading %.1f deg",
-                        std::abs(drift_), d.speed_tolerance, stop_time_, RadToDeg(dock_.final_heading));
+          WriteDriftReason(s, tr.course);
         }
       }
       break;
@@ -395,6 +385,79 @@ void Autopilot::UpdateDock(const SensorData& s, double dt, AutopilotOutput& out)
       arc_angle_prev_ = Bearing(next.from - next.centre);
     }
   }
+}
+
+// ---- failure reasons, from the navigation estimate -------------------------------------------
+
+namespace {
+
+/// The estimated current's component across a docking axis of course χ (left positive) and its
+/// 1-sigma, and whether the estimate says there is a current there at all.
+struct CrossCurrent {
+  double across{0.0};  // [m/s]
+  double sigma{0.0};   // [m/s]
+  bool present{false};
+};
+
+CrossCurrent EstimatedCrossCurrent(const SensorData& s, double course) {
+  const Vec2 c(s.current_0.x(), -s.current_0.z());  // world (X0, −Z0): the docking plane
+  const Vec2 n = LeftNormal(course);
+  CrossCurrent out;
+  out.across = c.dot(n);
+  out.sigma = std::hypot(s.sigma_current.x() * n.x(), s.sigma_current.z() * n.y());
+  // A current counts when it is clearly above its own uncertainty and above 5 mm/s.
+  out.present = std::abs(out.across) > std::max(0.005, 2.0 * out.sigma);
+  return out;
+}
+
+}  // namespace
+
+void Autopilot::WriteDriftReason(const SensorData& s, double course) {
+  const DockParams& d = mission_.dock;
+  const CrossCurrent cc = EstimatedCrossCurrent(s, course);
+  int n = std::snprintf(failure_, sizeof failure_,
+                        "docking: stopping at P0, the vehicle drifts across the docking axis at %.3f m/s over ground "
+                        "(speed_tolerance %.3f m/s) for %.0f s without docking",
+                        std::abs(drift_), d.speed_tolerance, stop_time_);
+  if (n < 0 || n >= static_cast<int>(sizeof failure_)) return;
+  char* rest = failure_ + n;
+  const std::size_t room = sizeof failure_ - static_cast<std::size_t>(n);
+  if (cc.present && d.constrained) {
+    std::snprintf(rest, room,
+                  ": the estimated water current across the axis is %.3f m/s; at rest the only lateral force, "
+                  "the deflected thrust, also turns the vehicle, so it can hold a point only heading into the "
+                  "current, not with the final heading %.1f deg",
+                  cc.across, RadToDeg(dock_.final_heading));
+  } else if (cc.present) {
+    std::snprintf(rest, room,
+                  ": the estimated water current across the axis is %.3f m/s, more than the vehicle holds while "
+                  "it turns into it", cc.across);
+  } else {
+    std::snprintf(rest, room,
+                  ": no water current is estimated across the axis (%.3f +- %.3f m/s), so the drift is the "
+                  "vehicle's own sideways motion left from the approach, which it has no lateral force to stop at rest",
+                  cc.across, cc.sigma);
+  }
+}
+
+void Autopilot::WriteStoppedOutsideReason(const SensorData& s, double course, double position_error) {
+  const DockParams& d = mission_.dock;
+  const CrossCurrent cc = EstimatedCrossCurrent(s, course);
+  int n = std::snprintf(failure_, sizeof failure_,
+                        "docking: %d approaches stopped at P0 outside the tolerances (position error %.2f m",
+                        dock_retries_, position_error);
+  if (n < 0 || n >= static_cast<int>(sizeof failure_)) return;
+  if (d.constrained) {
+    const int m = std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n), ", heading error %.1f deg",
+                                RadToDeg(std::abs(WrapPi(s.heading - dock_.final_heading))));
+    if (m < 0) return;
+    n += m;
+    if (n >= static_cast<int>(sizeof failure_)) return;
+  }
+  std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n),
+                cc.present ? "; estimated water current across the axis %.3f m/s)"
+                           : "; no water current estimated across the axis: %.3f m/s)",
+                cc.across);
 }
 
 void Autopilot::UpdateWaypoints(const SensorData& s, AutopilotOutput& out) {

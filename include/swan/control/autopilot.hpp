@@ -103,6 +103,11 @@ class Autopilot {
   void UpdatePath(const SensorData& s, AutopilotOutput& out);
   void UpdateSlip(const SensorData& s, double dt, bool climbing);
   bool Docked(const SensorData& s) const;
+  /// failure_ for a vehicle drifting off P0 / for approaches that kept stopping outside the
+  /// tolerances: the cause named from the navigation estimate (the current across the axis only
+  /// when one is estimated; the final heading only when the mission constrains it).
+  void WriteDriftReason(const SensorData& s, double course);
+  void WriteStoppedOutsideReason(const SensorData& s, double course, double position_error);
 
   AttitudeParams attitude_p_;
   SpeedParams speed_p_;
@@ -132,7 +137,7 @@ class Autopilot {
   bool started_{false};
   double drift_{0.0};          ///< filtered cross-axis velocity over ground while stopping [m/s]
   double stop_time_{0.0};      ///< time spent stopping at P0 without docking [s]
-  char failure_[384]{};        ///< failure_reason()
+  char failure_[640]{};        ///< failure_reason()
 };
 
 /// Plans a mission from `start` without running it (for validation before a run).

@@ -91,3 +91,38 @@ TEST(FaultMission, ADockingWithTheWristSaturatedAtTwoDegreesEndsAsAFailureWithou
 
 }  // namespace
 }  // namespace swan
+
+namespace swan {
+namespace {
+
+// The failure message names the real cause, read from the navigation estimate: a current across
+// the docking axis only when one is estimated, the final heading only when the mission sets one.
+std::string FailureOf(const char* preset, const std::vector<std::string>& overrides) {
+  const RunResult r = RunScenario(ScenarioModel::Build(testing::LoadPreset(preset, overrides)), nullptr);
+  EXPECT_EQ(r.status, RunStatus::kMissionFailed) << preset << ": " << r.message;
+  return r.message;
+}
+
+TEST(DockingFailureText, WithoutACurrentTheDriftIsNotBlamedOnOne) {
+  // The paper's geometry without the long approach (approach_length 0) stops with sideways motion
+  // left from the approach, in still water.
+  for (const char* preset : {"fig8_dock_free", "fig8_dock_plus90"}) {
+    const std::string m = FailureOf(preset, {"mission.dock.approach_length=0"});
+    EXPECT_NE(m.find("no water current is estimated"), std::string::npos) << m;
+    EXPECT_EQ(m.find("the estimated water current across the axis is"), std::string::npos) << m;
+    EXPECT_EQ(m.find("final heading"), std::string::npos) << m;
+  }
+}
+
+TEST(DockingFailureText, ACrossCurrentIsNamedWithItsEstimateAndThePresetHeading) {
+  for (const char* profile : {"ideal", "mems_nav"}) {
+    const std::string m = FailureOf("fig8_dock_plus90", {"environment.current=[0.1, 0, 0]",
+                                                         std::string("sensors.profile=") + profile});
+    EXPECT_NE(m.find("the estimated water current across the axis is"), std::string::npos) << m;
+    EXPECT_NE(m.find("not with the final heading 90.0 deg"), std::string::npos) << m;
+    EXPECT_EQ(m.find("no water current"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace swan
