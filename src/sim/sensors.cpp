@@ -123,11 +123,14 @@ NavSensorSpec NavSpecFromSensors(const SensorParams& p) {
 
 void CheckSensorParams(const SensorParams& p, double vehicle_rate, std::vector<Violation>& out) {
   CheckBounds("sensors", p, out);
-  CheckTiming("sensors.ahrs", p.ahrs.rate, p.ahrs.latency, vehicle_rate, out);
-  CheckTiming("sensors.dvl", p.dvl.rate, p.dvl.latency, vehicle_rate, out);
-  CheckTiming("sensors.depth", p.depth.rate, p.depth.latency, vehicle_rate, out);
-  CheckTiming("sensors.fix", p.fix.rate, p.fix.latency, vehicle_rate, out);
-  if (p.profile != SensorProfile::kIdeal) return;
+  if (p.profile != SensorProfile::kIdeal) {
+    // With the ideal profile no navigation sensor is sampled, so their timing is not checked.
+    CheckTiming("sensors.ahrs", p.ahrs.rate, p.ahrs.latency, vehicle_rate, out);
+    CheckTiming("sensors.dvl", p.dvl.rate, p.dvl.latency, vehicle_rate, out);
+    CheckTiming("sensors.depth", p.depth.rate, p.depth.latency, vehicle_rate, out);
+    CheckTiming("sensors.fix", p.fix.rate, p.fix.latency, vehicle_rate, out);
+    return;
+  }
   std::vector<std::string> keys;
   DifferingKeys("sensors.ahrs", p.ahrs, AhrsParams{}, keys);
   DifferingKeys("sensors.dvl", p.dvl, DvlParams{}, keys);

@@ -66,6 +66,24 @@ TEST(NavigationClosedLoop, TheIdealProfileGivesTheControllerTheTruthAndTheOldNum
   EXPECT_EQ(MetricValue(q, "nav_heading_error_max_deg"), 0.0);
 }
 
+TEST(NavigationClosedLoop, TheIdealProfileAcceptsAnyVehicleRateSinceNoSensorIsSampled) {
+  // The sensors' default rates (AHRS 100 Hz) are not checked against a slower vehicle loop when
+  // nothing samples them; with a modelled profile the same rate is refused.
+  EXPECT_NO_THROW(ScenarioModel::Build(LoadPreset("fig11_path", {"simulation.vehicle_rate=50"})));
+  try {
+    ScenarioModel::Build(LoadPreset("fig11_path", {"simulation.vehicle_rate=50", "sensors.profile=mems_nav"}));
+    ADD_FAILURE() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.violations().size(), 1u);
+    EXPECT_EQ(e.violations()[0].key, "sensors.ahrs.rate");
+  }
+  const RunResult r = RunScenario(
+      ScenarioModel::Build(LoadPreset("fig11_path", {"simulation.vehicle_rate=50", "sensors.profile=mems_nav",
+                                                     "sensors.ahrs.rate=50", "simulation.duration=20"})),
+      nullptr);
+  EXPECT_EQ(r.status, RunStatus::kTimeUp) << r.message;
+}
+
 TEST(NavigationClosedLoop, TheThrustAxisExperimentsAreUnchangedByTheNavigationSensors) {
   // Fig. 4 holds the vehicle and steers the thrust axis open loop: the wrist loops use the drive
   // sensors only, so the navigation sensors must not change the axis tracking error (the roll the
