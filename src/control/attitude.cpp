@@ -40,18 +40,23 @@ double AttitudeBlock::Update(double e, double dt, bool freeze) {
 }
 
 double AttitudeBlock::UpdateWithRate(double e, double reference, double rate, double dt, bool freeze) {
-  if (!s_.initialised) {  // no kick: the set-point filter starts at r, the rate filter at ω
+  if (!s_.initialised) {  // no kick: D is 0 on the first call, as in the error form
     s_.filter = reference;
     s_.rate_filter = rate;
+    s_.derivative = 0.0;
     s_.initialised = true;
+    return Finish(e, 0.0, dt, freeze);
   }
+  // The error form's D obeys D_k = a·D_{k−1} + (a/T_f)·(e_k − e_{k−1}) (a = exp(−dt/T_f)). Here the
+  // increment of e is the set-point's increment (wrapped: r is an angle) minus the angle's
+  // increment over the step from the rates, (ω_k + ω_{k−1})/2·dt, instead of the difference of two
+  // noisy angle samples. For perfect sensing the two agree to the trapezoid's O(dt³) per step.
   const double a = std::exp(-dt / p_.t_f);
-  // The same filter on r (increments wrapped: r is an angle) and on ω: s/(1 + T_f s)·r and
-  // 1/(1 + T_f s)·ω, whose difference is s/(1 + T_f s)·e for e = r − angle.
-  const double lag = WrapPi(reference - s_.filter) * a;
-  s_.filter = WrapPi(reference - lag);
-  s_.rate_filter = rate + (s_.rate_filter - rate) * a;
-  return Finish(e, lag / p_.t_f - s_.rate_filter, dt, freeze);
+  const double de = WrapPi(reference - s_.filter) - 0.5 * (rate + s_.rate_filter) * dt;
+  s_.derivative = a * s_.derivative + (a / p_.t_f) * de;
+  s_.filter = reference;
+  s_.rate_filter = rate;
+  return Finish(e, s_.derivative, dt, freeze);
 }
 
 AttitudeRates HeadingPitchRates(const Vec3& w_b, double pitch, double roll) {

@@ -79,8 +79,9 @@ struct AttitudeParams {
 /// State of one block (plain value; Reset() zeroes it).
 struct AttitudeBlockState {
   double integral{0.0};   ///< ∫e dt [rad·s]
-  double filter{0.0};     ///< low-pass state x of the derivative filter (D = (e − x)/T_f, or of the set-point r with rates) [rad]
-  double rate_filter{0.0};///< low-passed angle rate (derivative from rates) [rad/s]
+  double filter{0.0};     ///< low-pass state x of the derivative filter (D = (e − x)/T_f); with rates: the last set-point r [rad]
+  double rate_filter{0.0};///< with rates: the last angle rate ω [rad/s]
+  double derivative{0.0}; ///< with rates: the filtered D term [rad/s]
   bool saturated{false};  ///< the last output was clipped
   bool initialised{false};
 };

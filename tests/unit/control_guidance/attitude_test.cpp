@@ -1,9 +1,12 @@
 // Attitude blocks (paper W(s) with filtered derivative) and the sign logic of math.md §8.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
+#include "swan/common/rotation.hpp"
 #include "swan/control/attitude.hpp"
 
 namespace swan {
@@ -160,6 +163,67 @@ TEST(AttitudeTuning, RouthHurwitzOfTheContinuousLoopsMatchesTheDocumentedNumbers
     EXPECT_GT(routh(tuned, thrust, 0.0), 0.0) << thrust;
     EXPECT_GT(routh(tuned, thrust, 15.7), 0.0) << thrust;
   }
+}
+
+}  // namespace
+}  // namespace swan
+
+namespace swan {
+namespace {
+
+// The D term from rates (controller.attitude.derivative: rates) against the error form: for a
+// noise-free angle and its exact rate they agree to the trapezoid's error; with noise on the
+// angle only, the rate form does not differentiate it.
+TEST(AttitudeRateDerivative, AgreesWithTheErrorFormForPerfectSensing) {
+  AttitudeBlockParams p;  // default gains, T_f = 0.03 s
+  AttitudeBlock by_error(p), by_rate(p);
+  const double dt = 0.01, w = 0.7;
+  double worst = 0.0, scale = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * dt;
+    const double ref = 0.3 * std::sin(0.2 * t);          // set-point [rad]
+    const double angle = 0.25 * std::sin(w * t + 0.4);   // measured angle [rad]
+    const double rate = 0.25 * w * std::cos(w * t + 0.4);
+    const double a = by_error.Update(ref - angle, dt, false);
+    const double b = by_rate.UpdateWithRate(ref - angle, ref, rate, dt, false);
+    worst = std::max(worst, std::abs(a - b));
+    scale = std::max(scale, std::abs(a));
+  }
+  std::printf("[ measured ] rate vs error D form: worst output difference %.3g of %.3g\n", worst, scale);
+  EXPECT_LT(worst, 1e-3 * scale);
+}
+
+TEST(AttitudeRateDerivative, NoiseOnTheAngleIsNotDifferentiated) {
+  AttitudeBlockParams p;
+  p.t2 = 0.0;  // D and I only: the output spread is the D term's
+  p.k_y = 1.0;
+  p.output_max = 10.0;
+  AttitudeBlock by_error(p), by_rate(p);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 0.01);  // 0.57 deg of angle noise
+  double se = 0.0, sr = 0.0;
+  const int steps = 5000;
+  for (int k = 0; k < steps; ++k) {
+    const double noisy = n(rng);  // true angle 0, set-point 0, true rate 0
+    se += std::pow(by_error.Update(-noisy, 0.01, true), 2);
+    sr += std::pow(by_rate.UpdateWithRate(-noisy, 0.0, 0.0, 0.01, true), 2);
+  }
+  std::printf("[ measured ] D-term rms from 0.01 rad angle noise: error form %.4f, rate form %.4f\n",
+              std::sqrt(se / steps), std::sqrt(sr / steps));
+  EXPECT_GT(std::sqrt(se / steps), 0.1);   // T1 = 4.2 s² times a differentiated 0.01 rad noise
+  EXPECT_LT(std::sqrt(sr / steps), 1e-12);  // nothing reaches the rate form's D term
+}
+
+TEST(AttitudeRateDerivative, HeadingAndPitchRatesInvertTheEulerKinematics) {
+  // ω_b of R = Ry(φ)Rz(ψ)Rx(ϑ) for given angle rates, by finite differences of the rotation.
+  const double phi = 0.3, psi = -0.4, th = 0.7, dphi = 0.11, dpsi = -0.05, dth = 0.2, h = 1e-6;
+  const Mat3 R0 = RotationFromEuler({phi, psi, th});
+  const Mat3 R1 = RotationFromEuler({phi + dphi * h, psi + dpsi * h, th + dth * h});
+  const Mat3 W = R0.transpose() * (R1 - R0) / h;  // [ω_b]×
+  const Vec3 w_b(W(2, 1), W(0, 2), W(1, 0));
+  const AttitudeRates r = HeadingPitchRates(w_b, psi, th);
+  EXPECT_NEAR(r.heading_rate, dphi, 1e-6);
+  EXPECT_NEAR(r.pitch_rate, dpsi, 1e-6);
 }
 
 }  // namespace
