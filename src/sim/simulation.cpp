@@ -2,17 +2,22 @@
 // plant step -> metrics -> telemetry, in fixed plant steps with integer rate ratios.
 #include "swan/sim/simulation.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "swan/common/angles.hpp"
 #include "swan/common/rotation.hpp"
 #include "swan/nav/navigation_filter.hpp"
 #include "swan/wrist/thrust.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/step.hpp"
 
 namespace swan {
 
@@ -36,6 +41,13 @@ std::string Fmt(const char* fmt, double a, double b = 0.0) {
   char buf[256];
   std::snprintf(buf, sizeof buf, fmt, a, b);
   return buf;
+}
+
+/// Fmt into `out`, which keeps its capacity (no allocation when it was reserved large enough).
+void FmtInto(std::string& out, const char* fmt, double a, double b = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  out.assign(buf);
 }
 
 /// The thrust axis the controller asked for, in body axes: the reference deflections are given
@@ -81,7 +93,7 @@ class ReferenceAxis {
 class MetricsAccumulator {
  public:
   MetricsAccumulator(const ScenarioParams& p, double duration)
-      : p_(p), steady_start_(duration - p.metrics.roll_steady_window) {}
+      : p_(&p), steady_start_(duration - p.metrics.roll_steady_window) {}
 
   void Update(double t, double dt, const PlantState& s, const PlantOutputs& out,
               const SensorData& meas, const NavigationState& nav, const ControlTelemetry& c,
@@ -92,12 +104,13 @@ class MetricsAccumulator {
     nav_heading_.Add(RadToDeg(WrapPi(nav.heading - meas.heading)));
     nav_tilt_.Add(RadToDeg(std::max(std::abs(nav.pitch - meas.pitch), std::abs(WrapPi(nav.roll - meas.roll)))));
     nav_current_.Add((nav.current_0 - out.current_0).norm());
-    if (t >= p_.metrics.axis_error_start) axis_error_.Add(RadToDeg(axis_error));
+    const MetricsParams& mp = p_->metrics;
+    if (t >= mp.axis_error_start) axis_error_.Add(RadToDeg(axis_error));
     const double roll_deg = RadToDeg(meas.roll);
     roll_all_.Add(roll_deg);
     if (t >= steady_start_) roll_steady_.Add(roll_deg);
-    if (t >= p_.metrics.roll_peak_start && t <= p_.metrics.roll_peak_end) roll_peak_.Add(roll_deg);
-    if (t >= p_.metrics.cross_track_start) cross_track_.Add(c.cross_track);
+    if (t >= mp.roll_peak_start && t <= mp.roll_peak_end) roll_peak_.Add(roll_deg);
+    if (t >= mp.cross_track_start) cross_track_.Add(c.cross_track);
     path_length_ += (s.q_0b * s.v_b).norm() * dt;
     thrust_.Add(out.thrust);
   }
@@ -120,7 +133,7 @@ class MetricsAccumulator {
     add("final_speed_mps", s.v_b.norm(), "m/s");
     add("final_heading_deg", RadToDeg(meas.heading), "deg");
     add("final_pitch_deg", RadToDeg(meas.pitch), "deg");
-    const MissionParams& mp = p_.mission;
+    const MissionParams& mp = p_->mission;
     if (mp.type == MissionType::kDock) {
       add("dock_position_error_m", (s.p_0G - mp.dock.target).norm(), "m");
       add("dock_final_speed_mps", s.v_b.norm(), "m/s");
@@ -144,7 +157,7 @@ class MetricsAccumulator {
   }
 
  private:
-  const ScenarioParams& p_;
+  const ScenarioParams* p_;  // a pointer, so a reset can assign a fresh accumulator
   double steady_start_;
   RunningStats axis_error_, roll_all_, roll_steady_, roll_peak_, cross_track_, thrust_;
   RunningStats nav_position_, nav_velocity_, nav_heading_, nav_tilt_, nav_current_;
@@ -266,176 +279,303 @@ bool Exploding(const PlantState& s) {
 
 }  // namespace
 
-RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const ProgressFn& progress,
-                      const WallClockFn& wall_clock) {
-  auto now = [&wall_clock]() {
-    if (wall_clock) return wall_clock();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  };
-  const double wall_start = now();
-  const ScenarioParams& p = m.params;
-  const SchedulerParams& sc = p.simulation.scheduler;
-  const double dt = p.simulation.numerics.dt;
-  const double servo_dt = dt * static_cast<double>(m.servo_every);
-
-  RunResult r;
-  std::unique_ptr<Controller> ctrl = MakeController(m);
-  PlantState s = MakeInitialState(m.plant, p.initial);
-  PlantOutputs out{};
-  EulerCarry euler;  // the attitude angles move by small increments from step to step
-  SensorData meas = Measure(m.plant, s, 0.0, &euler);  // the truth (telemetry, metrics)
-  // What the controller sees: the drives' sensors at every servo sample and, from the navigation
-  // filter at every vehicle tick, the navigation solution (the truth with the ideal profile).
-  SensorSuite sensors(p.sensors, static_cast<double>(m.vehicle_every) * dt);
-  const bool truth_nav = sensors.ideal();
-  SensorData sensed = meas;
-  sensors.ApplyDrive(sensed);
-  std::unique_ptr<NavigationFilter> nav;
-  NavSamples samples;
-  if (!truth_nav) {
-    // The filter starts from the launch state known at t = 0 with the navigation block's initial
-    // sigmas (and its initial errors), then runs on the sensor samples alone.
-    nav = std::make_unique<NavigationFilter>(p.navigation, NavSpecFromSensors(p.sensors), NavModelFromHull(p.vehicle));
-    nav->Reset(InitialGuess(p.navigation, meas), 0.0);
-    static_cast<NavigationState&>(sensed) = nav->state();
+/// Everything one run keeps between steps: the locals of the loop RunScenario used to be.
+struct Simulation::Impl {
+  Impl(const ScenarioModel& model, TelemetrySink* telemetry_sink)
+      : m(model),
+        sink(telemetry_sink),
+        dt(model.params.simulation.numerics.dt),
+        servo_dt(dt * static_cast<double>(model.servo_every)),
+        vehicle_period(static_cast<double>(model.vehicle_every) * dt),
+        thrust_gain(ThrustGain(model.params.controller.vehicle_model)),
+        hold_steps(std::lround(model.params.simulation.scheduler.hold_after_complete / dt)),
+        sensors(model.params.sensors, vehicle_period),
+        metrics(model.params, model.params.simulation.scheduler.duration) {
+    r.message.reserve(512);  // a terminal message is written inside Step without allocating
   }
-  const double thrust_gain = ThrustGain(p.controller.vehicle_model);
-  ActuatorCommand cmd{};
-  MetricsAccumulator metrics(p, sc.duration);
-  TelemetryRow row{};
 
-  ctrl->Start(sensed);
-  ReferenceAxis reference_axis;
-  auto axis_error_now = [&]() {
+  void Start(int sensor_seed) {
+    const ScenarioParams& p = m.params;
+    ctrl = MakeController(m);
+    s = MakeInitialState(m.plant, p.initial);
+    out = PlantOutputs{};
+    euler = EulerCarry{};
+    meas = Measure(m.plant, s, 0.0, &euler);  // the truth (telemetry, metrics)
+    // What the controller sees: the drives' sensors at every servo sample and, from the navigation
+    // filter at every vehicle tick, the navigation solution (the truth with the ideal profile).
+    SensorParams sp = p.sensors;
+    sp.seed = sensor_seed;
+    sensors = SensorSuite(sp, vehicle_period);
+    truth_nav = sensors.ideal();
+    sensed = meas;
+    sensors.ApplyDrive(sensed);
+    nav.reset();
+    samples = NavSamples{};
+    if (!truth_nav) {
+      // The filter starts from the launch state known at t = 0 with the navigation block's initial
+      // sigmas (and its initial errors), then runs on the sensor samples alone.
+      nav = std::make_unique<NavigationFilter>(p.navigation, NavSpecFromSensors(p.sensors), NavModelFromHull(p.vehicle));
+      nav->Reset(InitialGuess(p.navigation, meas), 0.0);
+      static_cast<NavigationState&>(sensed) = nav->state();
+    }
+    cmd = ActuatorCommand{};
+    metrics = MetricsAccumulator(p, p.simulation.scheduler.duration);
+    row = TelemetryRow{};
+    r.status = RunStatus::kTimeUp;
+    r.message.clear();
+    r.plant_steps = r.servo_ticks = r.vehicle_ticks = r.rows = 0;
+    r.metrics.clear();
+    r.failed_criteria.clear();
+    k = 0;
+    // The step indices of the next servo tick and record (multiples of their periods; kept as
+    // counters because an integer division per rate per step is measurable here). Vehicle ticks
+    // are at the start of each Step().
+    next_servo = 0;
+    next_record = m.record_every;
+    complete_at = -1;
+    recorded_last = false;
+    ended = finished = false;
+
+    ctrl->Start(sensed);
+    reference_axis = ReferenceAxis{};
+    Record(0.0);
+  }
+
+  double AxisErrorNow() {
     const Vec3 t_ref = reference_axis.Body(ctrl->telemetry(), s.q_0b);
     return std::acos(std::clamp(t_ref.dot(FkThrustAxisBody(s.R_sp)), -1.0, 1.0));
-  };
+  }
 
-  bool recorded_last = false;
-  auto record = [&](double t) {
+  void Record(double t) {
     if (sink == nullptr) return;
-    FillRow(m.plant, t, s, out, meas, sensed, ctrl->telemetry(), cmd, axis_error_now(), row);
+    FillRow(m.plant, t, s, out, meas, sensed, ctrl->telemetry(), cmd, AxisErrorNow(), row);
     sink->Write(row);
     ++r.rows;
-  };
-  record(0.0);
-
-  long complete_at = -1;
-  const long hold_steps = std::lround(sc.hold_after_complete / dt);
-  r.status = RunStatus::kTimeUp;
-  long k = 0;
-  // The step indices of the next vehicle tick, servo tick and record (multiples of their periods;
-  // kept as counters because an integer division per rate per step is measurable here).
-  long next_vehicle = 0, next_servo = 0, next_record = m.record_every;
-  for (; k < m.total_steps; ++k) {
-    if (k == next_vehicle) {
-      if (nav) {
-        // What arrives from the sensors now, fused with the thrust the vehicle believes it made
-        // over the last period (measured propeller speed along the commanded axis).
-        sensors.Sample(k / m.vehicle_every, static_cast<double>(k) * dt, meas, samples);
-        NavInput input;
-        input.thrust_force_b = thrust_gain * sensed.prop_speed * std::abs(sensed.prop_speed) *
-                               reference_axis.BodyWithRoll(ctrl->telemetry(), sensed.roll);
-        static_cast<NavigationState&>(sensed) = nav->Update(samples, input);
-      }
-      ctrl->TickVehicle(sensed);
-      ++r.vehicle_ticks;
-      next_vehicle += m.vehicle_every;
-    }
-    if (k == next_servo) {
-      ctrl->TickServo(sensed, cmd);
-      ++r.servo_ticks;
-      next_servo += m.servo_every;
-    }
-    const bool servo_sample = k + 1 == next_servo;  // the controller samples next at step k + 1
-    const StepStatus st = StepPlant(m.plant, cmd, s, &out);
-    ++r.plant_steps;
-    const double t = static_cast<double>(k + 1) * dt;
-    meas = Measure(m.plant, s, t, &euler);
-    if (servo_sample) {
-      if (truth_nav) {
-        sensed = meas;
-        sensed.current_0 = out.current_0;
-        sensed.v_water_b = s.v_b - s.q_0b.conjugate() * out.current_0;
-      } else {
-        CopyDriveSensors(meas, sensed);
-      }
-      sensors.ApplyDrive(sensed);
-    }
-    recorded_last = false;
-
-    if (st == StepStatus::kNonFinite || Exploding(s)) {
-      r.status = RunStatus::kDiverged;
-      r.message = Fmt("plant state became non-finite or exploded at t = %.6g s (plant step %.0f)", t,
-                      static_cast<double>(k + 1));
-      ++k;
-      break;
-    }
-    if (st == StepStatus::kFkFailed) {
-      r.status = RunStatus::kFkFailed;
-      r.message = Fmt("wrist forward kinematics lost the working mode at t = %.6g s (step %.0f)", t,
-                      static_cast<double>(k + 1));
-      ++k;
-      break;
-    }
-    // Metrics are sampled at the servo rate, at the same phase as the servo's own sampling, so
-    // they do not change when the plant step is refined under a fixed control law.
-    if (servo_sample) {
-      metrics.Update(t, servo_dt, s, out, meas, sensed, ctrl->telemetry(), axis_error_now());
-    }
-    if (k + 1 == next_record) {
-      record(t);
-      recorded_last = true;
-      next_record += m.record_every;
-    }
-
-    const MissionState ms = ctrl->mission_state();
-    if (ms == MissionState::kFailed) {
-      r.status = RunStatus::kMissionFailed;
-      r.message = Fmt("the controller reported a failed mission at t = %.6g s", t);
-      const char* why = ctrl->failure_reason();
-      if (why != nullptr && why[0] != '\0') r.message += std::string(": ") + why;
-      ++k;
-      break;
-    }
-    if (ms == MissionState::kComplete && complete_at < 0) complete_at = k + 1;
-    if (complete_at >= 0 && sc.stop_when_complete && k + 1 >= complete_at + hold_steps) {
-      r.status = RunStatus::kCompleted;
-      ++k;
-      break;
-    }
-    if (((k + 1) & 1023) == 0) {
-      if (progress) progress(static_cast<double>(k + 1) / static_cast<double>(m.total_steps));
-      if (now() - wall_start > sc.wall_time_limit) {
-        r.status = RunStatus::kWallTimeout;
-        r.message = Fmt("wall-clock limit of %.6g s exceeded at simulated t = %.6g s",
-                        sc.wall_time_limit, t);
-        ++k;
-        break;
-      }
-    }
   }
-  if (complete_at >= 0 && r.status == RunStatus::kTimeUp) r.status = RunStatus::kCompleted;
-  r.sim_time = static_cast<double>(k) * dt;
-  if (!recorded_last && k > 0) record(r.sim_time);  // the last state is always in the telemetry
-  metrics.Finish(s, meas, r.sim_time, r);
 
-  const CriteriaParams& cr = p.criteria;
-  auto check = [&r](double limit, std::string_view metric) {
-    if (limit <= 0.0) return;
-    for (const Metric& x : r.metrics) {
-      if (x.name == metric && !(std::abs(x.value) <= limit)) {
-        r.failed_criteria.push_back(std::string(metric) + " = " + Fmt("%.6g", x.value) +
-                                    " exceeds " + Fmt("%.6g", limit));
+  bool done() const { return ended || finished || k >= m.total_steps; }
+  RunStatus status() const {
+    if (ended) return r.status;
+    return complete_at >= 0 ? RunStatus::kCompleted : RunStatus::kTimeUp;
+  }
+  StepResult Result() const { return {status(), done(), static_cast<double>(k) * dt}; }
+
+  /// Ends the run with `status` after plant step `k` (the loop's index).
+  void End(RunStatus status, long step) {
+    r.status = status;
+    ended = true;
+    k = step + 1;
+  }
+
+  StepResult Step() {
+    if (done()) return Result();
+    // The vehicle tick at the start of the period.
+    if (nav) {
+      // What arrives from the sensors now, fused with the thrust the vehicle believes it made
+      // over the last period (measured propeller speed along the commanded axis).
+      sensors.Sample(k / m.vehicle_every, static_cast<double>(k) * dt, meas, samples);
+      NavInput input;
+      input.thrust_force_b = thrust_gain * sensed.prop_speed * std::abs(sensed.prop_speed) *
+                             reference_axis.BodyWithRoll(ctrl->telemetry(), sensed.roll);
+      static_cast<NavigationState&>(sensed) = nav->Update(samples, input);
+    }
+    ctrl->TickVehicle(sensed);
+    ++r.vehicle_ticks;
+
+    const SchedulerParams& sc = m.params.simulation.scheduler;
+    const long end = std::min(k + m.vehicle_every, m.total_steps);
+    for (long j = k; j < end; ++j) {
+      if (j == next_servo) {
+        ctrl->TickServo(sensed, cmd);
+        ++r.servo_ticks;
+        next_servo += m.servo_every;
+      }
+      const bool servo_sample = j + 1 == next_servo;  // the controller samples next at step j + 1
+      const StepStatus st = StepPlant(m.plant, cmd, s, &out);
+      ++r.plant_steps;
+      const double t = static_cast<double>(j + 1) * dt;
+      meas = Measure(m.plant, s, t, &euler);
+      if (servo_sample) {
+        if (truth_nav) {
+          sensed = meas;
+          sensed.current_0 = out.current_0;
+          sensed.v_water_b = s.v_b - s.q_0b.conjugate() * out.current_0;
+        } else {
+          CopyDriveSensors(meas, sensed);
+        }
+        sensors.ApplyDrive(sensed);
+      }
+      recorded_last = false;
+
+      if (st == StepStatus::kNonFinite || Exploding(s)) {
+        FmtInto(r.message, "plant state became non-finite or exploded at t = %.6g s (plant step %.0f)", t,
+                static_cast<double>(j + 1));
+        End(RunStatus::kDiverged, j);
+        return Result();
+      }
+      if (st == StepStatus::kFkFailed) {
+        FmtInto(r.message, "wrist forward kinematics lost the working mode at t = %.6g s (step %.0f)", t,
+                static_cast<double>(j + 1));
+        End(RunStatus::kFkFailed, j);
+        return Result();
+      }
+      // Metrics are sampled at the servo rate, at the same phase as the servo's own sampling, so
+      // they do not change when the plant step is refined under a fixed control law.
+      if (servo_sample) {
+        metrics.Update(t, servo_dt, s, out, meas, sensed, ctrl->telemetry(), AxisErrorNow());
+      }
+      if (j + 1 == next_record) {
+        Record(t);
+        recorded_last = true;
+        next_record += m.record_every;
+      }
+
+      const MissionState ms = ctrl->mission_state();
+      if (ms == MissionState::kFailed) {
+        FmtInto(r.message, "the controller reported a failed mission at t = %.6g s", t);
+        const char* why = ctrl->failure_reason();
+        if (why != nullptr && why[0] != '\0') {
+          r.message += ": ";
+          r.message += why;
+        }
+        End(RunStatus::kMissionFailed, j);
+        return Result();
+      }
+      if (ms == MissionState::kComplete && complete_at < 0) complete_at = j + 1;
+      if (complete_at >= 0 && sc.stop_when_complete && j + 1 >= complete_at + hold_steps) {
+        End(RunStatus::kCompleted, j);
+        return Result();
+      }
+      if (((j + 1) & 1023) == 0) {
+        if (progress) progress(static_cast<double>(j + 1) / static_cast<double>(m.total_steps));
+        if (clock && clock() - wall_start > sc.wall_time_limit) {
+          FmtInto(r.message, "wall-clock limit of %.6g s exceeded at simulated t = %.6g s", sc.wall_time_limit, t);
+          End(RunStatus::kWallTimeout, j);
+          return Result();
+        }
       }
     }
-  };
-  check(cr.axis_error_max_deg, "axis_error_max_deg");
-  check(cr.roll_steady_max_abs_deg, "roll_steady_max_abs_deg");
-  check(cr.dock_position_error_m, "dock_position_error_m");
-  check(cr.dock_final_speed_mps, "dock_final_speed_mps");
-  check(cr.dock_heading_error_deg, "dock_heading_error_deg");
-  check(cr.cross_track_max_m, "cross_track_max_m");
+    k = end;
+    return Result();
+  }
+
+  RunResult Finish() {
+    if (finished) return result;
+    RunResult& out_r = r;
+    out_r.status = status();
+    out_r.sim_time = static_cast<double>(k) * dt;
+    if (!recorded_last && k > 0) Record(out_r.sim_time);  // the last state is always in the telemetry
+    metrics.Finish(s, meas, out_r.sim_time, out_r);
+
+    const CriteriaParams& cr = m.params.criteria;
+    auto check = [&out_r](double limit, std::string_view metric) {
+      if (limit <= 0.0) return;
+      for (const Metric& x : out_r.metrics) {
+        if (x.name == metric && !(std::abs(x.value) <= limit)) {
+          out_r.failed_criteria.push_back(std::string(metric) + " = " + Fmt("%.6g", x.value) +
+                                          " exceeds " + Fmt("%.6g", limit));
+        }
+      }
+    };
+    check(cr.axis_error_max_deg, "axis_error_max_deg");
+    check(cr.roll_steady_max_abs_deg, "roll_steady_max_abs_deg");
+    check(cr.dock_position_error_m, "dock_position_error_m");
+    check(cr.dock_final_speed_mps, "dock_final_speed_mps");
+    check(cr.dock_heading_error_deg, "dock_heading_error_deg");
+    check(cr.cross_track_max_m, "cross_track_max_m");
+    out_r.wall_time = 0.0;
+    ended = true;  // status() keeps the final status
+    finished = true;
+    result = out_r;
+    return result;
+  }
+
+  const ScenarioModel& m;
+  TelemetrySink* sink;
+  const double dt, servo_dt, vehicle_period, thrust_gain;
+  const long hold_steps;
+
+  std::unique_ptr<Controller> ctrl;
+  PlantState s{};
+  PlantOutputs out{};
+  EulerCarry euler{};  // the attitude angles move by small increments from step to step
+  SensorData meas{};
+  SensorSuite sensors;
+  bool truth_nav{true};
+  SensorData sensed{};
+  std::unique_ptr<NavigationFilter> nav;
+  NavSamples samples{};
+  ActuatorCommand cmd{};
+  MetricsAccumulator metrics;
+  TelemetryRow row{};
+  ReferenceAxis reference_axis{};
+
+  RunResult r;       // status, message and counters so far
+  RunResult result;  // what Finish returned
+  long k{0};         // plant steps done
+  long next_servo{0}, next_record{0}, complete_at{-1};
+  bool recorded_last{false}, ended{false}, finished{false};
+
+  ProgressFn progress;
+  WallClockFn clock;
+  double wall_start{0.0};
+};
+
+Simulation::Simulation(const ScenarioModel& m, TelemetrySink* sink) : impl_(std::make_unique<Impl>(m, sink)) {
+  impl_->Start(m.params.sensors.seed);
+}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::Reset() { impl_->Start(impl_->m.params.sensors.seed); }
+void Simulation::Reset(int sensor_seed) {
+  if (sensor_seed < 0) throw std::invalid_argument("Simulation::Reset: the sensor seed must be >= 0");
+  impl_->Start(sensor_seed);
+}
+StepResult Simulation::Step() { return impl_->Step(); }
+StepResult Simulation::StepFor(double seconds) {
+  if (!(seconds > 0.0)) return impl_->Result();
+  const double periods = std::round(seconds / impl_->vehicle_period);
+  for (double n = 0.0; n < periods && !impl_->done(); n += 1.0) impl_->Step();
+  return impl_->Result();
+}
+RunResult Simulation::Finish() { return impl_->Finish(); }
+void Simulation::Watch(ProgressFn progress, WallClockFn clock, double wall_start) {
+  impl_->progress = std::move(progress);
+  impl_->clock = std::move(clock);
+  impl_->wall_start = wall_start;
+}
+void Simulation::set_sink(TelemetrySink* sink) { impl_->sink = sink; }
+
+bool Simulation::done() const { return impl_->done(); }
+double Simulation::time() const { return static_cast<double>(impl_->k) * impl_->dt; }
+RunStatus Simulation::status() const { return impl_->status(); }
+const std::string& Simulation::message() const { return impl_->r.message; }
+const ScenarioModel& Simulation::model() const { return impl_->m; }
+const PlantState& Simulation::state() const { return impl_->s; }
+const PlantOutputs& Simulation::outputs() const { return impl_->out; }
+const SensorData& Simulation::truth() const { return impl_->meas; }
+const SensorData& Simulation::sensors() const { return impl_->sensed; }
+const NavigationState& Simulation::estimate() const { return impl_->sensed; }
+const NavSamples& Simulation::last_samples() const { return impl_->samples; }
+const ControlTelemetry& Simulation::control() const { return impl_->ctrl->telemetry(); }
+const ActuatorCommand& Simulation::command() const { return impl_->cmd; }
+long Simulation::plant_steps() const { return impl_->r.plant_steps; }
+long Simulation::servo_ticks() const { return impl_->r.servo_ticks; }
+long Simulation::vehicle_ticks() const { return impl_->r.vehicle_ticks; }
+long Simulation::rows() const { return impl_->r.rows; }
+
+RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const ProgressFn& progress,
+                      const WallClockFn& wall_clock) {
+  const WallClockFn now = wall_clock ? wall_clock : WallClockFn([] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  });
+  const double wall_start = now();
+  Simulation sim(m, sink);
+  sim.Watch(progress, now, wall_start);
+  while (!sim.done()) sim.Step();
+  RunResult r = sim.Finish();
   r.wall_time = now() - wall_start;
   return r;
 }
