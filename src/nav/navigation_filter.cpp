@@ -269,50 +269,47 @@ bool NavigationFilter::UpdateFix(NavVec9& x, NavMat9& P, const Vec3& z, Gate g, 
 
 // ---- aids: gate, forcing rule, health ---------------------------------------------------------
 
-void NavigationFilter::ProcessDvl(const DvlSample& d, Step& rec) {
-  double nis = 0.0;
-  bool ok = UpdateDvl(xt_, Pt_, R_, d.v_b, Gate::kTest, &nis);
-  nis_.dvl = nis;
-  ++nis_.dvl_count;
-  bool forced = false;
-  if (!ok && dvl_reject_run_ >= params_.max_rejections) {
-    ok = UpdateDvl(xt_, Pt_, R_, d.v_b, Gate::kForce, nullptr);
-    forced = true;
+template <class Fuse>
+NavigationFilter::GateOutcome NavigationFilter::GateOrForce(Fuse&& update, int& reject_run) const {
+  GateOutcome g;
+  g.ok = update(Gate::kTest, &g.nis);
+  if (!g.ok && reject_run >= params_.max_rejections) {
+    g.ok = update(Gate::kForce, nullptr);
+    g.forced = true;
   }
-  if (ok) {
-    dvl_reject_run_ = 0;
-    dvl_rejected_ = false;
+  reject_run = g.ok ? 0 : reject_run + 1;
+  return g;
+}
+
+void NavigationFilter::ProcessDvl(const DvlSample& d, Step& rec) {
+  const GateOutcome g = GateOrForce(
+      [&](Gate gate, double* nis) { return UpdateDvl(xt_, Pt_, R_, d.v_b, gate, nis); }, dvl_reject_run_);
+  nis_.dvl = g.nis;
+  ++nis_.dvl_count;
+  dvl_rejected_ = !g.ok;
+  if (g.ok) {
     t_dvl_ = rec.t;
-    ++(forced ? counters_.dvl_forced : counters_.dvl_accepted);
+    ++(g.forced ? counters_.dvl_forced : counters_.dvl_accepted);
     rec.dvl = true;
-    rec.dvl_forced = forced;
+    rec.dvl_forced = g.forced;
     rec.dvl_v = d.v_b;
   } else {
-    ++dvl_reject_run_;
-    dvl_rejected_ = true;
     ++counters_.dvl_rejected;
   }
 }
 
 void NavigationFilter::ProcessDepth(const DepthSample& d, Step& rec) {
-  double nis = 0.0;
-  bool ok = UpdateDepth(xt_, Pt_, d.depth, Gate::kTest, &nis);
-  nis_.depth = nis;
+  const GateOutcome g = GateOrForce(
+      [&](Gate gate, double* nis) { return UpdateDepth(xt_, Pt_, d.depth, gate, nis); }, depth_reject_run_);
+  nis_.depth = g.nis;
   ++nis_.depth_count;
-  bool forced = false;
-  if (!ok && depth_reject_run_ >= params_.max_rejections) {
-    ok = UpdateDepth(xt_, Pt_, d.depth, Gate::kForce, nullptr);
-    forced = true;
-  }
-  if (ok) {
-    depth_reject_run_ = 0;
+  if (g.ok) {
     t_depth_ = rec.t;
-    ++(forced ? counters_.depth_forced : counters_.depth_accepted);
+    ++(g.forced ? counters_.depth_forced : counters_.depth_accepted);
     rec.depth = true;
-    rec.depth_forced = forced;
+    rec.depth_forced = g.forced;
     rec.depth_z = d.depth;
   } else {
-    ++depth_reject_run_;
     ++counters_.depth_rejected;
   }
 }
@@ -350,23 +347,16 @@ void NavigationFilter::ProcessFix(const FixSample& f, double now) {
     x = s.x;
     P = s.P;
   }
-  double nis = 0.0;
-  bool ok = UpdateFix(x, P, f.p_0G, Gate::kTest, &nis);
-  nis_.fix = nis;
+  const GateOutcome g = GateOrForce(
+      [&](Gate gate, double* nis) { return UpdateFix(x, P, f.p_0G, gate, nis); }, fix_reject_run_);
+  nis_.fix = g.nis;
   ++nis_.fix_count;
-  bool forced = false;
-  if (!ok && fix_reject_run_ >= params_.max_rejections) {
-    ok = UpdateFix(x, P, f.p_0G, Gate::kForce, nullptr);
-    forced = true;
-  }
-  if (!ok) {
-    ++fix_reject_run_;
-    fix_rejected_ = true;
+  fix_rejected_ = !g.ok;
+  if (!g.ok) {
     ++counters_.fix_rejected;
     return;  // the state is untouched
   }
-  fix_reject_run_ = 0;
-  fix_rejected_ = false;
+  const bool forced = g.forced;
   t_fix_ = now;
   ++(forced ? counters_.fix_forced : counters_.fix_accepted);
   if (inside) {

@@ -185,14 +185,16 @@ std::uint64_t StreamSeed(int seed, std::uint64_t index) {
 
 double Quantise(double x, double q) { return q > 0.0 ? q * std::round(x / q) : x; }
 
-/// truth + bias + white noise per component, the bias first advanced by its random walk (`walk`
-/// per sample); draws per component: the walk's number, then the noise's (each only when non-zero).
+/// truth + bias + white noise, the bias first advanced by its random walk (`walk` per sample);
+/// draws the walk's number, then the noise's (each only when non-zero). Corrupt3 per component.
+double Corrupt(double truth, double& bias, double walk, double noise, GaussianSource& g) {
+  if (walk != 0.0) bias += walk * g.Next();
+  return truth + bias + (noise != 0.0 ? noise * g.Next() : 0.0);
+}
+
 Vec3 Corrupt3(const Vec3& truth, Vec3& bias, double walk, double noise, GaussianSource& g) {
   Vec3 out;
-  for (int k = 0; k < 3; ++k) {
-    if (walk != 0.0) bias[k] += walk * g.Next();
-    out[k] = truth[k] + bias[k] + (noise != 0.0 ? noise * g.Next() : 0.0);
-  }
+  for (int k = 0; k < 3; ++k) out[k] = Corrupt(truth[k], bias[k], walk, noise, g);
   return out;
 }
 
@@ -319,9 +321,7 @@ DepthSample SensorSuite::MeasureDepth(double t, const SensorData& truth) {
   DepthSample s;
   s.fresh = true;
   s.t = t;
-  if (d.bias_walk_m != 0.0) depth_bias_ += d.bias_walk_m * std::sqrt(period) * g_depth_.Next();
-  double z = -truth.p_0G.y() + depth_bias_;
-  if (d.noise_m != 0.0) z += d.noise_m * g_depth_.Next();
+  double z = Corrupt(-truth.p_0G.y(), depth_bias_, d.bias_walk_m * std::sqrt(period), d.noise_m, g_depth_);
   if (d.outlier > 0.0 && odd_[1].NextUniform() < d.outlier) z += (odd_[1].NextSymmetricUniform() < 0.0 ? -1.0 : 1.0) * d.outlier_m;
   s.depth = Quantise(z, d.resolution_m);
   return s;

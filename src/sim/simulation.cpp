@@ -37,17 +37,18 @@ namespace {
 
 constexpr double kExplodingSpeed = 1e3;  // [m/s] or [rad/s]: far beyond anything physical here
 
-std::string Fmt(const char* fmt, double a, double b = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, a, b);
-  return buf;
-}
-
-/// Fmt into `out`, which keeps its capacity (no allocation when it was reserved large enough).
+/// printf-style text into `out`, which keeps its capacity (no allocation when it was reserved
+/// large enough).
 void FmtInto(std::string& out, const char* fmt, double a, double b = 0.0) {
   char buf[256];
   std::snprintf(buf, sizeof buf, fmt, a, b);
   out.assign(buf);
+}
+
+std::string Fmt(const char* fmt, double a, double b = 0.0) {
+  std::string out;
+  FmtInto(out, fmt, a, b);
+  return out;
 }
 
 /// The thrust axis the controller asked for, in body axes: the reference deflections are given
@@ -65,18 +66,21 @@ class ReferenceAxis {
     const double r12 = 2.0 * (q_0b.y() * q_0b.z() - q_0b.w() * q_0b.x());
     const double h = std::sqrt(r11 * r11 + r12 * r12);
     if (!(h > 1e-12)) return free_;  // pitch ±90°: the roll is not defined (EulerFromRotation: 0)
-    const double c_r = r11 / h, s_r = -r12 / h;
-    return {free_.x(), c_r * free_.y() + s_r * free_.z(), -s_r * free_.y() + c_r * free_.z()};
+    return Rolled(r11 / h, -r12 / h);
   }
 
   /// The same axis turned by a given roll (the vehicle's estimate).
   Vec3 BodyWithRoll(const ControlTelemetry& c, double roll) {
     Refresh(c);
-    const double c_r = std::cos(roll), s_r = std::sin(roll);
-    return {free_.x(), c_r * free_.y() + s_r * free_.z(), -s_r * free_.y() + c_r * free_.z()};
+    return Rolled(std::cos(roll), std::sin(roll));
   }
 
  private:
+  /// Rx(−ϑ)·t_free from cos ϑ and sin ϑ.
+  Vec3 Rolled(double c_r, double s_r) const {
+    return {free_.x(), c_r * free_.y() + s_r * free_.z(), -s_r * free_.y() + c_r * free_.z()};
+  }
+
   void Refresh(const ControlTelemetry& c) {
     if (!(c.delta_d_ref == delta_d_ && c.delta_r_ref == delta_r_)) {
       delta_d_ = c.delta_d_ref;
@@ -92,18 +96,21 @@ class ReferenceAxis {
 /// Statistics gathered during the run.
 class MetricsAccumulator {
  public:
-  MetricsAccumulator(const ScenarioParams& p, double duration)
-      : p_(&p), steady_start_(duration - p.metrics.roll_steady_window) {}
+  /// `estimated`: the controllers fly on the filter's estimate, so its error is accumulated (with
+  /// the truth as the navigation solution the nav_* metrics are 0 and nothing is computed).
+  MetricsAccumulator(const ScenarioParams& p, double duration, bool estimated)
+      : p_(&p), steady_start_(duration - p.metrics.roll_steady_window), estimated_(estimated) {}
 
   void Update(double t, double dt, const PlantState& s, const PlantOutputs& out,
               const SensorData& meas, const NavigationState& nav, const ControlTelemetry& c,
               double axis_error) {
-    // Estimation error of the navigation solution the controllers used (0 with the ideal profile).
-    nav_position_.Add((nav.p_0G - s.p_0G).norm());
-    nav_velocity_.Add((nav.v_b - s.v_b).norm());
-    nav_heading_.Add(RadToDeg(WrapPi(nav.heading - meas.heading)));
-    nav_tilt_.Add(RadToDeg(std::max(std::abs(nav.pitch - meas.pitch), std::abs(WrapPi(nav.roll - meas.roll)))));
-    nav_current_.Add((nav.current_0 - out.current_0).norm());
+    if (estimated_) {  // estimation error of the navigation solution the controllers used
+      nav_position_.Add((nav.p_0G - s.p_0G).norm());
+      nav_velocity_.Add((nav.v_b - s.v_b).norm());
+      nav_heading_.Add(RadToDeg(WrapPi(nav.heading - meas.heading)));
+      nav_tilt_.Add(RadToDeg(std::max(std::abs(nav.pitch - meas.pitch), std::abs(WrapPi(nav.roll - meas.roll)))));
+      nav_current_.Add((nav.current_0 - out.current_0).norm());
+    }
     const MetricsParams& mp = p_->metrics;
     if (t >= mp.axis_error_start) axis_error_.Add(RadToDeg(axis_error));
     const double roll_deg = RadToDeg(meas.roll);
@@ -159,6 +166,7 @@ class MetricsAccumulator {
  private:
   const ScenarioParams* p_;  // a pointer, so a reset can assign a fresh accumulator
   double steady_start_;
+  bool estimated_;
   RunningStats axis_error_, roll_all_, roll_steady_, roll_peak_, cross_track_, thrust_;
   RunningStats nav_position_, nav_velocity_, nav_heading_, nav_tilt_, nav_current_;
   double path_length_{0.0};
@@ -290,7 +298,7 @@ struct Simulation::Impl {
         thrust_gain(ThrustGain(model.params.controller.vehicle_model)),
         hold_steps(std::lround(model.params.simulation.scheduler.hold_after_complete / dt)),
         sensors(model.params.sensors, vehicle_period),
-        metrics(model.params, model.params.simulation.scheduler.duration) {
+        metrics(model.params, model.params.simulation.scheduler.duration, false) {
     r.message.reserve(512);  // a terminal message is written inside Step without allocating
   }
 
@@ -319,7 +327,7 @@ struct Simulation::Impl {
       static_cast<NavigationState&>(sensed) = nav->state();
     }
     cmd = ActuatorCommand{};
-    metrics = MetricsAccumulator(p, p.simulation.scheduler.duration);
+    metrics = MetricsAccumulator(p, p.simulation.scheduler.duration, !truth_nav);
     row = TelemetryRow{};
     r.status = RunStatus::kTimeUp;
     r.message.clear();

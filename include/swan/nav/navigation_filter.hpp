@@ -112,6 +112,18 @@ class NavigationFilter {
   bool UpdateDvl(NavVec9& x, NavMat9& P, const Mat3& R, const Vec3& z, Gate g, double* nis) const;
   bool UpdateDepth(NavVec9& x, NavMat9& P, double z, Gate g, double* nis) const;
   bool UpdateFix(NavVec9& x, NavMat9& P, const Vec3& z, Gate g, double* nis) const;
+  /// What the gate made of one sample: fused (`ok`), fused by the rule against lock-out (`forced`)
+  /// and its NIS before the gate.
+  struct GateOutcome {
+    bool ok{false};
+    bool forced{false};
+    double nis{0.0};
+  };
+  /// The gate and the rule against lock-out (docs/navigation.md §4) for one aid: `update(gate,
+  /// nis)` through the gate and, when it fails after max_rejections consecutive failures, forced
+  /// in. Keeps the aid's run of rejections in `reject_run`.
+  template <class Fuse>
+  GateOutcome GateOrForce(Fuse&& update, int& reject_run) const;
   void ProcessDvl(const DvlSample& d, Step& rec);
   void ProcessDepth(const DepthSample& d, Step& rec);
   void ProcessFix(const FixSample& f, double now);

@@ -48,7 +48,7 @@ TEST(NavigationClosedLoop, TheFig11PathStaysWithinItsBoundOnNavigationGradeSenso
   }
 }
 
-TEST(NavigationClosedLoop, TheIdealProfileGivesTheControllerTheTruthAndTheOldNumbers) {
+TEST(NavigationClosedLoop, TheIdealProfileGivesTheControllerTheTruthAndIgnoresTheNavigationBlock) {
   // With the ideal profile every error column is exactly zero and the metrics are those of the
   // same run where the navigation block is changed (the filter does not run at all).
   CollectingSink a, b;
