@@ -1,5 +1,6 @@
 """The bindings agree with the CLI: same metrics, same files, same error messages."""
 import json
+import math
 import os
 import re
 import sys
@@ -210,7 +211,8 @@ def test_the_gil_is_released_while_a_long_run_executes(open_loop_yaml):
     # Long enough for 2000 observer ticks and 100 GIL switch intervals (where a thread holding
     # the GIL would be asked to drop it), with a factor 2 for the machine's noise.
     target_wall = 2.0 * max(2000 * tick_s, 100 * sys.getswitchinterval())
-    duration = min(1e6, max(20.0, target_wall * sim_s_per_wall_s))
+    # Whole seconds: a run stops on a vehicle period, so a fractional duration would end short of it.
+    duration = float(math.ceil(min(1e6, max(20.0, target_wall * sim_s_per_wall_s))))
     sc = swan.load_scenario(open_loop_yaml, **{"simulation.duration": duration, "simulation.record_rate": 1})
 
     ticks = []
