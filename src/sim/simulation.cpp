@@ -33,6 +33,16 @@ std::string_view ToString(RunStatus s) {
   return "unknown";
 }
 
+std::string_view ToString(ControlLevel level) {
+  switch (level) {
+    case ControlLevel::kScenario: return "scenario";
+    case ControlLevel::kVehicle: return "vehicle";
+    case ControlLevel::kDrive: return "drive";
+    case ControlLevel::kCustom: return "custom";
+  }
+  return "unknown";
+}
+
 namespace {
 
 constexpr double kExplodingSpeed = 1e3;  // [m/s] or [rad/s]: far beyond anything physical here
@@ -289,7 +299,8 @@ bool Exploding(const PlantState& s) {
 
 /// Everything one run keeps between steps: the locals of the loop RunScenario used to be.
 struct Simulation::Impl {
-  Impl(const ScenarioModel& model, TelemetrySink* telemetry_sink)
+  Impl(const ScenarioModel& model, TelemetrySink* telemetry_sink, ControlLevel control_level,
+       std::unique_ptr<Controller> custom_controller)
       : m(model),
         sink(telemetry_sink),
         dt(model.params.simulation.numerics.dt),
@@ -297,6 +308,10 @@ struct Simulation::Impl {
         vehicle_period(static_cast<double>(model.vehicle_every) * dt),
         thrust_gain(ThrustGain(model.params.controller.vehicle_model)),
         hold_steps(std::lround(model.params.simulation.scheduler.hold_after_complete / dt)),
+        level(control_level),
+        limits(CommandLimitsFrom(model.params.controller.tvc, model.params.controller.speed,
+                                 model.params.controller.vehicle_model)),
+        custom(std::move(custom_controller)),
         sensors(model.params.sensors, vehicle_period),
         metrics(model.params, model.params.simulation.scheduler.duration, false) {
     r.message.reserve(512);  // a terminal message is written inside Step without allocating
@@ -304,7 +319,7 @@ struct Simulation::Impl {
 
   void Start(int sensor_seed) {
     const ScenarioParams& p = m.params;
-    ctrl = MakeController(m);
+    MakeControllerForLevel();
     s = MakeInitialState(m.plant, p.initial);
     out = PlantOutputs{};
     euler = EulerCarry{};
@@ -347,6 +362,29 @@ struct Simulation::Impl {
     ctrl->Start(sensed);
     reference_axis = ReferenceAxis{};
     Record(0.0);
+  }
+
+  /// A fresh controller at every start (the caller's own is started again instead).
+  void MakeControllerForLevel() {
+    vehicle_level = nullptr;
+    drive_level = nullptr;
+    switch (level) {
+      case ControlLevel::kScenario: owned = MakeController(m); break;
+      case ControlLevel::kVehicle: {
+        auto c = std::make_unique<VehicleLevelController>(m.wrist, m.params.controller.tvc, limits);
+        vehicle_level = c.get();
+        owned = std::move(c);
+        break;
+      }
+      case ControlLevel::kDrive: {
+        auto c = std::make_unique<DriveLevelController>(limits);
+        drive_level = c.get();
+        owned = std::move(c);
+        break;
+      }
+      case ControlLevel::kCustom: break;
+    }
+    ctrl = level == ControlLevel::kCustom ? custom.get() : owned.get();
   }
 
   double AxisErrorNow() {
@@ -502,8 +540,14 @@ struct Simulation::Impl {
   TelemetrySink* sink;
   const double dt, servo_dt, vehicle_period, thrust_gain;
   const long hold_steps;
+  const ControlLevel level;
+  const CommandLimits limits;
 
-  std::unique_ptr<Controller> ctrl;
+  std::unique_ptr<Controller> custom;  // the caller's controller (kCustom)
+  std::unique_ptr<Controller> owned;   // the controller made for the other levels
+  Controller* ctrl{nullptr};           // the one in the loop
+  VehicleLevelController* vehicle_level{nullptr};
+  DriveLevelController* drive_level{nullptr};
   PlantState s{};
   PlantOutputs out{};
   EulerCarry euler{};  // the attitude angles move by small increments from step to step
@@ -529,7 +573,16 @@ struct Simulation::Impl {
   double wall_start{0.0};
 };
 
-Simulation::Simulation(const ScenarioModel& m, TelemetrySink* sink) : impl_(std::make_unique<Impl>(m, sink)) {
+Simulation::Simulation(const ScenarioModel& m, TelemetrySink* sink, ControlLevel level) {
+  if (level == ControlLevel::kCustom) {
+    throw std::invalid_argument("Simulation: ControlLevel::kCustom needs the caller's Controller (the other constructor)");
+  }
+  impl_ = std::make_unique<Impl>(m, sink, level, nullptr);
+  impl_->Start(m.params.sensors.seed);
+}
+Simulation::Simulation(const ScenarioModel& m, std::unique_ptr<Controller> controller, TelemetrySink* sink) {
+  if (!controller) throw std::invalid_argument("Simulation: the caller's controller is null");
+  impl_ = std::make_unique<Impl>(m, sink, ControlLevel::kCustom, std::move(controller));
   impl_->Start(m.params.sensors.seed);
 }
 Simulation::~Simulation() = default;
@@ -541,6 +594,26 @@ void Simulation::Reset(int sensor_seed) {
   if (sensor_seed < 0) throw std::invalid_argument("Simulation::Reset: the sensor seed must be >= 0");
   impl_->Start(sensor_seed);
 }
+void Simulation::SetVehicleCommand(const VehicleCommand& c) {
+  if (impl_->vehicle_level == nullptr) {
+    throw std::logic_error("Simulation::SetVehicleCommand: the control level is '" +
+                           std::string(ToString(impl_->level)) + "', not 'vehicle'");
+  }
+  if (std::string why = impl_->vehicle_level->Set(c); !why.empty()) {
+    throw std::invalid_argument("vehicle command refused: " + why);
+  }
+}
+void Simulation::SetDriveCommand(const ActuatorCommand& c) {
+  if (impl_->drive_level == nullptr) {
+    throw std::logic_error("Simulation::SetDriveCommand: the control level is '" +
+                           std::string(ToString(impl_->level)) + "', not 'drive'");
+  }
+  if (std::string why = impl_->drive_level->Set(c); !why.empty()) {
+    throw std::invalid_argument("drive command refused: " + why);
+  }
+}
+ControlLevel Simulation::control_level() const { return impl_->level; }
+const CommandLimits& Simulation::command_limits() const { return impl_->limits; }
 StepResult Simulation::Step() { return impl_->Step(); }
 StepResult Simulation::StepFor(double seconds) {
   if (!(seconds > 0.0)) return impl_->Result();

@@ -13,22 +13,31 @@
 /// It lives in its own header (not simulation.hpp) because it needs the whole ScenarioModel, and
 /// scenario.hpp itself includes simulation.hpp for SchedulerParams and RunStatus.
 ///
-/// TODO(#16): the caller's own controller (vehicle level: thrust axis, duct and propeller
-/// set-points; drive level: three motor voltages and the propeller speed) replaces the one made by
-/// MakeController here, at the two calls of Impl::Step (TickVehicle at the start of a period,
-/// TickServo at each servo tick). Not built yet.
+/// The controller in the loop is the scenario's own (SWAN's, made by MakeController) unless the
+/// caller chooses another level (ControlLevel): vehicle-level or drive-level set-points given
+/// between steps (SetVehicleCommand, SetDriveCommand), or a whole Controller of the caller's.
 #include <functional>
 #include <memory>
 #include <string>
 
 #include "swan/common/signals.hpp"
 #include "swan/control/controller.hpp"
+#include "swan/control/external_control.hpp"
 #include "swan/plant/plant.hpp"
 #include "swan/sim/scenario.hpp"
 #include "swan/sim/simulation.hpp"
 #include "swan/sim/telemetry.hpp"
 
 namespace swan {
+
+/// Who controls the plant in a Simulation.
+enum class ControlLevel {
+  kScenario,  ///< the scenario's controller (SWAN's mission controller, or its open-loop schedule)
+  kVehicle,   ///< the caller's thrust direction, propeller speed and duct set-points (SetVehicleCommand)
+  kDrive,     ///< the caller's three motor voltages and propeller speed (SetDriveCommand)
+  kCustom,    ///< a Controller object of the caller's, given to the constructor
+};
+std::string_view ToString(ControlLevel level);
 
 /// What one Step() ended with.
 struct StepResult {
@@ -54,7 +63,18 @@ class Simulation {
   /// Builds the controller, the sensor suite and (when sensors are modelled) the navigation filter
   /// and writes the telemetry row at t = 0 to `sink` (may be null; must outlive the Simulation or
   /// be replaced by set_sink).
-  explicit Simulation(const ScenarioModel& m, TelemetrySink* sink = nullptr);
+  ///
+  /// `level` kVehicle and kDrive start from the zero command (thrust along the hull, n* = 0,
+  /// zero voltages); kCustom is refused here (std::invalid_argument: use the constructor below).
+  /// Under kVehicle, kDrive and kCustom the mission never reports completion or failure (the
+  /// caller's controller decides); the run ends at the duration, or on a terminal status
+  /// (diverged, fk_failed), and the scenario's metrics and criteria are computed as usual.
+  explicit Simulation(const ScenarioModel& m, TelemetrySink* sink = nullptr,
+                      ControlLevel level = ControlLevel::kScenario);
+  /// The caller's own controller in the loop (kCustom), ticked as SWAN's is: Start at t = 0 and
+  /// at every Reset, TickVehicle at each vehicle period, TickServo at each servo tick, on the
+  /// SensorData the scenario's sensors and navigation give. Throws std::invalid_argument if null.
+  Simulation(const ScenarioModel& m, std::unique_ptr<Controller> controller, TelemetrySink* sink = nullptr);
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
@@ -70,6 +90,20 @@ class Simulation {
   /// build another ScenarioModel to change it). With the ideal profile nothing is random in the
   /// sensors, so the run does not change. Throws std::invalid_argument for a negative seed.
   void Reset(int sensor_seed);
+
+  /// kVehicle: the set-point from the next vehicle tick on (the start of the next Step). Throws
+  /// std::invalid_argument with the reason when the command is not finite or out of range (the
+  /// wrist's tilt limit, n* within what speed.thrust_max and reverse_ratio give with the
+  /// controller's propeller model, |σ̇*| ≤ duct_rate_max); the command in force then stays.
+  /// Throws std::logic_error under another level.
+  void SetVehicleCommand(const VehicleCommand& c);
+  /// kDrive: the voltages and n* from the next servo tick on. Throws std::invalid_argument when a
+  /// value is not finite or out of range (|u_i| ≤ controller.tvc.servo.u_max, n* as above),
+  /// std::logic_error under another level.
+  void SetDriveCommand(const ActuatorCommand& c);
+  ControlLevel control_level() const;
+  /// The ranges SetVehicleCommand and SetDriveCommand accept (from the scenario's controller).
+  const CommandLimits& command_limits() const;
 
   /// Advances one vehicle-controller period (the vehicle tick at its start, then its servo ticks
   /// and plant steps), stopping early when the run ends. After the end it does nothing and returns

@@ -4,3 +4,4 @@ swan_add_test(mission_alloc_test SOURCES mission_alloc_test.cpp LIBS swan::sim s
 swan_add_test(navigation_closed_loop_test SOURCES navigation_closed_loop_test.cpp LIBS swan::sim swan::io)
 swan_add_test(step_api_test SOURCES step_api_test.cpp LIBS swan::sim swan::io)
 swan_add_test(step_alloc_test SOURCES step_alloc_test.cpp LIBS swan::sim swan::io)
+swan_add_test(external_control_test SOURCES external_control_test.cpp LIBS swan::sim swan::io)
