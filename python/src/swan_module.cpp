@@ -28,23 +28,53 @@
 #include "swan/sim/simulation.hpp"
 #include "swan/sim/telemetry.hpp"
 #include "swan/wrist/wrist.hpp"
+#include "module.hpp"
 
 namespace py = pybind11;
 
 namespace swan::python {
+
+std::size_t MaxRows(const ScenarioModel& m) {
+  const long every = m.record_every > 0 ? m.record_every : 1;
+  return static_cast<std::size_t>(m.total_steps / every + 2);
+}
+
+py::array_t<double> TelemetryArray(const BufferSink& sink) {
+  // Column-major copy: every column is a contiguous 1-D array.
+  const std::size_t rows = sink.rows();
+  py::array_t<double> table({kCols, rows});
+  auto t = table.mutable_unchecked<2>();
+  const std::vector<double>& data = sink.data();
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t c = 0; c < kCols; ++c) {
+      t(static_cast<py::ssize_t>(c), static_cast<py::ssize_t>(i)) = data[i * kCols + c];
+    }
+  }
+  return table;
+}
+
+py::dict ResultDict(const ScenarioModel& m, const RunResult& r, const std::string& file) {
+  py::dict d;
+  d["status"] = std::string(ToString(r.status));
+  d["success"] = RunSucceeded(r);
+  d["message"] = r.message;
+  d["sim_time"] = r.sim_time;
+  d["wall_time"] = r.wall_time;
+  d["plant_steps"] = r.plant_steps;
+  d["servo_ticks"] = r.servo_ticks;
+  d["vehicle_ticks"] = r.vehicle_ticks;
+  d["rows"] = r.rows;
+  py::list metrics;
+  for (const Metric& x : r.metrics) {
+    metrics.append(py::make_tuple(std::string(x.name), x.value, std::string(x.unit)));
+  }
+  d["metrics"] = metrics;
+  d["failed_criteria"] = r.failed_criteria;
+  d["summary_json"] = SummaryJson(m, r, file);
+  return d;
+}
+
 namespace {
-
-constexpr std::size_t kCols = static_cast<std::size_t>(Col::kCount);
-
-/// A validated scenario: the built model plus what is needed to load it again with more overrides
-/// (the source text, the name used in messages and the overrides already applied).
-struct Scenario {
-  std::shared_ptr<const ScenarioModel> model;
-  std::string text;
-  std::string source;       ///< file path, or a name such as "<dict>" for messages
-  std::string file;         ///< file path for summary.json ("" when not loaded from a file)
-  std::vector<std::string> overrides;
-};
 
 Scenario MakeScenario(ScenarioModel model, std::string text, std::string source, std::string file,
                       std::vector<std::string> overrides) {
@@ -87,23 +117,6 @@ Scenario WithOverrides(const Scenario& s, const std::vector<std::string>& more) 
   return MakeScenario(std::move(m), s.text, s.source, s.file, std::move(all));
 }
 
-/// Collects telemetry rows into one buffer reserved for the whole run (no allocation per row).
-class BufferSink final : public TelemetrySink {
- public:
-  explicit BufferSink(std::size_t max_rows) { data_.reserve(max_rows * kCols); }
-  void Write(const TelemetryRow& row) override { data_.insert(data_.end(), row.begin(), row.end()); }
-  std::size_t rows() const { return data_.size() / kCols; }
-  const std::vector<double>& data() const { return data_; }
-
- private:
-  std::vector<double> data_;
-};
-
-/// Rows a run can write at most: the row at t = 0, one per record period, the final state.
-std::size_t MaxRows(const ScenarioModel& m) {
-  const long every = m.record_every > 0 ? m.record_every : 1;
-  return static_cast<std::size_t>(m.total_steps / every + 2);
-}
 
 /// Wraps an optional Python progress callable for the C++ loop. The GIL is taken only inside the
 /// call; a Python exception stops further calls and is raised after the run.
@@ -132,26 +145,6 @@ struct ProgressBridge {
   }
 };
 
-py::dict ResultDict(const ScenarioModel& m, const RunResult& r, const std::string& file) {
-  py::dict d;
-  d["status"] = std::string(ToString(r.status));
-  d["success"] = RunSucceeded(r);
-  d["message"] = r.message;
-  d["sim_time"] = r.sim_time;
-  d["wall_time"] = r.wall_time;
-  d["plant_steps"] = r.plant_steps;
-  d["servo_ticks"] = r.servo_ticks;
-  d["vehicle_ticks"] = r.vehicle_ticks;
-  d["rows"] = r.rows;
-  py::list metrics;
-  for (const Metric& x : r.metrics) {
-    metrics.append(py::make_tuple(std::string(x.name), x.value, std::string(x.unit)));
-  }
-  d["metrics"] = metrics;
-  d["failed_criteria"] = r.failed_criteria;
-  d["summary_json"] = SummaryJson(m, r, file);
-  return d;
-}
 
 /// A run that keeps no telemetry: RunScenario with a null sink, so nothing is buffered or copied
 /// (what a sweep needs: status, metrics, criteria). The GIL is released while it runs.
@@ -181,18 +174,8 @@ py::dict Run(const Scenario& s, const py::object& progress, bool telemetry) {
   }
   bridge.RethrowIfFailed();
 
-  // Column-major copy: every column is a contiguous 1-D array.
-  const std::size_t rows = sink.rows();
-  py::array_t<double> table({kCols, rows});
-  auto t = table.mutable_unchecked<2>();
-  const std::vector<double>& data = sink.data();
-  for (std::size_t i = 0; i < rows; ++i) {
-    for (std::size_t c = 0; c < kCols; ++c) {
-      t(static_cast<py::ssize_t>(c), static_cast<py::ssize_t>(i)) = data[i * kCols + c];
-    }
-  }
   py::dict d = ResultDict(m, r, s.file);
-  d["telemetry"] = table;
+  d["telemetry"] = TelemetryArray(sink);
   return d;
 }
 
@@ -600,6 +583,8 @@ PYBIND11_MODULE(_swan, mod) {
       .def("with_overrides", &WithOverrides, py::arg("overrides"),
            "Loads the same text again with more 'key.path=value' overrides (after the existing ones). "
            "Raises ValueError (ConfigError text) on bad input.");
+
+  BindSimulation(mod);  // swan.Simulation: python/src/simulation_binding.cpp
 
   mod.def("load_scenario_file", &LoadFile, py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
           "Loads and validates a scenario file strictly, like `swan run` (LoadAndBuildScenario). "

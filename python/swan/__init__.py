@@ -26,6 +26,7 @@ from . import _swan  # noqa: E402
 from .core import (COLUMNS, Result, Scenario, format_overrides, format_value, load_scenario,  # noqa: E402
                    load_scenario_text, metric_names, presets, run, run_to_dir)
 from .rundata import RunData, read_run, read_telemetry_csv  # noqa: E402
+from .simulation import Simulation, wrap_angle  # noqa: E402
 from . import wrist  # noqa: E402
 from .sweep import (SweepDirError, SweepPlan, SweepResult, SweepSpecError, load_sweep_spec,  # noqa: E402
                     read_sweep, run_plan, sweep, sweep_plan)
@@ -33,7 +34,7 @@ from .sweep import (SweepDirError, SweepPlan, SweepResult, SweepSpecError, load_
 __version__ = "0.1.0"
 
 __all__ = [
-    "COLUMNS", "Result", "RunData", "Scenario", "format_overrides", "format_value", "load_scenario",
+    "COLUMNS", "Result", "RunData", "Scenario", "Simulation", "wrap_angle", "format_overrides", "format_value", "load_scenario",
     "load_scenario_text", "metric_names", "presets", "read_run", "read_telemetry_csv", "run", "run_to_dir",
     "wrist", "SweepDirError", "SweepPlan", "SweepResult", "SweepSpecError", "load_sweep_spec", "read_sweep",
     "run_plan", "sweep", "sweep_plan",

@@ -1,15 +1,12 @@
 """The bindings agree with the CLI: same metrics, same files, same error messages."""
 import json
-import math
 import os
 import re
-import sys
-import threading
-import time
 
 import numpy as np
 import pytest
 
+import gil_observer
 import swan
 from conftest import SOURCE_DIR
 
@@ -184,63 +181,13 @@ def test_telemetry_columns_are_the_documented_ones(open_loop_yaml):
     np.testing.assert_allclose(res.telemetry["t"], np.arange(n) / res.scenario.record_rate, atol=1e-12)
 
 
-# SWAN_TEST_SPEED=k makes the observer's tick k times heavier: relative to it, the simulator is
-# k times faster, as on a faster machine (scripts/test_timing.sh runs the suite so).
-TICK_WORK = 2000 * max(1, int(os.environ.get("SWAN_TEST_SPEED", "1")))
-
-
-def _python_tick():
-    """Pure-Python work that needs the GIL: one tick of the observing thread."""
-    x = 0
-    for i in range(TICK_WORK):
-        x += i
-    return x
-
-
 def test_the_gil_is_released_while_a_long_run_executes(open_loop_yaml):
-    # Nothing here depends on how fast the machine is: the run is sized from a calibration on this
-    # machine, and the assertions compare the observer's ticks with what it does when unhindered.
-    calib_ticks = 50
-    t0 = time.perf_counter()
-    for _ in range(calib_ticks):
-        _python_tick()
-    tick_s = (time.perf_counter() - t0) / calib_ticks
-    t0 = time.perf_counter()
-    swan.run(open_loop_yaml, **{"simulation.duration": 20, "simulation.record_rate": 1})
-    sim_s_per_wall_s = 20.0 / (time.perf_counter() - t0)
-    # Long enough for 2000 observer ticks and 100 GIL switch intervals (where a thread holding
-    # the GIL would be asked to drop it), with a factor 2 for the machine's noise.
-    target_wall = 2.0 * max(2000 * tick_s, 100 * sys.getswitchinterval())
-    # Whole seconds: a run stops on a vehicle period, so a fractional duration would end short of it.
-    duration = float(math.ceil(min(1e6, max(20.0, target_wall * sim_s_per_wall_s))))
+    tick_s = gil_observer.tick_seconds()
+    duration = gil_observer.sized_duration(
+        lambda d: swan.run(open_loop_yaml, **{"simulation.duration": d, "simulation.record_rate": 1}), tick_s)
     sc = swan.load_scenario(open_loop_yaml, **{"simulation.duration": duration, "simulation.record_rate": 1})
-
-    ticks = []
-    box = {}
-
-    def worker():
-        box["first"] = len(ticks)  # the observer's ticks before the call ...
-        t_start = time.perf_counter()
-        box["result"] = swan.run(sc)
-        box["wall"] = time.perf_counter() - t_start
-        box["last"] = len(ticks)  # ... and after it
-
-    th = threading.Thread(target=worker)
-    th.start()
-    while th.is_alive():
-        ticks.append(time.perf_counter())
-        _python_tick()
-    th.join()
-    assert box["result"].sim_time == pytest.approx(duration)
-    wall = box["wall"]
-    inside = ticks[box["first"]:box["last"]]
-    # Unhindered, the observer ticks wall / tick_s times. With the GIL held by the run it could
-    # tick only in the Python glue around the C++ call; released, it keeps a large share even
-    # when it shares one core with the run (a half) and with a competing process (a third).
-    unhindered = wall / tick_s
-    assert len(inside) > 0.1 * unhindered, f"{len(inside)} ticks during the run, {unhindered:.0f} unhindered"
-    gaps = np.diff(inside) if len(inside) > 1 else np.array([wall])
-    assert gaps.max() < 0.5 * wall, f"longest stall {gaps.max():.4f} s of a {wall:.4f} s run"
+    result = gil_observer.assert_call_releases_the_gil(lambda: swan.run(sc), tick_s)
+    assert result.sim_time == pytest.approx(duration)
 
 
 def test_progress_is_reported_in_increasing_fractions(open_loop_yaml):
