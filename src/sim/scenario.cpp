@@ -84,13 +84,7 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
 }
 
 std::unique_ptr<Controller> MakeController(const ScenarioModel& m) {
-  const ScenarioParams& p = m.params;
-  if (p.mission.type == MissionType::kOpenLoop) {
-    return std::make_unique<OpenLoopController>(m.wrist, p.controller.tvc, p.controller.open_loop);
-  }
-  const ControlParams& c = p.controller;
-  return std::make_unique<VehicleController>(m.wrist, c.tvc, c.attitude, c.speed, c.guidance,
-                                             p.mission, c.vehicle_model);
+  return MakeMissionController(m.wrist, m.params.controller, m.params.mission);
 }
 
 }  // namespace swan

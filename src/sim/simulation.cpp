@@ -14,6 +14,7 @@
 
 #include "swan/common/angles.hpp"
 #include "swan/common/rotation.hpp"
+#include "swan/control/onboard.hpp"
 #include "swan/nav/navigation_filter.hpp"
 #include "swan/wrist/thrust.hpp"
 #include "swan/sim/scenario.hpp"
@@ -76,21 +77,10 @@ class ReferenceAxis {
     const double r12 = 2.0 * (q_0b.y() * q_0b.z() - q_0b.w() * q_0b.x());
     const double h = std::sqrt(r11 * r11 + r12 * r12);
     if (!(h > 1e-12)) return free_;  // pitch ±90°: the roll is not defined (EulerFromRotation: 0)
-    return Rolled(r11 / h, -r12 / h);
-  }
-
-  /// The same axis turned by a given roll (the vehicle's estimate).
-  Vec3 BodyWithRoll(const ControlTelemetry& c, double roll) {
-    Refresh(c);
-    return Rolled(std::cos(roll), std::sin(roll));
+    return RollFreeAxisToBody(free_, r11 / h, -r12 / h);
   }
 
  private:
-  /// Rx(−ϑ)·t_free from cos ϑ and sin ϑ.
-  Vec3 Rolled(double c_r, double s_r) const {
-    return {free_.x(), c_r * free_.y() + s_r * free_.z(), -s_r * free_.y() + c_r * free_.z()};
-  }
-
   void Refresh(const ControlTelemetry& c) {
     if (!(c.delta_d_ref == delta_d_ && c.delta_r_ref == delta_r_)) {
       delta_d_ = c.delta_d_ref;
@@ -252,15 +242,6 @@ void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOut
   set(Col::kNavHealth, static_cast<double>(nav.health));
 }
 
-/// The drives' own sensors (and the time) of `from`, leaving the navigation solution of `to`.
-void CopyDriveSensors(const SensorData& from, SensorData& to) {
-  to.t = from.t;
-  to.theta = from.theta;
-  to.theta_rate = from.theta_rate;
-  to.motor_current = from.motor_current;
-  to.prop_speed = from.prop_speed;
-}
-
 /// The filter's water-velocity model: the hull's mass, added mass and quadratic drag.
 NavVehicleModel NavModelFromHull(const HullParams& h) {
   NavVehicleModel m;
@@ -283,11 +264,6 @@ NavigationState InitialGuess(const NavParams& np, const SensorData& truth) {
   g.sigma_attitude = Vec3(np.initial_heading_sigma, np.initial_tilt_sigma, np.initial_tilt_sigma);
   g.sigma_current = Vec3::Constant(np.initial_current_sigma);
   return g;
-}
-
-/// T = ρ D⁴ K_T n|n|: the thrust per (rev/s)² the vehicle assumes for its propeller [N·s²].
-double ThrustGain(const VehicleModelParams& vm) {
-  return vm.water_density * std::pow(vm.prop_diameter, 4) * vm.prop_kt;
 }
 
 bool Exploding(const PlantState& s) {
@@ -330,17 +306,17 @@ struct Simulation::Impl {
     sp.seed = sensor_seed;
     sensors = SensorSuite(sp, vehicle_period);
     truth_nav = sensors.ideal();
-    sensed = meas;
-    sensors.ApplyDrive(sensed);
-    nav.reset();
+    SensorData first = meas;
+    sensors.ApplyDrive(first);
     samples = NavSamples{};
+    std::unique_ptr<NavigationFilter> filter;
     if (!truth_nav) {
       // The filter starts from the launch state known at t = 0 with the navigation block's initial
       // sigmas (and its initial errors), then runs on the sensor samples alone.
-      nav = std::make_unique<NavigationFilter>(p.navigation, NavSpecFromSensors(p.sensors), NavModelFromHull(p.vehicle));
-      nav->Reset(InitialGuess(p.navigation, meas), 0.0);
-      static_cast<NavigationState&>(sensed) = nav->state();
+      filter = std::make_unique<NavigationFilter>(p.navigation, NavSpecFromSensors(p.sensors), NavModelFromHull(p.vehicle));
+      static_cast<NavigationState&>(first) = InitialGuess(p.navigation, meas);
     }
+    onboard = std::make_unique<OnboardController>(*ctrl, std::move(filter), thrust_gain);
     cmd = ActuatorCommand{};
     metrics = MetricsAccumulator(p, p.simulation.scheduler.duration, !truth_nav);
     row = TelemetryRow{};
@@ -359,7 +335,7 @@ struct Simulation::Impl {
     recorded_last = false;
     ended = finished = false;
 
-    ctrl->Start(sensed);
+    onboard->Start(first);
     reference_axis = ReferenceAxis{};
     Record(0.0);
   }
@@ -394,7 +370,7 @@ struct Simulation::Impl {
 
   void Record(double t) {
     if (sink == nullptr) return;
-    FillRow(m.plant, t, s, out, meas, sensed, ctrl->telemetry(), cmd, AxisErrorNow(), row);
+    FillRow(m.plant, t, s, out, meas, onboard->seen(), ctrl->telemetry(), cmd, AxisErrorNow(), row);
     sink->Write(row);
     ++r.rows;
   }
@@ -415,24 +391,16 @@ struct Simulation::Impl {
 
   StepResult Step() {
     if (done()) return Result();
-    // The vehicle tick at the start of the period.
-    if (nav) {
-      // What arrives from the sensors now, fused with the thrust the vehicle believes it made
-      // over the last period (measured propeller speed along the commanded axis).
-      sensors.Sample(k / m.vehicle_every, static_cast<double>(k) * dt, meas, samples);
-      NavInput input;
-      input.thrust_force_b = thrust_gain * sensed.prop_speed * std::abs(sensed.prop_speed) *
-                             reference_axis.BodyWithRoll(ctrl->telemetry(), sensed.roll);
-      static_cast<NavigationState&>(sensed) = nav->Update(samples, input);
-    }
-    ctrl->TickVehicle(sensed);
+    // The vehicle tick at the start of the period, on what arrives from the sensors now.
+    if (!truth_nav) sensors.Sample(k / m.vehicle_every, static_cast<double>(k) * dt, meas, samples);
+    onboard->TickVehicle(samples);
     ++r.vehicle_ticks;
 
     const SchedulerParams& sc = m.params.simulation.scheduler;
     const long end = std::min(k + m.vehicle_every, m.total_steps);
     for (long j = k; j < end; ++j) {
       if (j == next_servo) {
-        ctrl->TickServo(sensed, cmd);
+        onboard->TickServo(cmd);
         ++r.servo_ticks;
         next_servo += m.servo_every;
       }
@@ -442,14 +410,16 @@ struct Simulation::Impl {
       const double t = static_cast<double>(j + 1) * dt;
       meas = Measure(m.plant, s, t, &euler);
       if (servo_sample) {
+        // The drives' sensors (and, with the ideal profile, the true navigation state with the
+        // water current) as the controller samples them next.
+        drive_in = meas;
+        sensors.ApplyDrive(drive_in);
+        onboard->SetDriveSensors(drive_in);
         if (truth_nav) {
-          sensed = meas;
-          sensed.current_0 = out.current_0;
-          sensed.v_water_b = s.v_b - s.q_0b.conjugate() * out.current_0;
-        } else {
-          CopyDriveSensors(meas, sensed);
+          drive_in.current_0 = out.current_0;
+          drive_in.v_water_b = s.v_b - s.q_0b.conjugate() * out.current_0;
+          onboard->SetNavigation(drive_in);
         }
-        sensors.ApplyDrive(sensed);
       }
       recorded_last = false;
 
@@ -468,7 +438,7 @@ struct Simulation::Impl {
       // Metrics are sampled at the servo rate, at the same phase as the servo's own sampling, so
       // they do not change when the plant step is refined under a fixed control law.
       if (servo_sample) {
-        metrics.Update(t, servo_dt, s, out, meas, sensed, ctrl->telemetry(), AxisErrorNow());
+        metrics.Update(t, servo_dt, s, out, meas, onboard->seen(), ctrl->telemetry(), AxisErrorNow());
       }
       if (j + 1 == next_record) {
         Record(t);
@@ -554,8 +524,8 @@ struct Simulation::Impl {
   SensorData meas{};
   SensorSuite sensors;
   bool truth_nav{true};
-  SensorData sensed{};
-  std::unique_ptr<NavigationFilter> nav;
+  std::unique_ptr<OnboardController> onboard;  // the vehicle side: filter and controller
+  SensorData drive_in{};                        // scratch: what the controller samples next
   NavSamples samples{};
   ActuatorCommand cmd{};
   MetricsAccumulator metrics;
@@ -637,8 +607,8 @@ const ScenarioModel& Simulation::model() const { return impl_->m; }
 const PlantState& Simulation::state() const { return impl_->s; }
 const PlantOutputs& Simulation::outputs() const { return impl_->out; }
 const SensorData& Simulation::truth() const { return impl_->meas; }
-const SensorData& Simulation::sensors() const { return impl_->sensed; }
-const NavigationState& Simulation::estimate() const { return impl_->sensed; }
+const SensorData& Simulation::sensors() const { return impl_->onboard->seen(); }
+const NavigationState& Simulation::estimate() const { return impl_->onboard->seen(); }
 const NavSamples& Simulation::last_samples() const { return impl_->samples; }
 const ControlTelemetry& Simulation::control() const { return impl_->ctrl->telemetry(); }
 const ActuatorCommand& Simulation::command() const { return impl_->cmd; }

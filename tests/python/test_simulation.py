@@ -143,3 +143,28 @@ def test_stepping_releases_the_gil(open_loop_yaml):
     sim = swan.Simulation(open_loop_yaml, {"simulation.duration": duration}, telemetry=False)
     gil_observer.assert_call_releases_the_gil(lambda: sim.step_for(duration), tick_s)
     assert sim.done and sim.time == pytest.approx(duration)
+
+
+def test_the_step_overhead_benchmark_runs_and_reports_every_loop():
+    # The benchmark of docs/performance.md, run tiny: every figure present, positive and finite
+    # (its numbers are measurements, never asserted on).
+    import importlib.util
+    import io
+    import json
+    import os
+    from contextlib import redirect_stdout
+
+    from conftest import SOURCE_DIR
+    spec = importlib.util.spec_from_file_location("python_step_overhead",
+                                                  os.path.join(SOURCE_DIR, "bench", "python_step_overhead.py"))
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    out = io.StringIO()
+    with redirect_stdout(out):
+        assert bench.main(["--duration", "1", "--repeat", "1", "--json"]) == 0
+    figures = json.loads(out.getvalue())
+    assert figures["periods"] == 100
+    for name in ("cpp", "binding", "step", "callable"):
+        f = figures[name]
+        assert math.isfinite(f["us_per_period"]) and f["us_per_period"] > 0, name
+        assert math.isfinite(f["overhead_us_per_period"]), name

@@ -7,6 +7,7 @@
 
 #include "swan/common/params.hpp"
 #include "swan/control/attitude.hpp"
+#include "swan/control/control_params.hpp"
 #include "swan/control/controller.hpp"
 #include "swan/control/guidance.hpp"
 #include "swan/control/min_speed.hpp"
@@ -32,27 +33,6 @@ struct SimulationParams {
   void Visit(V& v) {
     scheduler.Visit(v);
     numerics.Visit(v);
-  }
-};
-
-/// YAML block `controller`: everything that would run on the vehicle. The controller's estimates
-/// of the vehicle (`model`, `vehicle_model`) are its own; it never reads the plant's parameters.
-struct ControlParams {
-  TvcParams tvc{};
-  OpenLoopParams open_loop{};
-  AttitudeParams attitude{};
-  SpeedParams speed{};
-  GuidanceParams guidance{};
-  VehicleModelParams vehicle_model{};
-
-  template <class V>
-  void Visit(V& v) {
-    tvc.Visit(v);  // servo, model, allocation, duct
-    v.Group("open_loop", open_loop);
-    v.Group("attitude", attitude);
-    v.Group("speed", speed);
-    v.Group("guidance", guidance);
-    v.Group("vehicle_model", vehicle_model);
   }
 };
 

@@ -25,6 +25,12 @@ Vec3 ThrustMomentBody(double thrust, const Deflection& d, double arm);
 /// Same moment for an arbitrary force vector applied at P = (−arm, 0, 0) [N·m].
 Vec3 MomentAboutG(const Vec3& F_b, double arm);
 
+/// A thrust axis given in the roll-free frame turned into body axes by the hull's roll ϑ,
+/// Rx(−ϑ)·t_free, from cos ϑ and sin ϑ (math.md §3.4, D2).
+inline Vec3 RollFreeAxisToBody(const Vec3& t_free, double cos_roll, double sin_roll) {
+  return {t_free.x(), cos_roll * t_free.y() + sin_roll * t_free.z(), -sin_roll * t_free.y() + cos_roll * t_free.z()};
+}
+
 /// Propeller thrust T = ρ D⁴ K_T n|n| [N], n in rev/s.
 double PropellerThrust(const PropellerCoefficients& c, double n);
 

@@ -8,6 +8,6 @@ swan_add_test(control_tvc_servo_loop_test
   LIBS swan::control swan::plant)
 # The embedded boundary: control links and runs without swan::plant.
 swan_add_test(control_tvc_standalone_test
-  SOURCES control_only_test.cpp
+  SOURCES control_only_test.cpp onboard_test.cpp
   LIBS swan::control)
 target_compile_definitions(control_tvc_standalone_test PRIVATE SWAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
