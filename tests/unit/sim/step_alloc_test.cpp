@@ -3,6 +3,8 @@
 // whose storage was reserved beforehand. The check can fail: an allocating sink is seen.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,6 +62,33 @@ TEST(StepAllocation, DisturbedOpenLoopNeverAllocatesInStep) {
                            {"environment.current_sigma=[0.05, 0.05, 0.05]", "sensors.profile=mems_nav",
                             "sensors.encoders.resolution_deg=0.01",
                             "environment.current_profile=[[-10, 0.1, 0, 0], [0, 0.2, 0, 0]]", "simulation.duration=20"});
+}
+
+TEST(StepAllocation, VehicleAndDriveLevelCommandsNeverAllocate) {
+  // The caller's set-points between steps, on the filter: Step and the accepted commands are free
+  // of allocation (a refused command builds its message, which is allowed to allocate).
+  const ScenarioModel m =
+      ScenarioModel::Build(swan::testing::LoadPreset("fig8_dock_plus90", {"sensors.profile=mems_nav", "simulation.duration=20"}));
+  Simulation vehicle(m, nullptr, ControlLevel::kVehicle);
+  VehicleCommand c;
+  c.prop_speed = 10.0;
+  long before = AllocationCount();
+  for (int i = 0; !vehicle.done(); ++i) {
+    c.deflection.delta_r = 0.1 * std::sin(0.01 * i);
+    vehicle.SetVehicleCommand(c);
+    vehicle.Step();
+  }
+  EXPECT_EQ(AllocationCount() - before, 0);
+  EXPECT_GT(vehicle.plant_steps(), 10000);
+  Simulation drive(m, nullptr, ControlLevel::kDrive);
+  ActuatorCommand u;
+  before = AllocationCount();
+  for (int i = 0; !drive.done(); ++i) {
+    u.motor_voltage = Vec3::Constant(2.0 * std::sin(0.01 * i));
+    drive.SetDriveCommand(u);
+    drive.Step();
+  }
+  EXPECT_EQ(AllocationCount() - before, 0);
 }
 
 TEST(StepAllocation, TheCheckSeesAnAllocatingSink) {

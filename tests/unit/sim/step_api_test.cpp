@@ -86,6 +86,15 @@ TEST(StepApi, AStepLoopGivesBitwiseTheRunOfRunScenarioPathOnTheFilter) {
   ExpectStepLoopEqualsRunScenario("fig11_path", {"sensors.profile=mems_nav"});
 }
 
+TEST(StepApi, AStepLoopGivesBitwiseTheRunOfRunScenarioOnEveryPaperScenario) {
+  int n = 0;
+  for (const Preset& p : PaperPresets()) {
+    ExpectStepLoopEqualsRunScenario(std::string(p.name).c_str(), {});
+    ++n;
+  }
+  EXPECT_GE(n, 14);
+}
+
 TEST(StepApi, StepForLandsOnTheVehiclePeriodGrid) {
   const ScenarioModel m = ScenarioModel::Build(LoadPreset("fig4_sine_comp", {"simulation.duration=5"}));
   const double dt = m.params.simulation.numerics.dt;
