@@ -10,7 +10,7 @@ std::unique_ptr<Controller> MakeMissionController(const WristModel& wrist, const
     return std::make_unique<OpenLoopController>(wrist, c.tvc, c.open_loop);
   }
   return std::make_unique<VehicleController>(wrist, c.tvc, c.attitude, c.speed, c.guidance, mission,
-                                             c.vehicle_model);
+                                             c.vehicle_model, c.fault_detection);
 }
 
 }  // namespace swan

@@ -33,6 +33,7 @@ ThrustVectorControl::ThrustVectorControl(const WristModel& wrist, const TvcParam
     : p_(CheckedParams(p)), allocator_(wrist, p.allocation), balance_(p.duct, p.model) {}
 
 void ThrustVectorControl::Start(const SensorData& s) {
+  held_leg_ = -1;
   allocator_.Reset(s.theta);
   balance_.Reset();
   servo_state_ = {};
@@ -57,7 +58,16 @@ void ThrustVectorControl::OverrideDuctRate(double duct_rate) {
 
 void ThrustVectorControl::ReleaseDuctRate() { rate_override_ = false; }
 
+void ThrustVectorControl::HoldDrive(int leg) {
+  if (leg < 0 || leg > 2) return;
+  held_leg_ = leg;
+  duct_angle_ff_ = duct_angle();
+  duct_angle_roll_ = 0.0;
+  duct_rate_ff_ = duct_rate_roll_ = 0.0;
+}
+
 void ThrustVectorControl::UpdateVehicle(const SensorData& s, double dt) {
+  if (held_leg_ >= 0) return;  // the duct angle follows the held joint (TickServo)
   if (rate_override_) {
     duct_rate_ff_ = override_rate_;
     duct_rate_roll_ = 0.0;
@@ -72,7 +82,17 @@ void ThrustVectorControl::UpdateVehicle(const SensorData& s, double dt) {
 }
 
 void ThrustVectorControl::TickServo(const SensorData& s, double dt, ActuatorCommand& out) {
-  if (dt > 0.0) {
+  if (held_leg_ >= 0) {
+    // σ such that the command leaves the held joint where it is (math.md §3.4.1).
+    LimitStatus ls{};
+    const HeldJointDuct h = SolveDuctForHeldJoint(allocator_.wrist(), ApplyTiltLimit(allocator_.wrist(), demand_, &ls),
+                                                  s.roll, held_leg_, s.theta(held_leg_), duct_angle_ff_);
+    if (h.ok) {
+      duct_angle_ff_ = h.duct_angle;
+    } else {
+      ++counters_.held_unreachable;
+    }
+  } else if (dt > 0.0) {
     // σ = σ_n + σ_ϑ, integrated separately (math.md §3.4, D2).
     duct_angle_ff_ += duct_rate_ff_ * dt;
     duct_angle_roll_ += duct_rate_roll_ * dt;
@@ -86,6 +106,8 @@ void ThrustVectorControl::TickServo(const SensorData& s, double dt, ActuatorComm
         StepServo(p_.servo, p_.model, a.theta_ref(i), a.theta_ref_rate(i), s.theta(i), dt,
                   servo_state_[static_cast<std::size_t>(i)]);
     out.motor_voltage(i) = servo_out_[static_cast<std::size_t>(i)].voltage;
+    out.drive_enabled[static_cast<std::size_t>(i)] = i != held_leg_;
+    if (i == held_leg_) out.motor_voltage(i) = 0.0;
     any_saturated = any_saturated || servo_out_[static_cast<std::size_t>(i)].saturated;
   }
   ++counters_.servo_steps;

@@ -5,13 +5,17 @@ namespace swan {
 VehicleController::VehicleController(const WristModel& wrist, const TvcParams& tvc,
                                      const AttitudeParams& attitude, const SpeedParams& speed,
                                      const GuidanceParams& guidance, const MissionParams& mission,
-                                     const VehicleModelParams& vehicle)
-    : autopilot_(attitude, speed, guidance, mission, vehicle), tvc_(wrist, tvc) {}
+                                     const VehicleModelParams& vehicle, const DriveMonitorParams& fault_detection)
+    : autopilot_(attitude, speed, guidance, mission, vehicle),
+      tvc_(wrist, tvc),
+      monitor_(fault_detection, tvc.model, tvc.servo) {}
 
 void VehicleController::Start(const SensorData& s) {
   autopilot_.Start(s);
   tvc_.Start(s);
   tvc_.ReleaseDuctRate();
+  monitor_.Reset();
+  last_voltage_.setZero();
   t_vehicle_ = t_servo_ = s.t;
   telemetry_ = ControlTelemetry{};
   tvc_.FillTelemetry(telemetry_);
@@ -35,7 +39,16 @@ void VehicleController::TickVehicle(const SensorData& s) {
 void VehicleController::TickServo(const SensorData& s, ActuatorCommand& out) {
   const double dt = s.t - t_servo_;
   t_servo_ = s.t;
+  if (!monitor_.faulted() && monitor_.Update(s, last_voltage_, dt).kind != DriveFaultClass::kNone) {
+    // A drive failed: hold it (its power cut) and point the thrust with the two others.
+    const DriveDiagnosis& d = monitor_.diagnosis();
+    tvc_.HoldDrive(d.drive);
+    telemetry_.fault_drive = d.drive + 1;
+    telemetry_.fault_class = static_cast<int>(d.kind);
+    telemetry_.fault_time = d.time;
+  }
   tvc_.TickServo(s, dt, out);
+  last_voltage_ = out.motor_voltage;
   tvc_.FillTelemetry(telemetry_);
 }
 

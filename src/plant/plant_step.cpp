@@ -437,15 +437,19 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
   // joint rates predicted for its middle, θ̇ + ½ h θ̈ with the last sub-step's θ̈ (0 for a stuck
   // drive): the midpoint rule, second order in h, where the rates at the sub-step start gave first.
   Vec3 u;
-  for (int k = 0; k < 3; ++k) u[k] = std::clamp(cmd.motor_voltage[k], -dp.voltage_limit, dp.voltage_limit);
+  // Injected drive fault (docs/reliability.md): index of the failed drive, -1 when none acts.
+  const int fault_k = (dp.fault_motor > 0 && s.t >= dp.fault_time) ? dp.fault_motor - 1 : -1;
+  for (int k = 0; k < 3; ++k) {
+    u[k] = std::clamp(cmd.motor_voltage[k], -dp.voltage_limit, dp.voltage_limit);
+    if (k == fault_k && dp.fault_kind == DriveFault::kRunaway) u[k] = dp.voltage_limit;  // the amplifier ran away
+    if (!cmd.drive_enabled[static_cast<std::size_t>(k)]) u[k] = 0.0;                  // power cut: winding shorted
+  }
   const double h = m.motor_step();
   const double gear = dp.gear_ratio;
   const Vec3 rate_start = JointRates(s, gear);
   double duct_torque_sum = 0.0;
   WristLoads loads;
   Vec3 u_applied = u, friction = Vec3::Zero();
-  // Injected drive fault (docs/reliability.md): index of the failed drive, -1 when none acts.
-  const int fault_k = (dp.fault_motor > 0 && s.t >= dp.fault_time) ? dp.fault_motor - 1 : -1;
   for (int j = 0; j < num.motor_substeps; ++j) {
     const Vec3 theta_rate_mid = JointRates(s, gear) + 0.5 * h * s.theta_accel;
     loads = CalcWristLoads(m, R_sp, J_inv, theta_rate_mid, s.theta_accel);
@@ -468,7 +472,7 @@ StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState
         ms.stuck = true;
         IntegrateStuckCurrent(m, uk, ms);
         fr = dp.k_m * ms.current - loads.shaft_torque[k];  // the seizure holds whatever is applied
-      } else if (k == fault_k) {
+      } else if (k == fault_k && dp.fault_kind == DriveFault::kSlowed) {
         // Weakened motor: the missing torque (1 − s) K_m i acts as an extra load over the sub-step.
         const double lost = (1.0 - dp.fault_torque_scale) * dp.k_m * ms.current;
         dtheta_m = StepDrive(m, uk, loads.shaft_torque[k] + lost, ms, &fr);

@@ -240,6 +240,8 @@ void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOut
     row[err0 + i] = i >= 6 && i < 9 ? WrapPi(e) : e;
   }
   set(Col::kNavHealth, static_cast<double>(nav.health));
+  set(Col::kFaultDrive, c.fault_drive);
+  set(Col::kFaultClass, c.fault_class);
 }
 
 /// The filter's water-velocity model: the hull's mass, added mass and quadratic drag.

@@ -189,3 +189,48 @@ Mat3 ThrustIkOrientation(const Deflection& d, double tilt_used, double duct_angl
 }
 
 }  // namespace swan
+
+namespace swan {
+
+HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, double roll, int leg,
+                                    double theta_fixed, double sigma_guess) {
+  HeldJointDuct out;
+  if (leg < 0 || leg > 2 || !std::isfinite(theta_fixed) || !std::isfinite(sigma_guess) || !std::isfinite(roll)) {
+    return out;
+  }
+  const ThrustAxisTrig axis = PrepareThrustAxis(d);
+  const auto g = [&](double sigma, IkResult* ik) {
+    *ik = SolvePreparedThrustIk(m, axis, sigma, roll);
+    return ik->theta[leg] - theta_fixed;
+  };
+  // Without the periodic term the root is σ0 = θ_fixed − θ_home,leg + ϑ; the periodic term is
+  // bounded by π (the orientation term stays within π of θ_home), so g changes sign on
+  // [σ0 − 2π, σ0 + 2π]. Start from the guess when it lies in that bracket (continuity in time).
+  const double sigma0 = theta_fixed - m.theta_home()[leg] + roll;
+  double lo = sigma0 - 2.0 * kPi, hi = sigma0 + 2.0 * kPi;
+  IkResult ik_lo, ik_hi, ik;
+  double g_lo = g(lo, &ik_lo), g_hi = g(hi, &ik_hi);
+  if (!(g_lo < 0.0 && g_hi > 0.0)) return out;
+  double x0 = (sigma_guess > lo && sigma_guess < hi) ? sigma_guess : sigma0;
+  double g0 = g(x0, &ik);
+  double x1 = x0 - g0;  // dθ_leg/dσ ≈ 1
+  constexpr double kTol = 1e-12;
+  for (out.iterations = 1; out.iterations <= 60; ++out.iterations) {
+    if (g0 < 0.0) { lo = x0; g_lo = g0; } else { hi = x0; g_hi = g0; }
+    if (std::abs(g0) <= kTol) break;
+    if (!(x1 > lo && x1 < hi)) x1 = 0.5 * (lo + hi);  // keep the secant inside the bracket
+    const double g1 = g(x1, &ik);
+    const double slope = (g1 - g0) / (x1 - x0);
+    x0 = x1;
+    g0 = g1;
+    x1 = (slope > 0.0 && std::isfinite(slope)) ? x0 - g0 / slope : 0.5 * (lo + hi);
+  }
+  g0 = g(x0, &ik);
+  out.duct_angle = x0;
+  out.theta = ik.theta;
+  out.residual = g0;
+  out.ok = std::abs(g0) <= 1e-9 && ik.status == IkStatus::kOk;
+  return out;
+}
+
+}  // namespace swan

@@ -2,6 +2,7 @@
 /// The signals that cross the controller/plant boundary. The plant produces SensorData; a
 /// controller sees only SensorData and answers with an ActuatorCommand. Neither side includes the
 /// other: this header is the whole contract.
+#include <array>
 #include <cstdint>
 
 #include "swan/common/types.hpp"
@@ -93,6 +94,10 @@ struct NavInput {
 struct ActuatorCommand {
   Vec3 motor_voltage{Vec3::Zero()};    ///< amplifier output demand per wrist motor [V]
   double prop_speed{0.0};              ///< propeller speed set-point n* [rev/s]
+  /// Power to each drive's amplifier. A drive whose power is cut gets 0 V whatever its amplifier
+  /// would output (its winding shorted: back-EMF braking); what the vehicle does to a drive it
+  /// has found faulty (docs/faults.md).
+  std::array<bool, 3> drive_enabled{{true, true, true}};
 };
 
 }  // namespace swan

@@ -6,6 +6,7 @@
 
 #include "swan/control/attitude.hpp"
 #include "swan/control/controller.hpp"
+#include "swan/control/drive_monitor.hpp"
 #include "swan/control/guidance.hpp"
 #include "swan/control/min_speed.hpp"
 #include "swan/control/mission_params.hpp"
@@ -22,6 +23,7 @@ struct ControlParams {
   SpeedParams speed{};
   GuidanceParams guidance{};
   VehicleModelParams vehicle_model{};
+  DriveMonitorParams fault_detection{};
 
   template <class V>
   void Visit(V& v) {
@@ -31,6 +33,7 @@ struct ControlParams {
     v.Group("speed", speed);
     v.Group("guidance", guidance);
     v.Group("vehicle_model", vehicle_model);
+    v.Group("fault_detection", fault_detection);
   }
 };
 

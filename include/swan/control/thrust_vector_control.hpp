@@ -22,6 +22,7 @@ struct TvcCounters {
   std::int64_t servo_steps{0};
   std::int64_t servo_saturated{0};    ///< servo steps with at least one motor at ±u_max
   std::int64_t duct_rate_clamped{0};  ///< vehicle steps with the duct rate at its limit
+  std::int64_t held_unreachable{0};   ///< degraded servo steps whose axis had no duct angle (σ kept)
 };
 
 class ThrustVectorControl {
@@ -43,6 +44,15 @@ class ThrustVectorControl {
   /// Servo rate: integrate σ_n, σ_ϑ, allocate θ_i*, run the three servos, write the voltages
   /// and n*. dt [s] (dt ≤ 0 holds everything and recomputes the voltages). Never allocates or throws.
   void TickServo(const SensorData& s, double dt, ActuatorCommand& out);
+
+  /// Degraded mode after a drive fault (docs/faults.md): drive `leg` (0..2) is held where it is
+  /// (its power cut, its servo off); at each servo tick the duct angle σ is solved so that the
+  /// three-term command puts that joint at its measured angle (SolveDuctForHeldJoint), and the
+  /// two other servos point the thrust axis. The duct no longer spins: the torque balance and the
+  /// roll loop stop, and the hull takes the roll the propeller torque gives it. Permanent until
+  /// Start.
+  void HoldDrive(int leg);
+  int held_drive() const { return held_leg_; }  ///< −1 when every drive is in use
 
   /// Replaces the torque balance by a fixed duct rate σ̇ [rad/s] (identification runs).
   void OverrideDuctRate(double duct_rate);
@@ -78,6 +88,7 @@ class ThrustVectorControl {
   double duct_angle_roll_{0.0};
   double duct_rate_ff_{0.0};
   double duct_rate_roll_{0.0};
+  int held_leg_{-1};
   bool rate_override_{false};
   double override_rate_{0.0};
 };

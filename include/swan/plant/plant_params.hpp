@@ -98,9 +98,10 @@ struct DuctParams {
 enum class DriveFault {
   kStuck,   ///< the shaft is seized: speed forced to 0, the joint no longer moves
   kSlowed,  ///< the motor delivers only a fraction of its electromagnetic torque
+  kRunaway, ///< the amplifier drives +U_max whatever it is commanded, until its power is cut
 };
-inline constexpr std::array<EnumName<DriveFault>, 2> kDriveFaultNames{{
-    {DriveFault::kStuck, "stuck"}, {DriveFault::kSlowed, "slowed"}}};
+inline constexpr std::array<EnumName<DriveFault>, 3> kDriveFaultNames{{
+    {DriveFault::kStuck, "stuck"}, {DriveFault::kSlowed, "slowed"}, {DriveFault::kRunaway, "runaway"}}};
 
 /// The three wrist DC drives, identical (YAML block `drives`). math.md §5. Shaft = motor side.
 struct DriveParams {
@@ -139,7 +140,7 @@ struct DriveParams {
     v.Field("current_limit", current_limit, {.unit = "A", .bounds = Bounds::NonNegative(), .doc = "amplifier current limit I_max (0 = off)", .source = "math.md §5 [proposed]"});
     v.Field("fault_motor", fault_motor, {.bounds = {0, 3}, .doc = "fault injection: drive 1..3 that fails at fault_time (0 = no fault)", .source = "docs/reliability.md"});
     v.Field("fault_time", fault_time, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "simulated time from which the injected drive fault acts", .source = "docs/reliability.md"});
-    v.Enum("fault_kind", fault_kind, std::span<const EnumName<DriveFault>>(kDriveFaultNames), {.doc = "injected fault: stuck (shaft seized, speed forced to 0) or slowed (only fault_torque_scale of the motor torque K_m i reaches the shaft)", .source = "docs/reliability.md"});
+    v.Enum("fault_kind", fault_kind, std::span<const EnumName<DriveFault>>(kDriveFaultNames), {.doc = "injected fault: stuck (shaft seized, speed forced to 0), slowed (only fault_torque_scale of the motor torque K_m i reaches the shaft) or runaway (the amplifier drives +voltage_limit whatever it is commanded, until the controller cuts the drive's power)", .source = "docs/reliability.md"});
     v.Field("fault_torque_scale", fault_torque_scale, {.unit = "", .bounds = {0.0, 1.0}, .doc = "slowed fault: fraction of the electromagnetic torque K_m i that still drives the shaft", .source = "docs/reliability.md"});
   }
 };

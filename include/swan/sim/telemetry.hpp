@@ -22,6 +22,8 @@ enum class Col : int {
   kCurrentXEst, kCurrentYEst, kCurrentZEst,
   kXErr, kYErr, kZErr, kUErr, kVErr, kWErr, kHeadingErr, kPitchErr, kRollErr,
   kCurrentXErr, kCurrentYErr, kCurrentZErr, kNavHealth,
+  // Drive fault detection (docs/faults.md).
+  kFaultDrive, kFaultClass,
   kCount
 };
 
@@ -36,7 +38,8 @@ inline constexpr std::array<std::string_view, static_cast<int>(Col::kCount)> kCo
     "x_est", "y_est", "z_est", "u_est", "v_est", "w_est", "heading_est", "pitch_est", "roll_est",
     "current_x_est", "current_y_est", "current_z_est",
     "x_err", "y_err", "z_err", "u_err", "v_err", "w_err", "heading_err", "pitch_err", "roll_err",
-    "current_x_err", "current_y_err", "current_z_err", "nav_health"};
+    "current_x_err", "current_y_err", "current_z_err", "nav_health",
+    "fault_drive", "fault_class"};
 
 using TelemetryRow = std::array<double, static_cast<int>(Col::kCount)>;
 

@@ -190,6 +190,23 @@ IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, 
                                double roll, const Vec3* prev_theta = nullptr,
                                ThrustIkCarry* carry = nullptr);
 
+/// One drive held (stuck, or unpowered after a fault): the duct angle σ at which the three-term
+/// command of `d` and roll ϑ puts leg `leg` (0..2) exactly at `theta_fixed`, so the two other
+/// joints alone point the thrust axis (docs/faults.md, math.md §3.4.1). The command's leg angle
+/// θ_leg(σ) = θ_leg^IK(Tilt(a_L − σ, ε)) + σ − ϑ is σ plus a 2π-periodic term, so the root
+/// nearest `sigma_guess` is found by a secant iteration from it, bracketed within ±π of the
+/// σ where the periodic term is ignored. `ok` is false when no root was bracketed or the IK had to
+/// scale the tilt back there (the axis is outside the degraded reachable set).
+struct HeldJointDuct {
+  double duct_angle{0.0};  ///< σ [rad, multi-turn]
+  Vec3 theta{Vec3::Zero()};  ///< the command's joint angles at that σ [rad]
+  double residual{0.0};    ///< θ_leg(σ) − theta_fixed [rad]
+  int iterations{0};
+  bool ok{false};
+};
+HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, double roll, int leg,
+                                    double theta_fixed, double sigma_guess);
+
 /// Platform orientation R_sp commanded by SolveThrustIk for the tilt actually used.
 Mat3 ThrustIkOrientation(const Deflection& d, double tilt_used, double duct_angle, double roll);
 

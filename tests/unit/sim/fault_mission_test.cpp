@@ -1,8 +1,11 @@
-// Missions that cannot succeed end, within their simulated-time limit, with a failure: a wrist
-// drive seized in the middle of a docking, and a current stronger than the vehicle can stem.
+// Drive faults in a mission (docs/faults.md): a stuck or runaway drive is found and the docking
+// still succeeds on the two others; no fault is found in a fault-free paper scenario. And a
+// mission that cannot succeed (a current stronger than the vehicle can stem) ends as a failure
+// within its simulated-time limit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -33,27 +36,61 @@ void ExpectAnEndedFailure(const ScenarioParams& p, const RunResult& r) {
       << "a time_up run must name the criteria it missed";
 }
 
-TEST(FaultMission, ADockingWithADriveStuckAtTwentySecondsEndsAsAFailureWithinItsTimeLimit) {
-  const ScenarioParams p = LoadPreset("fig8_dock_free", {"drives.fault_motor=1", "drives.fault_time=20",
-                                                         "drives.fault_kind=stuck"});
-  CollectingSink s;
-  const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
-  ExpectAnEndedFailure(p, r);
-  // The fault really acted: joint 1 is frozen in every row after the fault time.
-  double theta1_at_fault = 0.0;
-  bool seen = false;
-  int frozen_rows = 0;
-  for (const TelemetryRow& row : s.rows) {
-    if (At(row, Col::kT) < 20.0 + 2e-3) continue;
-    if (!seen) {
-      theta1_at_fault = At(row, Col::kTheta1);
-      seen = true;
+/// When the controller decided a fault, from the telemetry: (time, drive 1..3, class); drive 0 if never.
+struct Found {
+  double t{-1.0};
+  int drive{0};
+  int kind{0};
+};
+Found FirstFault(const std::vector<TelemetryRow>& rows) {
+  for (const TelemetryRow& row : rows) {
+    if (At(row, Col::kFaultDrive) > 0.0) {
+      return {At(row, Col::kT), static_cast<int>(At(row, Col::kFaultDrive)), static_cast<int>(At(row, Col::kFaultClass))};
     }
-    EXPECT_EQ(At(row, Col::kTheta1), theta1_at_fault) << "t = " << At(row, Col::kT);
-    ++frozen_rows;
   }
-  EXPECT_GE(frozen_rows, 2);
-  EXPECT_GT(r.sim_time, 20.0);  // it ran into the fault, it did not stop before it
+  return {};
+}
+
+TEST(FaultMission, AStuckOrRunawayDriveIsFoundWithinHalfASecondAndTheDockingStillSucceeds) {
+  // Each drive, each detectable kind, at 20 s of the free docking: before the degraded mode every
+  // stuck case ended as fk_failed 0.4 s after the fault (docs/faults.md).
+  for (const char* kind : {"stuck", "runaway"}) {
+    for (int drive = 1; drive <= 3; ++drive) {
+      const ScenarioParams p = LoadPreset("fig8_dock_free", {"drives.fault_motor=" + std::to_string(drive),
+                                                             "drives.fault_time=20", std::string("drives.fault_kind=") + kind});
+      CollectingSink s;
+      const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
+      const std::string what = std::string(kind) + " drive " + std::to_string(drive);
+      EXPECT_EQ(r.status, RunStatus::kCompleted) << what << ": " << r.message;
+      EXPECT_TRUE(RunSucceeded(r)) << what;
+      const Found f = FirstFault(s.rows);
+      EXPECT_EQ(f.drive, drive) << what;
+      EXPECT_EQ(f.kind, std::string(kind) == "stuck" ? 1 : 2) << what;
+      EXPECT_GE(f.t, 20.0) << what;
+      EXPECT_LE(f.t, 20.5) << what;
+      if (std::string(kind) == "stuck") {
+        // The fault really acted: the joint is frozen in every row after the fault time.
+        double frozen = NAN;
+        for (const TelemetryRow& row : s.rows) {
+          if (At(row, Col::kT) < 20.0 + 2e-3) continue;
+          const double th = row[static_cast<std::size_t>(Col::kTheta1) + static_cast<std::size_t>(drive - 1)];
+          if (std::isnan(frozen)) frozen = th;
+          EXPECT_EQ(th, frozen) << what << " t = " << At(row, Col::kT);
+        }
+      }
+    }
+  }
+}
+
+TEST(FaultMission, NoFaultIsFoundInAnyPaperScenario) {
+  for (const Preset& preset : PaperPresets()) {
+    for (const char* profile : {"ideal", "mems_nav"}) {
+      const ScenarioParams p = LoadPreset(std::string(preset.name).c_str(), {std::string("sensors.profile=") + profile});
+      CollectingSink s;
+      RunScenario(ScenarioModel::Build(p), &s);
+      EXPECT_EQ(FirstFault(s.rows).drive, 0) << preset.name << " " << profile << " at t = " << FirstFault(s.rows).t;
+    }
+  }
 }
 
 TEST(FaultMission, ACurrentStrongerThanTheVehicleEndsTheDockingAsAFailureWithoutHanging) {
