@@ -48,6 +48,15 @@ target_compile_definitions(swan_cli PRIVATE
 install(TARGETS _swan LIBRARY DESTINATION ${SWAN_PYTHON_INSTALL_DIR}/swan)
 install(FILES ${SWAN_PY_FILES} DESTINATION ${SWAN_PYTHON_INSTALL_DIR}/swan)
 
+# The distribution metadata, so that pip (`pip list`, `pip show swan`, importlib.metadata) sees the
+# installed package, e.g. in a venv made with --system-site-packages and installed into with
+# `cmake --install build/release --prefix VENV`. Also in the build tree, beside swan/.
+set(SWAN_DIST_INFO ${CMAKE_CURRENT_BINARY_DIR}/swan-${PROJECT_VERSION}.dist-info)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/METADATA.in ${SWAN_DIST_INFO}/METADATA @ONLY)
+file(WRITE ${SWAN_DIST_INFO}/INSTALLER "cmake\n")
+file(WRITE ${SWAN_DIST_INFO}/top_level.txt "swan\n")
+install(DIRECTORY ${SWAN_DIST_INFO} DESTINATION ${SWAN_PYTHON_INSTALL_DIR})
+
 if(SWAN_BUILD_TESTS)
   add_test(NAME python_tests
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)

@@ -5,7 +5,8 @@ set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config
       libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev
-      pybind11-dev python3-dev python3-numpy python3-pandas python3-matplotlib python3-pytest python3-distributed chromium
+      pybind11-dev python3-dev python3-numpy python3-pandas python3-matplotlib python3-pytest python3-distributed
+      python3-yaml python3-plotly python3-tqdm chromium
       clang libclang-rt-14-dev
       "$@")
 missing=()

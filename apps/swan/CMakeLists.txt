@@ -6,6 +6,7 @@ target_link_libraries(swan_cli PRIVATE swan::io swan::sim swan::wrist CLI11::CLI
 target_include_directories(swan_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 install(TARGETS swan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `swan reproduce` and `swan plot` find the Python package of this build tree.
-target_compile_definitions(swan_cli PRIVATE SWAN_BUILD_PYTHON_DIR="${PROJECT_BINARY_DIR}/python"
+target_compile_definitions(swan_cli PRIVATE SWAN_VERSION="${PROJECT_VERSION}"
+                                            SWAN_BUILD_PYTHON_DIR="${PROJECT_BINARY_DIR}/python"
                                             SWAN_INSTALL_BIN_DIR="${CMAKE_INSTALL_FULL_BINDIR}")
 # python/CMakeLists.txt adds SWAN_PYTHON3 and SWAN_INSTALL_PYTHON_DIR for `swan sweep`.

@@ -64,13 +64,15 @@ double MetricOf(const ExperimentRun& e, std::string_view name) {
 
 struct Claim {
   std::string id, experiment, text, unit, comparison;
-  double paper{0.0};
+  double paper{0.0};      ///< the reference value (reproduction.json "paper"); what it is: `reference`
+  std::string reference;  ///< where the reference value comes from: the paper, a closed form, SWAN's bound
   double measured{std::nan("")};
   bool pass{false};
 };
 
-/// Builds the list of claims from the runs. Each compares a measured metric with the paper's
-/// figure (or with a closed-form value where the paper states a behaviour, not a number).
+/// Builds the list of claims from the runs. Each compares a measured metric with a reference value
+/// and says what that value is: a number the paper prints, a closed form, or SWAN's own bound
+/// where the paper states a behaviour without a number.
 std::vector<Claim> EvaluateClaims(const std::map<std::string, ExperimentRun>& runs) {
   std::vector<Claim> claims;
   auto run = [&runs](const std::string& name) -> const ExperimentRun* {
@@ -79,9 +81,12 @@ std::vector<Claim> EvaluateClaims(const std::map<std::string, ExperimentRun>& ru
   };
   // A claim on a mission's final state counts only when the mission reported completion; other
   // claims only need a run that did not break down (diverged, FK lost, wall-clock limit).
+  constexpr const char* kPaperFig4 = "paper: Fig. 4 bound";
+  constexpr const char* kPaperFig11 = "paper: Fig. 11 bound";
+  constexpr const char* kSwanDock = "SWAN's bound: the paper shows the docking, prints no number";
   auto at_most = [&](std::string id, std::string exp, std::string text, std::string metric,
-                     double bound, std::string unit, bool needs_completion = false) {
-    Claim c{std::move(id), exp, std::move(text), std::move(unit), "<=", bound};
+                     double bound, std::string unit, std::string reference, bool needs_completion = false) {
+    Claim c{std::move(id), exp, std::move(text), std::move(unit), "<=", bound, std::move(reference)};
     if (const ExperimentRun* e = run(exp)) {
       const RunStatus st = e->result.status;
       const bool run_ok = needs_completion ? st == RunStatus::kCompleted
@@ -96,34 +101,34 @@ std::vector<Claim> EvaluateClaims(const std::map<std::string, ExperimentRun>& ru
   at_most("fig4_axis_error_with_compensation", "fig4_sine_comp",
           "Fig. 4 curve 2: with dry-friction compensation the thrust-axis error never exceeds 0.5 deg "
           "(10 deg, 0.5 Hz sine)",
-          "axis_error_max_deg", 0.5, "deg");
+          "axis_error_max_deg", 0.5, "deg", kPaperFig4);
   at_most("fig4_sweep_5deg_1hz", "fig4_sweep_5deg_1hz",
           "Fig. 4 sweep point: 5 deg at 1 Hz, with compensation, error <= 0.5 deg",
-          "axis_error_max_deg", 0.5, "deg");
+          "axis_error_max_deg", 0.5, "deg", "paper's Fig. 4 bound, at an amplitude and frequency the paper does not give");
   at_most("fig4_sweep_20deg_0p25hz", "fig4_sweep_20deg_0p25hz",
           "Fig. 4 sweep point: 20 deg at 0.25 Hz, with compensation, error <= 0.5 deg",
-          "axis_error_max_deg", 0.5, "deg");
+          "axis_error_max_deg", 0.5, "deg", "paper's Fig. 4 bound, at an amplitude and frequency the paper does not give");
   {
     Claim c{"fig4_compensation_reduces_error", "fig4_lowgain_nocomp",
             "Fig. 4 curve 1 above curve 2: without compensation the error is clearly larger "
             "(shown at amplifier gain K_y = 50 V/rad); measured = error ratio without/with",
-            "-", ">", 1.0};
+            "-", ">", 1.5,
+            "SWAN's threshold for \"clearly\": the paper draws curve 1 above curve 2, prints no ratio"};
     const ExperimentRun* a = run("fig4_lowgain_nocomp");
     const ExperimentRun* b = run("fig4_lowgain_comp");
     if (a != nullptr && b != nullptr) {
       c.measured = MetricOf(*a, "axis_error_max_deg") / MetricOf(*b, "axis_error_max_deg");
-      c.pass = c.measured > 1.5;  // "clearly": at least 1.5 times larger
-      c.comparison = "> 1.5x";
+      c.pass = c.measured > c.paper;  // "clearly": at least 1.5 times larger
     }
     claims.push_back(c);
   }
   at_most("wobble_free_roll", "wobble_duct",
           "Wobble-free: with the finned duct loop the steady |roll| at full thrust stays <= 0.5 deg",
-          "roll_steady_max_abs_deg", 0.5, "deg");
+          "roll_steady_max_abs_deg", 0.5, "deg", "SWAN's bound: the paper says \"wobble-free\", prints no number");
   {
     Claim c{"wobble_without_duct", "wobble_noduct",
             "Without duct rotation the hull rolls until W*Y_c*sin(roll) = Q_T (closed form; within 5 %)",
-            "deg", "~", 0.0};
+            "deg", "~", 0.0, "closed form asin(Q_T / (W Y_c)) from the scenario: the paper prints no number"};
     if (const ExperimentRun* e = run("wobble_noduct")) {
       const ScenarioParams& p = e->model.params;
       const double thrust = p.controller.open_loop.thrust1;
@@ -137,7 +142,7 @@ std::vector<Claim> EvaluateClaims(const std::map<std::string, ExperimentRun>& ru
   }
   at_most("duct_spin_at_tilt", "duct_spin_tilt",
           "Duct spinning at full thrust with the thrust axis held at 20 deg tilt: error within the Fig. 4 bound",
-          "axis_error_max_deg", 0.5, "deg");
+          "axis_error_max_deg", 0.5, "deg", "paper's Fig. 4 bound, applied to a spinning duct at 20 deg tilt");
   struct Dock {
     const char* exp;
     const char* mode;
@@ -148,24 +153,24 @@ std::vector<Claim> EvaluateClaims(const std::map<std::string, ExperimentRun>& ru
                        Dock{"fig8_dock_minus90", "mode 3 (phi0 = -pi/2)", true}}) {
     const std::string e = d.exp;
     at_most(e + "_position", e, std::string("Figs. 8/10 ") + d.mode + ": arrives within 0.5 m of P0",
-            "dock_position_error_m", 0.5, "m", true);
+            "dock_position_error_m", 0.5, "m", kSwanDock, true);
     at_most(e + "_speed", e, std::string("Figs. 8/10 ") + d.mode + ": stops (speed <= 0.05 m/s)",
-            "dock_final_speed_mps", 0.05, "m/s", true);
+            "dock_final_speed_mps", 0.05, "m/s", kSwanDock, true);
     if (d.heading) {
       at_most(e + "_heading", e, std::string("Figs. 8/10 ") + d.mode + ": final heading error <= 3 deg",
-              "dock_heading_error_deg", 3.0, "deg", true);
+              "dock_heading_error_deg", 3.0, "deg", kSwanDock, true);
     }
   }
   at_most("fig11_path_deviation", "fig11_path",
           "Fig. 11: along the 3-D path at 1 m/s (X0 component) the deviation never exceeds 0.8 m",
-          "cross_track_max_m", 0.8, "m", true);
+          "cross_track_max_m", 0.8, "m", kPaperFig11, true);
   {
     // The true deviation is at most the deviation the controller saw plus its largest position
     // error, so the bound is checked on that sum.
     Claim c{"fig11_path_deviation_mems_nav", "fig11_path_mems_nav",
             "Beyond the paper: Fig. 11's path flown on navigation-grade sensors through the navigation "
             "filter stays within 0.8 m (measured = estimated deviation + largest position error)",
-            "m", "<=", 0.8};
+            "m", "<=", 0.8, "paper's Fig. 11 bound, on sensors the paper does not fly"};
     if (const ExperimentRun* e = run("fig11_path_mems_nav")) {
       c.measured = MetricOf(*e, "cross_track_max_m") + MetricOf(*e, "nav_position_error_max_m");
       c.pass = c.measured <= 0.8 && e->result.status == RunStatus::kCompleted;
@@ -270,7 +275,7 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
       if (runs.find(c.experiment) == runs.end()) continue;  // not selected with --only
       all_pass = all_pass && c.pass;
       nlohmann::ordered_json jc{{"id", c.id}, {"experiment", c.experiment}, {"claim", c.text},
-                                {"paper", c.paper}, {"unit", c.unit}, {"comparison", c.comparison}, {"pass", c.pass}};
+                                {"paper", c.paper}, {"reference", c.reference}, {"unit", c.unit}, {"comparison", c.comparison}, {"pass", c.pass}};
       jc["measured"] = std::isfinite(c.measured) ? nlohmann::ordered_json(c.measured) : nlohmann::ordered_json();
       j["claims"].push_back(jc);
     }

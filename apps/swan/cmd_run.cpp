@@ -1,6 +1,8 @@
-// `swan run SCENARIO [--out DIR] [--set key=value ...]` and `swan validate SCENARIO`.
+// `swan run SCENARIO [--out DIR] [--set key=value ...]` and `swan validate SCENARIO`; SCENARIO is
+// a YAML file or `preset:NAME` (a built-in preset, as in Python and sweep specs).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -10,6 +12,7 @@
 #include "swan/sim/scenario.hpp"
 #include "swan/common/error.hpp"
 #include "swan/io/output.hpp"
+#include "swan/io/presets.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/io/scenario_io.hpp"
 
@@ -22,18 +25,41 @@ struct RunOptions {
   std::vector<std::string> overrides;
 };
 
-/// A one-line progress bar on stderr, only when stderr is a terminal.
-ProgressFn MakeProgressBar() {
-  if (::isatty(STDERR_FILENO) == 0) return {};
-  return [last = -1](double f) mutable {
-    const int pct = static_cast<int>(f * 100.0);
-    if (pct == last) return;
-    last = pct;
+constexpr std::string_view kPresetPrefix = "preset:";
+
+/// A one-line progress bar on stderr, only when stderr is a terminal. The run's own callbacks
+/// stop short of 100 %; Finish() draws 100 % and ends the line, so what follows starts on its own.
+class ProgressBar {
+ public:
+  ProgressBar() : shown_(::isatty(STDERR_FILENO) != 0) {}
+
+  /// The callback for RunOutputOptions::progress (empty when stderr is not a terminal). It
+  /// refers to this bar, which must outlive the run.
+  ProgressFn Callback() {
+    if (!shown_) return {};
+    return [this](double f) { Draw(std::min(99, static_cast<int>(f * 100.0))); };
+  }
+
+  void Finish() {
+    if (!shown_ || finished_) return;
+    Draw(100);
+    std::fputc('\n', stderr);
+    finished_ = true;
+  }
+
+ private:
+  void Draw(int pct) {
+    if (pct == last_) return;
+    last_ = pct;
     const int filled = pct / 5;
     std::fprintf(stderr, "\r[%.*s%*s] %3d%%", filled, "####################", 20 - filled, "", pct);
-    if (pct >= 100) std::fprintf(stderr, "\n");
-  };
-}
+    std::fflush(stderr);
+  }
+
+  bool shown_;
+  bool finished_{false};
+  int last_{-1};
+};
 
 void PrintResult(const RunResult& r, const std::string& out_dir) {
   std::printf("status: %s\n", std::string(ToString(r.status)).c_str());
@@ -52,7 +78,19 @@ void PrintResult(const RunResult& r, const std::string& out_dir) {
 bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overrides,
                   ScenarioModel& model) {
   try {
-    model = LoadAndBuildScenario(path, overrides);
+    if (path.starts_with(kPresetPrefix)) {
+      const std::string name = path.substr(kPresetPrefix.size());
+      const Preset* preset = FindPreset(name);
+      if (preset == nullptr) {
+        std::cerr << "swan: " << path << ": no built-in preset of that name; one of:";
+        for (const Preset& p : PaperPresets()) std::cerr << ' ' << p.name;
+        std::cerr << "\n";
+        return false;
+      }
+      model = LoadAndBuildScenarioText(std::string(preset->yaml), path, overrides);
+    } else {
+      model = LoadAndBuildScenario(path, overrides);
+    }
     return true;
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
@@ -65,8 +103,9 @@ bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overr
 void AddRunCommands(CLI::App& app, int& exit_code) {
   auto opts = std::make_shared<RunOptions>();
   CLI::App* run = app.add_subcommand("run", "Run a scenario and write telemetry.csv, summary.json, scenario.resolved.yaml");
-  run->add_option("scenario", opts->scenario, "scenario YAML file")->required();
-  run->add_option("--out", opts->out_dir, "output directory (replaced whole if it holds a previous run)");
+  run->add_option("scenario", opts->scenario, "scenario YAML file, or preset:NAME for a built-in preset")->required();
+  run->add_option("--out", opts->out_dir, "output directory (replaced whole if it holds a previous run)")
+      ->capture_default_str();
   run->add_option("--set", opts->overrides, "override a key: --set vehicle.mass=85 (repeatable)");
   run->callback([opts, &exit_code]() {
     ScenarioModel model;
@@ -74,14 +113,17 @@ void AddRunCommands(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
+    ProgressBar bar;
     try {
       RunOutputOptions o;
       o.scenario_file = opts->scenario;
-      o.progress = MakeProgressBar();
+      o.progress = bar.Callback();
       const RunResult r = RunToDirectory(model, opts->out_dir, o);
+      bar.Finish();
       PrintResult(r, opts->out_dir);
       exit_code = RunSucceeded(r) ? 0 : 1;
     } catch (const IoError& e) {
+      bar.Finish();
       std::cerr << "swan: " << e.what() << "\n";
       exit_code = 2;
     }
@@ -95,7 +137,7 @@ void AddRunCommands(CLI::App& app, int& exit_code) {
 
   auto vopts = std::make_shared<RunOptions>();
   CLI::App* validate = app.add_subcommand("validate", "Check a scenario file strictly without running it");
-  validate->add_option("scenario", vopts->scenario, "scenario YAML file")->required();
+  validate->add_option("scenario", vopts->scenario, "scenario YAML file, or preset:NAME")->required();
   validate->add_option("--set", vopts->overrides, "override a key (as for run)");
   validate->callback([vopts, &exit_code]() {
     ScenarioModel model;

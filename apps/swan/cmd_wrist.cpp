@@ -1,5 +1,6 @@
 // `swan wrist ik|fk|map`: the wrist kinematics at the human edge (degrees in, JSON/CSV out).
-// Exit codes: 0 success, 1 ran but found no solution (FK not converged), 2 bad input.
+// Exit codes: 0 success, 1 ran but found no solution (FK not converged), 2 bad input. Numbers
+// are typed CLI11 options with range validators, so --help shows FLOAT/INT and the allowed range.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -25,26 +26,28 @@ using nlohmann::json;
 
 constexpr double kMaxMultiTurnDeg = 1e6;  // joint and duct angles: about 2800 turns
 
-/// Text options as typed, parsed and range-checked by hand so that every message names the flag,
-/// the value and what is allowed.
-struct GeometryText {
-  std::string alpha1{"45"}, alpha2{"90"}, tilt_max{"35"}, branch{"1"};
+/// The flags as CLI11 parsed them: angles in degrees, range-checked by the validators of
+/// AddGeometryOptions and AddWristCommand.
+struct GeometryFlags {
+  double alpha1{45.0}, alpha2{90.0}, tilt_max{35.0};
+  int branch{1};
 };
 
-struct IkText {
-  std::string delta_d, delta_r, duct{"0"}, roll{"0"};
+struct IkFlags {
+  double delta_d{}, delta_r{}, duct{0.0}, roll{0.0};
   bool apply_limit{false};
-  GeometryText geom;
+  GeometryFlags geom;
 };
 
-struct FkText {
-  std::vector<std::string> theta;
-  GeometryText geom;
+struct FkFlags {
+  std::vector<double> theta;
+  GeometryFlags geom;
 };
 
-struct MapText {
-  std::string out, steps{"12"};
-  GeometryText geom;
+struct MapFlags {
+  std::string out;
+  int steps{12};
+  GeometryFlags geom;
 };
 
 /// A bad argument: the message is printed by the command and the exit code becomes 2.
@@ -58,36 +61,28 @@ std::string Fmt(double x) {
   return buf;
 }
 
-double ParseNumber(const std::string& flag, const std::string& text, double lo, double hi, const char* unit) {
-  const std::string allowed = "must be a number in [" + Fmt(lo) + ", " + Fmt(hi) + "]" + unit;
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  const double v = std::strtod(begin, &end);
-  if (text.empty() || end == begin || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
-    throw BadArgument{flag + " = '" + text + "': " + allowed};
-  }
-  return v;
-}
-
-int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  const long v = std::strtol(begin, &end, 10);
-  if (text.empty() || end == begin || *end != '\0' || v < lo || v > hi) {
-    throw BadArgument{flag + " = '" + text + "': must be an integer in [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "]"};
-  }
-  return static_cast<int>(v);
+/// A finite number in [lo, hi] (CLI::Range alone lets nan through); the message names the value
+/// and the unit.
+CLI::Validator DegreesIn(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < lo || v > hi) {
+          return "'" + text + "' must be a number in [" + Fmt(lo) + ", " + Fmt(hi) + "] deg";
+        }
+        return {};
+      },
+      "in [" + Fmt(lo) + ", " + Fmt(hi) + "] deg");
 }
 
 /// Builds the model from the geometry flags; a ConfigError from Build is reported under the flag
 /// that sets the offending key.
-WristModel BuildModel(const GeometryText& g) {
+WristModel BuildModel(const GeometryFlags& g) {
   WristParams p;
-  p.alpha1 = DegToRad(ParseNumber("--alpha1", g.alpha1, 0.0, 90.0, " deg"));
-  p.alpha2 = DegToRad(ParseNumber("--alpha2", g.alpha2, 0.0, 180.0, " deg"));
-  p.tilt_max = DegToRad(ParseNumber("--tilt-max", g.tilt_max, 0.0, 90.0, " deg"));
-  p.branch = ParseInt("--branch", g.branch, -1, 1);
+  p.alpha1 = DegToRad(g.alpha1);
+  p.alpha2 = DegToRad(g.alpha2);
+  p.tilt_max = DegToRad(g.tilt_max);
+  p.branch = g.branch;
   try {
     return WristModel::Build(p, "wrist");
   } catch (const ConfigError& e) {
@@ -119,22 +114,20 @@ void AddMeasures(json& j, const SingularityMeasures& s) {
   j["inv_cond_warning"] = s.inv_cond < kWristWarnInvCond;
 }
 
-void AddGeometryOptions(CLI::App* sub, GeometryText& g, bool with_tilt_max) {
-  sub->add_option("--alpha1", g.alpha1, "proximal arc alpha1 [deg], (0, 90)")->capture_default_str();
-  sub->add_option("--alpha2", g.alpha2, "distal arc alpha2 [deg], (0, 180)")->capture_default_str();
-  sub->add_option("--branch", g.branch, "IK branch, +1 or -1")->capture_default_str();
-  if (with_tilt_max) {
-    sub->add_option("--tilt-max", g.tilt_max, "cone tilt limit [deg], must lie in the usable workspace")
-        ->capture_default_str();
-  }
+void AddGeometryOptions(CLI::App* sub, GeometryFlags& g) {
+  sub->add_option("--alpha1", g.alpha1, "proximal arc alpha1 [deg]")->capture_default_str()->check(DegreesIn(0.0, 90.0));
+  sub->add_option("--alpha2", g.alpha2, "distal arc alpha2 [deg]")->capture_default_str()->check(DegreesIn(0.0, 180.0));
+  sub->add_option("--branch", g.branch, "IK branch, +1 or -1")->capture_default_str()->check(CLI::IsMember({-1, 1}));
+  sub->add_option("--tilt-max", g.tilt_max, "cone tilt limit [deg], must lie in the usable workspace")
+      ->capture_default_str()
+      ->check(DegreesIn(0.0, 90.0));
 }
 
-int RunIk(const IkText& t) {
+int RunIk(const IkFlags& t) {
   const WristModel m = BuildModel(t.geom);
-  Deflection req{DegToRad(ParseNumber("--delta-d", t.delta_d, -90.0, 90.0, " deg")),
-                 DegToRad(ParseNumber("--delta-r", t.delta_r, -180.0, 180.0, " deg"))};
-  const double duct = DegToRad(ParseNumber("--duct", t.duct, -kMaxMultiTurnDeg, kMaxMultiTurnDeg, " deg"));
-  const double roll = DegToRad(ParseNumber("--roll", t.roll, -180.0, 180.0, " deg"));
+  Deflection req{DegToRad(t.delta_d), DegToRad(t.delta_r)};
+  const double duct = DegToRad(t.duct);
+  const double roll = DegToRad(t.roll);
   LimitStatus limit = LimitStatus::kInside;
   const Deflection d = t.apply_limit ? ApplyTiltLimit(m, req, &limit) : req;
   const IkResult ik = SolveThrustIk(m, d, duct, roll);
@@ -155,20 +148,18 @@ int RunIk(const IkText& t) {
   j["delta_r_deg"] = RadToDeg(used.delta_r);
   j["limit"] = t.apply_limit ? (limit == LimitStatus::kClamped ? "clamped" : "inside") : "not_applied";
   AddMeasures(j, CalcSingularity(m, ik.theta, R_sp));
-  j["status"] = std::string(ToString(ik.status));
+  // As swan.wrist.ik: a request the tilt limit changed and the IK then reached is "clamped".
+  const bool clamped = limit == LimitStatus::kClamped && ik.status == IkStatus::kOk;
+  j["status"] = clamped ? std::string("clamped") : std::string(ToString(ik.status));
   j["geometry"] = Geometry(m);
   std::cout << j.dump(2) << "\n";
   return ik.status == IkStatus::kUnreachable ? 1 : 0;
 }
 
-int RunFk(const FkText& t) {
+int RunFk(const FkFlags& t) {
   const WristModel m = BuildModel(t.geom);
   if (t.theta.size() != 3) throw BadArgument{"THETA: expected three joint angles [deg]"};
-  Vec3 theta;
-  for (int i = 0; i < 3; ++i) {
-    theta[i] = DegToRad(ParseNumber("THETA" + std::to_string(i + 1), t.theta[static_cast<std::size_t>(i)],
-                                    -kMaxMultiTurnDeg, kMaxMultiTurnDeg, " deg"));
-  }
+  const Vec3 theta(DegToRad(t.theta[0]), DegToRad(t.theta[1]), DegToRad(t.theta[2]));
   const FkResult fk = SolveFk(m, theta);
   const TiltAzimuth ta = ToTiltAzimuth(fk.deflection);
   json j;
@@ -194,9 +185,9 @@ int RunFk(const FkText& t) {
   return 0;
 }
 
-int RunMap(const MapText& t) {
+int RunMap(const MapFlags& t) {
   const WristModel m = BuildModel(t.geom);
-  const int n = ParseInt("--steps", t.steps, 2, 100);
+  const int n = t.steps;
   std::ofstream file;
   if (!t.out.empty()) {
     file.open(t.out);
@@ -263,27 +254,32 @@ void AddWristCommand(CLI::App& app, int& exit_code) {
                "or after --)");
   wrist->require_subcommand(1);
 
-  auto ik = std::make_shared<IkText>();
+  auto ik = std::make_shared<IkFlags>();
   CLI::App* ik_cmd = wrist->add_subcommand("ik", "Joint angles for a thrust direction, duct angle and roll (JSON)");
-  ik_cmd->add_option("--delta-d", ik->delta_d, "vertical deflection delta_d [deg], [-90, 90]")->required();
-  ik_cmd->add_option("--delta-r", ik->delta_r, "horizontal deflection delta_r [deg], [-180, 180]")->required();
-  ik_cmd->add_option("--duct", ik->duct, "duct angle sigma [deg], multi-turn")->capture_default_str();
-  ik_cmd->add_option("--roll", ik->roll, "body roll to compensate [deg], [-180, 180]")->capture_default_str();
+  ik_cmd->add_option("--delta-d", ik->delta_d, "vertical deflection delta_d [deg]")->required()->check(DegreesIn(-90.0, 90.0));
+  ik_cmd->add_option("--delta-r", ik->delta_r, "horizontal deflection delta_r [deg]")->required()->check(DegreesIn(-180.0, 180.0));
+  ik_cmd->add_option("--duct", ik->duct, "duct angle sigma [deg], multi-turn")
+      ->capture_default_str()
+      ->check(DegreesIn(-kMaxMultiTurnDeg, kMaxMultiTurnDeg));
+  ik_cmd->add_option("--roll", ik->roll, "body roll to compensate [deg]")->capture_default_str()->check(DegreesIn(-180.0, 180.0));
   ik_cmd->add_flag("--apply-limit", ik->apply_limit, "clamp the request to the cone --tilt-max first");
-  AddGeometryOptions(ik_cmd, ik->geom, true);
+  AddGeometryOptions(ik_cmd, ik->geom);
   ik_cmd->callback([ik, &exit_code] { Guarded("wrist ik", exit_code, [&] { return RunIk(*ik); }); });
 
-  auto fk = std::make_shared<FkText>();
+  auto fk = std::make_shared<FkFlags>();
   CLI::App* fk_cmd = wrist->add_subcommand("fk", "Thrust direction and duct angle from three absolute joint angles (JSON)");
-  fk_cmd->add_option("theta", fk->theta, "THETA1 THETA2 THETA3: absolute joint angles [deg]")->expected(3)->required();
-  AddGeometryOptions(fk_cmd, fk->geom, true);
+  fk_cmd->add_option("theta", fk->theta, "THETA1 THETA2 THETA3: absolute joint angles [deg], multi-turn")
+      ->expected(3)
+      ->required()
+      ->check(DegreesIn(-kMaxMultiTurnDeg, kMaxMultiTurnDeg));
+  AddGeometryOptions(fk_cmd, fk->geom);
   fk_cmd->callback([fk, &exit_code] { Guarded("wrist fk", exit_code, [&] { return RunFk(*fk); }); });
 
-  auto map = std::make_shared<MapText>();
+  auto map = std::make_shared<MapFlags>();
   CLI::App* map_cmd = wrist->add_subcommand("map", "Conditioning over tilt x azimuth x duct angle (CSV)");
   map_cmd->add_option("--out", map->out, "CSV file (default: stdout)");
-  map_cmd->add_option("--steps", map->steps, "grid points per axis, [2, 100]")->capture_default_str();
-  AddGeometryOptions(map_cmd, map->geom, true);
+  map_cmd->add_option("--steps", map->steps, "grid points per axis")->capture_default_str()->check(CLI::Range(2, 100));
+  AddGeometryOptions(map_cmd, map->geom);
   map_cmd->callback([map, &exit_code] { Guarded("wrist map", exit_code, [&] { return RunMap(*map); }); });
 }
 

@@ -673,4 +673,9 @@ PYBIND11_MODULE(_swan, mod) {
   }, py::arg("tilt"), py::arg("azimuth"), "(delta_d, delta_r) of a tilt and azimuth [rad].");
   mod.def("ik_status_name", [](int s) { return std::string(ToString(static_cast<IkStatus>(s))); }, py::arg("status"));
   mod.def("fk_status_name", [](int s) { return std::string(ToString(static_cast<FkStatus>(s))); }, py::arg("status"));
+  // ---- issue 17 (figures, units of sweep axes): one block at the end, for an easy merge -------
+  mod.def("scenario_key_reference", &ScenarioKeyReference,
+          "Markdown table of every scenario key (key, unit, default, allowed, source, meaning), as "
+          "`swan scenario-keys` prints it and docs/scenario.md shows it.");
+  // ---- end of the issue 17 block ----------------------------------------------------------
 }

@@ -24,17 +24,28 @@ _warnings.filterwarnings("ignore", message="'swan.sweep' found in sys.modules", 
 
 from . import _swan  # noqa: E402
 from .core import (COLUMNS, Result, Scenario, format_overrides, format_value, load_scenario,  # noqa: E402
-                   load_scenario_text, metric_names, presets, run, run_to_dir)
+                   load_scenario_text, metric_names, presets, run, run_to_dir, scenario_keys, scenario_params)
 from .rundata import RunData, read_run, read_telemetry_csv  # noqa: E402
 from . import wrist  # noqa: E402
-from .sweep import (SweepDirError, SweepPlan, SweepResult, SweepSpecError, load_sweep_spec,  # noqa: E402
-                    read_sweep, run_plan, sweep, sweep_plan)
+from .sweep import (SweepDirError, SweepPlan, SweepResult, SweepSpecError, SweepWorkerError,  # noqa: E402
+                    load_sweep_spec, preflight, read_sweep, run_plan, sweep, sweep_plan)
 
 __version__ = "0.1.0"
+
+_LAZY_MODULES = ("plot", "report", "sweep_plot")
+
+
+def __getattr__(name):
+    """``swan.plot``, ``swan.report`` and ``swan.sweep_plot`` are imported when first used, so that
+    ``import swan`` does not load matplotlib."""
+    if name in _LAZY_MODULES:
+        import importlib
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'swan' has no attribute {name!r}")
 
 __all__ = [
     "COLUMNS", "Result", "RunData", "Scenario", "format_overrides", "format_value", "load_scenario",
     "load_scenario_text", "metric_names", "presets", "read_run", "read_telemetry_csv", "run", "run_to_dir",
-    "wrist", "SweepDirError", "SweepPlan", "SweepResult", "SweepSpecError", "load_sweep_spec", "read_sweep",
-    "run_plan", "sweep", "sweep_plan",
+    "scenario_keys", "scenario_params", "wrist", "SweepDirError", "SweepPlan", "SweepResult", "SweepSpecError",
+    "SweepWorkerError", "load_sweep_spec", "preflight", "read_sweep", "run_plan", "sweep", "sweep_plan",
 ]

@@ -125,15 +125,58 @@ def _plain(x: Any) -> Any:
     return x
 
 
+_KEY_FIELDS = ("unit", "default", "allowed", "source", "meaning")
+_KEYS: Optional[Dict[str, Dict[str, str]]] = None
+
+
+def scenario_keys() -> Dict[str, Dict[str, str]]:
+    """Every scenario key (as ``--set`` spells it) → its ``unit`` (SI, '' when dimensionless),
+    ``default``, ``allowed``, ``source`` and ``meaning``: the reference of docs/scenario.md, from
+    the C++ parameter structs themselves."""
+    global _KEYS
+    if _KEYS is None:
+        keys: Dict[str, Dict[str, str]] = {}
+        for line in _swan.scenario_key_reference().splitlines():
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if len(cells) >= 1 + len(_KEY_FIELDS) and cells[0].startswith("`"):
+                keys[cells[0].strip("`")] = {f: c.strip("`") for f, c in zip(_KEY_FIELDS, cells[1:])}
+        _KEYS = keys
+    return _KEYS
+
+
+# ---- what a Scenario shows in Python ------------------------------------------------------------
+
+def scenario_params(scenario: "_swan.Scenario") -> Dict[str, Any]:
+    """Every parameter of a validated scenario as a nested dict, defaults filled in: the content of
+    its scenario.resolved.yaml (keys and units as in the YAML file, angles under ``*_deg`` keys).
+
+    >>> load_scenario("preset:fig4_sine_comp").params["vehicle"]["mass"]   # doctest: +SKIP
+    """
+    from .rundata import load_yaml
+    return load_yaml(scenario.resolved_yaml())
+
+
+def _scenario_repr(scenario: "_swan.Scenario") -> str:
+    where = scenario.file or scenario.source
+    n = len(scenario.overrides)
+    return (f"<swan.Scenario {scenario.name!r} mission={scenario.mission_type} duration={scenario.duration:g}s"
+            + (f" from {where!r}" if where else "") + (f" overrides={n}" if n else "") + ">")
+
+
+# The C++ class gets its Python conveniences here, so that the binding stays the C++ API.
+Scenario.params = property(scenario_params, doc=scenario_params.__doc__)
+Scenario.__repr__ = _scenario_repr
+
+
 # ---- results ----------------------------------------------------------------------------------
 
 class Result:
     """Outcome of one run.
 
     Attributes:
-        status: ``completed``, ``time_up``, ``mission_failed``, ``diverged``, ``fk_failed`` or
-            ``wall_timeout`` (RunStatus).
-        success: True when the status is completed/time_up and every criterion was met (exit code
+        status: ``completed`` (the mission reported completion), ``finished`` (the run reached its
+            duration), ``mission_failed``, ``diverged``, ``fk_failed`` or ``wall_timeout`` (RunStatus).
+        success: True when the status is completed/finished and every criterion was met (exit code
             0 of ``swan run``).
         message: detail of a failure ('' otherwise).
         metrics: dict metric name → value (units in :attr:`units`; names as in summary.json).
@@ -182,16 +225,22 @@ class Result:
         return {k: (v, self.units[k]) for k, v in self.metrics.items()}
 
     def dataframe(self) -> Any:
-        """The telemetry as a pandas DataFrame (columns as in telemetry.csv).
+        """The telemetry as a pandas DataFrame indexed by ``t`` [s], the other columns in
+        telemetry.csv order (ImportError naming python3-pandas when pandas is missing)."""
+        from .rundata import telemetry_dataframe
+        return telemetry_dataframe(self.telemetry)
 
-        pandas is optional; ImportError with an explanation when it is not installed.
-        """
-        try:
-            import pandas as pd  # type: ignore[import-not-found]
-        except ImportError as e:  # pragma: no cover - depends on the machine
-            raise ImportError("Result.dataframe() needs pandas, which is not installed; "
-                              "use Result.telemetry (dict of numpy arrays) instead") from e
-        return pd.DataFrame({c: self.telemetry[c] for c in COLUMNS})
+    @property
+    def params(self) -> Dict[str, Any]:
+        """The resolved parameters of the run as a nested dict (see :func:`scenario_params`)."""
+        return scenario_params(self.scenario)
+
+    def run_data(self) -> "RunData":
+        """This result as a :class:`swan.RunData`, the input of :mod:`swan.plot` and the report
+        (the plot functions accept a Result directly and call this)."""
+        from .rundata import RunData
+        return RunData(path=self.out_dir or "", summary=self.summary, telemetry=self.telemetry,
+                       resolved_yaml=self.scenario.resolved_yaml())
 
     def __repr__(self) -> str:
         return (f"<swan.Result {self.scenario.name!r} status={self.status} success={self.success} "

@@ -17,8 +17,10 @@ velocity and attitude errors (estimate − truth), estimated vs true water curre
 (every error exactly 0) or telemetry of an older swan without the navigation columns, it is not
 written and one line on stderr says why. stdout lists the files written, one a line.
 
-Angles are drawn in degrees; the files hold radians. The helpers here are shared by
-:mod:`swan.report`.
+Angles are drawn in degrees; the files hold radians. The helpers here, and the one panel style
+(:func:`finish_axes`, :data:`LEGEND_FONTSIZE`), are shared by :mod:`swan.report` and
+:mod:`swan.sweep_plot`. Every figure function takes a :class:`swan.RunData`, a run directory or an
+in-memory :class:`swan.Result` (:func:`as_run`).
 """
 from __future__ import annotations
 
@@ -26,7 +28,7 @@ import argparse
 import os
 import re
 import sys
-from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 
 import matplotlib
 
@@ -39,6 +41,33 @@ from .rundata import RunData, read_run  # noqa: E402
 PANEL_SIZE_IN = (12.0, 13.0)
 PANEL_DPI = 100
 """panel.png is PANEL_SIZE_IN × PANEL_DPI = 1200 × 1300 pixels."""
+
+LEGEND_FONTSIZE = 9
+TITLE_FONTSIZE = 11
+
+
+def finish_axes(ax, xlabel: str, ylabel: str, title: str, legend: bool = True, loc: str = "best",
+                ncol: int = 1) -> None:
+    """The one panel style of every SWAN figure: labels with units, title, light grid, and a
+    legend when something is labelled."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=TITLE_FONTSIZE)
+    ax.grid(True, alpha=0.3)
+    if legend and ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=LEGEND_FONTSIZE, loc=loc, ncol=ncol)
+
+
+def as_run(source: Any) -> RunData:
+    """A :class:`RunData` from a RunData (returned as is), a :class:`swan.Result` (its telemetry
+    in memory, or read from its output directory) or a run directory path."""
+    if isinstance(source, RunData):
+        return source
+    if hasattr(source, "run_data"):
+        return source.run_data()
+    if isinstance(source, (str, os.PathLike)):
+        return load_run(os.fspath(source))
+    raise TypeError(f"expected a RunData, a swan.Result or a run directory, got {type(source).__name__}")
 
 
 def deg(a: np.ndarray) -> np.ndarray:
@@ -96,16 +125,14 @@ def draw_plane_trajectory(ax, tel: Dict[str, np.ndarray], label: str = "actual",
 
 
 def finish_plane_axes(ax, title: str) -> None:
-    ax.set_xlabel("X0 [m]")
-    ax.set_ylabel("−Z0 [m]")
-    ax.set_title(title)
     ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    finish_axes(ax, "X0 [m]", "−Z0 [m]", title)
 
 
-def panel_figure(run: RunData):
-    """The standard 3×2 panel of one run as a matplotlib Figure (fixed size, see PANEL_SIZE_IN)."""
+def panel_figure(run: Any):
+    """The standard 3×2 panel of one run as a matplotlib Figure (fixed size, see PANEL_SIZE_IN).
+    ``run``: anything :func:`as_run` takes."""
+    run = as_run(run)
     tel = run.telemetry
     fig, axes = plt.subplots(3, 2, figsize=PANEL_SIZE_IN, dpi=PANEL_DPI)
     status = run.status
@@ -128,57 +155,28 @@ def panel_figure(run: RunData):
         ax.plot(t, deg(tel["pitch"]), color="C1", label="pitch ψ")
         if "pitch_ref" in tel:
             ax.plot(t, deg(tel["pitch_ref"]), color="C1", ls="--", lw=1.0, label="pitch ref ψ*")
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel("angle [deg]")
-        ax.legend(fontsize=8, loc="best")
-        ax.grid(True, alpha=0.3)
+        finish_axes(ax, "t [s]", "angle [deg]", "Attitude with set-points")
     else:
         no_data(ax, "no heading/pitch columns")
-    ax.set_title("Attitude with set-points")
+        ax.set_title("Attitude with set-points", fontsize=TITLE_FONTSIZE)
 
-    ax = axes[1, 0]
-    if plot_series(ax, tel, ["delta_d", "delta_r"], ["delta_d_ref", "delta_r_ref"], ["δd", "δr"]):
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel("deflection [deg]")
-        ax.legend(fontsize=8, loc="best")
-        ax.grid(True, alpha=0.3)
-    else:
-        no_data(ax, "no deflection columns")
-    ax.set_title("Thrust-axis deflections (actual from wrist FK, dashed: command)")
+    def series(ax, names, refs, labels, ylabel, title, convert=deg, ncol=1) -> None:
+        if plot_series(ax, tel, names, refs, labels, convert=convert):
+            finish_axes(ax, "t [s]", ylabel, title, ncol=ncol)
+        else:
+            no_data(ax, "no " + "/".join(names) + " columns")
+            ax.set_title(title, fontsize=TITLE_FONTSIZE)
 
-    ax = axes[1, 1]
-    if plot_series(ax, tel, ["theta1", "theta2", "theta3"], ["theta1_ref", "theta2_ref", "theta3_ref"],
-                   ["θ1", "θ2", "θ3"]):
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel("joint angle [deg]")
-        ax.legend(fontsize=7, loc="best", ncol=2)
-        ax.grid(True, alpha=0.3)
-    else:
-        no_data(ax, "no joint angle columns")
-    ax.set_title("Motor angles (dashed: references)")
-
-    ax = axes[2, 0]
-    if plot_series(ax, tel, ["volt1", "volt2", "volt3"], [None, None, None], ["V1", "V2", "V3"],
-                   convert=lambda a: a):
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel("voltage [V]")
-        ax.legend(fontsize=8, loc="best")
-        ax.grid(True, alpha=0.3)
-    else:
-        no_data(ax, "no motor voltage columns")
-    ax.set_title("Motor voltages")
-
+    series(axes[1, 0], ["delta_d", "delta_r"], ["delta_d_ref", "delta_r_ref"], ["δd", "δr"], "deflection [deg]",
+           "Thrust-axis deflections (actual from wrist FK, dashed: command)")
+    series(axes[1, 1], ["theta1", "theta2", "theta3"], ["theta1_ref", "theta2_ref", "theta3_ref"],
+           ["θ1", "θ2", "θ3"], "joint angle [deg]", "Motor angles (dashed: references)", ncol=2)
+    series(axes[2, 0], ["volt1", "volt2", "volt3"], [None, None, None], ["V1", "V2", "V3"], "voltage [V]",
+           "Motor voltages", convert=lambda a: np.asarray(a, dtype=np.float64))
     ax = axes[2, 1]
     if run.has("t", "roll"):
-        ax.plot(tel["t"], deg(tel["roll"]), color="C3", label="roll ϑ")
         ax.axhline(0.0, color="0.5", lw=0.8)
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel("roll [deg]")
-        ax.legend(fontsize=8, loc="best")
-        ax.grid(True, alpha=0.3)
-    else:
-        no_data(ax, "no roll column")
-    ax.set_title("Roll")
+    series(ax, ["roll"], [None], ["roll ϑ"], "roll [deg]", "Roll")
 
     fig.tight_layout(rect=(0, 0, 1, 0.97))
     return fig
@@ -314,7 +312,7 @@ def _shade(ax, spans_stale, spans_rejected) -> None:
     ax.set_ylim(lo, hi)
 
 
-def navigation_figure(run: RunData):
+def navigation_figure(run: Any):
     """Navigation estimate vs truth of one run as a matplotlib Figure (fixed size NAV_SIZE_IN).
 
     Rows: position error x/y/z and velocity error u/v/w; attitude error heading/pitch/roll [deg]
@@ -326,6 +324,7 @@ def navigation_figure(run: RunData):
     from matplotlib.gridspec import GridSpec
     from matplotlib.patches import Patch
 
+    run = as_run(run)
     tel = run.telemetry
     fig = plt.figure(figsize=NAV_SIZE_IN, dpi=PANEL_DPI)
     gs = GridSpec(4, 6, figure=fig, height_ratios=(1.0, 1.0, 0.9, 0.75))
@@ -344,14 +343,11 @@ def navigation_figure(run: RunData):
     def errors(ax, cols, labels, convert, ylabel, title) -> None:
         if plot_series(ax, tel, cols, [None] * len(cols), labels, convert=convert):
             ax.axhline(0.0, color="0.5", lw=0.8)
-            ax.set_xlabel("t [s]")
-            ax.set_ylabel(ylabel)
-            ax.legend(fontsize=8, loc="upper right", ncol=len(cols))
-            ax.grid(True, alpha=0.3)
+            finish_axes(ax, "t [s]", ylabel, title, loc="upper right", ncol=len(cols))
             time_axes.append(ax)
         else:
             no_data(ax, "no " + "/".join(cols) + " columns")
-        ax.set_title(title, fontsize=11)
+            ax.set_title(title, fontsize=TITLE_FONTSIZE)
 
     def rms_max_text(key: str, unit: str) -> str:
         r, m = stats.get(f"{key}_rms", float("nan")), stats.get(f"{key}_max", float("nan"))
@@ -371,31 +367,27 @@ def navigation_figure(run: RunData):
         if run.has("t", col):
             ax.plot(t, tel[col], color=f"C{k}", lw=1.2, label=lab)
             drawn = True
+    title = f"Current error, world axes (|e| {rms_max_text('current', 'm/s')})"
     if drawn:
         ax.axhline(0.0, color="0.5", lw=0.8)
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel("error [m/s]")
-        ax.legend(fontsize=8, loc="upper right", ncol=3)
-        ax.grid(True, alpha=0.3)
+        finish_axes(ax, "t [s]", "error [m/s]", title, loc="upper right", ncol=3)
         time_axes.append(ax)
     else:
         no_data(ax, "no current_*_err columns")
-    ax.set_title(f"Current error, world axes (|e| {rms_max_text('current', 'm/s')})", fontsize=11)
+        ax.set_title(title, fontsize=TITLE_FONTSIZE)
 
     for k, axis in enumerate(("x", "y", "z")):
         ax = fig.add_subplot(gs[2, 2 * k:2 * k + 2])
         true_c, est_c = f"current_{axis}", f"current_{axis}_est"
+        title = f"Current along {axis.upper()}0: estimate vs truth"
         if run.has("t", true_c, est_c):
             ax.plot(t, tel[est_c], color=f"C{k}", lw=1.4, label="estimate")
             ax.plot(t, tel[true_c], color="k", lw=1.0, ls="--", label="truth")
-            ax.set_xlabel("t [s]")
-            ax.set_ylabel("current [m/s]")
-            ax.legend(fontsize=8, loc="best")
-            ax.grid(True, alpha=0.3)
+            finish_axes(ax, "t [s]", "current [m/s]", title)
             time_axes.append(ax)
         else:
             no_data(ax, f"no {true_c}/{est_c} columns")
-        ax.set_title(f"Current along {axis.upper()}0: estimate vs truth", fontsize=11)
+            ax.set_title(title, fontsize=TITLE_FONTSIZE)
 
     ax = fig.add_subplot(gs[3, :])
     if run.has("t", "nav_health"):
@@ -431,7 +423,7 @@ def navigation_figure(run: RunData):
     if spans_rejected:
         handles.append(Patch(facecolor="C3", alpha=0.4, label="shaded: fix or DVL sample rejected by the gate"))
     if handles:
-        fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=9, frameon=False)
+        fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=LEGEND_FONTSIZE, frameon=False)
     fig.tight_layout(rect=(0, 0.025, 1, 0.97))
     return fig
 
@@ -456,7 +448,7 @@ def load_run(run_dir: str) -> RunData:
     return run
 
 
-def write_panel(run_dir: str, out: Optional[str] = None, run: Optional[RunData] = None) -> str:
+def write_panel(run_dir: str, out: Optional[str] = None, run: Any = None) -> str:
     """Draws the panel of a run directory into ``out`` (default RUN_DIR/panel.png); returns it.
 
     Raises FileNotFoundError when the directory or its telemetry.csv is missing.

@@ -4,13 +4,16 @@ DIR is what ``swan reproduce --out DIR`` writes: DIR/reproduction.json and one r
 experiment (telemetry.csv, summary.json, scenario.resolved.yaml). This module draws the figures
 that answer the paper's (PNG files in DIR/figures/) and writes DIR/report.html, one
 self-contained page (inline CSS, figures embedded as base64 PNG data URIs, nothing fetched) with
-the claims table and the figures.
+an interactive 3-D view of the docking and path runs (plotly, its JavaScript embedded), the
+claims table (each reference value says what it is: the paper's number, a closed form or SWAN's
+bound) and the figures.
 
 reproduction.json::
 
     {"claims": [{"id": "...", "experiment": "fig4_sine_comp", "claim": "text", "paper": 0.5,
-                 "measured": 0.07, "unit": "deg", "comparison": "<=", "pass": true}, ...],
-     "experiments": [{"name": "fig4_sine_comp", "dir": "fig4_sine_comp", "status": "time_up",
+                 "reference": "paper: Fig. 4 bound", "measured": 0.07, "unit": "deg",
+                 "comparison": "<=", "pass": true}, ...],
+     "experiments": [{"name": "fig4_sine_comp", "dir": "fig4_sine_comp", "status": "finished",
                       "figure": "fig4"}, ...]}
 
 Missing experiments, files or columns never stop the report: each becomes a note next to the
@@ -48,8 +51,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .plot import (NAV_HEALTH_BITS, NAV_SIZE_IN, deg, draw_plane_trajectory, navigation_figure,  # noqa: E402
-                   navigation_skip_reason, navigation_stats, no_data, plane, save_figure, unwrapped_deg)
+from .plot import (LEGEND_FONTSIZE, NAV_HEALTH_BITS, NAV_SIZE_IN, TITLE_FONTSIZE, deg,  # noqa: E402
+                   draw_plane_trajectory, finish_axes, navigation_figure, navigation_skip_reason, navigation_stats,
+                   no_data, plane, save_figure, unwrapped_deg)
 from .rundata import RunData, read_run  # noqa: E402
 
 DPI = 100
@@ -135,13 +139,21 @@ class Context:
 
 # ---- figure builders --------------------------------------------------------------------------
 
-def _finish(ax, xlabel: str, ylabel: str, title: str, legend: bool = True) -> None:
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=11)
-    ax.grid(True, alpha=0.3)
-    if legend and ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=8, loc="best")
+EXCLUDED_GID = "metric-window-excluded"
+"""gid of the shaded span of a time axis that a metric leaves out (tests look for it)."""
+
+
+def shade_excluded(ax, start: float, end: float, what: str) -> None:
+    """Shades [start, end) of a time axis: the part a metric does not evaluate."""
+    if end > start:
+        span = ax.axvspan(start, end, color="0.85", zorder=0, lw=0, label=what)
+        span.set_gid(EXCLUDED_GID)
+
+
+def _start_of(r: RunData, key: str) -> float:
+    """A metric window start [s] from the run's resolved scenario (0 when it does not say)."""
+    v = r.param(key, 0.0)
+    return float(v) if isinstance(v, (int, float)) else 0.0
 
 
 def draw_fig4(ctx: Context):
@@ -159,7 +171,7 @@ def draw_fig4(ctx: Context):
         if nc is not None and nc.has("delta_d"):
             ax.plot(nc.telemetry["t"], deg(nc.telemetry["delta_d"]), color="C3", lw=1.0,
                     label="δd actual (without compensation)")
-        _finish(ax, "t [s]", "deflection δd [deg]", "Thrust-axis command and response (K_y = 400 V/rad)")
+        finish_axes(ax, "t [s]", "deflection δd [deg]", "Thrust-axis command and response (K_y = 400 V/rad)")
     else:
         why = ctx.why_missing("fig4_sine_comp") if r is None else "fig4_sine_comp: no δd columns"
         no_data(ax, why)
@@ -168,16 +180,23 @@ def draw_fig4(ctx: Context):
 
     def error_panel(ax, pairs, title: str) -> None:
         drawn = False
+        starts = []
         for name, label, color in pairs:
             rr = ctx.run(name)
             if rr is None or not rr.has("axis_error"):
                 notes.append(f"{title}: " + (ctx.why_missing(name) if rr is None else f"{name}: no axis_error column"))
                 continue
             ax.plot(rr.telemetry["t"], deg(rr.telemetry["axis_error"]), color=color, lw=1.2, label=label)
+            starts.append((_start_of(rr, "metrics.axis_error_start"), float(rr.telemetry["t"][0])))
             drawn = True
         if drawn:
+            # The maximum in the claims is taken after metrics.axis_error_start: the start-up
+            # transient before it is drawn but shaded, so that it does not read as the result.
+            start = max(a for a, _ in starts)
+            shade_excluded(ax, min(t0 for _, t0 in starts), start,
+                           f"not evaluated (before metrics.axis_error_start = {start:g} s)")
             ax.axhline(0.5, color="k", ls=":", lw=1.0, label="paper bound 0.5°")
-            _finish(ax, "t [s]", "thrust-axis error [deg]", title)
+            finish_axes(ax, "t [s]", "thrust-axis error [deg]", title)
         else:
             no_data(ax, f"{title}: no runs")
             ax.set_title(title, fontsize=11)
@@ -229,67 +248,208 @@ def docking_plan(run: RunData) -> Tuple[Optional[Dict[str, Any]], str]:
     return plan, ""
 
 
-def _arrow(ax, p, heading: float, length: float, color: str, label: Optional[str] = None, ls: str = "-") -> None:
-    ax.annotate("", xy=(p[0] + length * math.cos(heading), p[1] + length * math.sin(heading)), xytext=(p[0], p[1]),
-                arrowprops=dict(arrowstyle="-|>", color=color, lw=1.6, ls=ls))
+HEADING_ARROW_GID = "heading-arrow"
+"""gid of every heading arrow (tests count them)."""
+
+
+def heading_arrow(ax, p, heading: float, length: float, color: str, label: Optional[str] = None,
+                  ls: str = "-") -> None:
+    """An arrow from point p along a heading in the horizontal plane (ξ, ζ) = (X0, −Z0).
+
+    A patch, not an annotation: matplotlib drops an annotation whose tip leaves the axes, while
+    this one widens the data limits to hold its tip and is always drawn."""
+    from matplotlib.patches import FancyArrowPatch
+    tip = (p[0] + length * math.cos(heading), p[1] + length * math.sin(heading))
+    arrow = FancyArrowPatch((p[0], p[1]), tip, arrowstyle="-|>", mutation_scale=16, color=color, lw=1.8,
+                            ls=ls, zorder=5, clip_on=False)
+    arrow.set_gid(HEADING_ARROW_GID)
+    ax.add_patch(arrow)
+    ax.update_datalim([tuple(p[:2]), tip])
+    ax.autoscale_view()
     if label:
-        ax.plot([], [], color=color, ls=ls, label=label)
+        ax.plot([], [], color=color, ls=ls, marker=">", label=label)
 
 
-def draw_docking(ctx: Context):
-    """Docking trajectories of the three modes in the horizontal plane (X0 right, −Z0 up)."""
-    notes: List[str] = []
-    fig, axes = plt.subplots(1, 3, figsize=FIGURES_BY_NAME["fig8_docking_plane"].size_in, dpi=DPI)
-    for k, (name, label) in enumerate(DOCK_MODES):
-        ax = axes[k]
+@dataclass
+class DockView:
+    """What the docking figures draw of one mode: the run, its plan and its target."""
+
+    name: str
+    label: str
+    run: RunData
+    plan: Optional[Dict[str, Any]]
+    target: Optional[Tuple[float, float, float]]
+    required_heading: float          # [rad], nan when unknown
+    constrained: bool
+
+
+def dock_views(ctx: Context, notes: List[str]) -> List[Optional[DockView]]:
+    """One DockView per docking mode (None where the run is missing; the reason goes to notes)."""
+    out: List[Optional[DockView]] = []
+    for name, label in DOCK_MODES:
         r = ctx.run(name)
-        if r is None or not r.has("x", "z"):
-            why = ctx.why_missing(name) if r is None else f"{name}: no position columns"
-            no_data(ax, why)
-            notes.append(why)
-            ax.set_title(label, fontsize=11)
+        if r is None or not r.has("x", "y", "z", "heading"):
+            notes.append(ctx.why_missing(name) if r is None else f"{name}: no position/heading columns")
+            out.append(None)
             continue
-        tel = r.telemetry
-        xi, zeta = plane(tel)
-        span = max(float(np.ptp(xi)), float(np.ptp(zeta)), 1.0)
         plan, why = docking_plan(r)
+        target, heading0 = None, float("nan")
         if plan is not None:
-            for j, leg in enumerate(plan["legs"]):
-                pts = _sample_leg(leg)
-                ax.plot(pts[:, 0], pts[:, 1], color="0.4", ls="--", lw=1.2,
-                        label=f"planned ({plan['method'].replace('_', ' ')})" if j == 0 else None)
-            verts = np.array(plan["broken_line_vertices"], dtype=float).reshape(-1, 2)
-            if verts.size:
-                ax.plot(verts[:, 0], verts[:, 1], ".", color="0.4", ms=4)
-            target = plan["target"]
-            heading0 = float(plan["final_heading"])
+            target, heading0 = tuple(plan["target"]), float(plan["final_heading"])
         else:
             notes.append(f"{name}: plan not drawn ({why}); target and final heading only")
             sc = r.scenario()
-            target = None
-            heading0 = float("nan")
-            if sc is not None:
-                d = _swan_dock_target(sc)
-                if d is not None:
-                    target, heading0 = d
-        draw_plane_trajectory(ax, tel, label="actual")
-        if target is not None:
-            pt = (target[0], -target[2])
-            ax.plot([pt[0]], [pt[1]], marker="*", color="C2", ms=13, ls="none", label="target P0")
-            if math.isfinite(heading0):
-                constrained = plan is None or bool(plan.get("constrained", True))
-                _arrow(ax, pt, heading0, 0.12 * span, "C2",
-                       "required heading φ0" if constrained else "bearing start → P0 (no constraint)")
-        final = (float(xi[-1]), float(zeta[-1]))
-        _arrow(ax, final, float(tel["heading"][-1]), 0.12 * span, "C1", "final heading", ls="-")
-        status = r.status
-        ax.set_title(f"{label}\n({name}, {status})", fontsize=10)
-        ax.set_xlabel("X0 [m]")
-        ax.set_ylabel("−Z0 [m]")
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, loc="best")
-    fig.suptitle("Figs. 8/10: docking in the horizontal plane (heading counter-clockwise from X0)", fontsize=13)
+            d = _swan_dock_target(sc) if sc is not None else None
+            if d is not None:
+                target, heading0 = d
+        constrained = plan is None or bool(plan.get("constrained", True))
+        out.append(DockView(name, label, r, plan, target, heading0, constrained))
+    return out
+
+
+def _plan_points(plan: Dict[str, Any]) -> np.ndarray:
+    """The planned route in the horizontal plane as (ξ, ζ) points, legs joined."""
+    return np.vstack([_sample_leg(leg) for leg in plan["legs"]])
+
+
+def _plan_label(plan: Dict[str, Any]) -> str:
+    return f"planned ({plan['method'].replace('_', ' ')})"
+
+
+def _common_limits(views: List[Optional[DockView]], pad: float = 0.08) -> Tuple[Tuple[float, float], ...]:
+    """(ξ, ζ, height) limits holding every trajectory, plan and target, with equal spans."""
+    pts = []
+    for v in views:
+        if v is None:
+            continue
+        tel = v.run.telemetry
+        pts.append(np.column_stack([tel["x"], -tel["z"], tel["y"]]))
+        if v.target is not None:
+            pts.append(np.array([[v.target[0], -v.target[2], v.target[1]]]))
+        if v.plan is not None:
+            pp = _plan_points(v.plan)
+            pts.append(np.column_stack([pp, np.full(len(pp), tel["y"][0])]))
+    allp = np.vstack(pts) if pts else np.zeros((1, 3))
+    lo, hi = np.nanmin(allp, axis=0), np.nanmax(allp, axis=0)
+    half = 0.5 * max(float(np.max(hi - lo)), 1.0) * (1.0 + 2.0 * pad)
+    mid = 0.5 * (lo + hi)
+    return tuple((float(m - half), float(m + half)) for m in mid)
+
+
+def draw_docking(ctx: Context):
+    """Docking trajectories of the three modes in the horizontal plane (X0 right, −Z0 up), on one
+    scale, with the required heading at P0 and the final heading drawn as arrows."""
+    notes: List[str] = []
+    fig, axes = plt.subplots(1, 3, figsize=FIGURES_BY_NAME["fig8_docking_plane"].size_in, dpi=DPI)
+    views = dock_views(ctx, notes)
+    (x_lim, z_lim, _) = _common_limits(views)
+    span = x_lim[1] - x_lim[0]
+    for ax, v, (name, label) in zip(axes, views, DOCK_MODES):
+        if v is None:
+            no_data(ax, [n for n in notes if n.startswith(name)][-1])
+            ax.set_title(label, fontsize=TITLE_FONTSIZE)
+            continue
+        tel = v.run.telemetry
+        xi, zeta = plane(tel)
+        if v.plan is not None:
+            pp = _plan_points(v.plan)
+            ax.plot(pp[:, 0], pp[:, 1], color="0.4", ls="--", lw=1.2, label=_plan_label(v.plan))
+            verts = np.array(v.plan["broken_line_vertices"], dtype=float).reshape(-1, 2)
+            if verts.size:
+                ax.plot(verts[:, 0], verts[:, 1], ".", color="0.4", ms=5)
+        draw_plane_trajectory(ax, tel, label="actual (start ●, end ■)")
+        if v.target is not None:
+            pt = (v.target[0], -v.target[2])
+            ax.plot([pt[0]], [pt[1]], marker="*", color="C2", ms=14, ls="none", label="target P0")
+            if math.isfinite(v.required_heading):
+                heading_arrow(ax, pt, v.required_heading, 0.12 * span, "C2",
+                              "required heading φ0" if v.constrained else "bearing start → P0 (no constraint)")
+        heading_arrow(ax, (float(xi[-1]), float(zeta[-1])), float(tel["heading"][-1]), 0.12 * span, "C1",
+                      "final heading")
+        ax.set_xlim(*x_lim)
+        ax.set_ylim(*z_lim)
+        ax.set_aspect("equal", adjustable="box")
+        finish_axes(ax, "X0 [m]", "−Z0 [m]", f"{label}\n({name}, {v.run.status})", loc="lower right")
+    fig.suptitle("Figs. 8/10: docking in the horizontal plane, one scale (heading counter-clockwise from X0)",
+                 fontsize=13)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    return fig, notes
+
+
+def _arrow3d(ax, p, heading: float, length: float, color: str, label: Optional[str] = None) -> None:
+    """A horizontal heading arrow at p = (ξ, ζ, height) in a 3-D axis."""
+    q = ax.quiver([p[0]], [p[1]], [p[2]], [length * math.cos(heading)], [length * math.sin(heading)], [0.0],
+                  color=color, lw=2.0, arrow_length_ratio=0.3, label=label)
+    q.set_gid(HEADING_ARROW_GID)
+
+
+def draw_docking_3d(ctx: Context):
+    """Fig. 8 as the paper draws it: the three docking runs in 3-D (equal axes; P0 above the start),
+    with the planned broken line or circle, heading arrows at the start and the end, and the three
+    projections of the same runs."""
+    notes: List[str] = []
+    fig = plt.figure(figsize=FIGURES_BY_NAME["fig8_docking_3d"].size_in, dpi=DPI)
+    ax3 = fig.add_subplot(2, 2, 1, projection="3d")
+    proj = [fig.add_subplot(2, 2, k) for k in (2, 3, 4)]
+    views = dock_views(ctx, notes)
+    lims = _common_limits(views)
+    span = lims[0][1] - lims[0][0]
+    # (ξ, ζ, height) = (X0, −Z0, Y0): which two a projection shows, its labels and title.
+    projections = (((0, 1), "X0 [m]", "−Z0 [m]", "Horizontal plane X0–(−Z0)"),
+                   ((0, 2), "X0 [m]", "Y0 (up) [m]", "Vertical plane X0–Y0"),
+                   ((1, 2), "−Z0 [m]", "Y0 (up) [m]", "Vertical plane (−Z0)–Y0"))
+    for k, v in enumerate(views):
+        if v is None:
+            continue
+        color = f"C{k}"
+        tel = v.run.telemetry
+        pts = np.column_stack([tel["x"], -tel["z"], tel["y"]])
+        ax3.plot(pts[:, 0], pts[:, 1], pts[:, 2], color=color, lw=1.5, label=f"{v.label}")
+        _arrow3d(ax3, pts[0], float(tel["heading"][0]), 0.08 * span, color)
+        _arrow3d(ax3, pts[-1], float(tel["heading"][-1]), 0.08 * span, color)
+        plan3 = None
+        if v.plan is not None and v.target is not None:
+            pp = _plan_points(v.plan)
+            # The plan is horizontal; in 3-D its height goes from the start's to P0's along its length.
+            s_along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pp, axis=0).T))])
+            h = pts[0, 2] + (v.target[1] - pts[0, 2]) * s_along / max(float(s_along[-1]), 1e-9)
+            plan3 = np.column_stack([pp, h])
+            ax3.plot(plan3[:, 0], plan3[:, 1], plan3[:, 2], color=color, ls="--", lw=1.0)
+        for ax, ((i, j), xl, yl, title) in zip(proj, projections):
+            ax.plot(pts[:, i], pts[:, j], color=color, lw=1.4, label=v.label)
+            if plan3 is not None:
+                ax.plot(plan3[:, i], plan3[:, j], color=color, ls="--", lw=1.0)
+            ax.plot(pts[:1, i], pts[:1, j], "o", color=color, ms=5)
+            ax.plot(pts[-1:, i], pts[-1:, j], "s", color=color, ms=5)
+        heading_arrow(proj[0], pts[0, :2], float(tel["heading"][0]), 0.08 * span, color)
+        heading_arrow(proj[0], pts[-1, :2], float(tel["heading"][-1]), 0.08 * span, color)
+    target = next((v.target for v in views if v is not None and v.target is not None), None)
+    if target is not None:
+        p0 = (target[0], -target[2], target[1])
+        ax3.scatter([p0[0]], [p0[1]], [p0[2]], marker="*", s=160, color="C3", label="target P0")
+        for ax, ((i, j), _, _, _) in zip(proj, projections):
+            ax.plot([p0[i]], [p0[j]], marker="*", ms=14, color="C3", ls="none", label="target P0")
+    for ax, ((i, j), xl, yl, title) in zip(proj, projections):
+        ax.set_xlim(*lims[i])
+        ax.set_ylim(*lims[j])
+        ax.set_aspect("equal", adjustable="box")
+        if (i, j) == (0, 1):
+            ax.plot([], [], color="0.4", ls="--", label="planned (height: start to P0 along it)")
+        finish_axes(ax, xl, yl, title, legend=(i, j) == (0, 1), loc="lower right")
+    if all(v is None for v in views):
+        for ax in proj:
+            no_data(ax, "no docking runs")
+    ax3.set_xlim(*lims[0])
+    ax3.set_ylim(*lims[1])
+    ax3.set_zlim(*lims[2])
+    ax3.set_box_aspect((1.0, 1.0, 1.0))
+    ax3.set_xlabel("X0 [m]")
+    ax3.set_ylabel("−Z0 [m]")
+    ax3.set_zlabel("Y0 (up) [m]")
+    ax3.set_title("3-D view (dashed: plan; arrows: heading at start and end)", fontsize=TITLE_FONTSIZE)
+    if ax3.get_legend_handles_labels()[0]:
+        ax3.legend(fontsize=LEGEND_FONTSIZE, loc="upper left")
+    fig.suptitle("Fig. 8: docking in 3-D and its three projections (equal axes)", fontsize=13)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
     return fig, notes
 
@@ -321,8 +481,8 @@ def draw_heading_pitch(ctx: Context):
     if drawn == 0:
         no_data(axes[0], "no docking runs")
         no_data(axes[1], "no docking runs")
-    _finish(axes[0], "", "heading φ [deg]", "Heading (the paper's rate angle)")
-    _finish(axes[1], "t [s]", "pitch ψ [deg]", "Pitch (the paper's trim angle)")
+    finish_axes(axes[0], "", "heading φ [deg]", "Heading (the paper's rate angle)")
+    finish_axes(axes[1], "t [s]", "pitch ψ [deg]", "Pitch (the paper's trim angle)")
     fig.suptitle("Fig. 10: heading and pitch of the three docking modes", fontsize=13)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
     return fig, notes
@@ -345,15 +505,41 @@ def planned_path(r: RunData) -> Tuple[Optional[np.ndarray], str]:
                                      "builder (telemetry has no path_x/path_y/path_z columns)")
 
 
+def draw_deviation(ax, ctx: Context, name: str, r: Optional[RunData], notes: List[str]) -> None:
+    """Fig. 11's deviation from the path over time (|cross_track|, what the metric takes) with the
+    paper's bound; the span before metrics.cross_track_start is shaded."""
+    title = "Deviation from the path over time"
+    if r is None or not r.has("t", "cross_track"):
+        why = ctx.why_missing(name) if r is None else f"{name}: no cross_track column"
+        no_data(ax, why)
+        ax.set_title(title, fontsize=TITLE_FONTSIZE)
+        return
+    t, dev = r.telemetry["t"], np.abs(r.telemetry["cross_track"])
+    ax.plot(t, dev, color="C0", lw=1.3, label="|cross-track deviation|")
+    shade_excluded(ax, float(t[0]), _start_of(r, "metrics.cross_track_start"),
+                   "not evaluated (before metrics.cross_track_start)")
+    c = ctx.claim("fig11_path_deviation")
+    bound = float(c["paper"]) if c is not None and isinstance(c.get("paper"), (int, float)) else 0.8
+    ax.axhline(bound, color="k", ls=":", lw=1.0, label=f"paper bound {bound:g} m")
+    k = int(np.nanargmax(dev))
+    ax.plot([t[k]], [dev[k]], "v", color="C3", ms=8, label=f"max {dev[k]:.3g} m at t = {t[k]:.4g} s")
+    ax.set_ylim(0.0, 1.15 * max(bound, float(np.nanmax(dev))))
+    finish_axes(ax, "t [s]", "deviation [m]", f"{title} ({name}; the controller's cross-track error)",
+                loc="upper right", ncol=3)
+
+
 def draw_path3d(ctx: Context):
     """Planned vs actual 3-D path with its three projections (Fig. 11)."""
     notes: List[str] = []
+    from matplotlib.gridspec import GridSpec
     fig = plt.figure(figsize=FIGURES_BY_NAME["fig11_path"].size_in, dpi=DPI)
     names = ctx.names_for_figure("fig11") or ["fig11_path"]
     name = "fig11_path" if "fig11_path" in names else names[0]   # the paper's run, not a variant of it
     r = ctx.run(name)
-    ax3 = fig.add_subplot(2, 2, 1, projection="3d")
-    axes = [fig.add_subplot(2, 2, k) for k in (2, 3, 4)]
+    gs = GridSpec(3, 2, figure=fig, height_ratios=(1.0, 1.0, 0.75))
+    ax3 = fig.add_subplot(gs[0, 0], projection="3d")
+    axes = [fig.add_subplot(gs[0, 1]), fig.add_subplot(gs[1, 0]), fig.add_subplot(gs[1, 1])]
+    draw_deviation(fig.add_subplot(gs[2, :]), ctx, name, r, notes)
     if r is None or not r.has("x", "y", "z"):
         why = ctx.why_missing(name) if r is None else f"{name}: no position columns"
         notes.append(why)
@@ -373,7 +559,7 @@ def draw_path3d(ctx: Context):
         ax3.set_ylabel("−Z0 [m]")
         ax3.set_zlabel("Y0 (up) [m]")
         ax3.set_title(f"3-D path ({name}, {r.status})", fontsize=11)
-        ax3.legend(fontsize=8)
+        ax3.legend(fontsize=LEGEND_FONTSIZE)
         projections = [((0, 1), (x, y), "X0 [m]", "Y0 (up) [m]", "Vertical plane X0–Y0"),
                        ((0, 2), (x, -z), "X0 [m]", "−Z0 [m]", "Horizontal plane X0–(−Z0)"),
                        ((2, 1), (-z, y), "−Z0 [m]", "Y0 (up) [m]", "Vertical plane (−Z0)–Y0")]
@@ -387,12 +573,16 @@ def draw_path3d(ctx: Context):
                 ax.set_aspect("equal", adjustable="datalim")
             else:
                 title += " (axes not to scale)"
-            _finish(ax, xl, yl, title)
+            finish_axes(ax, xl, yl, title)
         if path is None:
             fig.text(0.5, 0.01, "planned path not available: actual path only", ha="center", fontsize=10, color="C3")
     fig.suptitle("Fig. 11: planned and actual 3-D path", fontsize=13)
     fig.tight_layout(rect=(0, 0.02, 1, 0.95))
     return fig, notes
+
+
+WOBBLE_LABELS = {"duct_spin_tilt": "duct spinning, thrust axis at 20° tilt"}
+"""Legend labels of the torque-balance experiments beyond the two of the paper."""
 
 
 def draw_roll(ctx: Context):
@@ -401,7 +591,7 @@ def draw_roll(ctx: Context):
     fig, axes = plt.subplots(1, 2, figsize=FIGURES_BY_NAME["wobble_roll"].size_in, dpi=DPI)
     pairs = [("wobble_duct", "with duct loop", "C0"), ("wobble_noduct", "without duct rotation", "C3")]
     extra = [n for n in ctx.names_for_figure("wobble") if n not in ("wobble_duct", "wobble_noduct")]
-    pairs += [(n, n, f"C{k + 4}") for k, n in enumerate(extra)]
+    pairs += [(n, WOBBLE_LABELS.get(n, n.replace("_", " ")), f"C{k + 4}") for k, n in enumerate(extra)]
     drawn = False
     for name, label, color in pairs:
         r = ctx.run(name)
@@ -412,21 +602,24 @@ def draw_roll(ctx: Context):
             ax.plot(r.telemetry["t"], deg(r.telemetry["roll"]), color=color, lw=1.3, label=label)
         drawn = True
     c = ctx.claim("wobble_without_duct")
+    nd = ctx.run("wobble_noduct")
     if c is not None and isinstance(c.get("paper"), (int, float)) and c.get("paper"):
-        for ax in axes[:1]:
-            ax.axhline(float(c["paper"]), color="C3", ls=":", lw=1.0, label="closed form W·Y_c·sin ϑ = Q_T")
-            ax.axhline(-float(c["paper"]), color="C3", ls=":", lw=1.0)
+        # The claim compares magnitudes; the line goes on the side where the hull settles.
+        side = -1.0 if nd is not None and nd.metric("roll_steady_mean_deg", 1.0) < 0 else 1.0
+        level = side * abs(float(c["paper"]))
+        axes[0].axhline(level, color="C3", ls=":", lw=1.0,
+                        label=f"closed form W·Y_c·sin ϑ = Q_T: {level:.3g}°")
     if not drawn:
         for ax in axes:
             no_data(ax, "no torque-balance runs")
-    _finish(axes[0], "t [s]", "roll ϑ [deg]", "Roll")
+    finish_axes(axes[0], "t [s]", "roll ϑ [deg]", "Roll")
     dr = ctx.run("wobble_duct")
     if dr is not None and dr.has("roll"):
         lim = max(0.6, 1.2 * float(np.nanmax(np.abs(deg(dr.telemetry["roll"])))))
         axes[1].set_ylim(-lim, lim)
     axes[1].axhline(0.5, color="k", ls=":", lw=1.0, label="±0.5° bound")
     axes[1].axhline(-0.5, color="k", ls=":", lw=1.0)
-    _finish(axes[1], "t [s]", "roll ϑ [deg]", "Roll, zoomed on the duct-loop run")
+    finish_axes(axes[1], "t [s]", "roll ϑ [deg]", "Roll, zoomed on the duct-loop run")
     fig.suptitle("Wobble-free propulsion: roll with and without the duct loop", fontsize=13)
     fig.tight_layout(rect=(0, 0, 1, 0.93))
     return fig, notes
@@ -434,9 +627,11 @@ def draw_roll(ctx: Context):
 
 FIGURES: List[Figure] = [
     Figure("fig4_axis_error", "Fig. 4: thrust-axis error with and without friction compensation", (12.0, 8.0), draw_fig4),
+    Figure("fig8_docking_3d", "Fig. 8: docking in 3-D and its three projections", (12.0, 11.0), draw_docking_3d),
     Figure("fig8_docking_plane", "Figs. 8/10: docking trajectories of the three modes", (15.0, 6.0), draw_docking),
     Figure("fig10_heading_pitch", "Fig. 10: heading and pitch of the three docking modes", (12.0, 7.0), draw_heading_pitch),
-    Figure("fig11_path", "Fig. 11: planned and actual 3-D path", (12.0, 10.0), draw_path3d),
+    Figure("fig11_path", "Fig. 11: planned and actual 3-D path, and the deviation over time", (12.0, 13.0),
+           draw_path3d),
     Figure("wobble_roll", "Roll with and without the duct loop", (12.0, 5.0), draw_roll),
 ]
 FIGURES_BY_NAME = {f.name: f for f in FIGURES}
@@ -522,6 +717,80 @@ def navigation_figures(ctx: Context) -> List[Figure]:
 def report_figures(ctx: Context) -> List[Figure]:
     """Every figure of the report: the paper's (FIGURES), then the navigation figures."""
     return list(FIGURES) + navigation_figures(ctx)
+
+
+# ---- interactive 3-D view (plotly) -------------------------------------------------------------
+
+INTERACTIVE_ID = "trajectories-3d"
+"""id of the div that holds the interactive 3-D view in report.html."""
+INTERACTIVE_MISSIONS = ("dock", "path")
+THRUST_ARROWS_PER_RUN = 40
+
+
+def thrust_axis_world(tel: Dict[str, np.ndarray], idx: np.ndarray) -> np.ndarray:
+    """Unit thrust axis in world coordinates (X0, Y0, Z0) at telemetry rows ``idx``, shape (n, 3).
+
+    Body axis t_b = (cos δd cos δr, sin δd, cos δd sin δr) (ThrustAxisBody), turned into the world
+    by R_0b = Ry(heading) · Rz(pitch) · Rx(roll) (docs/conventions.md)."""
+    dd, dr = tel["delta_d"][idx], tel["delta_r"][idx]
+    t = np.stack([np.cos(dd) * np.cos(dr), np.sin(dd), np.cos(dd) * np.sin(dr)], axis=-1)
+    for angle, axes in ((tel["roll"][idx], (1, 2)), (tel["pitch"][idx], (0, 1)), (tel["heading"][idx], (2, 0))):
+        # Rx, then Rz, then Ry: each turns the pair of components (a, b) by the angle.
+        a, b = axes
+        c, s_ = np.cos(angle), np.sin(angle)
+        ta, tb = t[:, a].copy(), t[:, b].copy()
+        t[:, a], t[:, b] = c * ta - s_ * tb, s_ * ta + c * tb
+    return t
+
+
+def interactive_runs(ctx: Context) -> List[str]:
+    """Experiments whose run is a docking or path mission (by the resolved mission.type)."""
+    out = []
+    for e in ctx.experiments:
+        name = str(e.get("name", ""))
+        r = ctx.run(name)
+        if r is not None and r.param("mission.type") in INTERACTIVE_MISSIONS and r.has("x", "y", "z"):
+            out.append(name)
+    return out
+
+
+def interactive_view(ctx: Context) -> Tuple[str, List[str]]:
+    """HTML of a rotatable 3-D view (plotly, its JavaScript embedded: the page fetches nothing) of
+    every docking and path run, with the thrust axis drawn at points along each trajectory; and
+    notes. ("", notes) when plotly is missing or there is no such run."""
+    try:
+        import plotly.graph_objects as go
+        import plotly.io as pio
+    except ImportError:
+        return "", ["interactive 3-D view not made: plotly is not installed (Debian: python3-plotly)"]
+    names = interactive_runs(ctx)
+    if not names:
+        return "", ["interactive 3-D view not made: no docking or path run"]
+    fig = go.Figure()
+    spans = [max(float(np.ptp(ctx.run(n).telemetry[c])) for c in ("x", "y", "z")) for n in names]
+    length = 0.06 * max(spans + [1.0])
+    for k, name in enumerate(names):
+        tel = ctx.run(name).telemetry
+        color = pio.templates["plotly"].layout.colorway[k % 10]
+        # Plotted as (X0, −Z0, Y0): X0 right, −Z0 into the page, Y0 up, as in the PNG figures.
+        fig.add_trace(go.Scatter3d(x=tel["x"], y=-tel["z"], z=tel["y"], mode="lines", name=name,
+                                   legendgroup=name, line=dict(color=color, width=4)))
+        if all(c in tel for c in ("delta_d", "delta_r", "heading", "pitch", "roll")):
+            idx = np.unique(np.linspace(0, tel["x"].size - 1, THRUST_ARROWS_PER_RUN).astype(int))
+            axis = thrust_axis_world(tel, idx)
+            seg = np.full((3 * idx.size, 3), np.nan)
+            seg[0::3] = np.column_stack([tel["x"][idx], -tel["z"][idx], tel["y"][idx]])
+            seg[1::3] = seg[0::3] + length * np.column_stack([axis[:, 0], -axis[:, 2], axis[:, 1]])
+            fig.add_trace(go.Scatter3d(x=seg[:, 0], y=seg[:, 1], z=seg[:, 2], mode="lines", name=f"{name}: thrust axis",
+                                       legendgroup=name, line=dict(color="rgba(30, 30, 30, 0.85)", width=3),
+                                       connectgaps=False))
+    fig.update_layout(height=640, margin=dict(l=0, r=0, t=30, b=0), legend=dict(font=dict(size=12)),
+                      scene=dict(aspectmode="data", xaxis_title="X0 [m]", yaxis_title="−Z0 [m]",
+                                 zaxis_title="Y0 (up) [m]"),
+                      title=dict(text="Docking and path runs (drag to rotate, scroll to zoom)", font=dict(size=14)))
+    div = pio.to_html(fig, full_html=False, include_plotlyjs=True, include_mathjax=False,
+                      config={"displaylogo": False, "responsive": True})
+    return f"<div id=\"{INTERACTIVE_ID}\" class=\"interactive\">\n{div}\n</div>\n", []
 
 
 # ---- the report -------------------------------------------------------------------------------
@@ -701,19 +970,32 @@ def render_html(root: str, reproduction: Dict[str, Any], figs: ReportOutput, swe
     w(f"<p class=\"summary\">{n_pass} of {len(claims)} claims pass. "
       f"Generated {html.escape(stamp)} from <code>{html.escape(os.path.abspath(root))}</code>.</p>\n")
 
+    view, view_notes = interactive_view(ctx)
+    w("<h2>Trajectories in 3-D (interactive)</h2>\n")
+    w(view)
+    w(f"<p class=\"note\">Every docking and path run, plotted as X0, −Z0, Y0 (up); the short dark strokes are the "
+      f"thrust axis at {THRUST_ARROWS_PER_RUN} points along each run. Drag to rotate, click a legend entry "
+      f"to hide a run.</p>\n" if view else "")
+    for n in view_notes:
+        w(f"<p class=\"warn\">{html.escape(n)}</p>\n")
+
     w("<h2>Claims</h2>\n")
     if not claims:
         w("<p class=\"warn\">reproduction.json lists no claims.</p>\n")
     else:
-        w("<table id=\"claims\">\n<thead><tr><th>id</th><th>claim</th><th>experiment</th><th>paper</th>"
-          "<th>SWAN</th><th>unit</th><th>comparison</th><th>result</th></tr></thead>\n<tbody>\n")
+        w("<p class=\"note\">The reference is what SWAN's value is compared with; the column after it says "
+          "where it comes from: a number the paper prints, a closed form, or SWAN's own bound where the "
+          "paper shows a behaviour without a number.</p>\n")
+        w("<table id=\"claims\">\n<thead><tr><th>id</th><th>claim</th><th>experiment</th><th>reference</th>"
+          "<th>reference is</th><th>SWAN</th><th>unit</th><th>comparison</th><th>result</th></tr></thead>\n<tbody>\n")
         for c in claims:
             ok = c.get("pass") is True
             w("<tr data-claim=\"{id}\"><td><code>{id}</code></td><td>{text}</td><td>{exp}</td>"
-              "<td class=\"num\">{paper}</td><td class=\"num\">{meas}</td><td>{unit}</td><td>{cmp}</td>"
+              "<td class=\"num\">{paper}</td><td>{ref}</td><td class=\"num\">{meas}</td><td>{unit}</td><td>{cmp}</td>"
               "<td class=\"{cls}\">{res}</td></tr>\n".format(
                   id=html.escape(str(c.get("id", ""))), text=html.escape(str(c.get("claim", ""))),
                   exp=html.escape(str(c.get("experiment", ""))), paper=_num(c.get("paper")),
+                  ref=html.escape(str(c.get("reference") or "not stated (reproduction.json of an older swan)")),
                   meas=_num(c.get("measured")), unit=html.escape(str(c.get("unit", ""))),
                   cmp=html.escape(str(c.get("comparison", ""))), cls="pass" if ok else "fail",
                   res="pass" if ok else "FAIL"))

@@ -8,9 +8,42 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Mapping, Optional
 
 import numpy as np
+
+
+def load_yaml(text: str) -> Any:
+    """YAML text (a scenario.resolved.yaml) as plain Python, numbers as numbers.
+
+    PyYAML's YAML 1.1 resolver reads ``1e+09`` (no dot, as the C++ writer prints large doubles)
+    as a string; here every plain scalar that reads as a float is one."""
+    import re
+    import yaml  # Debian's python3-yaml (scripts/deps.sh)
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    Loader.add_implicit_resolver("tag:yaml.org,2002:float",
+                                 re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$|^[-+]?\.(?:inf|Inf|INF)$|^\.(?:nan|NaN|NAN)$"),
+                                 list("-+0123456789."))
+    return yaml.load(text, Loader=Loader)  # noqa: S506 - a SafeLoader with one more resolver
+
+
+def telemetry_dataframe(telemetry: Mapping[str, np.ndarray]) -> Any:
+    """Telemetry columns as a pandas DataFrame indexed by the time column ``t`` [s].
+
+    Every other column keeps its telemetry.csv name and SI unit (docs/telemetry.md). Raises
+    ImportError naming the Debian package when pandas is missing (``scripts/deps.sh`` installs it).
+    """
+    try:
+        import pandas as pd  # type: ignore[import-not-found]
+    except ImportError as e:  # pragma: no cover - depends on the machine
+        raise ImportError("dataframe() needs pandas (Debian: python3-pandas, installed by scripts/deps.sh); "
+                          "the telemetry is also a dict of numpy arrays (.telemetry)") from e
+    columns = {c: np.asarray(v) for c, v in telemetry.items() if c != "t"}
+    index = pd.Index(np.asarray(telemetry.get("t", np.empty(0)), dtype=np.float64), name="t")
+    return pd.DataFrame(columns, index=index)
 
 
 def read_telemetry_csv(path: str) -> Dict[str, np.ndarray]:
@@ -59,9 +92,30 @@ class RunData:
             return float(m["value"])
         return default
 
+    def dataframe(self) -> Any:
+        """The telemetry as a pandas DataFrame indexed by ``t`` [s] (see :func:`telemetry_dataframe`)."""
+        return telemetry_dataframe(self.telemetry)
+
     def has(self, *columns: str) -> bool:
         """True when every column is present and has at least one row."""
         return all(c in self.telemetry and self.telemetry[c].size > 0 for c in columns)
+
+    @property
+    def params(self) -> Dict[str, Any]:
+        """scenario.resolved.yaml as a nested dict ({} when the run has none)."""
+        if not self.resolved_yaml:
+            return {}
+        tree = load_yaml(self.resolved_yaml)
+        return tree if isinstance(tree, dict) else {}
+
+    def param(self, dotted: str, default: Any = None) -> Any:
+        """One resolved parameter by its ``--set`` key (``"metrics.axis_error_start"``), or ``default``."""
+        node: Any = self.params
+        for part in dotted.split("."):
+            if not isinstance(node, dict) or part not in node:
+                return default
+            node = node[part]
+        return node
 
     def scenario(self):
         """The run's scenario.resolved.yaml loaded as a :class:`swan.Scenario`, or None."""

@@ -613,7 +613,9 @@ def _cell(v: Any) -> str:
     if isinstance(v, int):
         return str(v)
     if isinstance(v, float):
-        return repr(v)  # shortest text that reads back to the same double ("nan", "inf")
+        if math.isnan(v):
+            return ""  # a missing value (docs/sweeps.md); reads back as nan
+        return repr(v)  # shortest text that reads back to the same double ("inf" too)
     return str(v)
 
 
@@ -872,41 +874,37 @@ class _RowWriter:
 # ---- progress ---------------------------------------------------------------------------------
 
 class _Progress:
+    """Rows done of a sweep: ``callback(done, total)`` after each row, or tqdm's bar on stderr
+    when no callback is given and stderr is a terminal (Debian: python3-tqdm; without it, no bar)."""
+
     def __init__(self, total: int, done: int, failed: int, callback: Any):
         self.total, self.done, self.failed = total, done, failed
-        self.fresh = 0
-        self.t0 = time.perf_counter()
         self.callback = callback if callable(callback) else None
-        self.bar = callback is None and sys.stderr.isatty()
-        self._last = 0.0
-        self.update(force=True)
+        self.bar = None
+        if callback is None and sys.stderr.isatty():
+            try:
+                from tqdm import tqdm
+            except ImportError:  # pragma: no cover - depends on the machine
+                tqdm = None
+            if tqdm is not None:
+                self.bar = tqdm(total=total, initial=done, unit="run", file=sys.stderr, dynamic_ncols=True,
+                                desc="swan sweep", postfix={"failed": failed})
+        if self.callback is not None:
+            self.callback(self.done, self.total)
 
     def add(self, success: bool) -> None:
         self.done += 1
-        self.fresh += 1
         self.failed += 0 if success else 1
-        self.update()
-
-    def update(self, force: bool = False) -> None:
         if self.callback is not None:
             self.callback(self.done, self.total)
-        if not self.bar:
-            return
-        now = time.perf_counter()
-        if not force and now - self._last < 0.2 and self.done < self.total:
-            return
-        self._last = now
-        frac = self.done / self.total if self.total else 1.0
-        filled = int(frac * 24)
-        el = now - self.t0
-        rate = self.fresh / el if el > 0 else 0.0
-        eta = (self.total - self.done) / rate if rate > 0 else float("nan")
-        eta_s = time.strftime("%H:%M:%S", time.gmtime(eta)) if math.isfinite(eta) else "--:--:--"
-        sys.stderr.write(f"\r[{'#' * filled}{' ' * (24 - filled)}] {self.done}/{self.total} "
-                         f"failed {self.failed}  {rate:.2f} runs/s  ETA {eta_s} ")
-        if self.done >= self.total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+        if self.bar is not None:
+            if not success:
+                self.bar.set_postfix(failed=self.failed, refresh=False)
+            self.bar.update(1)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 # ---- execution --------------------------------------------------------------------------------
@@ -947,9 +945,42 @@ def _n_workers(client: Any) -> int:
         return 0
 
 
+class SweepWorkerError(RuntimeError):
+    """A Dask worker cannot run the rows: it does not import swan, or imports another version.
+    Raised by the preflight before anything is written; ``swan sweep`` exits 2."""
+
+
+def preflight(client: Any) -> Dict[str, str]:
+    """Checks that every worker of ``client`` imports swan at this process's version.
+
+    Returns worker address → the swan package path it imports; raises :class:`SweepWorkerError`
+    naming each worker that fails and why."""
+    def probe() -> Dict[str, str]:
+        # Nested, so cloudpickle sends it by value: a worker without swan can still run it.
+        try:
+            import swan as swan_on_worker
+            return {"version": str(swan_on_worker.__version__), "path": str(swan_on_worker.__file__)}
+        except Exception as e:  # noqa: BLE001 - whatever stops the import is the answer
+            return {"error": f"{type(e).__name__}: {e}"}
+
+    answers = client.run(probe)
+    ours = _version()
+    bad = []
+    for worker, a in sorted(answers.items()):
+        if "error" in a:
+            bad.append(f"{worker}: cannot import swan ({a['error']})")
+        elif a["version"] != ours:
+            bad.append(f"{worker}: imports swan {a['version']} from {a['path']}, this process runs {ours}")
+    if bad:
+        raise SweepWorkerError("the Dask workers cannot run this sweep (set PYTHONPATH for them to this swan):\n  "
+                               + "\n  ".join(bad))
+    return {w: a["path"] for w, a in answers.items()}
+
+
 class _Executor:
-    """Where rows run: this process (``"serial"``) or a Dask cluster (connected before any file
-    is written, so a scheduler that cannot be reached leaves nothing behind)."""
+    """Where rows run: this process (``"serial"``) or a Dask cluster (connected, and its workers
+    checked by :func:`preflight`, before any file is written, so a scheduler that cannot be
+    reached or a worker without swan leaves nothing behind)."""
 
     def __init__(self, client: Any, workers: Optional[int], worker_timeout: float):
         self.serial = isinstance(client, str) and client == SERIAL
@@ -959,6 +990,12 @@ class _Executor:
         self.worker_timeout = worker_timeout
         if not self.serial:
             self.client, self._close, self.what = _get_client(client, workers)
+            try:
+                self.client.wait_for_workers(1, timeout=worker_timeout)
+                preflight(self.client)
+            except BaseException:
+                self._close()
+                raise
 
     def close(self) -> None:
         self._close()
@@ -977,8 +1014,6 @@ class _Executor:
             return 1
         from distributed import as_completed
         c = self.client
-        if batches:
-            c.wait_for_workers(1, timeout=self.worker_timeout)
         nw = _n_workers(c)
         futures: Dict[Any, List[Tuple[int, List[str]]]] = {}
         try:
@@ -1088,6 +1123,7 @@ def run_plan(plan: SweepPlan, *, client: Any = None, out: Optional[Union[str, "o
     if not todo:
         executor.what = "nothing (every row was already in rows.csv)"
     writer: Optional[_RowWriter] = None
+    closers: List[Callable[[], None]] = []
     try:
         if out_dir is not None:
             os.makedirs(out_dir, exist_ok=True)
@@ -1103,6 +1139,7 @@ def run_plan(plan: SweepPlan, *, client: Any = None, out: Optional[Union[str, "o
         rows: List[Dict[str, Any]] = list(done)
         bar = _Progress(plan.total, len(done), sum(1 for r in done if not r["success"]),
                         progress if progress is not False else (lambda d, t: None))
+        closers.append(bar.close)
 
         def on_result(res: Dict[str, Any]) -> None:
             row = _make_row(plan, plan.row(res["row"])[2], res)
@@ -1115,6 +1152,8 @@ def run_plan(plan: SweepPlan, *, client: Any = None, out: Optional[Union[str, "o
         n_workers = executor.run(plan, todo, batch_size, on_result)
         elapsed = time.perf_counter() - t0
     finally:
+        for close in closers:
+            close()
         if writer is not None:
             writer.close()
         executor.close()
@@ -1393,7 +1432,7 @@ def main(argv: Optional[Iterable[str]] = None) -> int:
     try:
         res = run_plan(plan, client=client, out=out, resume=args.resume, workers=args.workers,
                        batch_size=args.batch_size, overwrite=args.overwrite)
-    except SweepDirError as e:
+    except (SweepDirError, SweepWorkerError) as e:
         return bad(f"swan sweep: {e}")
     except KeyboardInterrupt:
         print(f"\nswan sweep: interrupted; finished rows are in {out}/rows.csv; continue with --resume",

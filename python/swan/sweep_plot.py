@@ -32,7 +32,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .plot import no_data, save_figure  # noqa: E402
+from .plot import LEGEND_FONTSIZE, no_data, save_figure  # noqa: E402
 from .sweep import SweepResult, read_sweep  # noqa: E402
 
 DPI = 100
@@ -73,6 +73,22 @@ def criteria(res: SweepResult) -> Dict[str, float]:
 def _unit(res: SweepResult, metric: str) -> str:
     u = res.spec.get("metric_units", {}).get(metric, "")
     return f" [{u}]" if u else ""
+
+
+def param_label(res: SweepResult, column: str) -> str:
+    """Axis label of a parameter column with its unit from the scenario key reference:
+    ``environment.current[magnitude]`` → ``environment.current magnitude [m/s]``."""
+    key = next((c.get("key", column) for c in res.spec.get("parameter_columns", []) if c.get("name") == column),
+               column)
+    suffix = column[len(key):] if column.startswith(key) else ""
+    part = suffix.strip("[]")
+    text = key + (f" {part}" if part and not part.isdigit() else (f" [{part}]" if part else ""))
+    try:
+        from .core import scenario_keys
+        unit = scenario_keys().get(key, {}).get("unit", "")
+    except Exception:  # noqa: BLE001 - a label without a unit is still a label
+        unit = ""
+    return text + (f" [{unit}]" if unit else "")
 
 
 def wilson(k: int, n: int, z: float = 1.959964) -> Tuple[float, float]:
@@ -135,7 +151,7 @@ def draw_hist(ax, res: SweepResult, metric: str, bins: int = 30) -> None:
     ax.set_title(f"{metric}: {int(fin.sum())} of {len(x)} rows" + (f" ({missing} without a value)" if missing else ""),
                  fontsize=11)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=LEGEND_FONTSIZE)
 
 
 def _log_if_wide(ax, y: np.ndarray) -> None:
@@ -158,11 +174,11 @@ def draw_scatter(ax, res: SweepResult, metric: str, param: str) -> None:
         ax.axhline(limit, color="k", ls="--", lw=1.0, label=f"criterion {limit:g}")
     _log_if_wide(ax, y[fin])
     missing = int((~fin).sum())
-    ax.set_xlabel(param)
+    ax.set_xlabel(param_label(res, param))
     ax.set_ylabel(metric + _unit(res, metric))
     ax.set_title(f"{metric} vs {param}" + (f"\n({missing} rows without a value not drawn)" if missing else ""), fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=LEGEND_FONTSIZE)
 
 
 def draw_success_rate(ax, res: SweepResult, param: str, nbins: int = 10) -> None:
@@ -182,12 +198,14 @@ def draw_success_rate(ax, res: SweepResult, param: str, nbins: int = 10) -> None
     for b in table:
         ax.text(b["centre"], min(1.02, b["ci_hi"] + 0.02), str(b["n"]), ha="center", va="bottom", fontsize=7)
     ax.plot([], [], ls="none", label="numbers: rows per bin")
-    ax.set_ylim(0, 1.12)
-    ax.set_xlabel(param)
+    # The legend sits in a band above rate 1 that no bar reaches, so it never hides one.
+    ax.set_ylim(0, 1.5)
+    ax.set_yticks(np.linspace(0.0, 1.0, 6))
+    ax.set_xlabel(param_label(res, param))
     ax.set_ylabel("fraction of rows that succeeded")
     ax.set_title(f"success rate vs {param}", fontsize=10)
     ax.grid(True, alpha=0.3, axis="y")
-    ax.legend(fontsize=8, loc="upper right")
+    ax.legend(fontsize=LEGEND_FONTSIZE, loc="upper center", ncol=2, frameon=False)
 
 
 def _panels(k: int):

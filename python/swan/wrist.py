@@ -26,6 +26,10 @@ from . import _swan
 WristModel = _swan.WristModel
 
 IK_STATUS = ("ok", "scaled_back", "unreachable")
+"""Statuses of the C++ IK (IkStatus), in enum order."""
+IK_SOLUTION_STATUS = ("ok", "clamped", "scaled_back", "unreachable")
+"""Statuses of :func:`ik`: the IK's, plus ``clamped`` when ``limit=True`` changed the request and
+the IK then reached it (``swan wrist ik --apply-limit`` says the same)."""
 FK_STATUS = ("ok", "recovered", "not_converged")
 
 ModelLike = Union["_swan.WristModel", "_swan.Scenario", None]
@@ -80,9 +84,11 @@ class IkSolution:
     """Result of :func:`ik` (angles in the unit asked for).
 
     theta: joint angles θ_i, shape (..., 3); tilt: tilt actually used; delta_d, delta_r: the
-    deflections commanded (after the tilt limit when ``limit=True``; before any IK scale-back);
-    status: array of ``"ok"``, ``"scaled_back"``, ``"unreachable"``; clamped: the tilt limit
-    changed the request; R_sp: platform orientation the command gives, shape (..., 3, 3).
+    deflections as used (after the tilt limit when ``limit=True`` and after any IK scale-back, so
+    that ``tilt_azimuth(delta_d, delta_r)[0] == tilt``); status: array of ``"ok"`` (as asked),
+    ``"clamped"`` (the tilt limit changed the request), ``"scaled_back"`` (the IK reduced the tilt
+    further), ``"unreachable"``; clamped: the tilt limit changed the request; R_sp: platform
+    orientation the command gives, shape (..., 3, 3).
     """
 
     theta: np.ndarray
@@ -126,8 +132,9 @@ def ik(delta_d: Any, delta_r: Any, duct: Any = 0.0, roll: Any = 0.0, *, degrees:
 
     The exact three-term command θ_i = θ_i^IK(Tilt(a − σ, ε)) + σ − ϑ (math.md §3.4). With
     ``limit=True`` the model's cone/box tilt limit is applied first (ApplyTiltLimit), as
-    ``swan wrist ik --apply-limit`` does. An unreachable request is scaled back in tilt along its
-    azimuth and flagged ``scaled_back``; the result is never NaN.
+    ``swan wrist ik --apply-limit`` does, and a request it changes is flagged ``clamped``. An
+    unreachable request is scaled back in tilt along its azimuth and flagged ``scaled_back``; the
+    returned ``delta_d``/``delta_r`` are then those of the reduced tilt. The result is never NaN.
 
     >>> sol = ik(10, 0, degrees=True)          # 10° down-deflection, duct at 0
     >>> sol.theta.shape
@@ -140,13 +147,21 @@ def ik(delta_d: Any, delta_r: Any, duct: Any = 0.0, roll: Any = 0.0, *, degrees:
     flat = [np.ascontiguousarray(a.reshape(-1)) for a in (dd, dr, du, ro)]
     r = _swan.wrist_thrust_ik(m, *flat, bool(limit))
     R = _swan.wrist_thrust_orientation(r["delta_d"], r["delta_r"], r["tilt"], flat[2], flat[3])
+    status = np.array(IK_STATUS, dtype=object)[r["status"]]
+    clamped = r["clamped"].astype(bool)
+    status[clamped & (status == "ok")] = "clamped"
+    used_d, used_r = np.array(r["delta_d"], dtype=np.float64), np.array(r["delta_r"], dtype=np.float64)
+    scaled = status == "scaled_back"
+    if scaled.any():  # the deflections of the tilt the IK used, along the commanded azimuth
+        _, azimuth = tilt_azimuth(used_d[scaled], used_r[scaled])
+        used_d[scaled], used_r[scaled] = deflection(r["tilt"][scaled], azimuth)
     return IkSolution(
         theta=_out(r["theta"].reshape(shape + (3,)), degrees),
         tilt=_out(r["tilt"].reshape(shape), degrees),
-        delta_d=_out(r["delta_d"].reshape(shape), degrees),
-        delta_r=_out(r["delta_r"].reshape(shape), degrees),
-        status=np.array(IK_STATUS, dtype=object)[r["status"]].reshape(shape),
-        clamped=r["clamped"].astype(bool).reshape(shape),
+        delta_d=_out(used_d.reshape(shape), degrees),
+        delta_r=_out(used_r.reshape(shape), degrees),
+        status=status.reshape(shape),
+        clamped=clamped.reshape(shape),
         R_sp=R.reshape(shape + (3, 3)),
     )
 

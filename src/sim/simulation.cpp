@@ -24,7 +24,7 @@ namespace swan {
 std::string_view ToString(RunStatus s) {
   switch (s) {
     case RunStatus::kCompleted: return "completed";
-    case RunStatus::kTimeUp: return "time_up";
+    case RunStatus::kTimeUp: return "finished";
     case RunStatus::kMissionFailed: return "mission_failed";
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kFkFailed: return "fk_failed";

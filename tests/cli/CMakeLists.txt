@@ -5,6 +5,7 @@ foreach(src ${SWAN_CLI_TESTS})
   swan_add_test(cli_${name} SOURCES ${src} LIBS swan::sim nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_${name} PRIVATE
     SWAN_CLI_PATH="$<TARGET_FILE:swan_cli>"
-    SWAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    SWAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SWAN_VERSION="${PROJECT_VERSION}")
   add_dependencies(cli_${name} swan_cli)
 endforeach()

@@ -44,7 +44,7 @@ TEST(RunCli, WritesTheThreeOutputsWithTheRequiredColumns) {
   }
   const auto j = nlohmann::json::parse(ReadFile(out / "summary.json"));
   EXPECT_EQ(j["scenario"], "fig4_sine_comp");
-  EXPECT_EQ(j["status"], "time_up");
+  EXPECT_EQ(j["status"], "finished");
   EXPECT_NEAR(j["sim_time_s"].get<double>(), 3.0, 1e-9);
   EXPECT_TRUE(j["metrics"].contains("axis_error_max_deg"));
   EXPECT_EQ(j["metrics"]["axis_error_max_deg"]["unit"], "deg");
@@ -205,3 +205,45 @@ TEST(ScenarioDocs, DocsScenarioMdListsEveryKeyExactlyAsTheCodeDeclaresIt) {
 }
 
 }  // namespace
+
+TEST(RunCli, APresetRunsLikeItsFileAndAnUnknownOneListsTheNames) {
+  const fs::path a = FreshDir("preset"), b = FreshDir("preset_file");
+  const auto r = RunSwan("run preset:fig4_sine_comp --out " + a.string() + " --set simulation.duration=2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("status: finished"), std::string::npos) << r.out;
+  ASSERT_EQ(RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() + " --out " + b.string() +
+                    " --set simulation.duration=2").exit_code, 0);
+  EXPECT_EQ(ReadFile(a / "telemetry.csv"), ReadFile(b / "telemetry.csv"));
+  const fs::path c = FreshDir("preset_unknown");
+  const auto bad = RunSwan("run preset:fig4_nope --out " + c.string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("preset:fig4_nope: no built-in preset"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("fig4_sine_comp"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(c));
+  EXPECT_EQ(RunSwan("validate preset:fig8_dock_plus90").exit_code, 0);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(RunCli, AMistypedSubcommandIsNamedWithTheNearestOne) {
+  const auto r = RunSwan("rnu scenarios/paper/fig4_sine_comp.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown subcommand 'rnu'; did you mean 'run'?"), std::string::npos) << r.err;
+  const auto w = RunSwan("wrist kf 1 2 3");
+  EXPECT_EQ(w.exit_code, 2);
+  EXPECT_NE(w.err.find("swan wrist: unknown subcommand 'kf'; did you mean 'fk'?"), std::string::npos) << w.err;
+  const auto far = RunSwan("zzzzzz");
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+  EXPECT_NE(far.err.find("one of: run"), std::string::npos) << far.err;
+}
+
+TEST(RunCli, VersionAndTheOutDefaultAreInTheHelp) {
+  const auto v = RunSwan("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_EQ(v.out, std::string("swan ") + SWAN_VERSION + "\n");
+  const auto h = RunSwan("run --help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("--out TEXT=out"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("preset:NAME"), std::string::npos) << h.out;
+}

@@ -100,17 +100,17 @@ struct BadCase {
 };
 
 TEST(WristCli, BadArgumentsExitTwoWithAMessageNamingTheFlag) {
-  for (const BadCase& c : {BadCase{"wrist ik --delta-d abc --delta-r 5", "--delta-d = 'abc'"},
-                           BadCase{"wrist ik --delta-d nan --delta-r 5", "--delta-d = 'nan'"},
-                           BadCase{"wrist ik --delta-d 10 --delta-r inf", "--delta-r = 'inf'"},
-                           BadCase{"wrist ik --delta-d 95 --delta-r 0", "[-90, 90]"},
+  for (const BadCase& c : {BadCase{"wrist ik --delta-d abc --delta-r 5", "--delta-d: 'abc'"},
+                           BadCase{"wrist ik --delta-d nan --delta-r 5", "--delta-d: 'nan'"},
+                           BadCase{"wrist ik --delta-d 10 --delta-r inf", "--delta-r: 'inf'"},
+                           BadCase{"wrist ik --delta-d 95 --delta-r 0", "[-90, 90] deg"},
                            BadCase{"wrist ik --delta-d 10 --delta-r 5 --roll 500", "--roll"},
                            BadCase{"wrist ik --delta-d 10 --delta-r 5 --tilt-max 45", "--tilt-max = 45"},
                            BadCase{"wrist ik --delta-d 10 --delta-r 5 --alpha2 30", "--alpha2 = 30"},
                            BadCase{"wrist ik --delta-d 10 --delta-r 5 --branch 0", "--branch"},
-                           BadCase{"wrist fk 1 2 x", "THETA3 = 'x'"},
-                           BadCase{"wrist fk 1 2 1e9", "THETA3"},
-                           BadCase{"wrist map --steps 1", "--steps = '1'"},
+                           BadCase{"wrist fk 1 2 x", "theta: 'x'"},
+                           BadCase{"wrist fk 1 2 1e9", "theta: '1e9'"},
+                           BadCase{"wrist map --steps 1", "--steps"},
                            BadCase{"wrist map --alpha1 0", "--alpha1"}}) {
     const auto r = RunSwan(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.args;
@@ -121,6 +121,24 @@ TEST(WristCli, BadArgumentsExitTwoWithAMessageNamingTheFlag) {
   // Missing or extra positional arguments are CLI11 parse errors, also exit 2.
   EXPECT_EQ(RunSwan("wrist fk 1 2").exit_code, 2);
   EXPECT_EQ(RunSwan("wrist ik --delta-r 5").exit_code, 2);
+}
+
+TEST(WristCli, NumericFlagsAreTypedWithTheirRangeInTheHelp) {
+  const auto r = RunSwan("wrist ik --help");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("--delta-d FLOAT:in [-90, 90] deg"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--branch INT:{-1,1}"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("TEXT"), std::string::npos) << r.out;  // no number is read as text
+}
+
+TEST(WristCli, AClampedRequestSaysSoInItsStatus) {
+  const auto r = RunSwan("wrist ik --delta-d=40 --delta-r=10 --apply-limit");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = ParseOut(r);
+  EXPECT_EQ(j["limit"], "clamped");
+  EXPECT_EQ(j["status"], "clamped");
+  const auto inside = ParseOut(RunSwan("wrist ik --delta-d=10 --delta-r=5 --apply-limit"));
+  EXPECT_EQ(inside["status"], "ok");
 }
 
 TEST(WristCli, MapWritesTheConditioningGridAsCsv) {

@@ -27,3 +27,14 @@ SPEC
      --out "$work/sweep" >/dev/null)
   test "$(wc -l <"$work/sweep/rows.csv")" -eq 3
 fi
+
+# A venv made with --system-site-packages (Debian's numpy, matplotlib) and swan installed into it:
+# pip sees the package through its dist-info, at the version the CLI reports.
+if /usr/bin/python3 -m venv --help >/dev/null 2>&1 && /usr/bin/python3 -m pip --version >/dev/null 2>&1; then
+  /usr/bin/python3 -m venv --system-site-packages --without-pip "$work/venv"
+  cmake --install "$build" --prefix "$work/venv" >/dev/null
+  version="$("$work/venv/bin/swan" --version)"
+  listed="$(cd "$work" && env -u PYTHONPATH "$work/venv/bin/python" -m pip list --disable-pip-version-check 2>/dev/null)"
+  echo "$listed" | grep -Eq "^swan +${version#swan }\$" || { echo "pip list in the venv does not show ${version}:"; echo "$listed" | head -50; exit 1; }
+  (cd "$work" && env -u PYTHONPATH "$work/venv/bin/python" -c "import swan, sys; sys.exit(swan.__version__ != '${version#swan }')")
+fi

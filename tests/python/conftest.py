@@ -80,3 +80,28 @@ def png_is_not_blank(path):
     import matplotlib.image as mpimg
     img = mpimg.imread(path)
     return float(img[..., :3].std()) > 0.01
+
+
+def run_on_a_terminal(args, env=None, cwd=None):
+    """Runs a command with stderr on a pseudo-terminal (as a user at a terminal sees it);
+    (CompletedProcess with stdout bytes, stderr text with CR LF as LF)."""
+    import pty
+    master, slave = pty.openpty()
+    try:
+        p = subprocess.run(args, stdout=subprocess.PIPE, stderr=slave, env=env, cwd=cwd, timeout=hang_guard(300))
+        os.close(slave)
+        slave = None
+        seen = b""
+        while True:
+            try:
+                chunk = os.read(master, 65536)
+            except OSError:   # the other end is closed and everything was read
+                break
+            if not chunk:
+                break
+            seen += chunk
+    finally:
+        if slave is not None:
+            os.close(slave)
+        os.close(master)
+    return p, seen.decode("utf-8", "replace").replace("\r\n", "\n")

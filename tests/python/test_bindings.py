@@ -27,7 +27,7 @@ def test_run_gives_exactly_the_metrics_of_the_cli(run_cli, open_loop_yaml, tmp_p
     summary, values, units = cli_metrics(out / "summary.json")
 
     res = swan.run(open_loop_yaml)
-    assert res.status == summary["status"] == "time_up"
+    assert res.status == summary["status"] == "finished"
     assert res.success is True
     assert len(values) >= 10
     assert res.metrics == values  # bit for bit: JSON doubles round-trip exactly
@@ -267,6 +267,57 @@ def test_presets_load_under_their_names():
         swan.load_scenario("preset:no_such_preset")
 
 
+def test_dataframe_is_indexed_by_time_for_a_result_and_a_run_directory(open_loop_yaml, tmp_path):
+    import pandas as pd  # scripts/deps.sh installs python3-pandas
+    res = swan.run_to_dir(open_loop_yaml, tmp_path / "run", **{"simulation.duration": 0.4})
+    for df, tel in ((res.dataframe(), res.telemetry), (swan.read_run(str(tmp_path / "run")).dataframe(), None)):
+        assert isinstance(df, pd.DataFrame)
+        assert df.index.name == "t" and "t" not in df.columns
+        assert list(df.columns) == [c for c in swan.COLUMNS if c != "t"]
+        assert len(df) == res.rows
+        if tel is not None:
+            np.testing.assert_array_equal(df.index.to_numpy(), tel["t"])
+            np.testing.assert_array_equal(df["delta_d"].to_numpy(), tel["delta_d"])
+    assert res.dataframe().loc[0.2, "x"] == pytest.approx(res.telemetry["x"][list(res.telemetry["t"]).index(0.2)])
+
+
+def test_an_in_memory_result_is_plotted_like_its_run_directory(open_loop_yaml, tmp_path):
+    from swan import plot
+    res = swan.run(open_loop_yaml, **{"simulation.duration": 0.5})
+    fig = plot.panel_figure(res)
+    assert fig._suptitle.get_text() == f"{res.scenario.name}: status {res.status}"
+    drawn = fig.axes[1].get_lines()[0].get_xdata()
+    np.testing.assert_array_equal(drawn, res.telemetry["t"])
+    plot.save_figure(fig, str(tmp_path / "panel.png"))
+    assert (tmp_path / "panel.png").stat().st_size > 10_000
+
+
+def test_params_is_the_resolved_scenario_as_a_nested_dict():
+    sc = swan.load_scenario("preset:fig4_sine_comp", **{"vehicle.mass": 85.5})
+    p = sc.params
+    assert p["vehicle"]["mass"] == 85.5
+    assert p["metrics"]["axis_error_start"] == 2 and isinstance(p["metrics"]["roll_peak_end"], float)
+    assert p["mission"]["type"] == sc.mission_type
+    assert swan.run(sc, telemetry=False, **{"simulation.duration": 0.1}).params["vehicle"]["mass"] == 85.5
+    # Loading the dict again gives the same scenario (angles stay under their *_deg keys).
+    assert swan.load_scenario(p).resolved_yaml() == sc.resolved_yaml()
+
+
+def test_a_scenario_prints_its_name_mission_and_duration():
+    sc = swan.load_scenario("preset:fig8_dock_plus90", **{"simulation.duration": 30})
+    text = repr(sc)
+    assert text.startswith("<swan.Scenario 'fig8_dock_plus90' mission=dock duration=30s")
+    assert "overrides=1" in text and " at 0x" not in text
+
+
+def test_every_scenario_key_has_its_unit():
+    keys = swan.scenario_keys()
+    assert keys["environment.current"]["unit"] == "m/s"
+    assert keys["metrics.axis_error_start"]["unit"] == "s"
+    assert keys["vehicle.mass"]["unit"] == "kg"
+    assert len(keys) > 100
+
+
 def test_dataframe_needs_pandas(open_loop_yaml):
     res = swan.run(open_loop_yaml, **{"simulation.duration": 0.2})
     try:
@@ -276,5 +327,5 @@ def test_dataframe_needs_pandas(open_loop_yaml):
             res.dataframe()
     else:
         df = res.dataframe()
-        assert list(df.columns) == list(swan.COLUMNS)
+        assert [df.index.name] + list(df.columns) == list(swan.COLUMNS)
         assert len(df) == res.rows

@@ -201,10 +201,10 @@ def nav_repro(nav_run, ideal_run, tmp_path_factory):
     copy_run(ideal_run, root / "fig11_path")
     copy_run(nav_run, root / "other_nav_run")
     copy_run(nav_run, root / "fig11_path_mems_nav")
-    experiments = [{"name": "other_nav_run", "dir": "other_nav_run", "status": "time_up", "figure": "nav"},
-                   {"name": "fig11_path_mems_nav", "dir": "fig11_path_mems_nav", "status": "time_up",
+    experiments = [{"name": "other_nav_run", "dir": "other_nav_run", "status": "finished", "figure": "nav"},
+                   {"name": "fig11_path_mems_nav", "dir": "fig11_path_mems_nav", "status": "finished",
                     "figure": "fig11"},
-                   {"name": "fig11_path", "dir": "fig11_path", "status": "time_up", "figure": "fig11"},
+                   {"name": "fig11_path", "dir": "fig11_path", "status": "finished", "figure": "fig11"},
                    {"name": "not_run_nav", "dir": "not_run_nav", "status": "not_run", "figure": "nav"}]
     repro = {"claims": [], "experiments": experiments}
     (root / "reproduction.json").write_text(json.dumps(repro))

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 import swan
-from conftest import DATA_DIR, SOURCE_DIR, hang_guard, png_is_not_blank, png_size, python_env
+from conftest import DATA_DIR, SOURCE_DIR, hang_guard, png_is_not_blank, png_size, python_env, run_on_a_terminal
 
 # distributed 2022.12 on Debian's tornado warns when a LocalCluster starts its event loop.
 pytestmark = pytest.mark.filterwarnings("ignore:make_current is deprecated:DeprecationWarning")
@@ -115,14 +115,14 @@ def test_a_config_error_is_a_row_with_its_message(serial_and_dask):
             assert "drives.coulomb_friction" in r["message"] and "-0.01" in r["message"]
             assert math.isnan(r["axis_error_max_deg"]) and math.isnan(r["sim_time"])
         good = [r for r in res.rows if r["drives.coulomb_friction"] == 0.01]
-        assert all(r["status"] == "time_up" and r["success"] for r in good)
-    assert serial.status_counts() == {"invalid": 5, "time_up": 5}
+        assert all(r["status"] == "finished" and r["success"] for r in good)
+    assert serial.status_counts() == {"invalid": 5, "finished": 5}
 
 
 def test_a_failed_criterion_is_a_row_with_the_criterion(tmp_path):
     res = swan.sweep(BASE, {"criteria.axis_error_max_deg": [1e-6, 10.0]}, client="serial", progress=False)
     assert [r["success"] for r in res.rows] == [False, True]
-    assert res.rows[0]["status"] == "time_up"
+    assert res.rows[0]["status"] == "finished"
     assert res.rows[0]["failed_criteria"].startswith("axis_error_max_deg = ")
     assert res.rows[1]["failed_criteria"] == ""
 
@@ -168,7 +168,7 @@ def test_resume_reruns_nothing_that_finished(tmp_path, monkeypatch):
     kept = {int(r["row"]): r["wall_time"] for r in first}
     # A kill in the middle of a write leaves a cut-off line: it must be dropped and run again.
     with open(out / "rows.csv", "a", encoding="utf-8") as f:
-        f.write("3,5.1,0.008,time_up,tr")
+        f.write("3,5.1,0.008,finished,tr")
 
     # A different spec is refused and leaves the directory alone.
     before = read(out / "rows.csv")
@@ -418,8 +418,8 @@ def test_the_cli_refuses_a_missing_interpreter(swan_cli, tmp_path):
     assert p.returncode == 2 and "no-python" in p.stderr and "not there" in p.stderr
 
 
-def start(cmd, env, log):
-    return subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+def start(cmd, env, log, cwd=None):
+    return subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True, cwd=cwd)
 
 
 def stop(proc):
@@ -432,9 +432,26 @@ def stop(proc):
             proc.wait(timeout=hang_guard(15))
 
 
+def worker_without_swan_env():
+    """The environment of a worker set up without PYTHONPATH to swan (run from /)."""
+    env = python_env()
+    env.pop("PYTHONPATH", None)
+    return env
+
+
 @pytest.fixture
 def dask_cluster(tmp_path):
     """`dask scheduler` on a loopback port and one `dask worker` that imports swan."""
+    yield from _dask_cluster(tmp_path, python_env())
+
+
+@pytest.fixture
+def dask_cluster_without_swan(tmp_path):
+    """The same with a worker that cannot import swan."""
+    yield from _dask_cluster(tmp_path, worker_without_swan_env(), worker_cwd="/")
+
+
+def _dask_cluster(tmp_path, worker_env, worker_cwd=None):
     env = python_env()
     sched_file = tmp_path / "scheduler.json"
     log = open(tmp_path / "dask.log", "w")
@@ -451,7 +468,8 @@ def dask_cluster(tmp_path):
         address = json.loads(sched_file.read_text())["address"]
         assert address.startswith("tcp://127.0.0.1:")
         procs.append(start([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1",
-                            "--nworkers", "1", "--no-dashboard", "--death-timeout", str(hang_guard(60))], env, log))
+                            "--nworkers", "1", "--no-dashboard", "--death-timeout", str(hang_guard(60))], worker_env,
+                           log, cwd=worker_cwd))
         yield address
     finally:
         for p in reversed(procs):
@@ -551,3 +569,68 @@ def test_every_shipped_study_loads(name):
         pytest.skip(f"{name}: this build has no {', '.join(missing)} block")
     plan = swan.load_sweep_spec(path).plan()
     assert plan.total >= 100 and plan.metrics_of_interest
+
+
+def test_a_worker_without_swan_stops_the_sweep_before_anything_is_written(run_cli, dask_cluster_without_swan,
+                                                                           tmp_path):
+    spec = write_spec(tmp_path / "small.sweep.yaml", GOOD_SPEC)
+    out = tmp_path / "out"
+    p = run_cli("sweep", spec, "--scheduler", dask_cluster_without_swan, "--out", out)
+    assert p.returncode == 2, p.stdout + p.stderr
+    assert "cannot import swan" in p.stderr and "ModuleNotFoundError" in p.stderr, p.stderr
+    assert "nothing was run or written" in p.stderr
+    assert not out.exists()
+
+
+def test_the_preflight_names_a_worker_on_another_version(monkeypatch):
+    class FakeClient:
+        def run(self, fn):
+            here = fn()   # the probe, run in this process: it imports this swan
+            return {"tcp://10.0.0.1:1": here, "tcp://10.0.0.2:2": dict(here, version="0.0.1")}
+
+    with pytest.raises(swan.SweepWorkerError, match=r"10\.0\.0\.2:2: imports swan 0\.0\.1") as e:
+        swan.preflight(FakeClient())
+    assert "10.0.0.1" not in str(e.value)
+
+
+def test_a_row_that_did_not_run_has_empty_cells(tmp_path):
+    res = swan.sweep(BASE, {"drives.coulomb_friction": [-0.01, 0.01]}, client="serial", out=tmp_path / "s",
+                     progress=False)
+    rows = list(csv.DictReader(io.StringIO(read(tmp_path / "s" / "rows.csv"))))
+    bad = [r for r in rows if r["status"] == "invalid"]
+    good = [r for r in rows if r["status"] != "invalid"]
+    assert len(bad) == 1 and len(good) == 1
+    metrics = [m for m in res.spec["metric_units"]]
+    assert metrics and all(bad[0][m] == "" for m in metrics) and bad[0]["sim_time"] == ""
+    assert all(good[0][m] != "" for m in metrics)
+    assert "nan" not in read(tmp_path / "s" / "rows.csv")
+    # and they read back as NaN
+    assert math.isnan(swan.read_sweep(tmp_path / "s").rows[0 if rows[0]["status"] == "invalid" else 1][metrics[0]])
+
+
+def test_sweep_axes_carry_the_units_of_the_scenario_reference_and_the_legend_leaves_the_bars_free(tmp_path):
+    from swan import sweep_plot
+    res = swan.sweep(BASE, {"environment.current": {"direction": [1, 0, 0], "magnitude": [0.0, 0.1, 0.2]},
+                            "vehicle.mass": [80, 90]}, client="serial", progress=False)
+    assert sweep_plot.param_label(res, "environment.current[magnitude]") == "environment.current magnitude [m/s]"
+    assert sweep_plot.param_label(res, "environment.current[0]") == "environment.current [0] [m/s]"
+    assert sweep_plot.param_label(res, "vehicle.mass") == "vehicle.mass [kg]"
+    from matplotlib import pyplot as plt
+    fig, ax = plt.subplots()
+    sweep_plot.draw_success_rate(ax, res, "vehicle.mass")
+    assert ax.get_xlabel() == "vehicle.mass [kg]"
+    fig.canvas.draw()
+    legend = ax.get_legend().get_window_extent()
+    bars = [p.get_window_extent() for p in ax.patches]
+    assert bars and not any(legend.overlaps(b) for b in bars)
+    plt.close(fig)
+
+
+def test_the_sweep_progress_bar_is_tqdms_and_ends_at_the_total(tmp_path):
+    pytest.importorskip("tqdm")
+    spec = write_spec(tmp_path / "small.sweep.yaml", GOOD_SPEC)
+    p, text = run_on_a_terminal([sys.executable, "-m", "swan.sweep", str(spec), "--serial", "--out", str(tmp_path / "o")],
+                                env=python_env())
+    assert p.returncode == 0
+    last = text.split("\r")[-1]
+    assert "swan sweep: 100%" in last and "6/6" in last and "failed=0" in last, text[-500:]

@@ -148,6 +148,27 @@ def test_a_wrist_is_built_from_yaml_keys_and_validated():
     assert wrist._model(sc).tilt_max == pytest.approx(np.deg2rad(25))
 
 
+def test_a_scaled_back_request_returns_the_deflections_it_used(run_cli):
+    sol = wrist.ik(50.0, 30.0, degrees=True)
+    j = cli_json(run_cli, "ik", "--delta-d=50", "--delta-r=30")
+    assert sol.status == j["status"] == "scaled_back"
+    tilt, azimuth = wrist.tilt_azimuth(sol.delta_d, sol.delta_r, degrees=True)
+    assert float(tilt) == pytest.approx(float(sol.tilt), abs=1e-9)   # the reduced tilt, not the request
+    _, asked = wrist.tilt_azimuth(50.0, 30.0, degrees=True)
+    assert float(azimuth) == pytest.approx(float(asked), abs=1e-9)  # along the asked azimuth
+    assert float(sol.delta_d) == pytest.approx(j["delta_d_deg"], abs=1e-9)
+    assert float(sol.delta_r) == pytest.approx(j["delta_r_deg"], abs=1e-9)
+
+
+def test_a_request_the_limit_changes_is_clamped_in_python_and_the_cli(run_cli):
+    sol = wrist.ik([40.0, 10.0], [10.0, 5.0], degrees=True, limit=True)
+    assert list(sol.status) == ["clamped", "ok"] and list(sol.clamped) == [True, False]
+    assert list(sol.ok) == [False, True]
+    j = cli_json(run_cli, "ik", "--delta-d=40", "--delta-r=10", "--apply-limit")
+    assert j["status"] == "clamped"
+    assert set(wrist.IK_SOLUTION_STATUS) >= set(wrist.ik([0.0, 60.0], 0.0, degrees=True).status)
+
+
 def test_bad_theta_shape_is_a_value_error():
     with pytest.raises(ValueError, match="last axis of length 3"):
         wrist.fk([1.0, 2.0])

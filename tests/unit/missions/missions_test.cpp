@@ -96,7 +96,7 @@ TEST(Missions, DockingUnderAHeadCurrentAlongTheAxisStopsAtTheObjectAligned) {
 // A current across the docking axis cannot be held at rest with the final heading (at rest the
 // deflected thrust gives no lateral force without a yaw moment, and the plant has no other yaw
 // moment then). The controller must say so: a failed mission that names the drift, measured
-// from the velocity over ground, before the time runs out, rather than wandering until time_up.
+// from the velocity over ground, before the time runs out, rather than wandering until finished.
 TEST(Missions, DockingUnderACurrentAcrossTheAxisFailsNamingTheDrift) {
   for (const double c : {0.1, 0.2}) {
     SCOPED_TRACE("cross current " + std::to_string(c) + " m/s");

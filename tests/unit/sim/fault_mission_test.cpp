@@ -30,7 +30,7 @@ void ExpectAnEndedFailure(const ScenarioParams& p, const RunResult& r) {
   EXPECT_FALSE(RunSucceeded(r)) << ToString(r.status);
   EXPECT_FALSE(r.metrics.empty());
   EXPECT_TRUE(r.status != RunStatus::kTimeUp || !r.failed_criteria.empty())
-      << "a time_up run must name the criteria it missed";
+      << "a finished run must name the criteria it missed";
 }
 
 TEST(FaultMission, ADockingWithADriveStuckAtTwentySecondsEndsAsAFailureWithinItsTimeLimit) {
