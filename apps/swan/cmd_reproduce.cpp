@@ -299,7 +299,7 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
     }
     out.Commit();
 
-    std::printf("%-44s %10s %10s %-6s %s\n", "claim", "paper", "SWAN", "unit", "result");
+    std::printf("%-44s %10s %10s %-6s %s\n", "claim", "reference", "SWAN", "unit", "result");
     for (const Claim& c : claims) {
       if (runs.find(c.experiment) == runs.end()) continue;
       std::printf("%-44s %10.4g %10.4g %-6s %s\n", c.id.c_str(), c.paper, c.measured, c.unit.c_str(),

@@ -143,11 +143,23 @@ EXCLUDED_GID = "metric-window-excluded"
 """gid of the shaded span of a time axis that a metric leaves out (tests look for it)."""
 
 
-def shade_excluded(ax, start: float, end: float, what: str) -> None:
-    """Shades [start, end) of a time axis: the part a metric does not evaluate."""
+def shade_excluded(ax, start: float, end: float, what: str, color: Optional[str] = None) -> None:
+    """Shades [start, end) of a time axis: the part a metric does not evaluate (grey, or a run's
+    own colour, lighter, where runs on one axis have windows of their own)."""
     if end > start:
-        span = ax.axvspan(start, end, color="0.85", zorder=0, lw=0, label=what)
+        span = ax.axvspan(start, end, color=color or "0.85", alpha=0.15 if color else 1.0, zorder=0, lw=0,
+                          label=what)
         span.set_gid(EXCLUDED_GID)
+
+
+def fig4_sweep_label(name: str) -> str:
+    """``fig4_sweep_20deg_0p25hz`` → ``20°, 0.25 Hz`` (the experiment's amplitude and frequency)."""
+    import re
+    m = re.fullmatch(r"fig4_sweep_(\d+(?:p\d+)?)deg_(\d+(?:p\d+)?)hz", name)
+    if not m:
+        return name.replace("_", " ")
+    amp, freq = (g.replace("p", ".") for g in m.groups())
+    return f"{amp}°, {freq} Hz (with compensation)"
 
 
 def _start_of(r: RunData, key: str) -> float:
@@ -187,14 +199,17 @@ def draw_fig4(ctx: Context):
                 notes.append(f"{title}: " + (ctx.why_missing(name) if rr is None else f"{name}: no axis_error column"))
                 continue
             ax.plot(rr.telemetry["t"], deg(rr.telemetry["axis_error"]), color=color, lw=1.2, label=label)
-            starts.append((_start_of(rr, "metrics.axis_error_start"), float(rr.telemetry["t"][0])))
+            starts.append((_start_of(rr, "metrics.axis_error_start"), float(rr.telemetry["t"][0]), label, color))
             drawn = True
         if drawn:
             # The maximum in the claims is taken after metrics.axis_error_start: the start-up
             # transient before it is drawn but shaded, so that it does not read as the result.
-            start = max(a for a, _ in starts)
-            shade_excluded(ax, min(t0 for _, t0 in starts), start,
-                           f"not evaluated (before metrics.axis_error_start = {start:g} s)")
+            if len({a for a, *_ in starts}) == 1:
+                shade_excluded(ax, min(t0 for _, t0, *_ in starts), starts[0][0],
+                               f"not evaluated (before metrics.axis_error_start = {starts[0][0]:g} s)")
+            else:  # runs with windows of their own: one span each, in the run's colour
+                for start, t0, label, color in starts:
+                    shade_excluded(ax, t0, start, f"{label}: not evaluated before {start:g} s", color=color)
             ax.axhline(0.5, color="k", ls=":", lw=1.0, label="paper bound 0.5°")
             finish_axes(ax, "t [s]", "thrust-axis error [deg]", title)
         else:
@@ -209,7 +224,7 @@ def draw_fig4(ctx: Context):
                 "Axis error, K_y = 50 V/rad")
     sweeps = [n for n in ctx.names_for_figure("fig4") if "sweep" in n]
     if sweeps:
-        error_panel(axes[1, 1], [(n, n.replace("fig4_sweep_", "sweep "), f"C{k + 1}") for k, n in enumerate(sweeps)],
+        error_panel(axes[1, 1], [(n, fig4_sweep_label(n), f"C{k + 1}") for k, n in enumerate(sweeps)],
                     "Axis error, other amplitudes and frequencies")
     else:
         no_data(axes[1, 1], "no sweep experiments in reproduction.json")
@@ -576,7 +591,7 @@ def draw_path3d(ctx: Context):
             finish_axes(ax, xl, yl, title)
         if path is None:
             fig.text(0.5, 0.01, "planned path not available: actual path only", ha="center", fontsize=10, color="C3")
-    fig.suptitle("Fig. 11: planned and actual 3-D path", fontsize=13)
+    fig.suptitle("Fig. 11: planned and actual 3-D path, and the deviation over time", fontsize=13)
     fig.tight_layout(rect=(0, 0.02, 1, 0.95))
     return fig, notes
 
@@ -858,7 +873,7 @@ CSS = """
 h1{font-size:26px;margin-bottom:4px}h2{font-size:20px;margin-top:32px;border-bottom:1px solid #ddd;padding-bottom:4px}
 table{border-collapse:collapse;width:100%;font-size:14px;margin:8px 0}
 th,td{border:1px solid #ccc;padding:4px 8px;vertical-align:top}th{background:#f3f3f3;text-align:left}
-td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
+td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}td.ref{min-width:200px;font-size:13px}
 .pass{color:#0a6b1f;font-weight:600}.fail{color:#b00020;font-weight:600}
 .note{color:#555;font-size:13px;margin:2px 0}.warn{background:#fff4e5;border-left:4px solid #f0a020;padding:6px 10px;margin:8px 0}
 figure{margin:16px 0}figure img{max-width:100%;height:auto;border:1px solid #ddd}
@@ -991,7 +1006,7 @@ def render_html(root: str, reproduction: Dict[str, Any], figs: ReportOutput, swe
         for c in claims:
             ok = c.get("pass") is True
             w("<tr data-claim=\"{id}\"><td><code>{id}</code></td><td>{text}</td><td>{exp}</td>"
-              "<td class=\"num\">{paper}</td><td>{ref}</td><td class=\"num\">{meas}</td><td>{unit}</td><td>{cmp}</td>"
+              "<td class=\"num\">{paper}</td><td class=\"ref\">{ref}</td><td class=\"num\">{meas}</td><td>{unit}</td><td>{cmp}</td>"
               "<td class=\"{cls}\">{res}</td></tr>\n".format(
                   id=html.escape(str(c.get("id", ""))), text=html.escape(str(c.get("claim", ""))),
                   exp=html.escape(str(c.get("experiment", ""))), paper=_num(c.get("paper")),

@@ -35,6 +35,8 @@ DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
 RUNS = [  # (experiment, figure, scenario, duration [s])
     ("fig4_sine_comp", "fig4", "preset:fig4_sine_comp", 3.0),
     ("fig4_sine_nocomp", "fig4", "preset:fig4_sine_nocomp", 3.0),
+    ("fig4_sweep_5deg_1hz", "fig4", "preset:fig4_sweep_5deg_1hz", 5.0),
+    ("fig4_sweep_20deg_0p25hz", "fig4", "preset:fig4_sweep_20deg_0p25hz", 5.0),
     ("wobble_duct", "wobble", "preset:wobble_duct", 4.0),
     ("wobble_noduct", "wobble", "preset:wobble_noduct", 4.0),
     ("duct_spin_tilt", "wobble", "preset:duct_spin_tilt", 4.0),
@@ -377,6 +379,19 @@ def test_fig4_shades_the_start_up_that_the_metric_leaves_out(ctx):
     xs = spans[0].get_xy()[:, 0]
     assert (xs.min(), xs.max()) == pytest.approx((0.0, start))
     assert any("axis_error_start" in t for t in ax.get_legend_handles_labels()[1])
+    plt.close(fig)
+
+
+def test_fig4_shades_each_runs_own_window_where_they_differ(ctx):
+    from swan import report
+    fig, notes = report.draw_fig4(ctx)
+    ax = fig.axes[3]   # the other amplitudes and frequencies
+    spans = sorted((p.get_xy()[:, 0].max(), p.get_label()) for p in ax.patches if p.get_gid() == report.EXCLUDED_GID)
+    want = sorted(swan.load_scenario(f"preset:{n}").params["metrics"]["axis_error_start"]
+                  for n in ("fig4_sweep_5deg_1hz", "fig4_sweep_20deg_0p25hz"))
+    assert [e for e, _ in spans] == pytest.approx(want) and want[0] != want[1]
+    assert report.fig4_sweep_label("fig4_sweep_20deg_0p25hz") == "20°, 0.25 Hz (with compensation)"
+    assert any(label.startswith("20°, 0.25 Hz") for _, label in spans)
     plt.close(fig)
 
 
