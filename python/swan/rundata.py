@@ -77,6 +77,11 @@ class RunData:
     resolved_yaml: Optional[str] = None
     problems: list = field(default_factory=list)  # human-readable notes on missing/bad files
 
+    def __repr__(self) -> str:
+        rows = len(next(iter(self.telemetry.values()))) if self.telemetry else 0
+        return (f"<swan.RunData {self.name!r} status={self.status} rows={rows} path={self.path!r}"
+                + (f" problems={len(self.problems)}" if self.problems else "") + ">")
+
     @property
     def name(self) -> str:
         return str(self.summary.get("scenario", os.path.basename(os.path.normpath(self.path))))

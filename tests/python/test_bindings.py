@@ -310,6 +310,12 @@ def test_a_scenario_prints_its_name_mission_and_duration():
     assert "overrides=1" in text and " at 0x" not in text
 
 
+def test_a_run_directory_prints_in_one_line(open_loop_yaml, tmp_path):
+    res = swan.run_to_dir(open_loop_yaml, tmp_path / "run", **{"simulation.duration": 0.2})
+    text = repr(swan.read_run(str(tmp_path / "run")))
+    assert text == f"<swan.RunData {res.scenario.name!r} status=finished rows={res.rows} path={str(tmp_path / 'run')!r}>"
+
+
 def test_every_scenario_key_has_its_unit():
     keys = swan.scenario_keys()
     assert keys["environment.current"]["unit"] == "m/s"
