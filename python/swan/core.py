@@ -9,11 +9,14 @@ from __future__ import annotations
 import json
 import math
 import os
-from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
 from . import _swan
+
+if TYPE_CHECKING:
+    from .rundata import RunData
 
 Scenario = _swan.Scenario
 """A validated scenario (the C++ ScenarioModel). Obtain it from :func:`load_scenario`."""

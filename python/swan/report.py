@@ -40,6 +40,7 @@ import html
 import json
 import math
 import os
+import re
 import sys
 import traceback
 from dataclasses import dataclass, field
@@ -154,7 +155,6 @@ def shade_excluded(ax, start: float, end: float, what: str, color: Optional[str]
 
 def fig4_sweep_label(name: str) -> str:
     """``fig4_sweep_20deg_0p25hz`` → ``20°, 0.25 Hz`` (the experiment's amplitude and frequency)."""
-    import re
     m = re.fullmatch(r"fig4_sweep_(\d+(?:p\d+)?)deg_(\d+(?:p\d+)?)hz", name)
     if not m:
         return name.replace("_", " ")
