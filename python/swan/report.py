@@ -873,7 +873,7 @@ CSS = """
 h1{font-size:26px;margin-bottom:4px}h2{font-size:20px;margin-top:32px;border-bottom:1px solid #ddd;padding-bottom:4px}
 table{border-collapse:collapse;width:100%;font-size:14px;margin:8px 0}
 th,td{border:1px solid #ccc;padding:4px 8px;vertical-align:top}th{background:#f3f3f3;text-align:left}
-td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}td.ref{min-width:200px;font-size:13px}
+td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}td.ref{min-width:150px;font-size:13px}#claims td:first-child{min-width:180px;max-width:220px;overflow-wrap:anywhere}#claims td:nth-child(3){min-width:110px;overflow-wrap:anywhere}
 .pass{color:#0a6b1f;font-weight:600}.fail{color:#b00020;font-weight:600}
 .note{color:#555;font-size:13px;margin:2px 0}.warn{background:#fff4e5;border-left:4px solid #f0a020;padding:6px 10px;margin:8px 0}
 figure{margin:16px 0}figure img{max-width:100%;height:auto;border:1px solid #ddd}
