@@ -448,6 +448,10 @@ def dask_cluster(tmp_path):
 @pytest.fixture
 def dask_cluster_without_swan(tmp_path):
     """The same with a worker that cannot import swan."""
+    probe = subprocess.run([sys.executable, "-c", "import swan"], env=worker_without_swan_env(), cwd="/",
+                           capture_output=True, timeout=hang_guard(60))
+    if probe.returncode == 0:
+        pytest.skip("swan is installed for this interpreter system-wide: every worker imports it")
     yield from _dask_cluster(tmp_path, worker_without_swan_env(), worker_cwd="/")
 
 
