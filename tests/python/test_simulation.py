@@ -55,7 +55,7 @@ def test_a_heading_controller_written_in_python_turns_the_vehicle():
             late.append(abs(swan.wrap_angle(target - sim.state["heading"])))
     res = sim.finish()
     assert sim.control_level == "vehicle"
-    assert res.status == "time_up"
+    assert res.status == "finished"
     assert max(late) < math.radians(2.0)
     # Called once per period, at the start of each.
     assert len(seen) == sim.vehicle_ticks > 100

@@ -33,7 +33,7 @@ void ExpectAnEndedFailure(const ScenarioParams& p, const RunResult& r) {
   EXPECT_FALSE(RunSucceeded(r)) << ToString(r.status);
   EXPECT_FALSE(r.metrics.empty());
   EXPECT_TRUE(r.status != RunStatus::kTimeUp || !r.failed_criteria.empty())
-      << "a time_up run must name the criteria it missed";
+      << "a finished run must name the criteria it missed";
 }
 
 /// When the controller decided a fault, from the telemetry: (time, drive 1..3, class); drive 0 if never.
