@@ -9,26 +9,15 @@
 #include "swan/io/scenario_io.hpp"
 
 namespace swan {
-namespace {
 
-/// Streams telemetry rows into a CsvWriter.
-class CsvSink final : public TelemetrySink {
- public:
-  explicit CsvSink(CsvWriter& w) : w_(w) {}
-  void Write(const TelemetryRow& row) override { w_.WriteRow(row); }
+void CsvTelemetrySink::Write(const TelemetryRow& row) { w_.WriteRow(row); }
 
- private:
-  CsvWriter& w_;
-};
-
-void WriteText(const std::filesystem::path& path, const std::string& text) {
+void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
   f.close();
   if (!f) throw IoError("cannot write " + path.string());
 }
-
-}  // namespace
 
 bool RunSucceeded(const RunResult& r) {
   const bool status_ok = r.status == RunStatus::kCompleted || r.status == RunStatus::kTimeUp;
@@ -65,14 +54,14 @@ RunResult RunToDirectory(const ScenarioModel& m, const std::filesystem::path& di
   if (m.params.outputs.telemetry) {
     std::vector<std::string> header(kColumnNames.begin(), kColumnNames.end());
     CsvWriter csv(out.PathOf("telemetry.csv"), std::move(header));
-    CsvSink sink(csv);
+    CsvTelemetrySink sink(csv);
     r = RunScenario(m, &sink, options.progress);
     csv.Close();
   } else {
     r = RunScenario(m, nullptr, options.progress);
   }
-  WriteText(out.PathOf("summary.json"), SummaryJson(m, r, options.scenario_file));
-  WriteText(out.PathOf("scenario.resolved.yaml"), WriteResolvedYaml(m.params));
+  WriteTextFile(out.PathOf("summary.json"), SummaryJson(m, r, options.scenario_file));
+  WriteTextFile(out.PathOf("scenario.resolved.yaml"), WriteResolvedYaml(m.params));
   out.Commit();
   return r;
 }

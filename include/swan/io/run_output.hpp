@@ -8,6 +8,22 @@
 
 namespace swan {
 
+class CsvWriter;
+
+/// Streams telemetry rows into a CsvWriter with the telemetry.csv header (kColumnNames), as
+/// RunToDirectory does; for callers that step a Simulation themselves (apps/swan_ros).
+class CsvTelemetrySink final : public TelemetrySink {
+ public:
+  explicit CsvTelemetrySink(CsvWriter& w) : w_(w) {}
+  void Write(const TelemetryRow& row) override;
+
+ private:
+  CsvWriter& w_;
+};
+
+/// Writes `text` to `path` (summary.json, scenario.resolved.yaml). Throws IoError.
+void WriteTextFile(const std::filesystem::path& path, const std::string& text);
+
 struct RunOutputOptions {
   std::string scenario_file;  ///< where the scenario came from ("" for a preset), for summary.json
   ProgressFn progress{};      ///< optional progress callback
