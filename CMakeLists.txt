@@ -51,6 +51,7 @@ add_subdirectory(src/nav)
 add_subdirectory(src/sim)
 add_subdirectory(src/io)
 add_subdirectory(apps/swan)
+add_subdirectory(apps/swan_ros)  # the ROS 1 node, when Debian's roscpp is there (docs/ros.md)
 
 if(SWAN_BUILD_TESTS)
   enable_testing()

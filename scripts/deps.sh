@@ -7,6 +7,10 @@ pkgs=(cmake ninja-build g++ pkg-config
       libgtest-dev libgmock-dev libbenchmark-dev
       pybind11-dev python3-dev python3-numpy python3-pandas python3-matplotlib python3-pytest python3-distributed chromium
       clang libclang-rt-14-dev
+      # ROS 1 from Debian (docs/ros.md): the swan_ros node, and its tests' rosmaster and rospy client
+      libroscpp-dev librosbag-dev libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+      libros-rosgraph-msgs-dev python3-rospy python3-rosmaster python3-rosbag python3-roslaunch
+      python3-std-msgs python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-rosgraph-msgs
       "$@")
 missing=()
 for p in "${pkgs[@]}"; do

@@ -12,6 +12,7 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(cli)
+add_subdirectory(ros)
 
 # The installed package works for a downstream project (find_package(swan)).
 add_test(NAME install_consumer
