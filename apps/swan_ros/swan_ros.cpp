@@ -287,7 +287,7 @@ void SwanNode::Publish() {
   Set(p.estimate_attitude, imu.orientation);
   Set(p.estimate_rate, imu.angular_velocity);
   for (int i = 0; i < 3; ++i) imu.orientation_covariance[static_cast<size_t>(4 * i)] = p.sigma_rpy[i] * p.sigma_rpy[i];
-  imu.linear_acceleration_covariance[0] = -1.0;  // REP 145: no acceleration in this message
+  imu.linear_acceleration_covariance[0] = -1.0;  // sensor_msgs/Imu: -1 = no acceleration given
   imu_pub_.publish(imu);
   Record(imu_pub_.getTopic(), imu);
 
@@ -340,10 +340,17 @@ int SwanNode::End(const std::string& end_reason) {
   std::string status;
   const std::string summary = bridge_.End(report, run_ok, status);
   if (bag_) bag_->close();
-  ROS_INFO("swan_ros: run ended (%s): status %s at t = %.3f s after %ld periods; %ld commands accepted, %ld refused%s%s",
-           end_reason.c_str(), status.c_str(), bridge_.time(), steps_, accepted_, rejected_,
-           o_.out.empty() ? "" : "; outputs in ", o_.out.c_str());
-  if (ros::ok()) {
+  char line[512];
+  std::snprintf(line, sizeof line, "run ended (%s): status %s at t = %.3f s after %ld periods; %ld commands accepted, %ld refused%s%s",
+                end_reason.c_str(), status.c_str(), bridge_.time(), steps_, accepted_, rejected_,
+                o_.out.empty() ? "" : "; outputs in ", o_.out.c_str());
+  const int exit_code = end_reason == "finished" && run_ok ? 0 : 1;
+  if (!ros::ok()) {
+    std::fprintf(stderr, "swan_ros: %s\n", line);  // rosconsole is silent once ROS has shut down
+    return exit_code;
+  }
+  ROS_INFO("swan_ros: %s", line);
+  {
     std_msgs::String msg;
     msg.data = summary;
     summary_pub_.publish(msg);
@@ -352,7 +359,7 @@ int SwanNode::End(const std::string& end_reason) {
       ros::getGlobalCallbackQueue()->callAvailable(until - now);
     }
   }
-  return end_reason == "finished" && run_ok ? 0 : 1;
+  return exit_code;
 }
 
 int SwanNode::Run() {

@@ -20,7 +20,7 @@ if(NOT swan_ros_python_rc EQUAL 0)
                   "the ROS integration tests are not registered (scripts/deps.sh installs them)")
   return()
 endif()
-foreach(case mission_waypoints mission_dock_goal client_killed bad_commands goal_refused roslaunch)
+foreach(case mission_waypoints mission_dock_goal client_killed interrupted bad_commands goal_refused roslaunch)
   add_test(NAME ros_${case}
     COMMAND ${SWAN_ROS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_ros_node.py -k test_${case})
   set_tests_properties(ros_${case} PROPERTIES LABELS ros TIMEOUT 1500

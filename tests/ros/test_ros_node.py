@@ -266,6 +266,24 @@ def test_client_killed(ros, tmp_path):
     assert os.path.exists(os.path.join(out, "scenario.resolved.yaml"))
 
 
+def test_interrupted(ros, tmp_path):
+    """Ctrl-C (SIGINT) mid-run: the node ends the run where it is, with status and outputs."""
+    out = tmp_path / "run"
+    node = ros.node(scenario=os.path.join(DATA, "ros_dock.yaml"), control="scenario", real_time_factor=5,
+                    out=out)
+    node.wait_line(lambda l: "control scenario" in l, 60)
+    time.sleep(1.0)  # let it fly a little; how far does not matter
+    node.proc.send_signal(signal.SIGINT)
+    assert node.wait(120) == 1, node.text()
+    assert "run ended (shutdown)" in node.text()
+    summary = read_summary(out)
+    assert summary["ros"]["end_reason"] == "shutdown"
+    assert 0.0 < summary["sim_time_s"] < 400.0
+    rows = read_telemetry(out)
+    assert len(rows) == summary["telemetry_rows"]
+    assert rows[-1]["t"] == pytest.approx(summary["sim_time_s"], abs=1e-9)
+
+
 def test_bad_commands(ros, tmp_path):
     """NaN, out-of-range and malformed commands are refused with the reason; the run goes on."""
     out = tmp_path / "run"
