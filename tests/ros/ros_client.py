@@ -28,8 +28,15 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray, String
 
 
+_say_lock = threading.Lock()
+
+
 def say(*words):
-    print(*words, flush=True)
+    """One whole line at a time: rospy runs each subscription's callbacks in a thread of its own."""
+    line = " ".join(str(w) for w in words) + "\n"
+    with _say_lock:
+        sys.stdout.write(line)
+        sys.stdout.flush()
 
 
 def yaw_of(q):

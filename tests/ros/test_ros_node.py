@@ -200,11 +200,16 @@ def test_mission_waypoints(ros, tmp_path):
         assert closest < 2.5, (e, n, closest)
     # The client's height loop held the start height (Y0 up is ENU z).
     assert max(abs(r["y"]) for r in rows) < 3.0
-    # The clock the client ran on was the simulation's: /clock in lockstep with the odometry.
+    # The clock the client ran on was the simulation's. /clock and the odometry come on separate
+    # connections, so the client may see the clock late, but in lockstep never ahead of the state
+    # it answers (the next /clock is published only after the answer).
+    clocks = []
     for line in client.text().splitlines():
-        if line.startswith("period") and not line.startswith("period 0 "):
+        if line.startswith("period"):
             _, _, stamp, _, clock = line.split()
-            assert 0.0 <= float(stamp) - float(clock) <= 0.0100001, line
+            assert 0.0 <= float(clock) <= float(stamp), line
+            clocks.append(float(clock))
+    assert len(clocks) == 13 and clocks == sorted(clocks) and clocks[-1] > 0.0, clocks
 
 
 def test_mission_dock_goal(ros, tmp_path):
