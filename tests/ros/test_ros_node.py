@@ -296,7 +296,7 @@ def test_bad_commands(ros, tmp_path):
     bad = {200: "nan", 400: "prop", 600: "tilt", 800: "length"}
     node = ros.node(scenario=os.path.join(DATA, "ros_vehicle.yaml"), control="vehicle", lockstep="true",
                     timeout=hang_guard(20), start_timeout=hang_guard(60), out=out, bag=bag,
-                    overrides="simulation.duration=12; sensors.profile=ideal")
+                    overrides="simulation.duration=12; sensors.profile=mems_nav")
     client = ros.client("waypoints", "--fly-on", "--waypoints", 100.0, 0.0, "--prop-speed", 9.0,
                         "--bad-at", *[f"{k}:{v}" for k, v in bad.items()])
     assert node.wait(600) == 0, node.text()
@@ -328,13 +328,30 @@ def test_bad_commands(ros, tmp_path):
         for topic in ["/clock", "/imu", "/odom/truth", "/odom/estimate", "/joint_states", "/thrust"]:
             assert counts[topic].message_count == periods + 1, (topic, counts[topic].message_count)
         assert counts["/cmd_vehicle"].message_count == periods
-        last = None
-        for _, msg, _ in b.read_messages(topics=["/odom/truth"]):
-            last = msg
-    csv_end = rows[-1]
-    assert last.pose.pose.position.x == pytest.approx(csv_end["x"], abs=1e-9)
-    assert last.pose.pose.position.y == pytest.approx(-csv_end["z"], abs=1e-9)
-    assert last.pose.pose.position.z == pytest.approx(csv_end["y"], abs=1e-9)
+        last = {}
+        for topic, msg, _ in b.read_messages():
+            last[topic] = msg
+    # The last message of each topic is the state at the end, the CSV's last row (SWAN's frame).
+    end = rows[-1]
+    truth, est = last["/odom/truth"], last["/odom/estimate"]
+    assert truth.header.stamp.to_sec() == pytest.approx(end["t"], abs=1e-9)
+    p = truth.pose.pose.position
+    assert (p.x, p.y, p.z) == pytest.approx((end["x"], -end["z"], end["y"]), abs=1e-9)
+    # The estimate is the filter's (mems_nav), not the truth, with its covariance.
+    e = est.pose.pose.position
+    assert (e.x, e.y, e.z) == pytest.approx((end["x_est"], -end["z_est"], end["y_est"]), abs=1e-9)
+    assert math.dist((e.x, e.y, e.z), (p.x, p.y, p.z)) > 1e-6
+    assert all(est.pose.covariance[7 * i] > 0.0 for i in range(6))
+    quat = lambda q: (q.w, q.x, q.y, q.z)  # noqa: E731
+    assert quat(last["/imu"].orientation) == quat(est.pose.pose.orientation)
+    # Drives: joint angles; thrust: the force has the thrust's size, the moment is r_P x F with
+    # the thrust point on the hull axis behind G (no moment about x, none along the force).
+    assert list(last["/joint_states"].position) == pytest.approx([end["theta1"], end["theta2"], end["theta3"]], abs=1e-12)
+    f, m = last["/thrust"].wrench.force, last["/thrust"].wrench.torque
+    assert math.hypot(f.x, f.y, f.z) == pytest.approx(abs(end["thrust"]), rel=1e-9)
+    assert end["thrust"] > 1.0
+    assert m.x == pytest.approx(0.0, abs=1e-12)
+    assert f.x * m.x + f.y * m.y + f.z * m.z == pytest.approx(0.0, abs=1e-9)
 
 
 def test_goal_refused(ros, tmp_path):
