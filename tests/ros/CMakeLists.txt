@@ -5,12 +5,7 @@ swan_add_test(ros_frames_test SOURCES ros_frames_test.cpp LIBS swan_ros_frames s
 if(NOT TARGET swan_ros)
   return()
 endif()
-if(SWAN_SANITIZE)
-  # roscpp and rospy are not built with the sanitizers, and roscpp keeps singletons alive at exit
-  # that LeakSanitizer reports; the ROS tests run in the release suite.
-  message(STATUS "swan_ros: the ROS integration tests are not registered in a sanitizer build")
-  return()
-endif()
+# In the sanitizer build the node runs under ASan + UBSan (with leak detection) in these tests too.
 # Debian's rospy lives with /usr/bin/python3 (as numpy and pytest do).
 find_program(SWAN_ROS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 execute_process(COMMAND ${SWAN_ROS_PYTHON} -c "import rospy, rosbag, rosmaster, roslaunch, pytest, sensor_msgs.msg, nav_msgs.msg, geometry_msgs.msg, std_msgs.msg, rosgraph_msgs.msg"
