@@ -32,16 +32,16 @@ std::string ScenarioKeyReference() { return io_internal::MakeKeyReference(Scenar
 namespace swan {
 namespace {
 
-using Positions = std::map<std::string, std::pair<int, int>>;
-
-/// Gives every violation without a line the line and column where its key was written.
-ConfigError WithPositions(const ConfigError& e, const Positions& positions) {
+/// Gives every violation without a line the line and column where its key was written, and the
+/// value as written when the check gave none.
+ConfigError WithPositions(const ConfigError& e, const io_internal::LoadReport& report) {
   std::vector<Violation> vs = e.violations();
   for (Violation& v : vs) {
     if (v.line > 0 || v.key.empty()) continue;
-    if (auto it = positions.find(v.key); it != positions.end()) {
+    if (auto it = report.positions.find(v.key); it != report.positions.end()) {
       v.line = it->second.first;
       v.column = it->second.second;
+      if (auto text = report.texts.find(v.key); v.value.empty() && text != report.texts.end()) v.value = text->second;
     } else {
       v.allowed += " (the key is not in the file: the value is its default or a --set override)";
     }
@@ -58,7 +58,7 @@ ConfigError AnnotateLines(const ConfigError& e, const std::string& yaml_text) {
   } catch (const ConfigError&) {
     return e;  // the text itself is invalid: its own errors say more
   }
-  return WithPositions(e, report.positions);
+  return WithPositions(e, report);
 }
 
 ScenarioModel LoadAndBuildScenarioText(const std::string& text, const std::string& name,
@@ -68,7 +68,7 @@ ScenarioModel LoadAndBuildScenarioText(const std::string& text, const std::strin
   try {
     return ScenarioModel::Build(p, name);
   } catch (const ConfigError& e) {
-    throw WithPositions(e, report.positions);
+    throw WithPositions(e, report);
   }
 }
 

@@ -14,6 +14,7 @@
 
 #include "io/yaml_load_internal.hpp"
 #include "swan/common/angles.hpp"
+#include "swan/io/scenario_io.hpp"
 
 namespace swan::io_internal {
 namespace {
@@ -152,23 +153,77 @@ std::string UnknownKeyText(std::string_view word, const std::vector<std::string>
   return out;
 }
 
-/// Event handler that only records where each document starts.
-class DocumentCounter : public YAML::EventHandler {
+/// A limit of swan/io/scenario_io.hpp crossed while scanning; thrown out of the event parser.
+struct LimitCrossed {
+  YAML::Mark mark;
+  std::string what;
+};
+
+/// Event handler that records where each document starts and enforces the nesting, list-length
+/// and node-count limits as the parser streams through the text, before any node is built.
+class DocumentScanner : public YAML::EventHandler {
  public:
-  explicit DocumentCounter(std::vector<YAML::Mark>& starts) : starts_(starts) {}
-  void OnDocumentStart(const YAML::Mark& mark) override { starts_.push_back(mark); }
+  explicit DocumentScanner(std::vector<YAML::Mark>& starts) : starts_(starts) {}
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    starts_.push_back(mark);
+    open_.clear();
+  }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override {
+    Node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Open(mark, true);
+  }
+  void OnSequenceEnd() override { open_.pop_back(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Open(mark, false);
+  }
+  void OnMapEnd() override { open_.pop_back(); }
 
  private:
+  struct Open_ {
+    bool sequence;
+    std::size_t elements;
+  };
+  void Node(const YAML::Mark& mark) {
+    if (!open_.empty()) {
+      Open_& parent = open_.back();
+      ++parent.elements;
+      if (parent.sequence && parent.elements > kMaxScenarioListLength) {
+        throw LimitCrossed{mark, "a list longer than " + std::to_string(kMaxScenarioListLength) +
+                                     " elements (the limit of one sequence)"};
+      }
+      if (!parent.sequence && parent.elements > 2 * kMaxScenarioMappingKeys) {  // a key and a value each
+        throw LimitCrossed{mark, "a mapping with more than " + std::to_string(kMaxScenarioMappingKeys) +
+                                     " keys (the limit of one block; the schema's blocks have a few dozen at most)"};
+      }
+    }
+    if (++nodes_ > kMaxScenarioNodes) {
+      throw LimitCrossed{mark, "more than " + std::to_string(kMaxScenarioNodes) +
+                                   " values in the file (the limit of scalars, lists and mappings)"};
+    }
+  }
+  void Open(const YAML::Mark& mark, bool sequence) {
+    Node(mark);
+    if (open_.size() >= static_cast<std::size_t>(kMaxScenarioNesting)) {
+      throw LimitCrossed{mark, "nesting deeper than " + std::to_string(kMaxScenarioNesting) +
+                                   " levels of lists and mappings (a scenario needs at most 5)"};
+    }
+    open_.push_back({sequence, 0});
+  }
+
   std::vector<YAML::Mark>& starts_;
+  std::vector<Open_> open_;
+  std::size_t nodes_{0};
 };
+
+std::string TooLargeText(std::size_t bytes_seen, bool at_least) {
+  return std::string("file is ") + (at_least ? "larger than " : "") + std::to_string(bytes_seen) +
+         " bytes; a scenario file is at most " + std::to_string(kMaxScenarioBytes) + " bytes (4 MiB)";
+}
 
 }  // namespace
 
@@ -185,9 +240,10 @@ void LoadContext::Add(std::string key, std::string value, std::string allowed, c
   violations_.push_back({std::move(v), from_override});
 }
 
-void LoadContext::NotePosition(const std::string& path, const YAML::Mark& mark) {
+void LoadContext::NotePosition(const std::string& path, const YAML::Mark& mark, const YAML::Node& value) {
   if (mark.is_null()) return;
   positions[path] = {ToLine(mark), ToColumn(mark)};
+  texts[path] = RenderNode(value);
 }
 
 const OverrideValue* LoadContext::FindOverride(const std::string& path) const {
@@ -208,9 +264,17 @@ void LoadContext::ThrowIfAny(const std::string& file_name) const {
     if (a.from_override) return false;
     return std::pair(a.v.line, a.v.column) < std::pair(b.v.line, b.v.column);
   });
+  // A file of thousands of unknown keys gets a readable report: the first kMaxListed problems.
+  constexpr std::size_t kMaxListed = 100;
   std::vector<Violation> out;
-  out.reserve(sorted.size());
+  out.reserve(std::min(sorted.size(), kMaxListed + 1));
   for (auto& e : sorted) {
+    if (out.size() == kMaxListed) {
+      Violation more;
+      more.allowed = "and " + std::to_string(sorted.size() - kMaxListed) + " more problem(s), not listed";
+      out.push_back(std::move(more));
+      break;
+    }
     out.push_back(e.v);
     if (e.from_override && !all_override) out.back().allowed += kFromOverride;
   }
@@ -252,6 +316,10 @@ void ParseOverrides(const std::vector<std::string>& overrides, const std::vector
 }
 
 bool ParseDocument(std::string_view text, LoadContext& ctx, YAML::Node& root) {
+  if (text.size() > kMaxScenarioBytes) {
+    ctx.Add("", "", TooLargeText(text.size(), false), YAML::Mark::null_mark(), false);
+    return false;
+  }
   if (const std::size_t bad = FindBinary(text); bad != std::string_view::npos) {
     ctx.Add("", "", "not a text file: byte " + std::to_string(bad) + " is not UTF-8 text (binary data?)",
             MarkAt(text, bad), false);
@@ -265,14 +333,17 @@ bool ParseDocument(std::string_view text, LoadContext& ctx, YAML::Node& root) {
   try {
     std::istringstream stream{std::string(text)};
     YAML::Parser parser(stream);
-    DocumentCounter counter(starts);
-    while (starts.size() < 3 && parser.HandleNextDocument(counter)) {
+    DocumentScanner scanner(starts);
+    while (starts.size() < 3 && parser.HandleNextDocument(scanner)) {
       if (starts.size() >= 2 && starts[starts.size() - 1].pos == starts[starts.size() - 2].pos) {
         ctx.Add("", "", "YAML syntax error: unexpected character", starts.back(), false);
         return false;
       }
     }
     if (starts.size() == 1) root = YAML::Load(std::string(text));
+  } catch (const LimitCrossed& e) {
+    ctx.Add("", "", e.what, e.mark, false);
+    return false;
   } catch (const YAML::Exception& e) {
     ctx.Add("", "", "YAML syntax error: " + e.msg, e.mark, false);
     return false;
@@ -306,10 +377,13 @@ std::string ReadTextFile(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) return fail("is a directory; expected a YAML file");
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(std::string("cannot open the file: ") + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // At most one byte past the limit is read, so /dev/zero or a huge file costs 4 MiB, not more.
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) return fail(std::string("cannot read the file: ") + std::strerror(errno));
-  return ss.str();
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxScenarioBytes) return fail(TooLargeText(kMaxScenarioBytes, true));
+  return text;
 }
 
 std::string RenderNode(const YAML::Node& node) {
@@ -330,7 +404,8 @@ std::string RenderNode(const YAML::Node& node) {
       for (const auto& e : node) {
         if (!first) out += ", ";
         first = false;
-        out += e.IsScalar() ? RenderNode(e) : (e.IsMap() ? "{...}" : (e.IsNull() ? "~" : "[...]"));
+        // Nested lists as written ([[5, 0, 0], [5, 0, 0]]); nesting is bounded by the loader's limit.
+        out += e.IsScalar() || e.IsSequence() ? RenderNode(e) : (e.IsMap() ? "{...}" : "~");
         if (out.size() > kMax) break;
       }
       out += "]";
@@ -357,10 +432,9 @@ YamlLoadVisitor::YamlLoadVisitor(LoadContext& ctx, std::string prefix, const YAM
       continue;
     }
     const std::string name = k.Scalar();
-    const auto dup = std::find_if(entries_.begin(), entries_.end(),
-                                  [&](const MapEntry& e) { return e.key == name; });
-    if (dup != entries_.end()) {
-      const int first_line = ToLine(dup->key_mark);
+    const auto [slot, fresh] = index_.try_emplace(name, entries_.size());
+    if (!fresh) {
+      const int first_line = ToLine(entries_[slot->second].key_mark);
       ctx_.Add(JoinKey(prefix_, name), RenderNode(value),
                first_line > 0 ? "duplicate key (first given at line " + std::to_string(first_line) + ")"
                               : std::string("duplicate key"),
@@ -375,14 +449,14 @@ YamlLoadVisitor::Slot YamlLoadVisitor::Take(std::string_view name) {
   known_.emplace_back(name);
   Slot s;
   s.path = JoinKey(prefix_, name);
-  const auto e = std::find_if(entries_.begin(), entries_.end(),
-                              [&](const MapEntry& m) { return m.key == name; });
-  if (e != entries_.end()) e->used = true;
+  const auto found = index_.find(std::string(name));
+  MapEntry* e = found == index_.end() ? nullptr : &entries_[found->second];
+  if (e != nullptr) e->used = true;
   if (const OverrideValue* o = ctx_.FindOverride(s.path); o != nullptr) {
     s.present = true;
     s.node = o->node;
     s.from_override = true;
-  } else if (e != entries_.end()) {
+  } else if (e != nullptr) {
     s.present = true;
     s.node = e->value;
     s.from_override = from_override_;
@@ -391,7 +465,7 @@ YamlLoadVisitor::Slot YamlLoadVisitor::Take(std::string_view name) {
                                                                                  : e->value.Mark();
   }
   if (s.present) ctx_.given.insert(s.path);
-  if (s.present && !s.from_override) ctx_.NotePosition(s.path, s.mark);
+  if (s.present && !s.from_override) ctx_.NotePosition(s.path, s.mark, s.node);
   return s;
 }
 
@@ -403,7 +477,7 @@ YamlLoadVisitor::Slot YamlLoadVisitor::Element(const Slot& parent, const YAML::N
   s.from_override = parent.from_override;
   s.path = parent.path + "[" + std::to_string(index) + "]";
   s.mark = (s.from_override || elem.IsNull() || elem.Mark().is_null()) ? parent.mark : elem.Mark();
-  if (!s.from_override) ctx_.NotePosition(s.path, s.mark);
+  if (!s.from_override) ctx_.NotePosition(s.path, s.mark, s.node);
   return s;
 }
 
@@ -432,7 +506,9 @@ bool YamlLoadVisitor::ReadNumber(const Slot& s, const FieldInfo& info, double& o
       break;
   }
   if (!info.bounds.Contains(x)) {
-    Report(s, RenderNode(s.node), DescribeBounds(info.bounds, info.unit));
+    std::string allowed = DescribeBounds(info.bounds, info.unit);
+    if (!info.bounds.basis.empty()) allowed += Cat({" (range: ", info.bounds.basis, ", docs/scenario.md)"});
+    Report(s, RenderNode(s.node), std::move(allowed));
     return false;
   }
   out = x;
@@ -573,7 +649,9 @@ void YamlLoadVisitor::Field(std::string_view name, std::vector<double>& x, const
 void YamlLoadVisitor::Finish() {
   for (const MapEntry& e : entries_) {
     if (e.used) continue;
-    ctx_.Add(JoinKey(prefix_, e.key), RenderNode(e.value), UnknownKeyText(e.key, known_), e.key_mark,
+    // The report lists 100 problems: past 1000 the "did you mean" search is not worth its time.
+    ctx_.Add(JoinKey(prefix_, e.key), RenderNode(e.value),
+             ctx_.size() < 1000 ? UnknownKeyText(e.key, known_) : std::string("unknown key"), e.key_mark,
              from_override_);
   }
 }

@@ -42,6 +42,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -101,6 +102,8 @@ struct LoadReport {
   /// 1-based (line, column) of every value written in the file, by key path, elements included
   /// ("vehicle.cg[1]"). For checks after loading (model Build) that want to point at a line.
   std::map<std::string, std::pair<int, int>> positions;
+  /// The value as written (RenderNode) of every key in `positions`, for the same checks.
+  std::map<std::string, std::string> texts;
 };
 
 /// One `--set key.path=value`, parsed.
@@ -125,9 +128,10 @@ class LoadContext {
   std::vector<std::pair<std::string, OverrideValue>> overrides;  ///< later entries win
   std::set<std::string> given;
   std::map<std::string, std::pair<int, int>> positions;
+  std::map<std::string, std::string> texts;
 
-  /// Remembers where the value of `path` was written (ignored for null marks).
-  void NotePosition(const std::string& path, const YAML::Mark& mark);
+  /// Remembers where the value of `path` was written and how (ignored for null marks).
+  void NotePosition(const std::string& path, const YAML::Mark& mark, const YAML::Node& value);
 
   const OverrideValue* FindOverride(const std::string& path) const;
 
@@ -232,7 +236,8 @@ class YamlLoadVisitor {
   LoadContext& ctx_;
   std::string prefix_;
   bool from_override_;
-  std::vector<MapEntry> entries_;
+  std::vector<MapEntry> entries_;                         ///< in file order, for messages
+  std::unordered_map<std::string, std::size_t> index_;  ///< key -> entries_ index: linear loading
   std::vector<std::string> known_;  ///< names the struct asked for, for "did you mean"
 };
 
@@ -258,6 +263,7 @@ void LoadYamlInto(std::string_view text, const std::string& name_for_messages,
   if (report != nullptr) {
     report->given_keys = std::move(ctx.given);
     report->positions = std::move(ctx.positions);
+    report->texts = std::move(ctx.texts);
   }
 }
 

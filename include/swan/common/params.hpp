@@ -34,6 +34,9 @@ struct Bounds {
   double max{std::numeric_limits<double>::infinity()};
   bool min_open{false};
   bool max_open{false};
+  /// Where the range comes from when it is one of the shared physical ranges of
+  /// swan/common/ranges.hpp ("workspace", "speed", ...); docs/scenario.md explains each.
+  std::string_view basis{};
 
   static constexpr Bounds Positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
   static constexpr Bounds NonNegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }

@@ -2,12 +2,22 @@
 /// Scenario files in and out (swan::io). yaml-cpp stays private to the library: this header only
 /// declares the entry points; they are defined in src/io/scenario_io.cpp by instantiating the
 /// generic visitors of src/io/yaml_load_internal.hpp and src/io/yaml_write_internal.hpp.
+#include <cstddef>
 #include <string>
 #include <vector>
 
 namespace swan {
 
 struct ScenarioParams;
+
+/// Limits on what the loader accepts (docs/reliability.md "Limits"). They are checked while the
+/// text streams through the YAML event parser, before any node tree is built, so a refused file
+/// costs one linear pass and no more memory than its text.
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{4} << 20;  ///< file size: 4 MiB
+inline constexpr int kMaxScenarioNesting = 16;            ///< collections inside collections
+inline constexpr std::size_t kMaxScenarioListLength = 10'000;  ///< elements of one sequence
+inline constexpr std::size_t kMaxScenarioMappingKeys = 1'000;  ///< keys of one mapping
+inline constexpr std::size_t kMaxScenarioNodes = 100'000;      ///< scalars and collections in all
 
 /// Loads a scenario file strictly (unknown keys, wrong types, NaN/inf, out-of-range values are
 /// errors; missing keys keep the paper's defaults), then applies `overrides` ("key.path=value",

@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "io/yaml_load_internal.hpp"
+#include "swan/io/scenario_io.hpp"
 #include "swan/wrist/wrist.hpp"
 #include "unit/io/test_params.hpp"
 
@@ -358,6 +360,112 @@ TEST(YamlLoad, RandomBytesNeverCrashAndOnlyThrowConfigError) {
 TEST(YamlLoad, DeeplyNestedInputIsAViolationNotAStackOverflow) {
   const std::string text = "dt: " + std::string(100000, '[') + "\n";
   EXPECT_FALSE(FailureOf(text).violations.empty());
+}
+
+// ---- limits (docs/reliability.md "Limits") ----------------------------------------------------
+
+/// The one message of a refused text.
+std::string OnlyAllowed(const std::string& text) {
+  const Failure f = FailureOf(text);
+  return f.violations.size() == 1 ? f.violations[0].allowed : "(" + std::to_string(f.violations.size()) + " violations)";
+}
+
+TEST(YamlLimits, NestingBeyondTheLimitSaysNestingIsTheProblem) {
+  const int n = kMaxScenarioNesting;  // the top-level mapping is one level
+  const std::string ok = "dt: " + std::string(static_cast<std::size_t>(n - 1), '[') + "1" +
+                         std::string(static_cast<std::size_t>(n - 1), ']') + "\n";
+  EXPECT_EQ(OnlyAllowed(ok).find("nesting"), std::string::npos);  // wrong type, but not too deep
+  const std::string deep = "dt: " + std::string(static_cast<std::size_t>(n), '[') + "1" +
+                           std::string(static_cast<std::size_t>(n), ']') + "\n";
+  const Failure f = FailureOf(deep);
+  ASSERT_EQ(f.violations.size(), 1u) << f.what;
+  EXPECT_NE(f.violations[0].allowed.find("nesting deeper than 16 levels"), std::string::npos) << f.what;
+  EXPECT_EQ(f.violations[0].line, 1);
+  EXPECT_EQ(f.violations[0].column, 5 + n - 1);
+  // Block style too, and far beyond what yaml-cpp's recursion would survive.
+  std::string block;
+  for (int i = 0; i < 40; ++i) block += std::string(static_cast<std::size_t>(2 * i), ' ') + "k" + std::to_string(i) + ":\n";
+  EXPECT_NE(OnlyAllowed(block).find("nesting deeper than"), std::string::npos);
+  EXPECT_NE(OnlyAllowed("dt: " + std::string(100000, '[') + "\n").find("nesting deeper than"), std::string::npos);
+}
+
+TEST(YamlLimits, AListLongerThanTheLimitIsRefusedAtItsFirstExtraElement) {
+  auto list = [](std::size_t n) {
+    std::string t = "waypoints:\n";
+    for (std::size_t i = 0; i < n; ++i) t += "  - [1, 2, 3]\n";
+    return t;
+  };
+  TestParams p;
+  EXPECT_NO_THROW(p = LoadYamlText<TestParams>(list(kMaxScenarioListLength), "t.yaml", {}));
+  EXPECT_EQ(p.waypoints.size(), kMaxScenarioListLength);
+  const Failure f = FailureOf(list(kMaxScenarioListLength + 1));
+  ASSERT_EQ(f.violations.size(), 1u) << f.what.substr(0, 500);
+  EXPECT_NE(f.violations[0].allowed.find("a list longer than 10000 elements"), std::string::npos);
+  EXPECT_EQ(f.violations[0].line, static_cast<int>(kMaxScenarioListLength) + 2);
+}
+
+TEST(YamlLimits, MoreValuesThanTheLimitAreRefusedBeforeAnyTreeIsBuilt) {
+  // Lists of 9,000 numbers under a few keys: each list and each mapping is within its own limit,
+  // only the total count stops them.
+  std::string row = "[1";
+  for (int i = 1; i < 9000; ++i) row += ", 1";
+  row += "]";
+  std::string t;
+  for (std::size_t i = 0; i * 9001 <= kMaxScenarioNodes; ++i) t += "k" + std::to_string(i) + ": " + row + "\n";
+  EXPECT_NE(OnlyAllowed(t).find("more than 100000 values in the file"), std::string::npos) << OnlyAllowed(t);
+}
+
+TEST(YamlLimits, TextLargerThanTheLimitIsRefusedWithItsSize) {
+  std::string t = "dt: 0.5\n";
+  t += "# " + std::string(kMaxScenarioBytes - t.size() - 3, 'x') + "\n";
+  ASSERT_EQ(t.size(), kMaxScenarioBytes);
+  EXPECT_NO_THROW((void)LoadYamlText<TestParams>(t, "t.yaml", {}));
+  t += "\n";
+  EXPECT_NE(OnlyAllowed(t).find("file is 4194305 bytes; a scenario file is at most 4194304 bytes"), std::string::npos);
+}
+
+TEST(YamlLimits, AnEndlessFileIsRefusedAfterReadingOneByteBeyondTheLimit) {
+  if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "/dev/zero not available";
+  try {
+    (void)LoadYamlFile<TestParams>("/dev/zero", {});
+    ADD_FAILURE() << "/dev/zero was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), "/dev/zero");
+    EXPECT_NE(std::string(e.what()).find("file is larger than 4194304 bytes"), std::string::npos) << e.what();
+  }
+}
+
+TEST(YamlLimits, AMappingWithMoreKeysThanTheLimitIsRefusedAtTheFirstExtraKey) {
+  // 90,000 keys in one block used to take 15 s (a linear duplicate search per key): refused now
+  // in the streaming pass, at the 1001st key.
+  std::string t;
+  for (int i = 0; i < 90000; ++i) t += "key_" + std::to_string(i) + ": 1\n";
+  const Failure f = FailureOf(t);
+  ASSERT_EQ(f.violations.size(), 1u);
+  EXPECT_NE(f.violations[0].allowed.find("a mapping with more than 1000 keys"), std::string::npos);
+  EXPECT_EQ(f.violations[0].line, 1001);
+}
+
+TEST(YamlLimits, ThousandsOfUnknownKeysGiveAReportOfTheFirstHundred) {
+  // 999 unknown keys at the top and 999 in a group: every one is looked up once (a hash index of
+  // the mapping), and the report lists the first 100 in file order.
+  std::string t, deep = "deep:\n";
+  for (int i = 0; i < 999; ++i) {
+    t += "key_" + std::to_string(i) + ": 1\n";
+    deep += "  k" + std::to_string(i) + ": 1\n";
+  }
+  const Failure f = FailureOf(t + deep);
+  ASSERT_EQ(f.violations.size(), 101u);
+  EXPECT_EQ(f.violations[0].key, "key_0");
+  EXPECT_EQ(f.violations[99].line, 100);
+  EXPECT_EQ(f.violations[100].allowed, "and 1898 more problem(s), not listed");
+  // In a big nested mapping a duplicate is still named with the line of the first one.
+  std::string dup = "deep:\n  k0: 1\n  k0: 2\n";
+  for (int i = 1; i < 990; ++i) dup += "  k" + std::to_string(i) + ": 1\n";
+  const Failure g = FailureOf(dup);
+  bool named = false;
+  for (const Violation& v : g.violations) named = named || v.allowed == "duplicate key (first given at line 2)";
+  EXPECT_TRUE(named) << g.what.substr(0, 300);
 }
 
 TEST(YamlLoad, UnreadableFileIsAConfigErrorNamingTheFile) {
