@@ -1,6 +1,7 @@
 // `swan run SCENARIO [--out DIR] [--set key=value ...]` and `swan validate SCENARIO`.
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -21,6 +22,23 @@ struct RunOptions {
   std::string out_dir{"out"};
   std::vector<std::string> overrides;
 };
+
+/// The signal that asked the run to stop (0: none). Set by OnStopSignal, read by RunToDirectory.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void OnStopSignal(int signal) { g_stop_signal = signal; }
+
+/// SIGINT and SIGTERM stop the run at its next check: the temporary output is removed and `swan
+/// run` exits with 128 + the signal's number (130, 143). The handler is one-shot (SA_RESETHAND):
+/// a second signal kills at once, and the next run into the same parent removes what is left.
+void CatchStopSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 /// A one-line progress bar on stderr, only when stderr is a terminal.
 ProgressFn MakeProgressBar() {
@@ -78,9 +96,17 @@ void AddRunCommands(CLI::App& app, int& exit_code) {
       RunOutputOptions o;
       o.scenario_file = opts->scenario;
       o.progress = MakeProgressBar();
+      o.interrupt = &g_stop_signal;
+      CatchStopSignals();
       const RunResult r = RunToDirectory(model, opts->out_dir, o);
       PrintResult(r, opts->out_dir);
       exit_code = RunSucceeded(r) ? 0 : 1;
+    } catch (const RunInterrupted& e) {
+      std::cerr << "swan: " << e.what()
+                << (e.committed() ? "; the output was already complete in " + opts->out_dir
+                                  : std::string("; nothing was written"))
+                << "\n";
+      exit_code = 128 + e.signal();
     } catch (const IoError& e) {
       std::cerr << "swan: " << e.what() << "\n";
       exit_code = 2;

@@ -1,13 +1,17 @@
 #include "swan/io/output.hpp"
 
-#include <fcntl.h>  // AT_FDCWD
-#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc)
-#include <stdlib.h>  // mkdtemp
+#include <fcntl.h>     // AT_FDCWD, open
+#include <stdio.h>     // renameat2, RENAME_EXCHANGE, RENAME_NOREPLACE (glibc)
+#include <sys/file.h>  // flock
+#include <sys/stat.h>  // mkdir
+#include <unistd.h>    // close
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <system_error>
 #include <utility>
 
@@ -27,14 +31,51 @@ std::string Quoted(const fs::path& p) {
 
 std::string ErrnoText(int err) { return std::strerror(err); }
 
-/// Creates a fresh directory `base` + random suffix; returns its path or throws IoError.
-fs::path MakeUniqueDir(const fs::path& parent, const std::string& base, const char* what) {
-  std::string pattern = (parent / (base + "XXXXXX")).string();
-  if (mkdtemp(pattern.data()) == nullptr) {
-    const int err = errno;
-    throw IoError("cannot create " + std::string(what) + " in " + Quoted(parent) + ": " + ErrnoText(err));
+/// Creates a fresh directory kTempPrefix + 6 random characters in `parent`, mode 0777 less the
+/// umask; returns its path or throws IoError.
+fs::path MakeTempDir(const fs::path& parent, const char* what) {
+  static constexpr std::string_view kChars = "abcdefghijklmnopqrstuvwxyz0123456789";
+  std::random_device seed;
+  std::mt19937 gen(seed());
+  std::uniform_int_distribution<std::size_t> pick(0, kChars.size() - 1);
+  int err = 0;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string name(OutputDir::kTempPrefix);
+    for (int k = 0; k < 6; ++k) name += kChars[pick(gen)];
+    const fs::path path = parent / name;
+    if (::mkdir(path.c_str(), 0777) == 0) return path;
+    err = errno;
+    if (err != EEXIST) break;
   }
-  return fs::path(pattern);
+  throw IoError("cannot create " + std::string(what) + " in " + Quoted(parent) + ": " + ErrnoText(err));
+}
+
+/// Opens `dir` and takes its exclusive lock; -1 when it cannot be opened, or when `wait` is false
+/// and another process holds the lock.
+int LockDir(const fs::path& dir, bool wait) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return -1;
+  if (::flock(fd, LOCK_EX | (wait ? 0 : LOCK_NB)) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+/// Removes every temporary sibling in `parent` left by a run that died: it holds the marker (so
+/// SWAN made it and its owner got as far as locking it) and its lock is free (so no process holds
+/// it). A failure to list or remove is ignored: cleaning up debris is a courtesy.
+void RemoveAbandonedTemps(const fs::path& parent) {
+  std::error_code ec;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(OutputDir::kTempPrefix, 0) != 0 || !it->is_directory(ec) || it->is_symlink(ec)) continue;
+    const int fd = LockDir(it->path(), false);
+    if (fd < 0) continue;
+    std::error_code ignored;
+    if (fs::exists(it->path() / std::string(OutputDir::kMarkerFile), ignored)) fs::remove_all(it->path(), ignored);
+    ::close(fd);
+  }
 }
 
 /// Throws IoError unless `dir` is absent, an empty directory or an earlier SWAN output.
@@ -76,24 +117,55 @@ OutputDir::OutputDir(fs::path dir) {
   dir_ = abs;
   CheckReplaceable(dir_);
 
-  const fs::path parent = dir_.parent_path();
-  fs::create_directories(parent, ec);
-  if (ec) throw IoError("cannot create the parent directory " + Quoted(parent) + ": " + ec.message());
-  temp_ = MakeUniqueDir(parent, dir_.filename().string() + ".tmp-", "a temporary output directory");
-
-  std::ofstream marker(temp_ / std::string(kMarkerFile));
-  marker << "This directory was written by swan; it is replaced whole by the next run.\n";
-  marker.close();
-  if (!marker) {
-    fs::remove_all(temp_, ec);
-    throw IoError("cannot write into the temporary output directory " + Quoted(temp_));
+  try {
+    // Missing parents one by one, outermost first, so that exactly these are removed on failure.
+    const fs::path parent = dir_.parent_path();
+    std::vector<fs::path> missing;
+    for (fs::path p = parent; !p.empty() && !fs::exists(fs::symlink_status(p, ec)); p = p.parent_path()) {
+      missing.push_back(p);
+      if (p == p.root_path()) break;
+    }
+    for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+      if (::mkdir(it->c_str(), 0777) == 0) {
+        made_parents_.push_back(*it);
+      } else if (errno != EEXIST) {
+        const int err = errno;
+        throw IoError("cannot create the parent directory " + Quoted(*it) + ": " + ErrnoText(err));
+      }
+    }
+    if (!fs::is_directory(parent, ec)) {
+      throw IoError("cannot create the parent directory " + Quoted(parent) + ": " +
+                    std::make_error_code(std::errc::not_a_directory).message());
+    }
+    RemoveAbandonedTemps(parent);
+    temp_ = MakeTempDir(parent, "a temporary output directory");
+    lock_fd_ = LockDir(temp_, true);
+    if (lock_fd_ < 0) {
+      const int err = errno;
+      throw IoError("cannot lock the temporary output directory " + Quoted(temp_) + ": " + ErrnoText(err));
+    }
+    std::ofstream marker(temp_ / std::string(kMarkerFile));
+    marker << "This directory was written by swan; it is replaced whole by the next run.\n";
+    marker.close();
+    if (!marker) throw IoError("cannot write into the temporary output directory " + Quoted(temp_));
+  } catch (...) {
+    Abandon();
+    throw;
   }
 }
 
 OutputDir::~OutputDir() {
-  if (committed_ || temp_.empty()) return;
+  if (!committed_) Abandon();
+}
+
+void OutputDir::Abandon() noexcept {
   std::error_code ec;
-  fs::remove_all(temp_, ec);  // nothing sensible to do about a failure here
+  if (!temp_.empty()) fs::remove_all(temp_, ec);  // nothing sensible to do about a failure here
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+  lock_fd_ = -1;
+  // Innermost first; a parent that something else has filled meanwhile stays.
+  for (auto it = made_parents_.rbegin(); it != made_parents_.rend(); ++it) fs::remove(*it, ec);
+  made_parents_.clear();
 }
 
 fs::path OutputDir::PathOf(std::string_view file_name) const {
@@ -102,27 +174,45 @@ fs::path OutputDir::PathOf(std::string_view file_name) const {
 
 void OutputDir::Commit() {
   if (committed_) return;
-  CheckReplaceable(dir_);  // the world may have changed during the run
+  std::error_code ec;
+  // Another run may create or replace DIR at any moment: a rename that never overwrites while DIR
+  // is absent, the exchange when it exists, and around again when the other run's move got in
+  // between our check and our rename.
+  for (int attempt = 0;; ++attempt) {
+    CheckReplaceable(dir_);  // the world may have changed during the run
+    if (renameat2(AT_FDCWD, temp_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_NOREPLACE) == 0) break;
+    int err = errno;
+    if (err == EEXIST) {
+      if (renameat2(AT_FDCWD, temp_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) == 0) {
+        // Atomic swap: DIR has the new content, temp_ the old, which goes below.
+        committed_ = true;
+        fs::remove_all(temp_, ec);
+        break;
+      }
+      err = errno;
+      if (err == ENOENT && attempt < 100) continue;  // DIR vanished in between: try again
+    }
+    if (err != EINVAL && err != ENOSYS && err != ENOTSUP) {
+      throw IoError("cannot move the output into " + Quoted(dir_) + ": " + ErrnoText(err));
+    }
+    CommitWithoutRenameat2();
+    break;
+  }
+  committed_ = true;
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+  lock_fd_ = -1;
+}
+
+void OutputDir::CommitWithoutRenameat2() {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(dir_, ec))) {
     fs::rename(temp_, dir_, ec);
     if (ec) throw IoError("cannot move the output into " + Quoted(dir_) + ": " + ec.message());
-    committed_ = true;
     return;
   }
-  // Atomic swap where supported: DIR gets the new content, temp_ the old, then temp_ goes.
-  if (renameat2(AT_FDCWD, temp_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) == 0) {
-    committed_ = true;
-    fs::remove_all(temp_, ec);
-    return;
-  }
-  const int err = errno;
-  if (err != EINVAL && err != ENOSYS && err != ENOTSUP) {
-    throw IoError("cannot replace " + Quoted(dir_) + ": " + ErrnoText(err));
-  }
-  // Fallback: old aside, new in (rolled back on failure), old removed.
+  // Old aside, new in (rolled back on failure), old removed.
   const fs::path parent = dir_.parent_path();
-  const fs::path old = MakeUniqueDir(parent, dir_.filename().string() + ".old-", "a directory for the previous output");
+  const fs::path old = MakeTempDir(parent, "a directory for the previous output");
   fs::rename(dir_, old, ec);  // replaces the empty placeholder
   if (ec) {
     std::error_code ignored;
@@ -135,7 +225,6 @@ void OutputDir::Commit() {
     fs::rename(old, dir_, ignored);
     throw IoError("cannot move the output into " + Quoted(dir_) + ": " + ec.message());
   }
-  committed_ = true;
   fs::remove_all(old, ec);
 }
 
@@ -192,6 +281,12 @@ void CsvWriter::WriteRow(std::span<const double> values) {
                                 std::to_string(header_.size()) + " columns");
   }
   if (file_ == nullptr) throw IoError("cannot write " + Quoted(path_) + ": the CSV writer is closed");
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (!std::isfinite(values[k])) {
+      throw std::invalid_argument("CsvWriter::WriteRow: column '" + header_[k] + "' is not finite (" +
+                                  std::string(std::isnan(values[k]) ? "nan" : "inf") + "); no output holds one");
+    }
+  }
   const std::size_t row_max = header_.size() * (io_internal::kMaxDoubleChars + 1) + 1;
   if (buffer_.size() - used_ < row_max) Flush();
   char* p = buffer_.data() + used_;

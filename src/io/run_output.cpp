@@ -60,20 +60,31 @@ std::string SummaryJson(const ScenarioModel& m, const RunResult& r, const std::s
 
 RunResult RunToDirectory(const ScenarioModel& m, const std::filesystem::path& dir,
                          const RunOutputOptions& options) {
+  const volatile std::sig_atomic_t* interrupt = options.interrupt;
+  auto stop_if_interrupted = [interrupt](bool committed) {
+    if (interrupt != nullptr && *interrupt != 0) throw RunInterrupted(*interrupt, committed);
+  };
+  // The exception unwinds the run: the CSV writer closes, OutputDir removes its temporary.
+  ProgressFn progress = [&options, &stop_if_interrupted](double f) {
+    stop_if_interrupted(false);
+    if (options.progress) options.progress(f);
+  };
   OutputDir out(dir);
   RunResult r;
   if (m.params.outputs.telemetry) {
     std::vector<std::string> header(kColumnNames.begin(), kColumnNames.end());
     CsvWriter csv(out.PathOf("telemetry.csv"), std::move(header));
     CsvSink sink(csv);
-    r = RunScenario(m, &sink, options.progress);
+    r = RunScenario(m, &sink, progress);
     csv.Close();
   } else {
-    r = RunScenario(m, nullptr, options.progress);
+    r = RunScenario(m, nullptr, progress);
   }
   WriteText(out.PathOf("summary.json"), SummaryJson(m, r, options.scenario_file));
   WriteText(out.PathOf("scenario.resolved.yaml"), WriteResolvedYaml(m.params));
+  stop_if_interrupted(false);
   out.Commit();
+  stop_if_interrupted(true);
   return r;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 /// Running a scenario into an output directory: telemetry.csv, summary.json and
 /// scenario.resolved.yaml (DESIGN.md "Outputs of a run"), written atomically.
+#include <csignal>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "swan/sim/scenario.hpp"
@@ -11,12 +13,30 @@ namespace swan {
 struct RunOutputOptions {
   std::string scenario_file;  ///< where the scenario came from ("" for a preset), for summary.json
   ProgressFn progress{};      ///< optional progress callback
+  /// Optional flag a signal handler sets to the signal's number: the run stops at its next
+  /// progress check (every 1024 plant steps) or before the commit, with RunInterrupted.
+  const volatile std::sig_atomic_t* interrupt{nullptr};
+};
+
+/// Thrown by RunToDirectory when RunOutputOptions::interrupt was set; nothing has been written
+/// (the temporary directory is gone) unless committed() says the output was already in place.
+class RunInterrupted : public std::runtime_error {
+ public:
+  RunInterrupted(int signal, bool committed)
+      : std::runtime_error("interrupted by signal " + std::to_string(signal)), signal_(signal),
+        committed_(committed) {}
+  int signal() const { return signal_; }
+  bool committed() const { return committed_; }
+
+ private:
+  int signal_;
+  bool committed_;
 };
 
 /// Runs `m` and writes its outputs into `dir` (created, or replaced whole if it holds a previous
 /// SWAN output). Files go to a temporary sibling first and are moved into place at the end; a
 /// diverged run keeps its telemetry up to the divergence and says so in summary.json.
-/// Throws IoError when the directory cannot be written.
+/// Throws IoError when the directory cannot be written, RunInterrupted (above).
 RunResult RunToDirectory(const ScenarioModel& m, const std::filesystem::path& dir,
                          const RunOutputOptions& options = {});
 

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -18,9 +21,11 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "swan/io/output.hpp"
+#include "support/test_outputs.hpp"
 
 #include "support/allocation_counter.hpp"  // replaces operator new in this binary
 
@@ -39,7 +44,7 @@ class ScratchDir : public ::testing::Test {
     ASSERT_NE(mkdtemp(pattern.data()), nullptr);
     root_ = pattern;
   }
-  void TearDown() override { fs::remove_all(root_); }
+  void TearDown() override { swan::testing::RemoveUnlessKept(root_); }
 
   std::vector<std::string> Entries(const fs::path& dir) const {
     std::vector<std::string> out;
@@ -131,14 +136,24 @@ TEST_F(CsvWriterTest, WritingRowsDoesNotAllocate) {
   EXPECT_EQ(w.rows(), 20000u);
 }
 
-TEST_F(CsvWriterTest, NonFiniteValuesAreWrittenAsWordsNumpyReads) {
+TEST_F(CsvWriterTest, NonFiniteValuesAreRefusedAndNothingOfTheRowIsWritten) {
   const fs::path path = root_ / "t.csv";
   CsvWriter w(path, {"a", "b", "c"});
-  const double row[3] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-                         -std::numeric_limits<double>::infinity()};
-  w.WriteRow(row);
+  const double good[3] = {1.0, 2.0, 3.0};
+  w.WriteRow(good);
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()}) {
+    const double row[3] = {0.5, bad, 0.25};
+    try {
+      w.WriteRow(row);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("column 'b' is not finite"), std::string::npos) << e.what();
+    }
+  }
+  w.WriteRow(good);
   w.Close();
-  EXPECT_EQ(Slurp(path), "a,b,c\nnan,inf,-inf\n");
+  EXPECT_EQ(Slurp(path), "a,b,c\n1,2,3\n1,2,3\n");
 }
 
 TEST_F(CsvWriterTest, DestructorFlushesWithoutClose) {
@@ -197,7 +212,7 @@ TEST_F(OutputDirTest, FilesAppearOnlyAtCommit) {
   {
     OutputDir out(dir);
     EXPECT_EQ(out.temp_path().parent_path(), root_);
-    EXPECT_EQ(out.temp_path().filename().string().rfind("out.tmp-", 0), 0u);
+    EXPECT_EQ(out.temp_path().filename().string().rfind(".swan-tmp-", 0), 0u);
     Spit(out.PathOf("summary.json"), "{}");
     EXPECT_FALSE(fs::exists(dir));
     out.Commit();
@@ -296,6 +311,127 @@ TEST_F(OutputDirTest, CsvWriterInsideOutputDirCommitsTogether) {
   }
   out.Commit();
   EXPECT_EQ(Slurp(dir / "telemetry.csv"), "t,x\n0,1.25\n");
+}
+
+// ---- reliability round 2 (issue 18): debris, races, parents, names, modes -------------------
+
+TEST_F(OutputDirTest, ALegalNameOfTwoHundredFiftyFiveCharactersWorks) {
+  const fs::path dir = root_ / std::string(255, 'n');
+  OutputDir out(dir);
+  EXPECT_LT(out.temp_path().filename().string().size(), 20u);
+  Spit(out.PathOf("a"), "a");
+  out.Commit();
+  EXPECT_EQ(Slurp(dir / "a"), "a");
+}
+
+TEST_F(OutputDirTest, DirectoriesFollowTheUmaskLikeTheFiles) {
+  const mode_t old = ::umask(022);
+  {
+    OutputDir out(root_ / "p" / "out");
+    Spit(out.PathOf("a"), "a");
+    out.Commit();
+  }
+  ::umask(old);
+  auto mode = [](const fs::path& p) { return fs::status(p).permissions() & fs::perms::mask; };
+  const fs::perms dir_mode = fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                             fs::perms::others_read | fs::perms::others_exec;  // 0755
+  EXPECT_EQ(mode(root_ / "p"), dir_mode);
+  EXPECT_EQ(mode(root_ / "p" / "out"), dir_mode);
+  EXPECT_EQ(mode(root_ / "p" / "out" / "a"), fs::perms::owner_read | fs::perms::owner_write |
+                                                  fs::perms::group_read | fs::perms::others_read);  // 0644
+}
+
+TEST_F(OutputDirTest, MissingParentsItCreatedAreRemovedWhenTheRunIsAbandoned) {
+  fs::create_directory(root_ / "kept");
+  {
+    OutputDir out(root_ / "kept" / "a" / "b" / "out");
+    Spit(out.PathOf("telemetry.csv"), "t\n0\n");
+  }  // no Commit: as after a full disk
+  EXPECT_EQ(Entries(root_), std::vector<std::string>{"kept"});
+  EXPECT_TRUE(Entries(root_ / "kept").empty());
+}
+
+TEST_F(OutputDirTest, AParentThatSomethingElseFilledMeanwhileStays) {
+  {
+    OutputDir out(root_ / "a" / "out");
+    Spit(root_ / "a" / "note.txt", "someone else's");
+  }
+  EXPECT_EQ(Slurp(root_ / "a" / "note.txt"), "someone else's");
+  EXPECT_EQ(Entries(root_ / "a"), std::vector<std::string>{"note.txt"});
+}
+
+TEST_F(OutputDirTest, ATemporaryLeftByAKilledProcessIsRemovedByTheNextRun) {
+  const fs::path dir = root_ / "out";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // Dies without unwinding, as under SIGKILL: the temporary directory stays, its lock goes.
+    auto* out = new OutputDir(dir);
+    Spit(out->PathOf("telemetry.csv"), "t\n0\n");
+    std::_Exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_EQ(Entries(root_).size(), 1u);
+  EXPECT_EQ(Entries(root_)[0].rfind(std::string(OutputDir::kTempPrefix), 0), 0u);
+  {
+    OutputDir out(dir);
+    EXPECT_EQ(Entries(root_), std::vector<std::string>{out.temp_path().filename().string()});
+    out.Commit();
+  }
+  EXPECT_EQ(Entries(root_), std::vector<std::string>{"out"});
+}
+
+TEST_F(OutputDirTest, ALiveRunsTemporaryAndAForeignLookalikeAreNeverRemoved) {
+  OutputDir live(root_ / "first");
+  Spit(live.PathOf("telemetry.csv"), "t\n");
+  fs::create_directory(root_ / (std::string(OutputDir::kTempPrefix) + "mine"));  // no marker: not SWAN's
+  Spit(root_ / (std::string(OutputDir::kTempPrefix) + "mine") / "data", "x");
+  {
+    OutputDir second(root_ / "second");
+    second.Commit();
+  }
+  EXPECT_EQ(Slurp(live.PathOf("telemetry.csv")), "t\n");
+  EXPECT_EQ(Slurp(root_ / (std::string(OutputDir::kTempPrefix) + "mine") / "data"), "x");
+  live.Commit();
+  EXPECT_TRUE(fs::exists(root_ / "first" / "telemetry.csv"));
+}
+
+TEST_F(OutputDirTest, ManyConcurrentPairsIntoOneNewDirectoryBothSucceedAndOneWinsWhole) {
+  constexpr int kPairs = 200;
+  int failures = 0;
+  for (int i = 0; i < kPairs; ++i) {
+    const fs::path dir = root_ / ("out" + std::to_string(i));
+    std::atomic<int> ready{0};
+    std::array<std::string, 2> errors;
+    auto run = [&](int who) {
+      try {
+        OutputDir out(dir);
+        Spit(out.PathOf("who"), std::to_string(who));
+        Spit(out.PathOf("check"), std::to_string(who));
+        ready.fetch_add(1);
+        while (ready.load() < 2) {
+        }
+        out.Commit();
+      } catch (const std::exception& e) {
+        errors[static_cast<std::size_t>(who)] = e.what();
+      }
+    };
+    std::thread a(run, 0), b(run, 1);
+    a.join();
+    b.join();
+    for (const std::string& e : errors) {
+      if (!e.empty()) {
+        ++failures;
+        ADD_FAILURE() << "pair " << i << ": " << e;
+      }
+    }
+    const std::string who = Slurp(dir / "who");
+    EXPECT_TRUE(who == "0" || who == "1") << who;
+    EXPECT_EQ(Slurp(dir / "check"), who);  // whole: both files from the same run
+    ASSERT_EQ(Entries(root_).size(), static_cast<std::size_t>(i + 1)) << "debris after pair " << i;
+    if (failures > 3) break;
+  }
 }
 
 }  // namespace
