@@ -194,11 +194,15 @@ class KeyReferenceVisitor {
   static std::string Suffix(const std::string& s) { return s.empty() ? s : Cat({" ", s}); }
   static std::string NumberRange(const FieldInfo& info) {
     const std::string b = DescribeBounds(info.bounds, info.unit);
-    return b.empty() ? "finite number" : b;
+    return b.empty() ? "finite number" : Cat({b, Basis(info)});
   }
   static std::string Each(const FieldInfo& info) {
     const std::string b = DescribeBounds(info.bounds, info.unit);
-    return b.empty() ? std::string() : Cat({", each ", b});
+    return b.empty() ? std::string() : Cat({", each ", b, Basis(info)});
+  }
+  /// " (range: workspace)" for a shared physical range (docs/scenario.md explains each).
+  static std::string Basis(const FieldInfo& info) {
+    return info.bounds.basis.empty() ? std::string() : Cat({" (range: ", info.bounds.basis, ")"});
   }
   void Row(std::string_view name, const FieldInfo& info, const std::string& def, const std::string& allowed) {
     out_ += Cat({"| `", EscapeMarkdownCell(JoinKey(prefix_, name)), "` | ", EscapeMarkdownCell(info.unit), " | `",

@@ -36,6 +36,7 @@ std::string_view ToString(RunStatus s) {
 namespace {
 
 constexpr double kExplodingSpeed = 1e3;  // [m/s] or [rad/s]: far beyond anything physical here
+constexpr double kExplodingDistance = 1e6;  // [m]: ten times the workspace of swan/common/ranges.hpp
 
 /// printf-style text into `out`, which keeps its capacity (no allocation when it was reserved
 /// large enough).
@@ -282,7 +283,7 @@ double ThrustGain(const VehicleModelParams& vm) {
 
 bool Exploding(const PlantState& s) {
   return !(s.v_b.norm() < kExplodingSpeed) || !(s.w_b.norm() < kExplodingSpeed) ||
-         !std::isfinite(s.p_0G.squaredNorm());
+         !(s.p_0G.squaredNorm() < kExplodingDistance * kExplodingDistance);
 }
 
 }  // namespace
@@ -346,7 +347,7 @@ struct Simulation::Impl {
 
     ctrl->Start(sensed);
     reference_axis = ReferenceAxis{};
-    Record(0.0);
+    if (!Record(0.0)) End(RunStatus::kDiverged, -1);
   }
 
   double AxisErrorNow() {
@@ -354,11 +355,23 @@ struct Simulation::Impl {
     return std::acos(std::clamp(t_ref.dot(FkThrustAxisBody(s.R_sp)), -1.0, 1.0));
   }
 
-  void Record(double t) {
-    if (sink == nullptr) return;
+  /// Writes the telemetry row of time t. A row with a non-finite value is not written: false,
+  /// and the caller ends the run as diverged (no output may hold nan or inf).
+  [[nodiscard]] bool Record(double t) {
+    if (sink == nullptr) return true;
     FillRow(m.plant, t, s, out, meas, sensed, ctrl->telemetry(), cmd, AxisErrorNow(), row);
+    const auto bad = std::find_if(row.begin(), row.end(), [](double x) { return !std::isfinite(x); });
+    if (bad != row.end()) {
+      FmtInto(r.message, "telemetry column %.0f became non-finite at t = %.6g s",
+              static_cast<double>(bad - row.begin()), t);
+      r.message += " (";
+      r.message += kColumnNames[static_cast<std::size_t>(bad - row.begin())];
+      r.message += ")";
+      return false;
+    }
     sink->Write(row);
     ++r.rows;
+    return true;
   }
 
   bool done() const { return ended || finished || k >= m.total_steps; }
@@ -433,7 +446,10 @@ struct Simulation::Impl {
         metrics.Update(t, servo_dt, s, out, meas, sensed, ctrl->telemetry(), AxisErrorNow());
       }
       if (j + 1 == next_record) {
-        Record(t);
+        if (!Record(t)) {
+          End(RunStatus::kDiverged, j);
+          return Result();
+        }
         recorded_last = true;
         next_record += m.record_every;
       }
@@ -472,8 +488,20 @@ struct Simulation::Impl {
     RunResult& out_r = r;
     out_r.status = status();
     out_r.sim_time = static_cast<double>(k) * dt;
-    if (!recorded_last && k > 0) Record(out_r.sim_time);  // the last state is always in the telemetry
+    // The last state is always in the telemetry, unless it is not finite.
+    if (!recorded_last && k > 0 && !Record(out_r.sim_time)) out_r.status = RunStatus::kDiverged;
     metrics.Finish(s, meas, out_r.sim_time, out_r);
+    // A metric that is not finite is dropped and named: summary.json never holds null.
+    for (auto it = out_r.metrics.begin(); it != out_r.metrics.end();) {
+      if (std::isfinite(it->value)) {
+        ++it;
+        continue;
+      }
+      out_r.status = RunStatus::kDiverged;
+      if (!out_r.message.empty()) out_r.message += "; ";
+      out_r.message += "metric " + std::string(it->name) + " is not finite";
+      it = out_r.metrics.erase(it);
+    }
 
     const CriteriaParams& cr = m.params.criteria;
     auto check = [&out_r](double limit, std::string_view metric) {

@@ -8,6 +8,7 @@
 /// robustness experiment.
 #include "swan/common/angles.hpp"
 #include "swan/common/params.hpp"
+#include "swan/common/ranges.hpp"
 #include "swan/common/types.hpp"
 
 namespace swan {
@@ -26,15 +27,15 @@ struct VehicleModelParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("mass", mass, {.unit = "kg", .bounds = Bounds::Positive(), .doc = "vehicle mass assumed by the controller", .source = "paper"});
-    v.Field("metacentric_height", metacentric_height, {.unit = "m", .bounds = Bounds::NonNegative(), .doc = "Y_c, height of the centre of buoyancy above G assumed by the controller", .source = "paper"});
-    v.Field("thrust_arm", thrust_arm, {.unit = "m", .bounds = Bounds::Positive(), .doc = "|PG|, distance of the thrust point aft of G assumed by the controller", .source = "math.md §9"});
-    v.Field("d2x", d2x, {.unit = "kg/m", .bounds = Bounds::Positive(), .doc = "quadratic surge drag coefficient used by the speed feed-forward and the min-speed bound", .source = "paper"});
-    v.Field("d2y", d2y, {.unit = "kg/m", .bounds = Bounds::Positive(), .doc = "quadratic cross-flow (heave/sway) drag coefficient used to predict the angle of attack of a steady climb", .source = "paper"});
+    v.Field("mass", mass, {.unit = "kg", .bounds = ranges::Mass(false), .doc = "vehicle mass assumed by the controller", .source = "paper"});
+    v.Field("metacentric_height", metacentric_height, {.unit = "m", .bounds = Bounds{0.0, 1.0}, .doc = "Y_c, height of the centre of buoyancy above G assumed by the controller", .source = "paper"});
+    v.Field("thrust_arm", thrust_arm, {.unit = "m", .bounds = ranges::Size(false), .doc = "|PG|, distance of the thrust point aft of G assumed by the controller", .source = "math.md §9"});
+    v.Field("d2x", d2x, {.unit = "kg/m", .bounds = ranges::Drag(false), .doc = "quadratic surge drag coefficient used by the speed feed-forward and the min-speed bound", .source = "paper"});
+    v.Field("d2y", d2y, {.unit = "kg/m", .bounds = ranges::Drag(false), .doc = "quadratic cross-flow (heave/sway) drag coefficient used to predict the angle of attack of a steady climb", .source = "paper"});
     v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "largest vertical deflection the min-speed bound may count on (before the guidance margin)", .source = "paper"});
-    v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = Bounds::Positive(), .doc = "water density for the thrust-to-propeller-speed map", .source = "paper"});
-    v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = Bounds::Positive(), .doc = "propeller diameter D for the thrust-to-propeller-speed map", .source = "paper"});
-    v.Field("prop_kt", prop_kt, {.unit = "", .bounds = Bounds::Positive(), .doc = "propeller thrust coefficient K_T for the thrust-to-propeller-speed map", .source = "math.md §9"});
+    v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = ranges::Density(), .doc = "water density for the thrust-to-propeller-speed map", .source = "paper"});
+    v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = ranges::Size(false), .doc = "propeller diameter D for the thrust-to-propeller-speed map", .source = "paper"});
+    v.Field("prop_kt", prop_kt, {.unit = "", .bounds = ranges::ScrewCoefficient(false), .doc = "propeller thrust coefficient K_T for the thrust-to-propeller-speed map", .source = "math.md §9"});
   }
 };
 

@@ -6,6 +6,7 @@
 /// The feed-forward is the steady-state drag at the set-point (the controller's own d2x).
 /// Reverse thrust (T* < 0) is what brakes the vehicle: drag alone never stops it (math.md §6.4).
 #include "swan/common/params.hpp"
+#include "swan/common/ranges.hpp"
 #include "swan/control/min_speed.hpp"
 
 namespace swan {
@@ -20,11 +21,11 @@ struct SpeedParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("kp", kp, {.unit = "N/(m/s)", .bounds = Bounds::NonNegative(), .doc = "proportional gain on the surge-speed error", .source = "docs/guidance.md §3"});
-    v.Field("ki", ki, {.unit = "N/m", .bounds = Bounds::NonNegative(), .doc = "integral gain on the surge-speed error", .source = "docs/guidance.md §3"});
-    v.Field("thrust_max", thrust_max, {.unit = "N", .bounds = Bounds::Positive(), .doc = "largest forward thrust the speed loop may command", .source = "paper"});
+    v.Field("kp", kp, {.unit = "N/(m/s)", .bounds = ranges::Gain(true), .doc = "proportional gain on the surge-speed error", .source = "docs/guidance.md §3"});
+    v.Field("ki", ki, {.unit = "N/m", .bounds = ranges::Gain(true), .doc = "integral gain on the surge-speed error", .source = "docs/guidance.md §3"});
+    v.Field("thrust_max", thrust_max, {.unit = "N", .bounds = ranges::Force(false), .doc = "largest forward thrust the speed loop may command", .source = "paper"});
     v.Field("reverse_ratio", reverse_ratio, {.unit = "", .bounds = {0.0, 1.0}, .doc = "largest reverse thrust as a fraction of thrust_max (braking); 0 disables reverse thrust", .source = "math.md §4.1 (K_T,rev ~ 0.5 K_T)"});
-    v.Field("integral_max", integral_max, {.unit = "N", .bounds = Bounds::NonNegative(), .doc = "limit of the integral term's thrust contribution (anti-windup)", .source = "docs/guidance.md §3"});
+    v.Field("integral_max", integral_max, {.unit = "N", .bounds = ranges::Force(true), .doc = "limit of the integral term's thrust contribution (anti-windup)", .source = "docs/guidance.md §3"});
   }
 };
 

@@ -12,6 +12,7 @@
 
 #include "swan/common/angles.hpp"
 #include "swan/common/params.hpp"
+#include "swan/common/ranges.hpp"
 
 namespace swan {
 
@@ -29,14 +30,14 @@ struct ServoParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("k_y", k_y, {.unit = "V/rad", .bounds = Bounds::Positive(), .doc = "amplifier gain: volts per radian of joint-angle error", .source = "paper (K_y = 400)"});
-    v.Field("t_d", t_d, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "derivative time of the motor PID", .source = "docs/control-tvc.md (math.md §5 suggests 5-10 ms, too little once L = 4 mH is included)"});
-    v.Field("t_f", t_f, {.unit = "s", .bounds = Bounds::Positive(), .doc = "time constant of the first-order filter on the error derivative", .source = "[proposed] t_d/10"});
-    v.Field("t_i", t_i, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "integral time of the motor PID, 0 = no integral action", .source = "[proposed]"});
-    v.Field("u_max", u_max, {.unit = "V", .bounds = Bounds::Positive(), .doc = "amplifier saturation, the output is clamped to +-u_max", .source = "math.md §9"});
+    v.Field("k_y", k_y, {.unit = "V/rad", .bounds = ranges::Gain(false), .doc = "amplifier gain: volts per radian of joint-angle error", .source = "paper (K_y = 400)"});
+    v.Field("t_d", t_d, {.unit = "s", .bounds = ranges::Time(true), .doc = "derivative time of the motor PID", .source = "docs/control-tvc.md (math.md §5 suggests 5-10 ms, too little once L = 4 mH is included)"});
+    v.Field("t_f", t_f, {.unit = "s", .bounds = ranges::Time(false), .doc = "time constant of the first-order filter on the error derivative", .source = "[proposed] t_d/10"});
+    v.Field("t_i", t_i, {.unit = "s", .bounds = ranges::Time(true), .doc = "integral time of the motor PID, 0 = no integral action", .source = "[proposed]"});
+    v.Field("u_max", u_max, {.unit = "V", .bounds = ranges::Electric(false), .doc = "amplifier saturation, the output is clamped to +-u_max", .source = "math.md §9"});
     v.Field("friction_compensation", friction_compensation, {.doc = "dry (and viscous) friction feed-forward from the reference motor speed", .source = "paper §5, math.md §5"});
-    v.Field("friction_torque", friction_torque, {.unit = "N*m", .bounds = Bounds::NonNegative(), .doc = "estimated dry friction torque at the motor shaft used by the feed-forward", .source = "paper (M_r)"});
-    v.Field("friction_speed_band", friction_speed_band, {.unit = "rad/s", .bounds = Bounds::Positive(), .doc = "reference motor speed at which the friction feed-forward reaches its full value", .source = "math.md §5"});
+    v.Field("friction_torque", friction_torque, {.unit = "N*m", .bounds = ranges::Torque(true), .doc = "estimated dry friction torque at the motor shaft used by the feed-forward", .source = "paper (M_r)"});
+    v.Field("friction_speed_band", friction_speed_band, {.unit = "rad/s", .bounds = ranges::ShaftRate(false), .doc = "reference motor speed at which the friction feed-forward reaches its full value", .source = "math.md §5"});
     v.Field("back_emf_feedforward", back_emf_feedforward, {.doc = "back-EMF feed-forward K_w * reference motor speed", .source = "math.md §5"});
   }
 };
@@ -58,16 +59,16 @@ struct ControllerModelParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("motor_resistance", motor_resistance, {.unit = "ohm", .bounds = Bounds::Positive(), .doc = "controller's estimate of the armature resistance R", .source = "paper"});
-    v.Field("torque_constant", torque_constant, {.unit = "N*m/A", .bounds = Bounds::Positive(), .doc = "controller's estimate of the motor torque constant K_m", .source = "paper"});
-    v.Field("back_emf_constant", back_emf_constant, {.unit = "V*s/rad", .bounds = Bounds::Positive(), .doc = "controller's estimate of the back-EMF constant K_w", .source = "paper"});
-    v.Field("viscous_friction", viscous_friction, {.unit = "N*m*s/rad", .bounds = Bounds::NonNegative(), .doc = "controller's estimate of the viscous friction b at the motor shaft", .source = "paper"});
-    v.Field("gear_ratio", gear_ratio, {.unit = "", .bounds = Bounds::Positive(), .doc = "controller's estimate of the gear ratio (motor speed / joint speed)", .source = "paper"});
-    v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = Bounds::Positive(), .doc = "controller's estimate of the water density", .source = "paper"});
-    v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = Bounds::Positive(), .doc = "controller's estimate of the propeller diameter D", .source = "paper"});
-    v.Field("k_t", k_t, {.unit = "", .bounds = Bounds::Positive(), .doc = "controller's estimate of the thrust coefficient K_T (for n*(T*))", .source = "math.md §9 [proposed]"});
-    v.Field("k_q", k_q, {.unit = "", .bounds = Bounds::Positive(), .doc = "controller's estimate of the torque coefficient K_Q (duct feed-forward)", .source = "paper"});
-    v.Field("duct_drag", duct_drag, {.unit = "N*m*s^2/rad^2", .bounds = Bounds::Positive(), .doc = "controller's estimate of the duct counter-torque coefficient K_d", .source = "math.md §4.2 [proposed]"});
+    v.Field("motor_resistance", motor_resistance, {.unit = "ohm", .bounds = ranges::Electric(false), .doc = "controller's estimate of the armature resistance R", .source = "paper"});
+    v.Field("torque_constant", torque_constant, {.unit = "N*m/A", .bounds = ranges::MotorConstant(false), .doc = "controller's estimate of the motor torque constant K_m", .source = "paper"});
+    v.Field("back_emf_constant", back_emf_constant, {.unit = "V*s/rad", .bounds = ranges::MotorConstant(false), .doc = "controller's estimate of the back-EMF constant K_w", .source = "paper"});
+    v.Field("viscous_friction", viscous_friction, {.unit = "N*m*s/rad", .bounds = ranges::Torque(true), .doc = "controller's estimate of the viscous friction b at the motor shaft", .source = "paper"});
+    v.Field("gear_ratio", gear_ratio, {.unit = "", .bounds = ranges::GearRatio(), .doc = "controller's estimate of the gear ratio (motor speed / joint speed)", .source = "paper"});
+    v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = ranges::Density(), .doc = "controller's estimate of the water density", .source = "paper"});
+    v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = ranges::Size(false), .doc = "controller's estimate of the propeller diameter D", .source = "paper"});
+    v.Field("k_t", k_t, {.unit = "", .bounds = ranges::ScrewCoefficient(false), .doc = "controller's estimate of the thrust coefficient K_T (for n*(T*))", .source = "math.md §9 [proposed]"});
+    v.Field("k_q", k_q, {.unit = "", .bounds = ranges::ScrewCoefficient(false), .doc = "controller's estimate of the torque coefficient K_Q (duct feed-forward)", .source = "paper"});
+    v.Field("duct_drag", duct_drag, {.unit = "N*m*s^2/rad^2", .bounds = ranges::Damping(false), .doc = "controller's estimate of the duct counter-torque coefficient K_d", .source = "math.md §4.2 [proposed]"});
     v.Field("spin_direction", spin_direction, {.bounds = {-1, 1}, .doc = "screw handedness the controller assumes: +1 = n > 0 turns right-handed about the thrust axis, -1 = left-handed", .source = "docs/control-tvc.md"});
   }
 };
@@ -80,8 +81,8 @@ struct AllocationParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("joint_rate_max", joint_rate_max, {.unit = "rad/s", .bounds = Bounds::Positive(), .doc = "limit on each reference joint rate; the step of all three references is scaled together", .source = "math.md §5 (u_max / (K_w i_g) = 12 rad/s)"});
-    v.Field("rate_filter_time", rate_filter_time, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "low-pass on the finite-difference reference joint rate that feeds the servo feed-forward", .source = "[proposed]"});
+    v.Field("joint_rate_max", joint_rate_max, {.unit = "rad/s", .bounds = ranges::ShaftRate(false), .doc = "limit on each reference joint rate; the step of all three references is scaled together", .source = "math.md §5 (u_max / (K_w i_g) = 12 rad/s)"});
+    v.Field("rate_filter_time", rate_filter_time, {.unit = "s", .bounds = ranges::Time(true), .doc = "low-pass on the finite-difference reference joint rate that feeds the servo feed-forward", .source = "[proposed]"});
   }
 };
 
@@ -107,11 +108,11 @@ struct TorqueBalanceParams {
   template <class V>
   void Visit(V& v) {
     v.Enum("mode", mode, std::span<const EnumName<TorqueBalanceMode>>(kTorqueBalanceModeNames), {.doc = "off (duct held still), feedforward (sigma_dot = -k_sigma n), feedforward_and_roll_feedback", .source = "math.md §4.2"});
-    v.Field("k_roll", k_roll, {.unit = "N*m/rad", .bounds = Bounds::NonNegative(), .doc = "roll-angle gain of the demanded roll moment", .source = "[proposed]"});
-    v.Field("k_roll_rate", k_roll_rate, {.unit = "N*m*s/rad", .bounds = Bounds::NonNegative(), .doc = "roll-rate gain of the demanded roll moment", .source = "[proposed]"});
-    v.Field("k_roll_int", k_roll_int, {.unit = "N*m/(rad*s)", .bounds = Bounds::NonNegative(), .doc = "integral gain of the demanded roll moment (absorbs K_Q/K_d model error)", .source = "[proposed]"});
-    v.Field("roll_int_max", roll_int_max, {.unit = "rad*s", .bounds = Bounds::NonNegative(), .doc = "limit on the roll integral", .source = "[proposed]"});
-    v.Field("duct_rate_max", duct_rate_max, {.unit = "rad/s", .bounds = Bounds::Positive(), .doc = "limit on the commanded duct rate (motors run up to ~1.4x the duct rate at 25 deg tilt)", .source = "math.md §3.4, §4.2"});
+    v.Field("k_roll", k_roll, {.unit = "N*m/rad", .bounds = ranges::Gain(true), .doc = "roll-angle gain of the demanded roll moment", .source = "[proposed]"});
+    v.Field("k_roll_rate", k_roll_rate, {.unit = "N*m*s/rad", .bounds = ranges::Gain(true), .doc = "roll-rate gain of the demanded roll moment", .source = "[proposed]"});
+    v.Field("k_roll_int", k_roll_int, {.unit = "N*m/(rad*s)", .bounds = ranges::Gain(true), .doc = "integral gain of the demanded roll moment (absorbs K_Q/K_d model error)", .source = "[proposed]"});
+    v.Field("roll_int_max", roll_int_max, {.unit = "rad*s", .bounds = ranges::Gain(true), .doc = "limit on the roll integral", .source = "[proposed]"});
+    v.Field("duct_rate_max", duct_rate_max, {.unit = "rad/s", .bounds = ranges::ShaftRate(false), .doc = "limit on the commanded duct rate (motors run up to ~1.4x the duct rate at 25 deg tilt)", .source = "math.md §3.4, §4.2"});
   }
 };
 
@@ -174,16 +175,16 @@ struct OpenLoopParams {
     v.Field("n1", n1, {.unit = "rev/s", .bounds = {-40, 40}, .doc = "propeller speed from t_step on", .source = "[proposed]"});
     v.Field("thrust0", thrust0, {.unit = "N", .bounds = {-200, 200}, .doc = "thrust set-point before t_step", .source = "[proposed]"});
     v.Field("thrust1", thrust1, {.unit = "N", .bounds = {-200, 200}, .doc = "thrust set-point from t_step on", .source = "[proposed]"});
-    v.Field("t_step", t_step, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "time of the propeller step (n0/thrust0 -> n1/thrust1)", .source = "[proposed]"});
+    v.Field("t_step", t_step, {.unit = "s", .bounds = ranges::Time(true), .doc = "time of the propeller step (n0/thrust0 -> n1/thrust1)", .source = "[proposed]"});
     v.Enum("deflection_mode", deflection_mode, std::span<const EnumName<DeflectionScheduleMode>>(kDeflectionScheduleModeNames), {.doc = "constant (delta_d, delta_r) or a sine of the thrust axis", .source = "paper Fig. 4"});
     v.Angle("delta_d_deg", delta_d, {.unit = "deg", .bounds = {-90, 90}, .doc = "constant delta_d request (roll-free frame)", .source = "[proposed]"});
     v.Angle("delta_r_deg", delta_r, {.unit = "deg", .bounds = {-90, 90}, .doc = "constant delta_r request (roll-free frame)", .source = "[proposed]"});
     v.Angle("sine_amplitude_deg", sine_amplitude, {.unit = "deg", .bounds = {0, 90}, .doc = "amplitude of the thrust-axis sine", .source = "paper Fig. 4 (10 deg at 0.5 Hz, math.md §5)"});
-    v.Field("sine_frequency", sine_frequency, {.unit = "Hz", .bounds = Bounds::NonNegative(), .doc = "frequency of the thrust-axis sine", .source = "math.md §5"});
+    v.Field("sine_frequency", sine_frequency, {.unit = "Hz", .bounds = Bounds{0.0, 1e4}, .doc = "frequency of the thrust-axis sine", .source = "math.md §5"});
     v.Angle("sine_azimuth_deg", sine_azimuth, {.unit = "deg", .bounds = {-360, 360}, .doc = "azimuth of the sine's plane about the hull axis (0 = vertical plane, 90 = horizontal plane)", .source = "[proposed]"});
     v.Angle("offset_tilt_deg", offset_tilt, {.unit = "deg", .bounds = {0, 90}, .doc = "tilt of the sine's centre", .source = "[proposed]"});
     v.Angle("offset_azimuth_deg", offset_azimuth, {.unit = "deg", .bounds = {-360, 360}, .doc = "azimuth of the sine's centre", .source = "[proposed]"});
-    v.Field("sine_start", sine_start, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "time the sine starts (before it the centre is held)", .source = "[proposed]"});
+    v.Field("sine_start", sine_start, {.unit = "s", .bounds = ranges::Time(true), .doc = "time the sine starts (before it the centre is held)", .source = "[proposed]"});
     v.Enum("duct_mode", duct_mode, std::span<const EnumName<DuctScheduleMode>>(kDuctScheduleModeNames), {.doc = "torque_balance (controller.duct) or a fixed duct rate", .source = "[proposed]"});
     v.Field("duct_rate", duct_rate, {.unit = "rad/s", .bounds = {-20, 20}, .doc = "duct rate for duct_mode fixed_rate", .source = "[proposed]"});
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "swan/common/params.hpp"
+#include "swan/common/ranges.hpp"
 #include "swan/common/types.hpp"
 
 namespace swan {
@@ -35,14 +36,14 @@ struct HullParams {
   void Visit(V& v) {
     v.Field("mass", mass, {.unit = "kg", .bounds = {0.0, 1e6, true, false}, .doc = "total mass m (rigid body, without added mass)", .source = "paper"});
     v.Field("inertia", inertia, {.unit = "kg*m^2", .bounds = {0.0, 1e6, true, false}, .doc = "principal moments (J_xx, J_yy, J_zz) about G in body axes", .source = "paper"});
-    v.Field("d2x", d2x, {.unit = "kg/m", .bounds = Bounds::NonNegative(), .doc = "surge quadratic damping X = -d2x u_r|u_r|", .source = "paper"});
-    v.Field("d2y", d2y, {.unit = "kg/m", .bounds = Bounds::NonNegative(), .doc = "quadratic damping along y_b (up) Y = -d2y v_r|v_r|", .source = "paper"});
-    v.Field("d2z", d2z, {.unit = "kg/m", .bounds = Bounds::NonNegative(), .doc = "quadratic damping along z_b (starboard) Z = -d2z w_r|w_r|", .source = "paper"});
-    v.Field("added_mass", added_mass, {.unit = "kg", .bounds = Bounds::NonNegative(), .doc = "added-mass magnitudes (-X_udot, -Y_vdot, -Z_wdot)", .source = "math.md §9 (Lamb k-factors, prolate spheroid L/D = 4.64)"});
-    v.Field("added_inertia", added_inertia, {.unit = "kg*m^2", .bounds = Bounds::NonNegative(), .doc = "added rotational inertia magnitudes (-K_pdot, -M_qdot, -N_rdot)", .source = "math.md §9"});
-    v.Field("roll_damping_linear", roll_damping_linear, {.unit = "N*m*s", .bounds = Bounds::NonNegative(), .doc = "linear roll damping K = -k1 p", .source = "math.md §9 [proposed]"});
-    v.Field("roll_damping_quadratic", roll_damping_quadratic, {.unit = "N*m*s^2", .bounds = Bounds::NonNegative(), .doc = "quadratic roll damping K = -k2 p|p|", .source = "math.md §9 [proposed]"});
-    v.Field("rotational_damping_quadratic", rotational_damping_quadratic, {.unit = "N*m*s^2", .bounds = Bounds::NonNegative(), .doc = "quadratic yaw/pitch damping M = -k q|q|, N = -k r|r|", .source = "math.md §9 (strip theory d2y L^3/32)"});
+    v.Field("d2x", d2x, {.unit = "kg/m", .bounds = ranges::Drag(true), .doc = "surge quadratic damping X = -d2x u_r|u_r|", .source = "paper"});
+    v.Field("d2y", d2y, {.unit = "kg/m", .bounds = ranges::Drag(true), .doc = "quadratic damping along y_b (up) Y = -d2y v_r|v_r|", .source = "paper"});
+    v.Field("d2z", d2z, {.unit = "kg/m", .bounds = ranges::Drag(true), .doc = "quadratic damping along z_b (starboard) Z = -d2z w_r|w_r|", .source = "paper"});
+    v.Field("added_mass", added_mass, {.unit = "kg", .bounds = ranges::Mass(true), .doc = "added-mass magnitudes (-X_udot, -Y_vdot, -Z_wdot)", .source = "math.md §9 (Lamb k-factors, prolate spheroid L/D = 4.64)"});
+    v.Field("added_inertia", added_inertia, {.unit = "kg*m^2", .bounds = ranges::Inertia(true), .doc = "added rotational inertia magnitudes (-K_pdot, -M_qdot, -N_rdot)", .source = "math.md §9"});
+    v.Field("roll_damping_linear", roll_damping_linear, {.unit = "N*m*s", .bounds = ranges::Damping(true), .doc = "linear roll damping K = -k1 p", .source = "math.md §9 [proposed]"});
+    v.Field("roll_damping_quadratic", roll_damping_quadratic, {.unit = "N*m*s^2", .bounds = ranges::Damping(true), .doc = "quadratic roll damping K = -k2 p|p|", .source = "math.md §9 [proposed]"});
+    v.Field("rotational_damping_quadratic", rotational_damping_quadratic, {.unit = "N*m*s^2", .bounds = ranges::Damping(true), .doc = "quadratic yaw/pitch damping M = -k q|q|, N = -k r|r|", .source = "math.md §9 (strip theory d2y L^3/32)"});
     v.Field("metacentric_height", metacentric_height, {.unit = "m", .bounds = {-1.0, 1.0}, .doc = "Y_c: height of the centre of buoyancy above G (negative = unstable)", .source = "paper"});
     v.Field("thrust_arm", thrust_arm, {.unit = "m", .bounds = {0.0, 10.0}, .doc = "|PG|: distance of the wrist centre (thrust point) aft of G", .source = "math.md §9"});
     v.Field("buoyancy_ratio", buoyancy_ratio, {.unit = "", .bounds = {0.0, 2.0}, .doc = "buoyancy B as a fraction of the weight W = m g (1 = neutral)", .source = "paper (neutral)"});
@@ -66,16 +67,16 @@ struct PropellerParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("diameter", diameter, {.unit = "m", .bounds = Bounds::Positive(), .doc = "propeller diameter D", .source = "paper"});
-    v.Field("k_t", k_t, {.unit = "", .bounds = Bounds::NonNegative(), .doc = "thrust coefficient K_T (K_T0 with the advance-ratio model)", .source = "math.md §9 [proposed]"});
-    v.Field("k_q", k_q, {.unit = "", .bounds = Bounds::NonNegative(), .doc = "torque coefficient K_Q (K_Q0 with the advance-ratio model)", .source = "paper"});
-    v.Field("time_constant", time_constant, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "first-order lag of the screw speed towards its set-point (0 = none)", .source = "docs/plant.md [proposed]"});
-    v.Field("rate_limit", rate_limit, {.unit = "rev/s^2", .bounds = Bounds::Positive(), .doc = "limit on |dn/dt|", .source = "docs/plant.md [proposed]"});
-    v.Field("max_speed", max_speed, {.unit = "rev/s", .bounds = Bounds::Positive(), .doc = "limit on |n| (the set-point is clamped to it)", .source = "docs/plant.md [proposed]"});
+    v.Field("diameter", diameter, {.unit = "m", .bounds = ranges::Size(false), .doc = "propeller diameter D", .source = "paper"});
+    v.Field("k_t", k_t, {.unit = "", .bounds = ranges::ScrewCoefficient(true), .doc = "thrust coefficient K_T (K_T0 with the advance-ratio model)", .source = "math.md §9 [proposed]"});
+    v.Field("k_q", k_q, {.unit = "", .bounds = ranges::ScrewCoefficient(true), .doc = "torque coefficient K_Q (K_Q0 with the advance-ratio model)", .source = "paper"});
+    v.Field("time_constant", time_constant, {.unit = "s", .bounds = ranges::Time(true), .doc = "first-order lag of the screw speed towards its set-point (0 = none)", .source = "docs/plant.md [proposed]"});
+    v.Field("rate_limit", rate_limit, {.unit = "rev/s^2", .bounds = ranges::ShaftRate(false), .doc = "limit on |dn/dt|", .source = "docs/plant.md [proposed]"});
+    v.Field("max_speed", max_speed, {.unit = "rev/s", .bounds = ranges::ShaftRate(false), .doc = "limit on |n| (the set-point is clamped to it)", .source = "docs/plant.md [proposed]"});
     v.Field("wake_fraction", wake_fraction, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "wake fraction w_f of the axial inflow V_a = (1 - w_f) v_r . t_b", .source = "math.md §4.1"});
     v.Field("advance_ratio", advance_ratio, {.doc = "bilinear K_T(J), K_Q(J) in the advance ratio J = V_a/(n D)", .source = "math.md §4.1 (Fossen & Blanke 2000)"});
-    v.Field("k_t_slope", k_t_slope, {.unit = "", .bounds = Bounds::NonNegative(), .doc = "a_T in K_T = K_T0 - a_T J", .source = "docs/plant.md [proposed]"});
-    v.Field("k_q_slope", k_q_slope, {.unit = "", .bounds = Bounds::NonNegative(), .doc = "a_Q in K_Q = K_Q0 - a_Q J", .source = "docs/plant.md [proposed]"});
+    v.Field("k_t_slope", k_t_slope, {.unit = "", .bounds = ranges::ScrewCoefficient(true), .doc = "a_T in K_T = K_T0 - a_T J", .source = "docs/plant.md [proposed]"});
+    v.Field("k_q_slope", k_q_slope, {.unit = "", .bounds = ranges::ScrewCoefficient(true), .doc = "a_Q in K_Q = K_Q0 - a_Q J", .source = "docs/plant.md [proposed]"});
     v.Field("spin_direction", spin_direction, {.bounds = {-1, 1}, .doc = "+1: n > 0 turns the screw right-handed about the thrust axis (the duct then counter-rotates, sigma_dot < 0); -1: the opposite", .source = "docs/plant.md [decision]"});
   }
 };
@@ -88,9 +89,9 @@ struct DuctParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("k_d", k_d, {.unit = "N*m*s^2/rad^2", .bounds = Bounds::Positive(), .doc = "duct fin torque coefficient, Q_d = -K_d sigma_dot|sigma_dot|", .source = "math.md §4.2 [proposed]"});
-    v.Field("inertia_axial", inertia_axial, {.unit = "kg*m^2", .bounds = Bounds::NonNegative(), .doc = "moving frame (duct, fins, bearing) inertia about the thrust axis", .source = "docs/plant.md [proposed]"});
-    v.Field("inertia_transverse", inertia_transverse, {.unit = "kg*m^2", .bounds = Bounds::NonNegative(), .doc = "moving frame inertia about axes normal to the thrust axis through the wrist centre", .source = "docs/plant.md [proposed]"});
+    v.Field("k_d", k_d, {.unit = "N*m*s^2/rad^2", .bounds = ranges::Damping(false), .doc = "duct fin torque coefficient, Q_d = -K_d sigma_dot|sigma_dot|", .source = "math.md §4.2 [proposed]"});
+    v.Field("inertia_axial", inertia_axial, {.unit = "kg*m^2", .bounds = ranges::ShaftInertia(true), .doc = "moving frame (duct, fins, bearing) inertia about the thrust axis", .source = "docs/plant.md [proposed]"});
+    v.Field("inertia_transverse", inertia_transverse, {.unit = "kg*m^2", .bounds = ranges::ShaftInertia(true), .doc = "moving frame inertia about axes normal to the thrust axis through the wrist centre", .source = "docs/plant.md [proposed]"});
   }
 };
 
@@ -124,21 +125,21 @@ struct DriveParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("resistance", resistance, {.unit = "ohm", .bounds = Bounds::Positive(), .doc = "armature resistance R", .source = "paper"});
-    v.Field("inductance", inductance, {.unit = "H", .bounds = Bounds::Positive(), .doc = "armature inductance L", .source = "paper"});
-    v.Field("k_omega", k_omega, {.unit = "V*s/rad", .bounds = Bounds::NonNegative(), .doc = "back-EMF constant K_omega", .source = "paper"});
-    v.Field("k_m", k_m, {.unit = "N*m/A", .bounds = Bounds::Positive(), .doc = "torque constant K_m", .source = "paper"});
-    v.Field("rotor_inertia", rotor_inertia, {.unit = "kg*m^2", .bounds = Bounds::Positive(), .doc = "total inertia at the motor shaft J", .source = "paper"});
-    v.Field("gear_ratio", gear_ratio, {.unit = "", .bounds = Bounds::Positive(), .doc = "gear ratio i_g (motor angle = i_g * joint angle)", .source = "paper"});
+    v.Field("resistance", resistance, {.unit = "ohm", .bounds = ranges::Electric(false), .doc = "armature resistance R", .source = "paper"});
+    v.Field("inductance", inductance, {.unit = "H", .bounds = ranges::MotorConstant(false), .doc = "armature inductance L", .source = "paper"});
+    v.Field("k_omega", k_omega, {.unit = "V*s/rad", .bounds = ranges::MotorConstant(true), .doc = "back-EMF constant K_omega", .source = "paper"});
+    v.Field("k_m", k_m, {.unit = "N*m/A", .bounds = ranges::MotorConstant(false), .doc = "torque constant K_m", .source = "paper"});
+    v.Field("rotor_inertia", rotor_inertia, {.unit = "kg*m^2", .bounds = ranges::ShaftInertia(false), .doc = "total inertia at the motor shaft J", .source = "paper"});
+    v.Field("gear_ratio", gear_ratio, {.unit = "", .bounds = ranges::GearRatio(), .doc = "gear ratio i_g (motor angle = i_g * joint angle)", .source = "paper"});
     v.Field("gear_efficiency", gear_efficiency, {.unit = "", .bounds = {0.0, 1.0, true, false}, .doc = "gear efficiency eta_g (shaft load = joint torque / (i_g eta_g))", .source = "math.md §3.5"});
-    v.Field("viscous_friction", viscous_friction, {.unit = "N*m*s/rad", .bounds = Bounds::NonNegative(), .doc = "viscous friction b at the shaft", .source = "paper"});
-    v.Field("coulomb_friction", coulomb_friction, {.unit = "N*m", .bounds = Bounds::NonNegative(), .doc = "dry (Coulomb) friction M_c = M_r at the shaft", .source = "paper"});
+    v.Field("viscous_friction", viscous_friction, {.unit = "N*m*s/rad", .bounds = ranges::Torque(true), .doc = "viscous friction b at the shaft", .source = "paper"});
+    v.Field("coulomb_friction", coulomb_friction, {.unit = "N*m", .bounds = ranges::Torque(true), .doc = "dry (Coulomb) friction M_c = M_r at the shaft", .source = "paper"});
     v.Field("static_friction_ratio", static_friction_ratio, {.unit = "", .bounds = {1.0, 10.0}, .doc = "static/Coulomb friction ratio M_s/M_c", .source = "math.md §5"});
-    v.Field("stick_band", stick_band, {.unit = "rad/s", .bounds = Bounds::NonNegative(), .doc = "optional Karnopp stick band D_v at the shaft: a slipping shaft slower than D_v whose torque the stiction holds is set to rest; 0 = no band (stops, reversals and break-aways are located inside the motor sub-step)", .source = "math.md §5, docs/plant.md"});
-    v.Field("voltage_limit", voltage_limit, {.unit = "V", .bounds = Bounds::Positive(), .doc = "amplifier output limit U_max", .source = "math.md §9 [proposed]"});
-    v.Field("current_limit", current_limit, {.unit = "A", .bounds = Bounds::NonNegative(), .doc = "amplifier current limit I_max (0 = off)", .source = "math.md §5 [proposed]"});
+    v.Field("stick_band", stick_band, {.unit = "rad/s", .bounds = ranges::ShaftRate(true), .doc = "optional Karnopp stick band D_v at the shaft: a slipping shaft slower than D_v whose torque the stiction holds is set to rest; 0 = no band (stops, reversals and break-aways are located inside the motor sub-step)", .source = "math.md §5, docs/plant.md"});
+    v.Field("voltage_limit", voltage_limit, {.unit = "V", .bounds = ranges::Electric(false), .doc = "amplifier output limit U_max", .source = "math.md §9 [proposed]"});
+    v.Field("current_limit", current_limit, {.unit = "A", .bounds = ranges::Electric(true), .doc = "amplifier current limit I_max (0 = off)", .source = "math.md §5 [proposed]"});
     v.Field("fault_motor", fault_motor, {.bounds = {0, 3}, .doc = "fault injection: drive 1..3 that fails at fault_time (0 = no fault)", .source = "docs/reliability.md"});
-    v.Field("fault_time", fault_time, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "simulated time from which the injected drive fault acts", .source = "docs/reliability.md"});
+    v.Field("fault_time", fault_time, {.unit = "s", .bounds = ranges::Time(true), .doc = "simulated time from which the injected drive fault acts", .source = "docs/reliability.md"});
     v.Enum("fault_kind", fault_kind, std::span<const EnumName<DriveFault>>(kDriveFaultNames), {.doc = "injected fault: stuck (shaft seized, speed forced to 0) or slowed (only fault_torque_scale of the motor torque K_m i reaches the shaft)", .source = "docs/reliability.md"});
     v.Field("fault_torque_scale", fault_torque_scale, {.unit = "", .bounds = {0.0, 1.0}, .doc = "slowed fault: fraction of the electromagnetic torque K_m i that still drives the shaft", .source = "docs/reliability.md"});
   }
@@ -160,12 +161,12 @@ struct EnvironmentParams {
   template <class V>
   void Visit(V& v) {
     v.Field("current", current, {.unit = "m/s", .bounds = {-10.0, 10.0}, .doc = "mean water current velocity in world axes (X0, Y0 up, Z0)", .source = "scenario"});
-    v.Field("current_profile", current_profile, {.unit = "m, m/s", .doc = "depth profile added to current: rows [y, cx, cy, cz] (world height y of G, strictly increasing; extra current in world axes, each in [-10, 10] m/s), linear in y, held beyond the ends ([] = none)", .source = "docs/plant.md"});
-    v.Field("current_time_constant", current_time_constant, {.unit = "s", .bounds = Bounds::Positive(), .doc = "correlation time of the first-order Gauss-Markov current variation", .source = "docs/plant.md [proposed]"});
+    v.Field("current_profile", current_profile, {.unit = "m, m/s", .bounds = ranges::Coordinate(), .doc = "depth profile added to current: rows [y, cx, cy, cz] (world height y of G, strictly increasing; extra current in world axes, each in [-10, 10] m/s), linear in y, held beyond the ends ([] = none)", .source = "docs/plant.md"});
+    v.Field("current_time_constant", current_time_constant, {.unit = "s", .bounds = ranges::Time(false), .doc = "correlation time of the first-order Gauss-Markov current variation", .source = "docs/plant.md [proposed]"});
     v.Field("current_sigma", current_sigma, {.unit = "m/s", .bounds = {0.0, 10.0}, .doc = "stationary standard deviation of the current variation per world axis (0 = constant current)", .source = "scenario"});
     v.Field("seed", seed, {.bounds = {0.0, 2147483647.0}, .doc = "seed of the current-variation random sequence", .source = "scenario"});
-    v.Field("gravity", gravity, {.unit = "m/s^2", .bounds = Bounds::Positive(), .doc = "gravitational acceleration g", .source = "standard"});
-    v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = Bounds::Positive(), .doc = "water density rho (propeller)", .source = "paper"});
+    v.Field("gravity", gravity, {.unit = "m/s^2", .bounds = ranges::Gravity(), .doc = "gravitational acceleration g", .source = "standard"});
+    v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = ranges::Density(), .doc = "water density rho (propeller)", .source = "paper"});
   }
 };
 
@@ -210,7 +211,7 @@ struct InitialConditions {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("position", p_0G, {.unit = "m", .doc = "position of G in world axes", .source = "scenario"});
+    v.Field("position", p_0G, {.unit = "m", .bounds = ranges::Coordinate(), .doc = "position of G in world axes", .source = "scenario"});
     v.Angle("heading_deg", heading, {.unit = "deg", .bounds = {-360, 360}, .doc = "initial heading (paper's rate angle phi)", .source = "scenario"});
     v.Angle("pitch_deg", pitch, {.unit = "deg", .bounds = {-89, 89}, .doc = "initial pitch (paper's trim angle psi)", .source = "scenario"});
     v.Angle("roll_deg", roll, {.unit = "deg", .bounds = {-180, 180}, .doc = "initial roll", .source = "scenario"});

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "swan/common/params.hpp"
+#include "swan/common/ranges.hpp"
 #include "swan/common/types.hpp"
 
 namespace swan {
@@ -19,11 +20,11 @@ struct MetricsParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("axis_error_start", axis_error_start, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "start of the thrust-axis error statistics (e.g. after the first period of a sine)"});
-    v.Field("roll_steady_window", roll_steady_window, {.unit = "s", .bounds = Bounds::Positive(), .doc = "steady roll is taken over the last window of the run"});
-    v.Field("roll_peak_start", roll_peak_start, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "start of the window for the peak |roll|"});
-    v.Field("roll_peak_end", roll_peak_end, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "end of the window for the peak |roll|"});
-    v.Field("cross_track_start", cross_track_start, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "start of the cross-track statistics"});
+    v.Field("axis_error_start", axis_error_start, {.unit = "s", .bounds = ranges::Time(true), .doc = "start of the thrust-axis error statistics (e.g. after the first period of a sine)"});
+    v.Field("roll_steady_window", roll_steady_window, {.unit = "s", .bounds = ranges::Time(false), .doc = "steady roll is taken over the last window of the run"});
+    v.Field("roll_peak_start", roll_peak_start, {.unit = "s", .bounds = ranges::Time(true), .doc = "start of the window for the peak |roll|"});
+    v.Field("roll_peak_end", roll_peak_end, {.unit = "s", .bounds = ranges::Time(true), .doc = "end of the window for the peak |roll|"});
+    v.Field("cross_track_start", cross_track_start, {.unit = "s", .bounds = ranges::Time(true), .doc = "start of the cross-track statistics"});
   }
 };
 
@@ -38,12 +39,12 @@ struct CriteriaParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("axis_error_max_deg", axis_error_max_deg, {.unit = "deg", .bounds = Bounds::NonNegative(), .doc = "fail if the max thrust-axis error exceeds this (0: not checked)"});
-    v.Field("roll_steady_max_abs_deg", roll_steady_max_abs_deg, {.unit = "deg", .bounds = Bounds::NonNegative(), .doc = "fail if the steady |roll| exceeds this (0: not checked)"});
-    v.Field("dock_position_error_m", dock_position_error_m, {.unit = "m", .bounds = Bounds::NonNegative(), .doc = "fail if the final distance to the docking point exceeds this (0: not checked)"});
-    v.Field("dock_final_speed_mps", dock_final_speed_mps, {.unit = "m/s", .bounds = Bounds::NonNegative(), .doc = "fail if the final speed exceeds this (0: not checked)"});
-    v.Field("dock_heading_error_deg", dock_heading_error_deg, {.unit = "deg", .bounds = Bounds::NonNegative(), .doc = "fail if the final heading error exceeds this (0: not checked)"});
-    v.Field("cross_track_max_m", cross_track_max_m, {.unit = "m", .bounds = Bounds::NonNegative(), .doc = "fail if the max path deviation exceeds this (0: not checked)"});
+    v.Field("axis_error_max_deg", axis_error_max_deg, {.unit = "deg", .bounds = ranges::CriterionAngle(), .doc = "fail if the max thrust-axis error exceeds this (0: not checked)"});
+    v.Field("roll_steady_max_abs_deg", roll_steady_max_abs_deg, {.unit = "deg", .bounds = ranges::CriterionAngle(), .doc = "fail if the steady |roll| exceeds this (0: not checked)"});
+    v.Field("dock_position_error_m", dock_position_error_m, {.unit = "m", .bounds = ranges::Length(true), .doc = "fail if the final distance to the docking point exceeds this (0: not checked)"});
+    v.Field("dock_final_speed_mps", dock_final_speed_mps, {.unit = "m/s", .bounds = ranges::Speed(true), .doc = "fail if the final speed exceeds this (0: not checked)"});
+    v.Field("dock_heading_error_deg", dock_heading_error_deg, {.unit = "deg", .bounds = ranges::CriterionAngle(), .doc = "fail if the final heading error exceeds this (0: not checked)"});
+    v.Field("cross_track_max_m", cross_track_max_m, {.unit = "m", .bounds = ranges::Length(true), .doc = "fail if the max path deviation exceeds this (0: not checked)"});
   }
 };
 

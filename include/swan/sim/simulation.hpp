@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "swan/common/params.hpp"
+#include "swan/common/ranges.hpp"
 #include "swan/control/controller.hpp"
 #include "swan/sim/metrics.hpp"
 #include "swan/sim/telemetry.hpp"
@@ -31,7 +32,7 @@ struct SchedulerParams {
     v.Field("record_rate", record_rate, {.unit = "Hz", .bounds = {0.01, 1e6}, .doc = "telemetry rows per second; dt must divide its period"});
     v.Field("wall_time_limit", wall_time_limit, {.unit = "s", .bounds = {0.0, 1e7, true, false}, .doc = "wall-clock limit of one run; exceeding it ends the run with status timeout"});
     v.Field("stop_when_complete", stop_when_complete, {.doc = "end the run when the mission reports completion"});
-    v.Field("hold_after_complete", hold_after_complete, {.unit = "s", .bounds = Bounds::NonNegative(), .doc = "simulated time kept after completion before stopping"});
+    v.Field("hold_after_complete", hold_after_complete, {.unit = "s", .bounds = ranges::Time(true), .doc = "simulated time kept after completion before stopping"});
   }
 };
 

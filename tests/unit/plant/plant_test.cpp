@@ -147,7 +147,7 @@ TEST(Plant, VoltageIsSaturatedAtTheLimit) {
 
 TEST(Plant, PropellerSpeedFollowsItsLagAndRateLimit) {
   PlantConfig c;
-  c.propeller.rate_limit = 1e9;
+  c.propeller.rate_limit = 1e4;  // the top of its range, far above the lag's largest rate (100 rev/s^2)
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
   ActuatorCommand cmd;
