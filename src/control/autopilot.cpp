@@ -92,7 +92,7 @@ PlanReport Autopilot::CheckPitch(const Vec3& from, const Vec3& to, double speed,
 PlanReport Autopilot::Plan(const Vec3& start) {
   const double v_top = MaxSpeedAtThrust(vehicle_, speed_p_.thrust_max, 0.0);
   auto too_fast = [&](double v, const char* key) {
-    PlanReport r{PlanStatus::kSpeedBeyondLimit, key};
+    PlanReport r{PlanStatus::kSpeedBeyondLimit, key, key};
     r.message += Format(" = %.2f m/s exceeds the top speed %.2f m/s at thrust_max %.0f N", v, v_top,
                         speed_p_.thrust_max);
     return r;
@@ -105,7 +105,7 @@ PlanReport Autopilot::Plan(const Vec3& start) {
       if (d.cruise_speed > v_top) return too_fast(d.cruise_speed, "mission.dock.cruise_speed");
       dock_ = PlanDocking(d, start);
       if (dock_.status != PlanStatus::kOk) {
-        PlanReport r{dock_.status, "mission.dock: "};
+        PlanReport r{dock_.status, "mission.dock: ", "mission.dock.target"};
         switch (dock_.status) {
           case PlanStatus::kStartInsideTurningCircle:
             r.message += Format("the start point lies inside the turning circle (R_c = %.2f m) of the requested turn and allow_staging is false", d.circle_radius);
@@ -130,6 +130,7 @@ PlanReport Autopilot::Plan(const Vec3& start) {
       const Vec2 climb_end = first.from + (first.to - first.from) * (climb_length / std::max(first.length, 1e-9));
       PlanReport r = CheckPitch(start, FromPlane(climb_end, d.target.y()), v_top,
                                 "mission.dock: the first leg (to the target's depth)");
+      r.key = "mission.dock.target";
       if (r.status != PlanStatus::kOk) {
         r.message += Format(", more than the top speed %.2f m/s; start further away or nearer the target's depth", v_top);
       }
@@ -137,13 +138,16 @@ PlanReport Autopilot::Plan(const Vec3& start) {
     }
     case MissionType::kWaypoints: {
       const WaypointsParams& w = mission_.waypoints;
-      if (w.points.empty()) return {PlanStatus::kEmptyPath, "mission.waypoints.points is empty"};
+      if (w.points.empty()) {
+        return {PlanStatus::kEmptyPath, "mission.waypoints.points is empty", "mission.waypoints.points"};
+      }
       if (w.speed > v_top) return too_fast(w.speed, "mission.waypoints.speed");
       Vec3 from = start;
       for (std::size_t i = 0; i < w.points.size(); ++i) {
         char what[96];
         std::snprintf(what, sizeof what, "mission.waypoints: the leg to point %zu", i);
         PlanReport r = CheckPitch(from, w.points[i], w.speed, what);
+        r.key = "mission.waypoints.points[" + std::to_string(i) + "]";
         if (r.status != PlanStatus::kOk) return r;
         from = w.points[i];
       }
@@ -152,15 +156,18 @@ PlanReport Autopilot::Plan(const Vec3& start) {
     case MissionType::kPath: {
       const PathParams& pp = mission_.path;
       const PlanStatus st = Path3::Build(pp, path_);
-      if (st == PlanStatus::kEmptyPath) return {st, "mission.path: fewer than two distinct points, or zero length"};
-      if (st != PlanStatus::kOk) return {st, "mission.path.helix: radius and turns must be positive"};
+      const std::string shape_key = pp.kind == PathKind::kHelix ? "mission.path.helix" : "mission.path.points";
+      if (st == PlanStatus::kEmptyPath) {
+        return {st, "mission.path: fewer than two distinct points, or zero length", shape_key};
+      }
+      if (st != PlanStatus::kOk) return {st, "mission.path.helix: radius and turns must be positive", shape_key};
       if (std::min(pp.speed, pp.speed_max) > v_top) return too_fast(std::min(pp.speed, pp.speed_max), "mission.path.speed");
       for (int i = 0; i < path_.segment_count(); ++i) {
         const Vec3 t = path_.SegmentTangent(i);
         if (pp.speed_mode == PathSpeedMode::kX0Component && t.x() * pp.speed_max <= pp.speed) {
-          PlanReport r{PlanStatus::kSpeedBeyondLimit, ""};
+          PlanReport r{PlanStatus::kSpeedBeyondLimit, "", shape_key};
           r.message = Format(
-              "mission.path: at s = %.1f m the path's direction has an X0 component of %.2f, so holding "
+              "mission.path: at s = %.1f m the path's direction has an X0 component of %.3g, so holding "
               "%.2f m/s along X0 would need more than speed_max = %.2f m/s along the path",
               path_.arc()[static_cast<std::size_t>(i)], t.x(), pp.speed, pp.speed_max);
           return r;
@@ -175,7 +182,7 @@ PlanReport Autopilot::Plan(const Vec3& start) {
         const double v_needed = ClimbSpeed(climb);
         if (climb > 1e-9 && v_needed > v + 1e-12) {
           const double margin_dd = guidance_p_.min_speed_margin * vehicle_.delta_d_max;
-          PlanReport r{PlanStatus::kPitchBeyondLimit, ""};
+          PlanReport r{PlanStatus::kPitchBeyondLimit, "", shape_key};
           r.message = Format(
               "mission.path: at s = %.1f m the path climbs or dives at %.1f deg, but at %.2f m/s the "
               "vehicle can climb or dive at most %.1f deg; it needs at least %.2f m/s",

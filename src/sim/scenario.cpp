@@ -76,7 +76,7 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
     const PlanReport plan = CheckMission(c.attitude, c.speed, c.guidance, p.mission, c.vehicle_model,
                                          p.initial.p_0G);
     if (!plan.message.empty() && plan.status != PlanStatus::kOk) {
-      violations.push_back({"", "", plan.message});  // the message names the mission key
+      violations.push_back({plan.key, "", plan.message});
     }
   }
   if (!violations.empty()) throw ConfigError(file, std::move(violations));

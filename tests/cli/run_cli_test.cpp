@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli/cli_runner.hpp"
+#include "support/test_outputs.hpp"
 
 namespace fs = std::filesystem;
 using swan::testing::ReadFile;
@@ -48,7 +49,7 @@ TEST(RunCli, WritesTheThreeOutputsWithTheRequiredColumns) {
   EXPECT_NEAR(j["sim_time_s"].get<double>(), 3.0, 1e-9);
   EXPECT_TRUE(j["metrics"].contains("axis_error_max_deg"));
   EXPECT_EQ(j["metrics"]["axis_error_max_deg"]["unit"], "deg");
-  fs::remove_all(out);
+  swan::testing::RemoveUnlessKept(out);
 }
 
 TEST(RunCli, TheResolvedScenarioReproducesTheTelemetryBitForBit) {
@@ -59,8 +60,8 @@ TEST(RunCli, TheResolvedScenarioReproducesTheTelemetryBitForBit) {
   const std::string ta = ReadFile(a / "telemetry.csv"), tb = ReadFile(b / "telemetry.csv");
   EXPECT_GT(ta.size(), 1000u);
   EXPECT_EQ(ta, tb);
-  fs::remove_all(a);
-  fs::remove_all(b);
+  swan::testing::RemoveUnlessKept(a);
+  swan::testing::RemoveUnlessKept(b);
 }
 
 TEST(RunCli, AFailedCriterionExitsOneAndStillWritesTheOutputs) {
@@ -70,7 +71,7 @@ TEST(RunCli, AFailedCriterionExitsOneAndStillWritesTheOutputs) {
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("criterion not met: axis_error_max_deg"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(out / "summary.json"));
-  fs::remove_all(out);
+  swan::testing::RemoveUnlessKept(out);
 }
 
 TEST(RunCli, AnUnknownOverrideIsRefusedWithExitTwoAndNothingWritten) {
@@ -145,8 +146,45 @@ const std::map<std::string, std::string> kExpected = {
     {"unknown_top_key", "did you mean 'vehicle'?"},
     {"voltage_zero", "drives.voltage_limit = 0"},
     {"wall_limit_negative", "simulation.wall_time_limit = -1"},
-    {"waypoints_empty", "mission.waypoints.points"},
+    {"waypoints_empty", ":4:13: mission.waypoints.points = []: mission.waypoints.points is empty"},
     {"zero_mass", "vehicle.mass = 0: in (0, 1e+06] kg"},
+    // issue 18
+    {"target_beyond_workspace", ":4:14: mission.dock.target[0] = 200000: in [-1e+05, 1e+05] m (range: workspace"},
+    {"initial_position_far", ":2:17: initial.position[1] = -300000: in [-1e+05, 1e+05] m"},
+    {"path_point_beyond_workspace", ":4:32: mission.path.points[1][2] = -150000: in [-1e+05, 1e+05] m (range: workspace"},
+    {"helix_centre_far", ":6:16: mission.path.helix.centre[0] = 1000000"},
+    {"helix_climb_huge", ":6:23: mission.path.helix.climb_per_turn = 1e7: in [-1e+05, 1e+05] m"},
+    {"waypoint_far", ":6:10: mission.waypoints.points[1][0] = -250000"},
+    {"gravity_huge", ":2:12: environment.gravity = 1000: in (0, 100] m/s^2 (range: gravity"},
+    {"water_density_huge", ":2:18: environment.water_density = 5e3: in (0, 2000] kg/m^3 (range: density"},
+    {"kt_huge", ":2:8: propeller.k_t = 50: in [0, 10] (range: screw charts"},
+    {"surge_drag_huge", ":2:8: vehicle.d2x = 1e7: in [0, 1e+05] kg/m (range: drag"},
+    {"drive_resistance_huge", ":2:15: drives.resistance = 1e5: in (0, 1000] ohm"},
+    {"inductance_huge", ":2:15: drives.inductance = 100: in (0, 10] H"},
+    {"gear_ratio_huge", ":2:15: drives.gear_ratio = 1e6: in (0, 10000]"},
+    {"speed_gain_huge", ":3:9: controller.speed.kp = 1e9: in [0, 1e+06] N/(m/s) (range: gain"},
+    {"level_gain_huge", ":3:23: controller.guidance.level_pitch_gain = -1e7: in [-1e+06, 1e+06]"},
+    {"cruise_speed_huge", ":3:19: mission.dock.cruise_speed = 100: in (0, 50] m/s (range: speed"},
+    {"thrust_max_huge", ":3:17: controller.speed.thrust_max = 1e6: in (0, 10000] N"},
+    {"current_time_constant_huge", ":2:26: environment.current_time_constant = 1e10: in (0, 1e+09] s (range: time"},
+    {"criterion_angle_huge", ":2:23: criteria.axis_error_max_deg = 720: in [0, 180] deg"},
+    {"model_kq_huge", ":3:10: controller.model.k_q = 20: in (0, 10]"},
+    {"current_profile_far", ":3:8: environment.current_profile[0][0] = -1000000"},
+    {"nesting_flow_deep", ":2:26: nesting deeper than 16 levels of lists and mappings"},
+    {"nesting_block_deep", ":17:33: nesting deeper than 16 levels of lists and mappings"},
+    {"list_too_long", ":2:30013: a list longer than 10000 elements"},
+    {"path_points_identical", ":4:13: mission.path.points = [[5, 0, 0], [5, 0, 0]]"},
+    {"dock_target_at_start", ":7:13: mission.dock.target = [50, 20, -50]: mission.dock: the start point coincides with the target"},
+    {"waypoint_climb_too_steep", ":6:9: mission.waypoints.points[1] = [22, 40, 0]: mission.waypoints: the leg to point 1 climbs"},
+    {"path_backwards_along_x0", ":4:13: mission.path.points = [[0, 0, 0], [-50, 0, 0]]: mission.path: at s = 0.0 m the path's direction has an X0 component of -1,"},
+    {"path_speed_too_fast", ":5:12: mission.path.speed = 10: mission.path.speed = 10.00 m/s exceeds the top speed"},
+    {"dock_cruise_too_fast", ":4:19: mission.dock.cruise_speed = 8: mission.dock.cruise_speed = 8.00 m/s exceeds the top speed"},
+    {"key_not_plain", ":1:3: (top level) = [a, b]: keys must be plain names"},
+    {"duplicate_nested_key", ":4:3: drives.resistance = 0.5: duplicate key (first given at line 2)"},
+    {"two_documents", ":3:1: only one YAML document is allowed"},
+    {"alias_into_wrong_block", ":2:3: propeller.mass = 80: unknown key"},
+    {"seed_overflow", ":2:9: environment.seed = 99999999999: an integer in [0, 2147483647]"},
+    {"waypoint_wrong_arity", ":4:14: mission.waypoints.points[0] = [1, 2]: a sequence of 3 numbers"},
 };
 
 TEST(ConfigCorpus, EveryBadFileIsRefusedWithExitTwoAClearMessageAndNoOutput) {
@@ -168,7 +206,7 @@ TEST(ConfigCorpus, EveryBadFileIsRefusedWithExitTwoAClearMessageAndNoOutput) {
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
   EXPECT_EQ(files, static_cast<int>(kExpected.size()));
-  EXPECT_GE(files, 40);
+  EXPECT_GE(files, 80);
 }
 
 TEST(ConfigCorpus, EveryShippedScenarioValidates) {

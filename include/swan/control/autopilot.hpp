@@ -57,6 +57,7 @@ struct AutopilotOutput {
 struct PlanReport {
   PlanStatus status{PlanStatus::kNotPlanned};
   std::string message;
+  std::string key{};  ///< the scenario key the report is about ("mission.path.points"), "" if none
 };
 
 class Autopilot {

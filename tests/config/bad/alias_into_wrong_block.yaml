@@ -1,0 +1,3 @@
+vehicle: &v
+  mass: 80
+propeller: *v

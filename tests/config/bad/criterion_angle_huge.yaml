@@ -1,0 +1,2 @@
+criteria:
+  axis_error_max_deg: 720

@@ -1,0 +1,3 @@
+mission:
+  dock:
+    cruise_speed: 100

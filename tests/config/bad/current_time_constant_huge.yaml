@@ -1,0 +1,2 @@
+environment:
+  current_time_constant: 1e10

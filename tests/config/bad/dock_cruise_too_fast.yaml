@@ -1,0 +1,4 @@
+mission:
+  type: dock
+  dock:
+    cruise_speed: 8

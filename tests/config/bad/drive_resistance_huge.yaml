@@ -1,0 +1,2 @@
+drives:
+  resistance: 1e5

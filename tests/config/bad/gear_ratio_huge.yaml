@@ -1,0 +1,2 @@
+drives:
+  gear_ratio: 1e6

@@ -1,0 +1,2 @@
+environment:
+  gravity: 1000

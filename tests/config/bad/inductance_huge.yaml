@@ -1,0 +1,2 @@
+drives:
+  inductance: 100

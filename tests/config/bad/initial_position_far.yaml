@@ -1,0 +1,2 @@
+initial:
+  position: [0, -300000, 0]

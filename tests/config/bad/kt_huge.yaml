@@ -1,0 +1,2 @@
+propeller:
+  k_t: 50

@@ -1,0 +1,3 @@
+controller:
+  guidance:
+    level_pitch_gain: -1e7

@@ -1,0 +1,3 @@
+controller:
+  model:
+    k_q: 20

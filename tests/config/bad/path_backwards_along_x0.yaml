@@ -1,0 +1,4 @@
+mission:
+  type: path
+  path:
+    points: [[0, 0, 0], [-50, 0, 0]]

@@ -1,0 +1,4 @@
+mission:
+  type: path
+  path:
+    points: [[5, 0, 0], [5, 0, 0]]

@@ -1,0 +1,2 @@
+environment:
+  seed: 99999999999

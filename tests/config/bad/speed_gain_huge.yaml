@@ -1,0 +1,3 @@
+controller:
+  speed:
+    kp: 1e9

@@ -1,0 +1,2 @@
+vehicle:
+  d2x: 1e7

@@ -1,0 +1,4 @@
+mission:
+  type: dock
+  dock:
+    target: [200000, 0, -50]

@@ -1,0 +1,3 @@
+controller:
+  speed:
+    thrust_max: 1e6

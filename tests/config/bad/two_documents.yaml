@@ -1,0 +1,5 @@
+vehicle:
+  mass: 80
+---
+vehicle:
+  mass: 90

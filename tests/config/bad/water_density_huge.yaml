@@ -1,0 +1,2 @@
+environment:
+  water_density: 5e3

@@ -1,0 +1,4 @@
+mission:
+  type: waypoints
+  waypoints:
+    points: [[1, 2], [3, 4, 5]]
