@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds SWAN and runs every test: the C++ suite under ASan + UBSan (build/asan), a bounded
-# libFuzzer run on the scenario loader (build/fuzz, clang), then the release suite (CTest, the
-# Python suite included) slowed, sped and as is.
+# Builds SWAN and runs every test: the C++ suite under ASan + UBSan (build/asan), bounded
+# libFuzzer runs on the scenario loader and the --set overrides (build/fuzz, clang), a bounded
+# mutation fuzz of the sweep spec parser (Python), then the release suite (CTest, the Python
+# suite included) slowed, sped and as is.
 # Quiet on success, loud on failure; the last lines printed are the release ctest summary.
 #   SWAN_FUZZ_SECONDS=60 (fuzzing time, 0 = skip)   SWAN_SKIP_SANITIZERS=1 (release suite only)
 set -euo pipefail
@@ -50,6 +51,14 @@ if [ "${SWAN_SKIP_SANITIZERS:-0}" != 1 ]; then
       -artifact_prefix="$artifacts/"
     execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log_dir/fuzz-run.log" | tail -1)"
     echo "swan test: fuzzed the scenario loader for ${fuzz_seconds} s: ${execs:-?} executions, no finding"
+    # `--set` overrides: one override per line of the input, on a small valid scenario.
+    override_corpus="$log_dir/override_corpus"
+    cp -r tests/fuzz/override_seeds "$override_corpus"
+    quiet fuzz-overrides build/fuzz/tests/fuzz/override_fuzz "$override_corpus" -max_total_time="$fuzz_seconds" \
+      -rss_limit_mb=2048 -timeout=10 -max_len=4096 -print_final_stats=1 \
+      -artifact_prefix="$artifacts/"
+    execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log_dir/fuzz-overrides.log" | tail -1)"
+    echo "swan test: fuzzed the --set overrides for ${fuzz_seconds} s: ${execs:-?} executions, no finding"
   fi
   unset ASAN_OPTIONS UBSAN_OPTIONS
 fi
@@ -58,5 +67,12 @@ fi
 #    simulator made relatively faster (docs/reliability.md "Tests and machine speed"), then as is
 #    (the README's numbers come from this build).
 quiet release-build scripts/build.sh release
+# 4. The sweep spec parser (Python), mutation-fuzzed for the same bounded time.
+if [ "$fuzz_seconds" -gt 0 ]; then
+  python="$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' build/release/CMakeCache.txt)"
+  quiet fuzz-sweep-specs env PYTHONPATH=build/release/python "${python:-python3}" tests/fuzz/sweep_spec_fuzz.py \
+    --seconds "$fuzz_seconds" --artifacts build/fuzz/artifacts
+  echo "swan test: $(grep '^sweep_spec_fuzz:' "$log_dir/fuzz-sweep-specs.log")"
+fi
 quiet timing-slowed-sped scripts/test_timing.sh both
 ctest --preset release -j"$jobs"

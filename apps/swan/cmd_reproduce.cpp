@@ -271,7 +271,7 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
       all_pass = all_pass && c.pass;
       nlohmann::ordered_json jc{{"id", c.id}, {"experiment", c.experiment}, {"claim", c.text},
                                 {"paper", c.paper}, {"unit", c.unit}, {"comparison", c.comparison}, {"pass", c.pass}};
-      jc["measured"] = std::isfinite(c.measured) ? nlohmann::ordered_json(c.measured) : nlohmann::ordered_json();
+      if (std::isfinite(c.measured)) jc["measured"] = c.measured;  // absent when not measured: never null
       j["claims"].push_back(jc);
     }
     j["experiments"] = nlohmann::ordered_json::array();

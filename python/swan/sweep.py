@@ -613,7 +613,10 @@ def _cell(v: Any) -> str:
     if isinstance(v, int):
         return str(v)
     if isinstance(v, float):
-        return repr(v)  # shortest text that reads back to the same double ("nan", "inf")
+        # Shortest text that reads back to the same double; a value a row does not have (an
+        # invalid or failed run's metrics) is an empty cell, read back as nan: no output file
+        # holds nan or inf (docs/reliability.md).
+        return repr(v) if math.isfinite(v) else ""
     return str(v)
 
 
@@ -1097,7 +1100,10 @@ def run_plan(plan: SweepPlan, *, client: Any = None, out: Optional[Union[str, "o
                     os.remove(os.path.join(out_dir, name))
             if continuing:  # the kept rows only (drops a line cut short by a kill), then append
                 _write_atomic(os.path.join(out_dir, ROWS_CSV), _csv_text(plan.columns, done))
-            _write_atomic(os.path.join(out_dir, SWEEP_JSON), json.dumps(spec, indent=2, allow_nan=True) + "\n")
+            # A key with no value (no n for a grid, no spec file) is left out, never null; resuming
+            # reads a missing key as None, so the comparison with the spec is unchanged.
+            written = {k: v for k, v in spec.items() if v is not None}
+            _write_atomic(os.path.join(out_dir, SWEEP_JSON), json.dumps(written, indent=2, allow_nan=True) + "\n")
             writer = _RowWriter(os.path.join(out_dir, ROWS_CSV), plan.columns)
 
         rows: List[Dict[str, Any]] = list(done)
@@ -1166,8 +1172,8 @@ def _loadavg() -> Optional[List[float]]:
 def _json_safe(x: Any) -> Any:
     if isinstance(x, float) and not math.isfinite(x):
         return None
-    if isinstance(x, dict):
-        return {k: _json_safe(v) for k, v in x.items()}
+    if isinstance(x, dict):  # a statistic without a value (no fresh run to time) is left out, never null
+        return {k: _json_safe(v) for k, v in x.items() if not (isinstance(v, float) and not math.isfinite(v))}
     if isinstance(x, (list, tuple)):
         return [_json_safe(v) for v in x]
     return x

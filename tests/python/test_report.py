@@ -66,8 +66,9 @@ def repro_dir(tmp_path_factory):
     at_most("wobble_free_roll", "wobble_duct", "roll_steady_max_abs_deg", 0.5, "deg")
     at_most("dock_free_position", "fig8_dock_free", "dock_position_error_m", 0.5, "m")
     at_most("fig11_path_deviation", "fig11_path", "cross_track_max_m", 0.8, "m")
+    # Not measured: `swan reproduce` leaves "measured" out (it never writes null for a number).
     claims.append({"id": "lowgain_ratio", "experiment": MISSING[0], "claim": "not run", "paper": 1.0,
-                   "measured": None, "unit": "-", "comparison": ">", "pass": False})
+                   "unit": "-", "comparison": ">", "pass": False})
     repro = {"claims": claims, "experiments": experiments}
     (root / "reproduction.json").write_text(json.dumps(repro, indent=2))
 
@@ -138,7 +139,7 @@ def test_the_claims_table_matches_reproduction_json(repro_dir):
         cid, _text, exp, paper, measured, unit, comparison, result = row
         assert cid == c["id"] and exp == c["experiment"] and unit == c["unit"] and comparison == c["comparison"]
         assert float(paper) == pytest.approx(c["paper"], rel=5e-4)
-        if c["measured"] is None:
+        if c.get("measured") is None:
             assert measured == "—"
         else:
             assert float(measured) == pytest.approx(c["measured"], rel=5e-4, abs=1e-12)
