@@ -6,9 +6,11 @@ CTest runs it last (`outputs_are_finite`, the cleanup of the fixture every test 
 directory every test writes its outputs into (build/<preset>/swan-test-outputs, the tests'
 TMPDIR). It reads every .csv (a cell that is nan/inf in any spelling), .json (NaN, Infinity, or null
 for any key but the few of NULL_ALLOWED, which never hold numbers) and .yaml/.yml file (.nan/.inf as a value) and lists each finding with file and line.
-It also fails when it found no output at all, so it cannot pass by looking at an empty directory.
+With --require-some it also fails when it found no output at all, so that it cannot pass by
+looking at an empty directory; CTest runs it without, because a selection of tests (ctest -R)
+may write no output.
 
-    scripts/check_outputs_finite.py DIR
+    scripts/check_outputs_finite.py [--require-some] DIR
 """
 import json
 import math
@@ -63,6 +65,8 @@ READERS = {".csv": csv_findings, ".json": json_findings, ".yaml": yaml_findings,
 
 
 def main(argv):
+    require_some = "--require-some" in argv
+    argv = [a for a in argv if a != "--require-some"]
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
@@ -78,7 +82,7 @@ def main(argv):
             continue
         scanned += 1
         findings += [f"{path}:{where}: {what}" for where, what in reader(path, text)]
-    if scanned == 0:
+    if scanned == 0 and require_some:
         print(f"check_outputs_finite: no output file under {root}; the suite wrote nothing?", file=sys.stderr)
         return 1
     if findings:
