@@ -77,8 +77,9 @@ def repro_dir(tmp_path_factory):
     claims.append({"id": "wobble_without_duct", "experiment": "wobble_noduct", "claim": "settles at the closed form",
                    "paper": abs(settled), "reference": "closed form", "measured": abs(settled), "unit": "deg",
                    "comparison": "~", "pass": True})
+    # Not measured: `swan reproduce` leaves "measured" out (it never writes null for a number).
     claims.append({"id": "lowgain_ratio", "experiment": MISSING[0], "claim": "not run", "paper": 1.0,
-                   "measured": None, "unit": "-", "comparison": ">", "pass": False})
+                   "unit": "-", "comparison": ">", "pass": False})
     repro = {"claims": claims, "experiments": experiments}
     (root / "reproduction.json").write_text(json.dumps(repro, indent=2))
 
@@ -166,7 +167,7 @@ def test_the_claims_table_matches_reproduction_json(repro_dir):
         assert cid == c["id"] and exp == c["experiment"] and unit == c["unit"] and comparison == c["comparison"]
         assert reference == c.get("reference", "not stated (reproduction.json of an older swan)")
         assert float(paper) == pytest.approx(c["paper"], rel=5e-4)
-        if c["measured"] is None:
+        if c.get("measured") is None:
             assert measured == "—"
         else:
             assert float(measured) == pytest.approx(c["measured"], rel=5e-4, abs=1e-12)

@@ -184,7 +184,7 @@ def test_mission_waypoints(ros, tmp_path):
     assert [int(r[1]) for r in reached] == [0, 1], client.text()
 
     summary = read_summary(out)
-    assert summary["status"] == "time_up"
+    assert summary["status"] == "finished"
     assert summary["ros"]["end_reason"] == "finished"
     assert summary["ros"]["lockstep"] is True
     assert summary["ros"]["commands_rejected"] == 0
@@ -256,7 +256,7 @@ def test_client_killed(ros, tmp_path):
 
     summary = read_summary(out)
     assert summary["ros"]["end_reason"] == "command_timeout"
-    assert summary["status"] == "time_up"
+    assert summary["status"] == "finished"
     assert summary["success"] is True  # the run itself went well as far as it went
     t_end = summary["sim_time_s"]
     assert float(line.split()[2]) <= t_end < 60.0
