@@ -36,16 +36,20 @@ void OnboardController::SetNavigation(const NavigationState& nav) {
   if (!filter_) static_cast<NavigationState&>(seen_) = nav;
 }
 
-NavInput OnboardController::ThrustInput() const {
+const Vec3& OnboardController::reference_axis_free() const {
   const ControlTelemetry& c = law_->telemetry();
   if (!(c.delta_d_ref == axis_delta_d_ && c.delta_r_ref == axis_delta_r_)) {
     axis_delta_d_ = c.delta_d_ref;
     axis_delta_r_ = c.delta_r_ref;
     axis_free_ = ThrustAxisBody({axis_delta_d_, axis_delta_r_});
   }
+  return axis_free_;
+}
+
+NavInput OnboardController::ThrustInput() const {
   NavInput in;
   in.thrust_force_b = thrust_gain_ * seen_.prop_speed * std::abs(seen_.prop_speed) *
-                      RollFreeAxisToBody(axis_free_, std::cos(seen_.roll), std::sin(seen_.roll));
+                      RollFreeAxisToBody(reference_axis_free(), std::cos(seen_.roll), std::sin(seen_.roll));
   return in;
 }
 

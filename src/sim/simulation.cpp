@@ -63,36 +63,17 @@ std::string Fmt(const char* fmt, double a, double b = 0.0) {
   return out;
 }
 
-/// The thrust axis the controller asked for, in body axes: the reference deflections are given
-/// in the roll-free frame, so the body-frame axis is that one rotated by −roll about x_b
-/// (math.md §3.4, D2). The roll-free axis is kept between calls: the references change at the
-/// vehicle rate only.
-class ReferenceAxis {
- public:
-  /// The roll-free reference axis turned into body axes by the hull's roll ϑ, Rx(−ϑ)·t_free.
-  /// cos ϑ and sin ϑ come from the attitude itself (ϑ = atan2(−R₁₂, R₁₁), the Euler convention of
-  /// EulerFromRotation), which spares a sincos per servo tick.
-  Vec3 Body(const ControlTelemetry& c, const Quat& q_0b) {
-    Refresh(c);
-    const double r11 = 1.0 - 2.0 * (q_0b.x() * q_0b.x() + q_0b.z() * q_0b.z());
-    const double r12 = 2.0 * (q_0b.y() * q_0b.z() - q_0b.w() * q_0b.x());
-    const double h = std::sqrt(r11 * r11 + r12 * r12);
-    if (!(h > 1e-12)) return free_;  // pitch ±90°: the roll is not defined (EulerFromRotation: 0)
-    return RollFreeAxisToBody(free_, r11 / h, -r12 / h);
-  }
-
- private:
-  void Refresh(const ControlTelemetry& c) {
-    if (!(c.delta_d_ref == delta_d_ && c.delta_r_ref == delta_r_)) {
-      delta_d_ = c.delta_d_ref;
-      delta_r_ = c.delta_r_ref;
-      free_ = ThrustAxisBody({delta_d_, delta_r_});
-    }
-  }
-
-  double delta_d_{NAN}, delta_r_{NAN};
-  Vec3 free_{Vec3::UnitX()};
-};
+/// The thrust axis the controller asked for, in body axes: its roll-free axis t_free (math.md
+/// §3.4, D2) turned by the hull's roll ϑ, Rx(−ϑ)·t_free. cos ϑ and sin ϑ come from the attitude
+/// itself (ϑ = atan2(−R₁₂, R₁₁), the Euler convention of EulerFromRotation), which spares a sincos
+/// per servo tick.
+Vec3 ReferenceAxisBody(const Vec3& t_free, const Quat& q_0b) {
+  const double r11 = 1.0 - 2.0 * (q_0b.x() * q_0b.x() + q_0b.z() * q_0b.z());
+  const double r12 = 2.0 * (q_0b.y() * q_0b.z() - q_0b.w() * q_0b.x());
+  const double h = std::sqrt(r11 * r11 + r12 * r12);
+  if (!(h > 1e-12)) return t_free;  // pitch ±90°: the roll is not defined (EulerFromRotation: 0)
+  return RollFreeAxisToBody(t_free, r11 / h, -r12 / h);
+}
 
 /// Statistics gathered during the run.
 class MetricsAccumulator {
@@ -339,7 +320,6 @@ struct Simulation::Impl {
     ended = finished = false;
 
     onboard->Start(first);
-    reference_axis = ReferenceAxis{};
     if (!Record(0.0)) End(RunStatus::kDiverged, -1);
   }
 
@@ -367,7 +347,7 @@ struct Simulation::Impl {
   }
 
   double AxisErrorNow() {
-    const Vec3 t_ref = reference_axis.Body(ctrl->telemetry(), s.q_0b);
+    const Vec3 t_ref = ReferenceAxisBody(onboard->reference_axis_free(), s.q_0b);
     return std::acos(std::clamp(t_ref.dot(FkThrustAxisBody(s.R_sp)), -1.0, 1.0));
   }
 
@@ -560,7 +540,6 @@ struct Simulation::Impl {
   ActuatorCommand cmd{};
   MetricsAccumulator metrics;
   TelemetryRow row{};
-  ReferenceAxis reference_axis{};
 
   RunResult r;       // status, message and counters so far
   RunResult result;  // what Finish returned

@@ -208,15 +208,14 @@ HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, do
   // [σ0 − 2π, σ0 + 2π]. Start from the guess when it lies in that bracket (continuity in time).
   const double sigma0 = theta_fixed - m.theta_home()[leg] + roll;
   double lo = sigma0 - 2.0 * kPi, hi = sigma0 + 2.0 * kPi;
-  IkResult ik_lo, ik_hi, ik;
-  double g_lo = g(lo, &ik_lo), g_hi = g(hi, &ik_hi);
-  if (!(g_lo < 0.0 && g_hi > 0.0)) return out;
+  IkResult ik;
+  if (!(g(lo, &ik) < 0.0 && g(hi, &ik) > 0.0)) return out;
   double x0 = (sigma_guess > lo && sigma_guess < hi) ? sigma_guess : sigma0;
   double g0 = g(x0, &ik);
   double x1 = x0 - g0;  // dθ_leg/dσ ≈ 1
   constexpr double kTol = 1e-12;
   for (out.iterations = 1; out.iterations <= 60; ++out.iterations) {
-    if (g0 < 0.0) { lo = x0; g_lo = g0; } else { hi = x0; g_hi = g0; }
+    if (g0 < 0.0) lo = x0; else hi = x0;
     if (std::abs(g0) <= kTol) break;
     if (!(x1 > lo && x1 < hi)) x1 = 0.5 * (lo + hi);  // keep the secant inside the bracket
     const double g1 = g(x1, &ik);
@@ -225,7 +224,7 @@ HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, do
     g0 = g1;
     x1 = (slope > 0.0 && std::isfinite(slope)) ? x0 - g0 / slope : 0.5 * (lo + hi);
   }
-  g0 = g(x0, &ik);
+  // `ik` is the IK at x0: its last evaluation.
   out.duct_angle = x0;
   out.theta = ik.theta;
   out.residual = g0;

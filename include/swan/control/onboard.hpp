@@ -60,6 +60,9 @@ class OnboardController {
   /// The filter's thrust input: T = gain · n|n| (measured n) along the thrust axis the law asks
   /// for (its δd*, δr* in the roll-free frame), turned into body axes by the estimated roll.
   NavInput ThrustInput() const;
+  /// The thrust axis the law asks for (its δd*, δr*), in the roll-free frame; recomputed only when
+  /// those references change (they change at the vehicle rate).
+  const Vec3& reference_axis_free() const;
 
   const SensorData& seen() const { return seen_; }  ///< what the law sees (drives + navigation)
   const Controller& law() const { return *law_; }
