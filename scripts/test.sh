@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds SWAN and runs every test: the C++ suite under ASan + UBSan (build/asan), bounded
-# libFuzzer runs on the scenario loader and the --set overrides (build/fuzz, clang), a bounded
-# mutation fuzz of the sweep spec parser (Python), then the release suite (CTest, the Python
+# libFuzzer runs on the scenario loader, the --set overrides and the ROS node's command parsing
+# (build/fuzz, clang), bounded mutation fuzzes of the sweep spec parser and the Python entry points
+# (swan.run, swan.Simulation), then the release suite (CTest, the Python
 # suite included) slowed, sped and as is.
 # Quiet on success, loud on failure; the last lines printed are the release ctest summary.
 #   SWAN_FUZZ_SECONDS=60 (fuzzing time, 0 = skip)   SWAN_SKIP_SANITIZERS=1 (release suite only)
@@ -9,6 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="$(nproc)"
 fuzz_seconds="${SWAN_FUZZ_SECONDS:-60}"
+half_seconds=$(( (fuzz_seconds + 1) / 2 ))  # the ROS-command and Python-API fuzzers
 log_dir="$(mktemp -d "${TMPDIR:-/tmp}/swan_test.XXXXXX")"
 trap 'rm -rf "$log_dir"' EXIT
 
@@ -59,6 +61,15 @@ if [ "${SWAN_SKIP_SANITIZERS:-0}" != 1 ]; then
       -artifact_prefix="$artifacts/"
     execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log_dir/fuzz-overrides.log" | tail -1)"
     echo "swan test: fuzzed the --set overrides for ${fuzz_seconds} s: ${execs:-?} executions, no finding"
+    # The ROS node's command parsing (cmd_vehicle arrays, dock goals) through its bridge, for half
+    # the time: its inputs are short programs of numbers, and the bridge steps a simulation each.
+    ros_corpus="$log_dir/ros_corpus"
+    mkdir -p "$ros_corpus"
+    quiet fuzz-ros-commands build/fuzz/tests/fuzz/ros_command_fuzz "$ros_corpus" -max_total_time="$half_seconds" \
+      -rss_limit_mb=2048 -timeout=10 -max_len=512 -print_final_stats=1 \
+      -artifact_prefix="$artifacts/"
+    execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log_dir/fuzz-ros-commands.log" | tail -1)"
+    echo "swan test: fuzzed the ROS command parsing for ${half_seconds} s: ${execs:-?} executions, no finding"
   fi
   unset ASAN_OPTIONS UBSAN_OPTIONS
 fi
@@ -73,6 +84,10 @@ if [ "$fuzz_seconds" -gt 0 ]; then
   quiet fuzz-sweep-specs env PYTHONPATH=build/release/python "${python:-python3}" tests/fuzz/sweep_spec_fuzz.py \
     --seconds "$fuzz_seconds" --artifacts build/fuzz/artifacts
   echo "swan test: $(grep '^sweep_spec_fuzz:' "$log_dir/fuzz-sweep-specs.log")"
+  # The Python entry points (swan.run, swan.Simulation), for half the time.
+  quiet fuzz-python-api env PYTHONPATH=build/release/python "${python:-python3}" tests/fuzz/python_api_fuzz.py \
+    --seconds "$half_seconds" --artifacts build/fuzz/artifacts
+  echo "swan test: $(grep '^python_api_fuzz:' "$log_dir/fuzz-python-api.log")"
 fi
 quiet timing-slowed-sped scripts/test_timing.sh both
 ctest --preset release -j"$jobs"

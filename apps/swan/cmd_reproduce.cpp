@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -197,6 +198,14 @@ int RunPython(const std::string& module, const std::string& arg) {
   return std::system(cmd.c_str());
 }
 
+/// Test hook (tests/cli/signals_cli_test.cpp): with SWAN_TEST_HOLD_AFTER_EXPERIMENTS=N in the
+/// environment, the worker that finishes the N-th experiment waits there until a stop signal
+/// arrives, so a test can signal a reproduction at a known point without timing it. 0: no hold.
+long HoldAfterExperiments() {
+  const char* v = std::getenv("SWAN_TEST_HOLD_AFTER_EXPERIMENTS");
+  return v != nullptr ? std::strtol(v, nullptr, 10) : 0;
+}
+
 struct ReproduceOptions {
   std::string out_dir{"swan-reproduction"};
   std::vector<std::string> only;
@@ -242,22 +251,31 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
     }
   }
 
+  // From here on SIGINT and SIGTERM stop the command at its next check (docs/reliability.md).
+  CatchStopSignals();
+  const long hold_after = HoldAfterExperiments();
   try {
     OutputDir out(o.out_dir);
     // The experiments are independent: run them on all cores. Results do not depend on the order.
     std::atomic<std::size_t> next{0};
-    std::vector<std::string> errors(todo.size());
+    std::atomic<long> finished{0};
     auto worker = [&]() {
-      for (std::size_t k = next++; k < todo.size(); k = next++) {
+      for (std::size_t k = next++; k < todo.size() && g_stop_signal == 0; k = next++) {
         ExperimentRun& r = runs[todo[k]->name];
         if (!r.error.empty()) continue;
         try {
           RunOutputOptions ro;
           ro.scenario_file = std::string("preset:") + todo[k]->name;
+          ro.interrupt = &g_stop_signal;
           r.result = RunToDirectory(r.model, out.PathOf(todo[k]->name), ro);
           r.ran = true;
+        } catch (const RunInterrupted&) {
+          break;  // its own temporary directory is gone; the whole output goes below
         } catch (const std::exception& ex) {
           r.error = ex.what();
+        }
+        if (++finished == hold_after) {
+          while (g_stop_signal == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
         }
       }
     };
@@ -266,6 +284,11 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
     std::vector<std::thread> pool;
     for (unsigned j = 0; j < std::min<unsigned>(jobs, static_cast<unsigned>(todo.size())); ++j) pool.emplace_back(worker);
     for (std::thread& t : pool) t.join();
+    if (g_stop_signal != 0) {  // `out` is not committed: its destructor removes the temporary tree
+      std::cerr << "swan reproduce: interrupted by signal " << g_stop_signal << "; nothing was written\n";
+      exit_code = 128 + g_stop_signal;
+      return;
+    }
 
     const std::vector<Claim> claims = EvaluateClaims(runs);
     nlohmann::ordered_json j;
@@ -297,6 +320,11 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
       f << j.dump(2) << "\n";
       if (!f) throw IoError("cannot write reproduction.json");
     }
+    if (g_stop_signal != 0) {
+      std::cerr << "swan reproduce: interrupted by signal " << g_stop_signal << "; nothing was written\n";
+      exit_code = 128 + g_stop_signal;
+      return;
+    }
     out.Commit();
 
     std::printf("%-44s %10s %10s %-6s %s\n", "claim", "reference", "SWAN", "unit", "result");
@@ -317,6 +345,11 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
       }
     }
     exit_code = all_pass ? 0 : 1;
+    if (g_stop_signal != 0) {  // during the report: the runs and reproduction.json are in place
+      std::cerr << "swan reproduce: interrupted by signal " << g_stop_signal << "; the output was already complete in "
+                << o.out_dir << "\n";
+      exit_code = 128 + g_stop_signal;
+    }
   } catch (const IoError& e) {
     std::cerr << "swan reproduce: " << e.what() << "\n";
     exit_code = 2;

@@ -26,23 +26,6 @@ struct RunOptions {
   std::vector<std::string> overrides;
 };
 
-/// The signal that asked the run to stop (0: none). Set by OnStopSignal, read by RunToDirectory.
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void OnStopSignal(int signal) { g_stop_signal = signal; }
-
-/// SIGINT and SIGTERM stop the run at its next check: the temporary output is removed and `swan
-/// run` exits with 128 + the signal's number (130, 143). The handler is one-shot (SA_RESETHAND):
-/// a second signal kills at once, and the next run into the same parent removes what is left.
-void CatchStopSignals() {
-  struct sigaction sa {};
-  sa.sa_handler = OnStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-
 constexpr std::string_view kPresetPrefix = "preset:";
 
 /// A one-line progress bar on stderr, only when stderr is a terminal. The run's own callbacks
@@ -91,6 +74,19 @@ void PrintResult(const RunResult& r, const std::string& out_dir) {
 }
 
 }  // namespace
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void OnStopSignal(int signal) { g_stop_signal = signal; }
+
+void CatchStopSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 /// Loads and validates a scenario; prints every violation and returns false on bad input.
 bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overrides,
@@ -156,8 +152,10 @@ void AddRunCommands(CLI::App& app, int& exit_code) {
   });
 
   CLI::App* keys = app.add_subcommand("scenario-keys", "Print the reference of every scenario key (Markdown table, as in docs/scenario.md)");
-  keys->callback([&exit_code]() {
-    std::fputs(ScenarioKeyReference().c_str(), stdout);
+  auto shared_ranges = std::make_shared<bool>(false);
+  keys->add_flag("--ranges", *shared_ranges, "print the table of the shared physical ranges instead");
+  keys->callback([&exit_code, shared_ranges]() {
+    std::fputs((*shared_ranges ? ScenarioRangeReference() : ScenarioKeyReference()).c_str(), stdout);
     exit_code = 0;
   });
 

@@ -96,6 +96,9 @@ std::string VehicleBridge::StartDock(const std::array<double, 3>& position_enu,
   params.mission.dock.target = WorldFromEnu(p_enu);
   try {
     params.mission.dock.final_heading = HeadingFromEnuAttitude(q);
+    // The goal passes every range a scenario file's keys pass (mission.dock.target lies in the
+    // workspace, ...): loading the resolved scenario again checks them all, with the key's name.
+    params = LoadScenarioText(WriteResolvedYaml(params), "goal pose", {});
     impl_->Begin(params, ControlLevel::kScenario);
   } catch (const std::invalid_argument& e) {
     return e.what();

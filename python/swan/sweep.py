@@ -24,6 +24,7 @@ import json
 import math
 import numbers
 import os
+import signal
 import sys
 import time
 import zlib
@@ -792,11 +793,18 @@ ROWS_PARQUET = "rows.parquet"
 
 def _write_atomic(path: str, text: str) -> None:
     tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8", newline="") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:  # an error or a stop signal: no half-written sibling stays behind
+        try:
+            os.remove(tmp)
+        except OSError:
+            pass
+        raise
 
 
 def _json_round(x: Any) -> Any:
@@ -1388,6 +1396,30 @@ def _default_out(spec_path: str) -> str:
     return stem + "-sweep"
 
 
+class SweepInterrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM arrived during ``swan sweep`` (``signum``): raised where the main thread
+    is, so the cluster is shut down and rows.csv is closed on whole rows on the way out."""
+
+    def __init__(self, signum: int):
+        super().__init__(f"signal {signum}")
+        self.signum = signum
+
+
+def _catch_stop_signals() -> Dict[int, Any]:
+    """SIGINT and SIGTERM raise :class:`SweepInterrupted` once; a second signal takes its default
+    action (kills at once), as for ``swan run``. Returns the handlers it replaced."""
+    previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+
+    def on_stop(signum: int, _frame: Any) -> None:
+        for s in previous:
+            signal.signal(s, signal.SIG_DFL)
+        raise SweepInterrupted(signum)
+
+    for s in previous:
+        signal.signal(s, on_stop)
+    return previous
+
+
 def main(argv: Optional[Iterable[str]] = None) -> int:
     ap = argparse.ArgumentParser(prog="python3 -m swan.sweep",
                                  description="Run a sweep spec (YAML) on Dask; rows go to DIR/rows.csv (docs/sweeps.md).")
@@ -1433,20 +1465,26 @@ def main(argv: Optional[Iterable[str]] = None) -> int:
         return bad(f"swan sweep: {args.spec}: {e.strerror or e}")
     out = args.out or _default_out(args.spec)
     client: Any = SERIAL if args.serial else args.scheduler
+    previous = _catch_stop_signals()
     try:
         res = run_plan(plan, client=client, out=out, resume=args.resume, workers=args.workers,
                        batch_size=args.batch_size, overwrite=args.overwrite)
     except (SweepDirError, SweepWorkerError) as e:
         return bad(f"swan sweep: {e}")
-    except KeyboardInterrupt:
-        print(f"\nswan sweep: interrupted; finished rows are in {out}/rows.csv; continue with --resume",
-              file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:  # SIGINT or SIGTERM: run_plan has closed the rows and the cluster
+        signum = getattr(e, "signum", signal.SIGINT)
+        where = (f"finished rows are in {out}/rows.csv; continue with --resume"
+                 if os.path.exists(os.path.join(out, ROWS_CSV)) else "nothing was written")
+        print(f"\nswan sweep: interrupted by signal {signum}; {where}", file=sys.stderr)
+        return 128 + signum
     except Exception as e:  # noqa: BLE001 - the cluster failed (unreachable scheduler, no workers, ...)
         print(f"swan sweep: {type(e).__name__}: {e}", file=sys.stderr)
         if os.path.exists(os.path.join(out, ROWS_CSV)):
             print(f"swan sweep: finished rows are in {out}/rows.csv; continue with --resume", file=sys.stderr)
         return 1
+    finally:
+        for s, h in previous.items():
+            signal.signal(s, h)
     _print_summary(res, plan)
     return 0
 

@@ -155,6 +155,12 @@ PlanReport Autopilot::Plan(const Vec3& start) {
     }
     case MissionType::kPath: {
       const PathParams& pp = mission_.path;
+      if (const double n = Path3::SampleCount(pp); !(n <= kMaxPathSamples)) {
+        return {PlanStatus::kInvalidRequest,
+                Format("mission.path: sampled every sample_spacing = %g m it has %.3g points, more than the limit "
+                       "of %.0f (a longer sample_spacing or a shorter path)", pp.sample_spacing, n, kMaxPathSamples),
+                "mission.path.sample_spacing"};
+      }
       const PlanStatus st = Path3::Build(pp, path_);
       const std::string shape_key = pp.kind == PathKind::kHelix ? "mission.path.helix" : "mission.path.points";
       if (st == PlanStatus::kEmptyPath) {

@@ -32,7 +32,22 @@ PlanStatus Path3::FromPoints(const std::vector<Vec3>& points, Path3& out) {
   return Assemble(points, source, out);
 }
 
+double Path3::SampleCount(const PathParams& p) {
+  if (p.kind == PathKind::kPolyline) {
+    double n = 1.0;
+    for (std::size_t i = 0; i + 1 < p.points.size(); ++i) {
+      n += std::max(1.0, std::ceil((p.points[i + 1] - p.points[i]).norm() / p.sample_spacing));
+    }
+    return n;
+  }
+  const HelixParams& h = p.helix;
+  const double length = std::hypot(h.radius, h.climb_per_turn / kTwoPi) * kTwoPi * h.turns;
+  return std::max(8.0, std::ceil(length / p.sample_spacing)) + 1.0;
+}
+
 PlanStatus Path3::Build(const PathParams& p, Path3& out) {
+  // Bounds the memory and keeps every count below an int's range (the casts below).
+  if (!(SampleCount(p) <= kMaxPathSamples)) return PlanStatus::kInvalidRequest;
   if (p.kind == PathKind::kPolyline) {
     // Sample each user segment so that the local projection window works on long segments too.
     std::vector<Vec3> dense;

@@ -27,6 +27,8 @@ std::string WriteResolvedYaml(const ScenarioParams& p) {
 
 std::string ScenarioKeyReference() { return io_internal::MakeKeyReference(ScenarioParams{}); }
 
+std::string ScenarioRangeReference() { return io_internal::MakeSharedRangeReference(); }
+
 }  // namespace swan
 
 namespace swan {

@@ -13,6 +13,7 @@
 #include "io/params_text_internal.hpp"
 #include "swan/common/error.hpp"
 #include "swan/common/params.hpp"
+#include "swan/common/ranges.hpp"
 #include "swan/common/types.hpp"
 
 namespace swan::io_internal {
@@ -150,7 +151,7 @@ std::string WriteYaml(const T& params, std::string_view header = {}) {
 
 // ---- key reference ---------------------------------------------------------------------------
 
-/// One Markdown table row per leaf key: | key | unit | default | allowed | source | doc |.
+/// One Markdown table row per leaf key: | key | unit | default | allowed | range from | source | doc |.
 class KeyReferenceVisitor {
  public:
   KeyReferenceVisitor(std::string& out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
@@ -194,20 +195,22 @@ class KeyReferenceVisitor {
   static std::string Suffix(const std::string& s) { return s.empty() ? s : Cat({" ", s}); }
   static std::string NumberRange(const FieldInfo& info) {
     const std::string b = DescribeBounds(info.bounds, info.unit);
-    return b.empty() ? "finite number" : Cat({b, Basis(info)});
+    return b.empty() ? "finite number" : b;
   }
   static std::string Each(const FieldInfo& info) {
     const std::string b = DescribeBounds(info.bounds, info.unit);
-    return b.empty() ? std::string() : Cat({", each ", b, Basis(info)});
+    return b.empty() ? std::string() : Cat({", each ", b});
   }
-  /// " (range: workspace)" for a shared physical range (docs/scenario.md explains each).
-  static std::string Basis(const FieldInfo& info) {
-    return info.bounds.basis.empty() ? std::string() : Cat({" (range: ", info.bounds.basis, ")"});
+  /// The "range from" cell: the shared range's name (its reason is in the table of shared ranges)
+  /// or the key's own reason.
+  static std::string RangeFrom(const FieldInfo& info) {
+    if (!info.bounds.basis.empty()) return Cat({"shared range: ", info.bounds.basis});
+    return std::string(info.range_source);
   }
   void Row(std::string_view name, const FieldInfo& info, const std::string& def, const std::string& allowed) {
     out_ += Cat({"| `", EscapeMarkdownCell(JoinKey(prefix_, name)), "` | ", EscapeMarkdownCell(info.unit), " | `",
-                 EscapeMarkdownCell(def), "` | ", EscapeMarkdownCell(allowed), " | ", EscapeMarkdownCell(info.source),
-                 " | ", EscapeMarkdownCell(info.doc), " |\n"});
+                 EscapeMarkdownCell(def), "` | ", EscapeMarkdownCell(allowed), " | ", EscapeMarkdownCell(RangeFrom(info)),
+                 " | ", EscapeMarkdownCell(info.source), " | ", EscapeMarkdownCell(info.doc), " |\n"});
   }
   std::string& out_;
   std::string prefix_;
@@ -215,8 +218,18 @@ class KeyReferenceVisitor {
 
 /// Header and separator lines of the key-reference table.
 inline constexpr std::string_view kKeyReferenceHeader =
-    "| key | unit | default | allowed | source | doc |\n"
-    "|---|---|---|---|---|---|\n";
+    "| key | unit | default | allowed | range from | source | doc |\n"
+    "|---|---|---|---|---|---|---|\n";
+
+/// Markdown table of the shared physical ranges (swan/common/ranges.hpp): | range | bound | basis |.
+inline std::string MakeSharedRangeReference() {
+  std::string out = "| range | bound | basis |\n|---|---|---|\n";
+  for (const ranges::SharedRange& r : ranges::kSharedRanges) {
+    out += Cat({"| ", EscapeMarkdownCell(r.name), " | ", EscapeMarkdownCell(r.bound), " | ", EscapeMarkdownCell(r.why),
+                " |\n"});
+  }
+  return out;
+}
 
 /// Markdown table of every leaf key of `params` (its current values are the "default" column).
 template <class T>

@@ -185,6 +185,14 @@ const std::map<std::string, std::string> kExpected = {
     {"alias_into_wrong_block", ":2:3: propeller.mass = 80: unknown key"},
     {"seed_overflow", ":2:9: environment.seed = 99999999999: an integer in [0, 2147483647]"},
     {"waypoint_wrong_arity", ":4:14: mission.waypoints.points[0] = [1, 2]: a sequence of 3 numbers"},
+    // Issue 18, round 3: divisors of the controller's feed-forward just above zero, and paths whose
+    // sampling would exceed the limit of points (a valid-looking file that allocated without bound).
+    {"torque_constant_tiny", ":3:22: controller.model.torque_constant = 1e-300: in [1e-04, 10] N*m/A"},
+    {"duct_drag_tiny", ":3:16: controller.model.duct_drag = 5e-324: in [1e-05, 1e+06]"},
+    {"prop_kt_tiny", ":3:14: controller.vehicle_model.prop_kt = 1e-9: in [0.01, 10]"},
+    {"surge_drag_model_tiny", ":3:10: controller.vehicle_model.d2x = 0.001: in [0.01, 1e+05] kg/m"},
+    {"helix_too_many_samples", ":5:21: mission.path.sample_spacing = 0.01: mission.path: sampled every sample_spacing = 0.01 m it has 6.28e+09 points, more than the limit of 1000000"},
+    {"path_too_many_samples", ":4:21: mission.path.sample_spacing = 0.01: mission.path: sampled every sample_spacing = 0.01 m it has 2e+07 points, more than the limit of 1000000"},
 };
 
 TEST(ConfigCorpus, EveryBadFileIsRefusedWithExitTwoAClearMessageAndNoOutput) {
@@ -236,6 +244,11 @@ TEST(ScenarioDocs, DocsScenarioMdListsEveryKeyExactlyAsTheCodeDeclaresIt) {
   const std::string doc = ReadFile(Source("docs/scenario.md"));
   EXPECT_NE(doc.find(r.out), std::string::npos)
       << "docs/scenario.md is out of date: run scripts/gen_scenario_doc.sh";
+  const auto ranges = RunSwan("scenario-keys --ranges");
+  ASSERT_EQ(ranges.exit_code, 0);
+  EXPECT_NE(ranges.out.find("| workspace |"), std::string::npos) << ranges.out;
+  EXPECT_NE(doc.find(ranges.out), std::string::npos)
+      << "docs/scenario.md is out of date (shared ranges): run scripts/gen_scenario_doc.sh";
   for (const char* key : {"vehicle.mass", "wrist.alpha1_deg", "drives.coulomb_friction", "controller.servo.k_y",
                           "mission.dock.final_heading_deg", "simulation.dt", "criteria.axis_error_max_deg"}) {
     EXPECT_NE(r.out.find(std::string("`") + key + "`"), std::string::npos) << key;

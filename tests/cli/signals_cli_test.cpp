@@ -1,5 +1,5 @@
-// `swan run` when it is stopped from outside (issue 18, classes 3 and 5): SIGINT and SIGTERM
-// clean up and exit 130 / 143; SIGKILL leaves a temporary directory that the next run into the
+// `swan run` and `swan reproduce` when they are stopped from outside (issue 18, classes 3 and 5):
+// SIGINT and SIGTERM clean up and exit 130 / 143; SIGKILL leaves a temporary directory that the next run into the
 // same parent removes; a full disk with missing parent directories leaves nothing, the parents
 // included. The kill is sent once the run's temporary telemetry file exists (polled, no sleep
 // used to synchronise); the only clock is a hang guard.
@@ -41,34 +41,68 @@ std::vector<std::string> Entries(const fs::path& dir) {
   return out;
 }
 
-/// Starts `swan run` of a long mission into parent/out, stdout and stderr to /dev/null.
-pid_t StartLongRun(const fs::path& parent) {
-  const std::string scenario = Source("scenarios/paper/fig8_dock_free.yaml").string();
-  const std::string out = (parent / "out").string();
+/// Starts the swan CLI with `args`, stdout and stderr to /dev/null, with `env` (NAME=VALUE) added
+/// to its environment when given.
+pid_t StartSwan(std::vector<std::string> args, const char* env = nullptr) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int null = ::open("/dev/null", O_RDWR);
     ::dup2(null, 1);
     ::dup2(null, 2);
-    ::execl(SWAN_CLI_PATH, SWAN_CLI_PATH, "run", scenario.c_str(), "--out", out.c_str(), "--set",
-            "simulation.duration=100000", "--set", "simulation.stop_when_complete=false", static_cast<char*>(nullptr));
+    if (env != nullptr) ::putenv(const_cast<char*>(env));
+    std::vector<char*> argv{const_cast<char*>(SWAN_CLI_PATH)};
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(SWAN_CLI_PATH, argv.data());
     ::_exit(127);
   }
   return pid;
 }
 
-/// Waits until the run's temporary directory holds telemetry rows; false after the hang guard.
-bool WaitForTelemetry(const fs::path& parent) {
+/// Starts `swan run` of a long mission into parent/out.
+pid_t StartLongRun(const fs::path& parent) {
+  return StartSwan({"run", Source("scenarios/paper/fig8_dock_free.yaml").string(), "--out", (parent / "out").string(),
+                    "--set", "simulation.duration=100000", "--set", "simulation.stop_when_complete=false"});
+}
+
+/// Starts `swan reproduce` of two experiments, one at a time, into parent/out; the test hook
+/// SWAN_TEST_HOLD_AFTER_EXPERIMENTS=1 holds it after the first until a signal comes.
+pid_t StartHeldReproduction(const fs::path& parent) {
+  return StartSwan({"reproduce", "--only", "fig4_sine_comp", "--only", "wobble_duct", "--jobs", "1", "--no-report",
+                    "--out", (parent / "out").string()},
+                   "SWAN_TEST_HOLD_AFTER_EXPERIMENTS=1");
+}
+
+/// Waits until a temporary directory `.swan-tmp-*` of `parent` satisfies `ready`; false after the
+/// hang guard.
+template <class Ready>
+bool WaitForTemporary(const fs::path& parent, Ready ready) {
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (std::chrono::steady_clock::now() < give_up) {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(parent, ec)) {
-      if (e.path().filename().string().rfind(".swan-tmp-", 0) != 0) continue;
-      if (fs::file_size(e.path() / "telemetry.csv", ec) > 4096 && !ec) return true;
+      if (e.path().filename().string().rfind(".swan-tmp-", 0) == 0 && ready(e.path())) return true;
     }
     std::this_thread::yield();
   }
   return false;
+}
+
+/// The run's temporary directory holds telemetry rows.
+bool WaitForTelemetry(const fs::path& parent) {
+  return WaitForTemporary(parent, [](const fs::path& tmp) {
+    std::error_code ec;
+    return fs::file_size(tmp / "telemetry.csv", ec) > 4096 && !ec;
+  });
+}
+
+/// The reproduction's first experiment is complete inside its temporary directory (where the hook
+/// holds it).
+bool WaitForFirstExperiment(const fs::path& parent) {
+  return WaitForTemporary(parent, [](const fs::path& tmp) {
+    std::error_code ec;
+    return fs::exists(tmp / "fig4_sine_comp" / "summary.json", ec);
+  });
 }
 
 int ExitCodeAfter(pid_t pid, int signal) {
@@ -90,6 +124,31 @@ TEST(SignalsCli, SigtermAndSigintRemoveTheTemporaryOutputAndExitWith128PlusTheSi
     EXPECT_TRUE(Entries(parent).empty()) << Entries(parent).front();
     swan::testing::RemoveUnlessKept(parent);
   }
+}
+
+TEST(SignalsCli, ReproduceStoppedBySigtermOrSigintLeavesNothingAndExitsWith128PlusTheSignal) {
+  for (const auto& [signal, code] : {std::pair{SIGTERM, 143}, std::pair{SIGINT, 130}}) {
+    SCOPED_TRACE(signal);
+    const fs::path parent = FreshDir("reproduce_" + std::to_string(signal));
+    const pid_t pid = StartHeldReproduction(parent);
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(WaitForFirstExperiment(parent));
+    EXPECT_EQ(ExitCodeAfter(pid, signal), code);
+    EXPECT_TRUE(Entries(parent).empty()) << Entries(parent).front();  // no out, no .swan-tmp-*
+    swan::testing::RemoveUnlessKept(parent);
+  }
+}
+
+TEST(SignalsCli, AHeldReproductionFinishesWholeWithoutASignalIfTheHookIsOff) {
+  // The same two experiments without the hook: the hold is the only thing that stopped them above.
+  const fs::path parent = FreshDir("reproduce_whole");
+  const auto r = RunSwan("reproduce --only fig4_sine_comp --only wobble_duct --jobs 1 --no-report --out " +
+                         (parent / "out").string());
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  EXPECT_EQ(Entries(parent), std::vector<std::string>{"out"});
+  EXPECT_TRUE(fs::exists(parent / "out" / "reproduction.json"));
+  EXPECT_TRUE(fs::exists(parent / "out" / "wobble_duct" / "summary.json"));
+  swan::testing::RemoveUnlessKept(parent);
 }
 
 TEST(SignalsCli, AfterASigkillTheNextRunIntoTheSameParentRemovesTheDebris) {

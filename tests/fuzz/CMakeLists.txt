@@ -11,3 +11,9 @@ foreach(target scenario_fuzz override_fuzz)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
+
+# The ROS node's command parsing (VehicleBridge::SetCommand, StartDock), without ROS.
+add_executable(ros_command_fuzz ros_command_fuzz.cpp)
+target_link_libraries(ros_command_fuzz PRIVATE swan_ros_bridge nlohmann_json::nlohmann_json swan_warnings)
+target_compile_options(ros_command_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(ros_command_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

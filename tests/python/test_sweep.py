@@ -5,6 +5,7 @@ is reproducible from the seed alone and has the documented distributions, grids 
 Every run is the 2 s open-loop scenario of tests/python/data (about 10 ms each).
 """
 import csv
+import importlib
 import io
 import json
 import math
@@ -243,6 +244,83 @@ def test_resume_after_a_sigkill(tmp_path):
     whole = swan.run_plan(swan.load_sweep_spec(spec).plan(), client="serial", out=tmp_path / "whole", progress=False)
     assert len(whole) == 30
     assert strip_wall_time(read(out / "rows.csv")) == strip_wall_time(read(tmp_path / "whole" / "rows.csv"))
+
+
+STOPPING_SWEEP = """
+import os, signal, sys
+import importlib
+sw = importlib.import_module("swan.sweep")
+stop_at, signum = int(sys.argv[1]), int(sys.argv[2])
+written = [0]
+plain_write = sw._RowWriter.write
+def write(self, row):
+    plain_write(self, row)
+    written[0] += 1
+    if written[0] == stop_at:  # the signal lands right after a whole row, at the same point everywhere
+        os.kill(os.getpid(), signum)
+sw._RowWriter.write = write
+code = sw.main(sys.argv[3:])
+me = str(os.getpid())
+children = 0
+for d in os.listdir("/proc"):
+    if d.isdigit():
+        try:
+            with open(f"/proc/{d}/stat") as f:
+                st = f.read()
+        except OSError:
+            continue
+        if st[st.rfind(")") + 2:].split()[1] == me:
+            with open(f"/proc/{d}/cmdline", "rb") as f:
+                cmd = f.read().replace(b"\\0", b" ").decode(errors="replace")
+            if "multiprocessing.resource_tracker" in cmd:
+                continue  # multiprocessing's helper: it ends when this process does, and is no worker
+            print("child:", st[st.rfind(")") + 2:].split()[0], cmd)
+            children += 1
+print("children left:", children)
+sys.exit(code)
+"""
+
+
+@pytest.mark.parametrize("signum,executor", [(signal.SIGTERM, "serial"), (signal.SIGINT, "serial"),
+                                             (signal.SIGTERM, "cluster")])
+def test_sigterm_and_sigint_stop_the_sweep_with_whole_rows_and_exit_128_plus_the_signal(tmp_path, signum, executor):
+    """SIGINT or SIGTERM half-way: exit 128 + N, the local cluster shut down (no child process
+    left), rows.csv holds whole rows only, no temporary file is left, and --resume completes the
+    same sweep as an uninterrupted one."""
+    spec = tmp_path / "stop.sweep.yaml"
+    spec.write_text(f"base: {BASE}\nparameters:\n  simulation.duration: 30\n"
+                    f"  controller.open_loop.sine_amplitude_deg: {{uniform: [3, 9]}}\nn: 12\nseed: 4\n")
+    out = tmp_path / "out"
+    args = [str(spec), "--out", str(out)] + (["--serial"] if executor == "serial" else ["--workers", "1"])
+    stopped = subprocess.run([sys.executable, "-c", STOPPING_SWEEP, "4", str(int(signum)), *args], env=python_env(),
+                             capture_output=True, text=True, timeout=hang_guard(600))
+    assert stopped.returncode == 128 + signum, stopped.stderr
+    assert f"interrupted by signal {int(signum)}" in stopped.stderr
+    assert "children left: 0" in stopped.stdout, stopped.stdout
+    text = read(out / "rows.csv")
+    assert text.endswith("\n")
+    kept = list(csv.DictReader(io.StringIO(text)))
+    assert len(kept) == 4 and all(len(r) == len(kept[0]) for r in kept)
+    assert sorted(os.listdir(out)) == ["rows.csv", "sweep.json"]  # no .tmp, no summary of an unfinished sweep
+    p = subprocess.run([sys.executable, "-m", "swan.sweep", *args, "--resume"], env=python_env(), capture_output=True,
+                       text=True, timeout=hang_guard(600))
+    assert p.returncode == 0, p.stderr
+    assert "(8 run now, 4 kept from before)" in p.stdout
+    whole = swan.run_plan(swan.load_sweep_spec(spec).plan(), client="serial", out=tmp_path / "whole", progress=False)
+    assert len(whole) == 12
+    assert strip_wall_time(read(out / "rows.csv")) == strip_wall_time(read(tmp_path / "whole" / "rows.csv"))
+
+
+def test_an_interrupted_atomic_write_leaves_no_temporary_file(tmp_path, monkeypatch):
+    sw = importlib.import_module("swan.sweep")  # the module (swan.sweep is also a function)
+    target = tmp_path / "sweep.json"
+
+    def stop(*_args):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(sw.os, "replace", stop)
+    with pytest.raises(KeyboardInterrupt):
+        sw._write_atomic(str(target), "{}\n")
+    assert os.listdir(tmp_path) == []
 
 
 def test_overwrite_replaces_the_sweep_files_only(tmp_path):

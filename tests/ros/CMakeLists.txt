@@ -1,6 +1,7 @@
 # The ROS front end: the frame maps everywhere (no ROS needed), and, when the node is built, the
 # tests with real parts (a rosmaster on a free port, the node, a rospy client; docs/ros.md "Tests").
 swan_add_test(ros_frames_test SOURCES ros_frames_test.cpp LIBS swan_ros_frames swan_ros_bridge swan::control)
+target_compile_definitions(ros_frames_test PRIVATE SWAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(NOT TARGET swan_ros)
   return()

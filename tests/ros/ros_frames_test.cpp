@@ -1,5 +1,6 @@
 // The Y-up → ENU / FLU maps of the ROS node (apps/swan_ros/ros_frames.hpp, docs/ros.md "Frames").
 #include "ros_frames.hpp"
+#include "vehicle_bridge.hpp"
 #include "vehicle_command.hpp"
 
 #include <gtest/gtest.h>
@@ -123,6 +124,39 @@ TEST(RosFrames, CommandArraysOfAnotherLengthAreRefusedWithTheReason) {
   EXPECT_NE(why.find("2 numbers"), std::string::npos) << why;
   EXPECT_EQ(c.prop_speed, 7.0);  // untouched
   EXPECT_NE(DecodeVehicleCommand({}, c), "");
+}
+
+const std::string kDockScenario = std::string(SWAN_SOURCE_DIR) + "/scenarios/paper/fig8_dock_free.yaml";
+
+TEST(RosBridge, AGoalOutsideTheRangesOfTheScenarioIsRefusedWithTheKeyAndNothingStarts) {
+  // A PoseStamped goal becomes mission.dock.target: it must pass the same ranges as the file's key
+  // (issue 18, class 2); before, 1e300 m reached the planner.
+  for (double far : {2e5, 1e300, -1e308}) {
+    VehicleBridge bridge(kDockScenario, {}, "");
+    std::string description;
+    const std::string why = bridge.StartDock({far, 0.0, -5.0}, {1.0, 0.0, 0.0, 0.0}, description);
+    EXPECT_NE(why.find("mission.dock.target"), std::string::npos) << far << ": " << why;
+    EXPECT_TRUE(description.empty());
+    EXPECT_FALSE(bridge.started());
+  }
+  VehicleBridge bridge(kDockScenario, {}, "");
+  std::string description;
+  EXPECT_EQ(bridge.StartDock({60.0, 40.0, -5.0}, {1.0, 0.0, 0.0, 0.0}, description), "");
+  EXPECT_TRUE(bridge.started());
+}
+
+TEST(RosBridge, HostileCommandArraysAreRefusedWithAReasonAndTheOutputsStayFinite) {
+  VehicleBridge bridge(kDockScenario, {}, "");
+  bridge.Start(true);
+  const double nan = std::nan(""), inf = HUGE_VAL;
+  const std::vector<std::vector<double>> bad = {{nan, 0, 10}, {0, inf, 10}, {0, 0, 1e308}, {0, 0, 10, -inf},
+                                                {1e300, 0, 10}, {0, 0}, {0, 0, 10, 1, 2}};
+  for (const std::vector<double>& c : bad) EXPECT_NE(bridge.SetCommand(c), "") << c.size();
+  EXPECT_EQ(bridge.SetCommand({0.1, 0.0, 10.0}), "");
+  for (int k = 0; k < 20; ++k) bridge.Step();
+  const PeriodOutput o = bridge.Output();
+  for (double v : o.truth_position) EXPECT_TRUE(std::isfinite(v));
+  for (double v : o.thrust_force) EXPECT_TRUE(std::isfinite(v));
 }
 
 }  // namespace

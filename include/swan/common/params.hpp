@@ -4,7 +4,7 @@
 ///
 ///     template <class V> void Visit(V& v) {
 ///       v.Field("mass", mass, {.unit = "kg", .bounds = Bounds::Positive(), .doc = "...", .source = "paper"});
-///       v.Angle("delta_max_deg", delta_max, {.bounds = {0, 45}, .doc = "..."});
+///       v.Angle("delta_max_deg", delta_max, {.bounds = {0, 45}, .doc = "...", .range_source = "why 45"});
 ///       v.Enum("integrator", integrator, kIntegratorNames, {.doc = "..."});
 ///       v.Group("hull", hull);
 ///     }
@@ -35,7 +35,8 @@ struct Bounds {
   bool min_open{false};
   bool max_open{false};
   /// Where the range comes from when it is one of the shared physical ranges of
-  /// swan/common/ranges.hpp ("workspace", "speed", ...); docs/scenario.md explains each.
+  /// swan/common/ranges.hpp ("workspace", "speed", ...): the name of its entry in
+  /// ranges::kSharedRanges, which states the reason (docs/scenario.md prints it).
   std::string_view basis{};
 
   static constexpr Bounds Positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
@@ -52,6 +53,11 @@ struct FieldInfo {
   Bounds bounds{};            ///< allowed range (in the YAML unit)
   std::string_view doc{};     ///< one line of documentation
   std::string_view source{};  ///< where the default comes from ("paper", "math.md §9", ...)
+  /// Why the bounds are what they are, for a range of the key's own (a physical law, a class of
+  /// hardware, the integrator's stability, the paper's value times a factor, ...). A key whose
+  /// bounds are a shared range (Bounds::basis) takes that range's reason instead; every numeric
+  /// key has exactly one of the two (Ranges.EveryNumericKeyStatesWhereItsRangeComesFrom).
+  std::string_view range_source{};
 };
 
 template <class E>

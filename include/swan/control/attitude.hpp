@@ -32,8 +32,8 @@ struct AttitudeBlockParams {
     v.Field("t1", t1, {.unit = "s^2", .bounds = ranges::Gain(true), .doc = "T1 of W(s) = (T1 s^2 + T2 s + 1)/s; derivative gain is K_y*T1 (paper: 0.02)", .source = "docs/guidance.md §2 pole placement"});
     v.Field("t2", t2, {.unit = "s", .bounds = ranges::Time(true), .doc = "T2 of W(s); proportional gain is K_y*T2 (paper: 0.06)", .source = "docs/guidance.md §2 pole placement"});
     v.Field("k_y", k_y, {.unit = "1/s", .bounds = ranges::Gain(true), .doc = "linear gain of the saturating amplifier; integral gain is K_y (paper: 10)", .source = "docs/guidance.md §2 pole placement"});
-    v.Field("t_f", t_f, {.unit = "s", .bounds = {0.0, 1.0, true, false}, .doc = "time constant of the derivative filter s/(1 + T_f s)", .source = "math.md §8"});
-    v.Angle("output_max_deg", output_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "saturation of the amplifier output (deflection demand)", .source = "paper"});
+    v.Field("t_f", t_f, {.unit = "s", .bounds = {0.0, 1.0, true, false}, .doc = "time constant of the derivative filter s/(1 + T_f s)", .source = "math.md §8", .range_source = "positive, because the filter divides by it; a derivative filter slower than 1 s would cancel the derivative action of loops whose time constants are seconds (math.md §8)"});
+    v.Angle("output_max_deg", output_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "saturation of the amplifier output (deflection demand)", .source = "paper", .range_source = "a deflection demand below a right angle, beyond which the thrust would point sideways"});
   }
 };
 
@@ -71,7 +71,7 @@ struct AttitudeParams {
     v.Group("heading", heading);
     v.Group("pitch", pitch);
     v.Field("schedule_thrust", schedule_thrust, {.unit = "N", .bounds = ranges::Force(true), .doc = "gain scheduling: the attitude moment per radian of deflection is |PG|*|T|, so both block outputs are multiplied by min(schedule_max, schedule_thrust/|T*|) (then saturated) to keep the loop gain of the design point; 0 disables", .source = "docs/guidance.md §11 (design point 25 N, §2)"});
-    v.Field("schedule_max", schedule_max, {.unit = "", .bounds = {1.0, 100.0}, .doc = "largest gain-scheduling factor (the loop stays stable up to a 7.3x gain rise at 25 N, docs/guidance.md §2)", .source = "docs/guidance.md §11"});
+    v.Field("schedule_max", schedule_max, {.unit = "", .bounds = {1.0, 100.0}, .doc = "largest gain-scheduling factor (the loop stays stable up to a 7.3x gain rise at 25 N, docs/guidance.md §2)", .source = "docs/guidance.md §11", .range_source = "scheduling only raises the gains (a factor of at least 1); 100 is beyond what keeps the loop stable at the slowest speed (docs/guidance.md §11)"});
     v.Enum("derivative", derivative, std::span<const EnumName<AttitudeDerivative>>(kAttitudeDerivativeNames), {.doc = "D term of both blocks: rates (rate of the set-point minus the angle rate the navigation solution's body rates give, both through the T_f filter: sensor noise on the angle is not differentiated) or error (the filtered derivative of the angle error, the paper's literal form)", .source = "docs/guidance.md §2"});
     v.Field("freeze_thrust", freeze_thrust, {.unit = "N", .bounds = ranges::Force(true), .doc = "below this thrust magnitude both integrators freeze (no attitude authority at T = 0)", .source = "math.md §8"});
   }

@@ -35,9 +35,9 @@ struct DriveMonitorParams {
   template <class V>
   void Visit(V& v) {
     v.Field("enabled", enabled, {.doc = "watch the three drives for stuck and runaway faults and switch to the degraded mode when one is found", .source = "docs/faults.md"});
-    v.Field("persistence", persistence, {.unit = "s", .bounds = {0.002, 0.4}, .doc = "time a residual must stay beyond its threshold before a fault is decided", .source = "docs/faults.md (false-alarm margin)"});
+    v.Field("persistence", persistence, {.unit = "s", .bounds = {0.002, 0.4}, .doc = "time a residual must stay beyond its threshold before a fault is decided", .source = "docs/faults.md (false-alarm margin)", .range_source = "at least two servo periods at the default 1 kHz, so one noisy sample never decides; at most 0.4 s, within which a stuck drive must be found before the wrist leaves its working mode (docs/faults.md)"});
     v.Field("stuck_rate", stuck_rate, {.unit = "rad/s", .bounds = ranges::ShaftRate(), .doc = "joint rate below which a drive counts as not moving", .source = "docs/faults.md"});
-    v.Field("stuck_torque_ratio", stuck_torque_ratio, {.unit = "", .bounds = {1.0, 100.0}, .doc = "motor torque K_m|i|, in units of the estimated dry friction M_r, above which a drive that does not move is stuck", .source = "docs/faults.md"});
+    v.Field("stuck_torque_ratio", stuck_torque_ratio, {.unit = "", .bounds = {1.0, 100.0}, .doc = "motor torque K_m|i|, in units of the estimated dry friction M_r, above which a drive that does not move is stuck", .source = "docs/faults.md", .range_source = "a drive that does not move while pushing with at least its own dry friction (ratio 1) may be stuck; 100 times it is beyond any torque the amplifier can give"});
     v.Field("voltage_residual", voltage_residual, {.unit = "V", .bounds = ranges::Electric(), .doc = "armature-equation residual u - R i - L di/dt - K_w w beyond which the amplifier is faulty (runaway)", .source = "docs/faults.md"});
     v.Field("motor_inductance", motor_inductance, {.unit = "H", .bounds = ranges::MotorConstant(true), .doc = "the monitor's estimate of the armature inductance L", .source = "paper"});
   }

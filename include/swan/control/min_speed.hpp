@@ -28,14 +28,14 @@ struct VehicleModelParams {
   template <class V>
   void Visit(V& v) {
     v.Field("mass", mass, {.unit = "kg", .bounds = ranges::Mass(false), .doc = "vehicle mass assumed by the controller", .source = "paper"});
-    v.Field("metacentric_height", metacentric_height, {.unit = "m", .bounds = Bounds{0.0, 1.0}, .doc = "Y_c, height of the centre of buoyancy above G assumed by the controller", .source = "paper"});
+    v.Field("metacentric_height", metacentric_height, {.unit = "m", .bounds = Bounds{0.0, 1.0}, .doc = "Y_c, height of the centre of buoyancy above G assumed by the controller", .source = "paper", .range_source = "as vehicle.metacentric_height (1 m is beyond any AUV), but not negative: the min-speed bound assumes a restoring moment"});
     v.Field("thrust_arm", thrust_arm, {.unit = "m", .bounds = ranges::Size(false), .doc = "|PG|, distance of the thrust point aft of G assumed by the controller", .source = "math.md §9"});
-    v.Field("d2x", d2x, {.unit = "kg/m", .bounds = ranges::Drag(false), .doc = "quadratic surge drag coefficient used by the speed feed-forward and the min-speed bound", .source = "paper"});
+    v.Field("d2x", d2x, {.unit = "kg/m", .bounds = {0.01, ranges::kMaxDrag}, .doc = "quadratic surge drag coefficient used by the speed feed-forward and the min-speed bound", .source = "paper", .range_source = "divided by in the speed feed-forward and the min-speed bound (math.md §7): at least 0.01 kg/m, ten times below half rho C_d A of a 5 cm micro-AUV (about 0.1 kg/m); at most the drag range (1e5 kg/m)"});
     v.Field("d2y", d2y, {.unit = "kg/m", .bounds = ranges::Drag(false), .doc = "quadratic cross-flow (heave/sway) drag coefficient used to predict the angle of attack of a steady climb", .source = "paper"});
-    v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "largest vertical deflection the min-speed bound may count on (before the guidance margin)", .source = "paper"});
+    v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "largest vertical deflection the min-speed bound may count on (before the guidance margin)", .source = "paper", .range_source = "a deflection below a right angle, beyond which the thrust would point sideways"});
     v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = ranges::Density(), .doc = "water density for the thrust-to-propeller-speed map", .source = "paper"});
     v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = ranges::Size(false), .doc = "propeller diameter D for the thrust-to-propeller-speed map", .source = "paper"});
-    v.Field("prop_kt", prop_kt, {.unit = "", .bounds = ranges::ScrewCoefficient(false), .doc = "propeller thrust coefficient K_T for the thrust-to-propeller-speed map", .source = "math.md §9"});
+    v.Field("prop_kt", prop_kt, {.unit = "", .bounds = {0.01, ranges::kMaxScrewCoefficient}, .doc = "propeller thrust coefficient K_T for the thrust-to-propeller-speed map", .source = "math.md §9", .range_source = "divided by in the thrust-to-speed map n = sqrt(T / (rho D^4 K_T)): at least 0.01, ten times below the open-water K_T0 of real screws (0.1 to 0.6); at most the screw-chart range (10)"});
   }
 };
 

@@ -50,12 +50,12 @@ struct DockParams {
   template <class V>
   void Visit(V& v) {
     v.Field("target", target, {.unit = "m", .bounds = ranges::Coordinate(), .doc = "docking point P0 in world coordinates (x, y, z), Y up", .source = "paper §6.1 example"});
-    v.Angle("final_heading_deg", final_heading, {.unit = "deg", .bounds = {-360, 360}, .doc = "required heading phi0 at P0 (counter-clockwise from X0 seen from above)", .source = "paper §6.1"});
+    v.Angle("final_heading_deg", final_heading, {.unit = "deg", .bounds = {-360, 360}, .doc = "required heading phi0 at P0 (counter-clockwise from X0 seen from above)", .source = "paper §6.1", .range_source = "one turn either way, so a heading can be written in either convention"});
     v.Field("constrained", constrained, {.doc = "true: arrive with final_heading; false: paper's mode 1, straight line of sight, no heading constraint", .source = "paper §6.1"});
     v.Enum("method", method, std::span<const EnumName<DockMethod>>(kDockMethodNames), {.doc = "approach construction: broken_line (paper method 1) or circle (paper method 2)", .source = "paper §6.1"});
     v.Enum("turn", turn, std::span<const EnumName<TurnRequest>>(kTurnRequestNames), {.doc = "direction of the final turn: auto (shorter), left (counter-clockwise) or right", .source = "math.md §6.2"});
     v.Field("segment_length", segment_length, {.unit = "m", .bounds = ranges::Length(false), .doc = "R_L, length of each broken-line segment", .source = "paper"});
-    v.Angle("turn_angle_deg", turn_angle, {.unit = "deg", .bounds = {1, 90}, .doc = "phi_Delta, heading change at each broken-line vertex", .source = "paper"});
+    v.Angle("turn_angle_deg", turn_angle, {.unit = "deg", .bounds = {1, 90}, .doc = "phi_Delta, heading change at each broken-line vertex", .source = "paper", .range_source = "the broken line turns by this much at each vertex (paper §6.1): below 1° it needs hundreds of vertices, beyond 90° a leg folds back on the one before"});
     v.Field("braking_length", braking_length, {.unit = "m", .bounds = ranges::Length(false), .doc = "R_b, length of the braking leg P1 -> P0", .source = "math.md §6.4"});
     v.Field("circle_radius", circle_radius, {.unit = "m", .bounds = ranges::Length(false), .doc = "R_c, radius of the contour arc of the circle method", .source = "math.md §9"});
     v.Field("cruise_speed", cruise_speed, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "speed set-point on the approach; the braking profile starts from it", .source = "math.md §6.4"});
@@ -64,7 +64,7 @@ struct DockParams {
     v.Field("creep_speed", creep_speed, {.unit = "m/s", .bounds = ranges::Speed(true), .doc = "smallest speed set-point on the braking leg before the stop", .source = "math.md §6.4"});
     v.Field("position_tolerance", position_tolerance, {.unit = "m", .bounds = ranges::Length(false), .doc = "docking succeeds within this distance of P0", .source = "brief"});
     v.Field("speed_tolerance", speed_tolerance, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "docking succeeds below this speed", .source = "brief"});
-    v.Angle("heading_tolerance_deg", heading_tolerance, {.unit = "deg", .bounds = {0, 180, true, false}, .doc = "docking succeeds within this heading error (constrained docking only)", .source = "brief"});
+    v.Angle("heading_tolerance_deg", heading_tolerance, {.unit = "deg", .bounds = {0, 180, true, false}, .doc = "docking succeeds within this heading error (constrained docking only)", .source = "brief", .range_source = "an angle error is at most half a turn; positive, since 0 can never be met"});
     v.Field("allow_staging", allow_staging, {.doc = "when no plan exists from the start (too close to P0), fly to a staging point on the approach axis first; false: the plan fails with a status", .source = "math.md §6.2"});
   }
 };
@@ -112,8 +112,8 @@ struct HelixParams {
     v.Field("centre", centre, {.unit = "m", .bounds = ranges::Coordinate(), .doc = "point on the helix axis level with the start point", .source = "user"});
     v.Field("radius", radius, {.unit = "m", .bounds = ranges::Length(false), .doc = "helix radius", .source = "user"});
     v.Field("climb_per_turn", climb_per_turn, {.unit = "m", .bounds = ranges::Coordinate(), .doc = "advance along the axis per turn (negative: descend / move towards -X0)", .source = "user"});
-    v.Field("turns", turns, {.unit = "", .bounds = {0.0, 100.0, true, false}, .doc = "number of turns", .source = "user"});
-    v.Angle("start_angle_deg", start_angle, {.unit = "deg", .bounds = {-360, 360}, .doc = "angle of the start point about the axis (vertical axis: from X0 towards -Z0; x0 axis: from Y0 towards -Z0)", .source = "user"});
+    v.Field("turns", turns, {.unit = "", .bounds = {0.0, 100.0, true, false}, .doc = "number of turns", .source = "user", .range_source = "a helix of 100 turns is a 100-lap survey; positive, since 0 turns is no path"});
+    v.Angle("start_angle_deg", start_angle, {.unit = "deg", .bounds = {-360, 360}, .doc = "angle of the start point about the axis (vertical axis: from X0 towards -Z0; x0 axis: from Y0 towards -Z0)", .source = "user", .range_source = "an angle about an axis: one turn either way, so it can be written in either convention"});
     v.Enum("direction", direction, std::span<const EnumName<TurnRequest>>(kTurnRequestNames), {.doc = "left (counter-clockwise seen from the +axis side) or right; auto means left", .source = "user"});
     v.Enum("axis", axis, std::span<const EnumName<HelixAxis>>(kHelixAxisNames), {.doc = "helix axis: vertical (climbing turn) or x0 (corkscrew along X0)", .source = "user"});
   }
@@ -137,7 +137,7 @@ struct PathParams {
     v.Enum("speed_mode", speed_mode, std::span<const EnumName<PathSpeedMode>>(kPathSpeedModeNames), {.doc = "x0_component: hold the X0 component of velocity at speed (paper); along_path: hold the speed along the path", .source = "paper §6.2"});
     v.Field("speed", speed, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "speed set-point (meaning per speed_mode)", .source = "paper §6.2 (1 m/s)"});
     v.Field("speed_max", speed_max, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "cap on the along-path speed set-point (x0_component mode divides by the path's X0 direction cosine)", .source = "math.md §7 (v_max = 1.9 m/s at T_max)"});
-    v.Field("sample_spacing", sample_spacing, {.unit = "m", .bounds = {0.01, 10.0}, .doc = "parametric curves are sampled into a polyline at this arc-length spacing", .source = "docs/guidance.md §8"});
+    v.Field("sample_spacing", sample_spacing, {.unit = "m", .bounds = {0.01, 10.0}, .doc = "parametric curves are sampled into a polyline at this arc-length spacing", .source = "docs/guidance.md §8", .range_source = "the polyline that samples a curve must follow its curvature (docs/guidance.md §8): 1 cm to 10 m covers radii from metres to kilometres without a list beyond the 10,000-element limit for ordinary paths"});
   }
 };
 

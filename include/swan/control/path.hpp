@@ -19,12 +19,19 @@ struct PathProjection {
   double distance{0.0};     ///< 3-D cross-track error |p − closest| [m]
 };
 
+/// Most points a sampled path may have (docs/reliability.md "Limits"): a million points hold
+/// 10 km of path at 1 cm or a 100-turn helix of 150 m radius at 10 cm, in about 40 MB.
+inline constexpr double kMaxPathSamples = 1e6;
+
 class Path3 {
  public:
   Path3() = default;
   /// Builds the path; status kEmptyPath for fewer than two distinct points, kInvalidRequest for a
-  /// helix with non-positive radius or turns.
+  /// helix with non-positive radius or turns, or a path of more than kMaxPathSamples points.
   static PlanStatus Build(const PathParams& p, Path3& out);
+  /// How many points Build samples for `p` (a double: the ranges of the keys allow counts beyond
+  /// any integer, e.g. a 100-turn helix of 100 km radius at 1 cm).
+  static double SampleCount(const PathParams& p);
   /// From explicit points (consecutive duplicates are dropped).
   static PlanStatus FromPoints(const std::vector<Vec3>& points, Path3& out);
 

@@ -24,7 +24,7 @@ struct SpeedParams {
     v.Field("kp", kp, {.unit = "N/(m/s)", .bounds = ranges::Gain(true), .doc = "proportional gain on the surge-speed error", .source = "docs/guidance.md §3"});
     v.Field("ki", ki, {.unit = "N/m", .bounds = ranges::Gain(true), .doc = "integral gain on the surge-speed error", .source = "docs/guidance.md §3"});
     v.Field("thrust_max", thrust_max, {.unit = "N", .bounds = ranges::Force(false), .doc = "largest forward thrust the speed loop may command", .source = "paper"});
-    v.Field("reverse_ratio", reverse_ratio, {.unit = "", .bounds = {0.0, 1.0}, .doc = "largest reverse thrust as a fraction of thrust_max (braking); 0 disables reverse thrust", .source = "math.md §4.1 (K_T,rev ~ 0.5 K_T)"});
+    v.Field("reverse_ratio", reverse_ratio, {.unit = "", .bounds = {0.0, 1.0}, .doc = "largest reverse thrust as a fraction of thrust_max (braking); 0 disables reverse thrust", .source = "math.md §4.1 (K_T,rev ~ 0.5 K_T)", .range_source = "a fraction of the forward thrust: a screw gives less astern than ahead (K_T,rev about 0.5 K_T)"});
     v.Field("integral_max", integral_max, {.unit = "N", .bounds = ranges::Force(true), .doc = "limit of the integral term's thrust contribution (anti-windup)", .source = "docs/guidance.md §3"});
   }
 };

@@ -60,16 +60,16 @@ struct ControllerModelParams {
   template <class V>
   void Visit(V& v) {
     v.Field("motor_resistance", motor_resistance, {.unit = "ohm", .bounds = ranges::Electric(false), .doc = "controller's estimate of the armature resistance R", .source = "paper"});
-    v.Field("torque_constant", torque_constant, {.unit = "N*m/A", .bounds = ranges::MotorConstant(false), .doc = "controller's estimate of the motor torque constant K_m", .source = "paper"});
+    v.Field("torque_constant", torque_constant, {.unit = "N*m/A", .bounds = {1e-4, ranges::kMaxMotorConstant}, .doc = "controller's estimate of the motor torque constant K_m", .source = "paper", .range_source = "divided by (the voltage feed-forward R tau / K_m, the stuck-current threshold): at least 1e-4 N*m/A, five times below the smallest DC micro-motors (about 5e-4 N*m/A, 6 mm class); at most the drive range (10)"});
     v.Field("back_emf_constant", back_emf_constant, {.unit = "V*s/rad", .bounds = ranges::MotorConstant(false), .doc = "controller's estimate of the back-EMF constant K_w", .source = "paper"});
     v.Field("viscous_friction", viscous_friction, {.unit = "N*m*s/rad", .bounds = ranges::Torque(true), .doc = "controller's estimate of the viscous friction b at the motor shaft", .source = "paper"});
     v.Field("gear_ratio", gear_ratio, {.unit = "", .bounds = ranges::GearRatio(), .doc = "controller's estimate of the gear ratio (motor speed / joint speed)", .source = "paper"});
     v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = ranges::Density(), .doc = "controller's estimate of the water density", .source = "paper"});
     v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = ranges::Size(false), .doc = "controller's estimate of the propeller diameter D", .source = "paper"});
-    v.Field("k_t", k_t, {.unit = "", .bounds = ranges::ScrewCoefficient(false), .doc = "controller's estimate of the thrust coefficient K_T (for n*(T*))", .source = "math.md §9 [proposed]"});
+    v.Field("k_t", k_t, {.unit = "", .bounds = {0.01, ranges::kMaxScrewCoefficient}, .doc = "controller's estimate of the thrust coefficient K_T (for n*(T*))", .source = "math.md §9 [proposed]", .range_source = "divided by in the thrust-to-speed map n = sqrt(T / (rho D^4 K_T)): at least 0.01, ten times below the open-water K_T0 of real screws (0.1 to 0.6); at most the screw-chart range (10)"});
     v.Field("k_q", k_q, {.unit = "", .bounds = ranges::ScrewCoefficient(false), .doc = "controller's estimate of the torque coefficient K_Q (duct feed-forward)", .source = "paper"});
-    v.Field("duct_drag", duct_drag, {.unit = "N*m*s^2/rad^2", .bounds = ranges::Damping(false), .doc = "controller's estimate of the duct counter-torque coefficient K_d", .source = "math.md §4.2 [proposed]"});
-    v.Field("spin_direction", spin_direction, {.bounds = {-1, 1}, .doc = "screw handedness the controller assumes: +1 = n > 0 turns right-handed about the thrust axis, -1 = left-handed", .source = "docs/control-tvc.md"});
+    v.Field("duct_drag", duct_drag, {.unit = "N*m*s^2/rad^2", .bounds = {1e-5, ranges::kMaxDamping}, .doc = "controller's estimate of the duct counter-torque coefficient K_d", .source = "math.md §4.2 [proposed]", .range_source = "divided by in the duct feed-forward sigma_dot = sqrt(Q / K_d) (math.md §4.2): at least 1e-5, 5000 times below the default, which keeps the reference duct rate for the largest torque of the drive range (1e3 N*m) within the shaft-rate range (1e4 rad/s); at most the drag range (1e6)"});
+    v.Field("spin_direction", spin_direction, {.bounds = {-1, 1}, .doc = "screw handedness the controller assumes: +1 = n > 0 turns right-handed about the thrust axis, -1 = left-handed", .source = "docs/control-tvc.md", .range_source = "a handedness: -1 or +1 (0 counts as +1)"});
   }
 };
 
@@ -171,22 +171,22 @@ struct OpenLoopParams {
   template <class V>
   void Visit(V& v) {
     v.Enum("prop_mode", prop_mode, std::span<const EnumName<PropScheduleMode>>(kPropScheduleModeNames), {.doc = "propeller schedule in speed (n0, n1) or thrust (thrust0, thrust1, converted with n*(T*))", .source = "math.md §4.1"});
-    v.Field("n0", n0, {.unit = "rev/s", .bounds = {-40, 40}, .doc = "propeller speed before t_step", .source = "[proposed]"});
-    v.Field("n1", n1, {.unit = "rev/s", .bounds = {-40, 40}, .doc = "propeller speed from t_step on", .source = "[proposed]"});
-    v.Field("thrust0", thrust0, {.unit = "N", .bounds = {-200, 200}, .doc = "thrust set-point before t_step", .source = "[proposed]"});
-    v.Field("thrust1", thrust1, {.unit = "N", .bounds = {-200, 200}, .doc = "thrust set-point from t_step on", .source = "[proposed]"});
+    v.Field("n0", n0, {.unit = "rev/s", .bounds = {-40, 40}, .doc = "propeller speed before t_step", .source = "[proposed]", .range_source = "beyond the screw's default speed limit (propeller.max_speed, 25 rev/s), which then clamps it"});
+    v.Field("n1", n1, {.unit = "rev/s", .bounds = {-40, 40}, .doc = "propeller speed from t_step on", .source = "[proposed]", .range_source = "beyond the screw's default speed limit (propeller.max_speed, 25 rev/s), which then clamps it"});
+    v.Field("thrust0", thrust0, {.unit = "N", .bounds = {-200, 200}, .doc = "thrust set-point before t_step", .source = "[proposed]", .range_source = "twice the largest thrust of the paper's vehicle (100 N), forward or astern"});
+    v.Field("thrust1", thrust1, {.unit = "N", .bounds = {-200, 200}, .doc = "thrust set-point from t_step on", .source = "[proposed]", .range_source = "twice the largest thrust of the paper's vehicle (100 N), forward or astern"});
     v.Field("t_step", t_step, {.unit = "s", .bounds = ranges::Time(true), .doc = "time of the propeller step (n0/thrust0 -> n1/thrust1)", .source = "[proposed]"});
     v.Enum("deflection_mode", deflection_mode, std::span<const EnumName<DeflectionScheduleMode>>(kDeflectionScheduleModeNames), {.doc = "constant (delta_d, delta_r) or a sine of the thrust axis", .source = "paper Fig. 4"});
-    v.Angle("delta_d_deg", delta_d, {.unit = "deg", .bounds = {-90, 90}, .doc = "constant delta_d request (roll-free frame)", .source = "[proposed]"});
-    v.Angle("delta_r_deg", delta_r, {.unit = "deg", .bounds = {-90, 90}, .doc = "constant delta_r request (roll-free frame)", .source = "[proposed]"});
-    v.Angle("sine_amplitude_deg", sine_amplitude, {.unit = "deg", .bounds = {0, 90}, .doc = "amplitude of the thrust-axis sine", .source = "paper Fig. 4 (10 deg at 0.5 Hz, math.md §5)"});
-    v.Field("sine_frequency", sine_frequency, {.unit = "Hz", .bounds = Bounds{0.0, 1e4}, .doc = "frequency of the thrust-axis sine", .source = "math.md §5"});
-    v.Angle("sine_azimuth_deg", sine_azimuth, {.unit = "deg", .bounds = {-360, 360}, .doc = "azimuth of the sine's plane about the hull axis (0 = vertical plane, 90 = horizontal plane)", .source = "[proposed]"});
-    v.Angle("offset_tilt_deg", offset_tilt, {.unit = "deg", .bounds = {0, 90}, .doc = "tilt of the sine's centre", .source = "[proposed]"});
-    v.Angle("offset_azimuth_deg", offset_azimuth, {.unit = "deg", .bounds = {-360, 360}, .doc = "azimuth of the sine's centre", .source = "[proposed]"});
+    v.Angle("delta_d_deg", delta_d, {.unit = "deg", .bounds = {-90, 90}, .doc = "constant delta_d request (roll-free frame)", .source = "[proposed]", .range_source = "a deflection below a right angle either way, beyond which the thrust would point sideways"});
+    v.Angle("delta_r_deg", delta_r, {.unit = "deg", .bounds = {-90, 90}, .doc = "constant delta_r request (roll-free frame)", .source = "[proposed]", .range_source = "a deflection below a right angle either way, beyond which the thrust would point sideways"});
+    v.Angle("sine_amplitude_deg", sine_amplitude, {.unit = "deg", .bounds = {0, 90}, .doc = "amplitude of the thrust-axis sine", .source = "paper Fig. 4 (10 deg at 0.5 Hz, math.md §5)", .range_source = "a tilt below a right angle"});
+    v.Field("sine_frequency", sine_frequency, {.unit = "Hz", .bounds = Bounds{0.0, 1e4}, .doc = "frequency of the thrust-axis sine", .source = "math.md §5", .range_source = "up to 10 kHz: the servo loop (1 kHz by default) cannot follow beyond its Nyquist frequency, so higher values only alias; the paper's Fig. 4 uses 0.5 Hz"});
+    v.Angle("sine_azimuth_deg", sine_azimuth, {.unit = "deg", .bounds = {-360, 360}, .doc = "azimuth of the sine's plane about the hull axis (0 = vertical plane, 90 = horizontal plane)", .source = "[proposed]", .range_source = "an angle about an axis: one turn either way, so it can be written in either convention"});
+    v.Angle("offset_tilt_deg", offset_tilt, {.unit = "deg", .bounds = {0, 90}, .doc = "tilt of the sine's centre", .source = "[proposed]", .range_source = "a tilt below a right angle"});
+    v.Angle("offset_azimuth_deg", offset_azimuth, {.unit = "deg", .bounds = {-360, 360}, .doc = "azimuth of the sine's centre", .source = "[proposed]", .range_source = "an angle about an axis: one turn either way, so it can be written in either convention"});
     v.Field("sine_start", sine_start, {.unit = "s", .bounds = ranges::Time(true), .doc = "time the sine starts (before it the centre is held)", .source = "[proposed]"});
     v.Enum("duct_mode", duct_mode, std::span<const EnumName<DuctScheduleMode>>(kDuctScheduleModeNames), {.doc = "torque_balance (controller.duct) or a fixed duct rate", .source = "[proposed]"});
-    v.Field("duct_rate", duct_rate, {.unit = "rad/s", .bounds = {-20, 20}, .doc = "duct rate for duct_mode fixed_rate", .source = "[proposed]"});
+    v.Field("duct_rate", duct_rate, {.unit = "rad/s", .bounds = {-20, 20}, .doc = "duct rate for duct_mode fixed_rate", .source = "[proposed]", .range_source = "2.5 times the duct rate limit the allocation applies by default (8 rad/s)"});
   }
 };
 

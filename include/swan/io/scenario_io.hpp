@@ -34,9 +34,12 @@ ScenarioParams LoadScenarioText(const std::string& text, const std::string& name
 /// it gives back exactly the same ScenarioParams (doubles bit for bit).
 std::string WriteResolvedYaml(const ScenarioParams& params);
 
-/// Markdown table (header + one row per key: key, unit, default, allowed, source, doc) for
-/// docs/scenario.md.
+/// Markdown table (header + one row per key: key, unit, default, allowed, range from, source, doc)
+/// for docs/scenario.md.
 std::string ScenarioKeyReference();
+
+/// Markdown table of the shared physical ranges (name, bound, why) for docs/scenario.md.
+std::string ScenarioRangeReference();
 
 }  // namespace swan
 

@@ -57,20 +57,20 @@ struct AhrsParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "AHRS samples per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md"});
-    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "delay from measurement to delivery; a whole number of vehicle periods", .source = "docs/sensors.md"});
-    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is lost", .source = "docs/sensors.md"});
-    v.Angle("heading_noise_deg", heading_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on the measured heading, per sample", .source = "docs/sensors.md"});
-    v.Angle("pitch_noise_deg", pitch_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on the measured pitch, per sample", .source = "docs/sensors.md"});
-    v.Angle("roll_noise_deg", roll_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on the measured roll, per sample", .source = "docs/sensors.md"});
-    v.Angle("heading_bias_deg", heading_bias, {.unit = "deg", .bounds = {-180.0, 180.0}, .doc = "constant bias of the measured heading (magnetic deviation)", .source = "docs/sensors.md"});
-    v.Angle("pitch_bias_deg", pitch_bias, {.unit = "deg", .bounds = {-90.0, 90.0}, .doc = "constant bias of the measured pitch", .source = "docs/sensors.md"});
-    v.Angle("roll_bias_deg", roll_bias, {.unit = "deg", .bounds = {-180.0, 180.0}, .doc = "constant bias of the measured roll", .source = "docs/sensors.md"});
-    v.Angle("heading_bias_walk_deg", heading_bias_walk, {.unit = "deg/sqrt(s)", .bounds = {0.0, 10.0}, .doc = "random walk of the heading bias (its standard deviation grows by this per square-root second)", .source = "docs/sensors.md"});
-    v.Angle("resolution_deg", resolution, {.unit = "deg", .bounds = {0.0, 10.0}, .doc = "quantisation step of the three measured angles (0 = none)", .source = "docs/sensors.md"});
-    v.Field("gyro_noise_deg_s", gyro_noise_deg_s, {.unit = "deg/s", .bounds = {0.0, 1000.0}, .doc = "1-sigma white noise on each measured body rate, per sample", .source = "docs/sensors.md"});
-    v.Field("gyro_bias_deg_s", gyro_bias_deg_s, {.unit = "deg/s", .bounds = {-1000.0, 1000.0}, .doc = "gyro bias of (p, q, r) at the start of the run", .source = "docs/sensors.md"});
-    v.Field("gyro_bias_walk_deg_s", gyro_bias_walk_deg_s, {.unit = "deg/s/sqrt(s)", .bounds = {0.0, 10.0}, .doc = "random walk of each gyro bias (bias instability)", .source = "docs/sensors.md"});
+    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "AHRS samples per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md", .range_source = "underwater navigation sensors deliver at most a few hundred samples a second; 10 kHz is far beyond, and the model check also demands at most the vehicle rate; positive because the sample period divides by it"});
+    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "delay from measurement to delivery; a whole number of vehicle periods", .source = "docs/sensors.md", .range_source = "the acoustic and processing delays of underwater sensors are below about 1 s (a USBL fix from 1.5 km takes about 1 s of travel time); 10 s is ten times that"});
+    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is lost", .source = "docs/sensors.md", .range_source = "a probability; 1 would mean that no sample ever arrives"});
+    v.Angle("heading_noise_deg", heading_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on the measured heading, per sample", .source = "docs/sensors.md", .range_source = "a 1-sigma noise of 90° already makes the angle meaningless; MEMS AHRS are 0.1 to 2°"});
+    v.Angle("pitch_noise_deg", pitch_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on the measured pitch, per sample", .source = "docs/sensors.md", .range_source = "a 1-sigma noise of 90° already makes the angle meaningless; MEMS AHRS are 0.1 to 2°"});
+    v.Angle("roll_noise_deg", roll_noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on the measured roll, per sample", .source = "docs/sensors.md", .range_source = "a 1-sigma noise of 90° already makes the angle meaningless; MEMS AHRS are 0.1 to 2°"});
+    v.Angle("heading_bias_deg", heading_bias, {.unit = "deg", .bounds = {-180.0, 180.0}, .doc = "constant bias of the measured heading (magnetic deviation)", .source = "docs/sensors.md", .range_source = "an angle offset, at most half a turn either way"});
+    v.Angle("pitch_bias_deg", pitch_bias, {.unit = "deg", .bounds = {-90.0, 90.0}, .doc = "constant bias of the measured pitch", .source = "docs/sensors.md", .range_source = "a pitch lies within ±90°"});
+    v.Angle("roll_bias_deg", roll_bias, {.unit = "deg", .bounds = {-180.0, 180.0}, .doc = "constant bias of the measured roll", .source = "docs/sensors.md", .range_source = "an angle offset, at most half a turn either way"});
+    v.Angle("heading_bias_walk_deg", heading_bias_walk, {.unit = "deg/sqrt(s)", .bounds = {0.0, 10.0}, .doc = "random walk of the heading bias (its standard deviation grows by this per square-root second)", .source = "docs/sensors.md", .range_source = "bias random walks of MEMS gyros and magnetometers are well below 0.1 per square-root second (in these units); 10 is over 100 times that"});
+    v.Angle("resolution_deg", resolution, {.unit = "deg", .bounds = {0.0, 10.0}, .doc = "quantisation step of the three measured angles (0 = none)", .source = "docs/sensors.md", .range_source = "a quantisation step: digital AHRS output 0.01 to 0.1°, so 10° is far coarser than any"});
+    v.Field("gyro_noise_deg_s", gyro_noise_deg_s, {.unit = "deg/s", .bounds = {0.0, 1000.0}, .doc = "1-sigma white noise on each measured body rate, per sample", .source = "docs/sensors.md", .range_source = "the full scale of a typical MEMS gyro (±1000 to 2000 °/s); real per-sample noise is below 1 °/s"});
+    v.Field("gyro_bias_deg_s", gyro_bias_deg_s, {.unit = "deg/s", .bounds = {-1000.0, 1000.0}, .doc = "gyro bias of (p, q, r) at the start of the run", .source = "docs/sensors.md", .range_source = "at most the full scale of a typical MEMS gyro (±1000 to 2000 °/s)"});
+    v.Field("gyro_bias_walk_deg_s", gyro_bias_walk_deg_s, {.unit = "deg/s/sqrt(s)", .bounds = {0.0, 10.0}, .doc = "random walk of each gyro bias (bias instability)", .source = "docs/sensors.md", .range_source = "bias random walks of MEMS gyros and magnetometers are well below 0.1 per square-root second (in these units); 10 is over 100 times that"});
   }
 };
 
@@ -88,15 +88,15 @@ struct DvlParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "DVL samples per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md"});
-    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "delay from measurement to delivery; a whole number of vehicle periods", .source = "docs/sensors.md"});
-    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is lost (no bottom lock)", .source = "docs/sensors.md"});
-    v.Field("noise_mps", noise_mps, {.unit = "m/s", .bounds = {0.0, 10.0}, .doc = "1-sigma white noise on each velocity component, per sample", .source = "docs/sensors.md"});
-    v.Field("bias_mps", bias_mps, {.unit = "m/s", .bounds = {-10.0, 10.0}, .doc = "constant bias of (u, v, w)", .source = "docs/sensors.md"});
-    v.Field("bias_walk_mps", bias_walk_mps, {.unit = "m/s/sqrt(s)", .bounds = {0.0, 1.0}, .doc = "random walk of each bias component", .source = "docs/sensors.md"});
-    v.Field("resolution_mps", resolution_mps, {.unit = "m/s", .bounds = {0.0, 1.0}, .doc = "quantisation step of each component (0 = none)", .source = "docs/sensors.md"});
-    v.Field("outlier", outlier, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is an outlier", .source = "docs/sensors.md"});
-    v.Field("outlier_mps", outlier_mps, {.unit = "m/s", .bounds = {0.0, 100.0}, .doc = "size of an outlier, added in a random direction", .source = "docs/sensors.md"});
+    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "DVL samples per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md", .range_source = "underwater navigation sensors deliver at most a few hundred samples a second; 10 kHz is far beyond, and the model check also demands at most the vehicle rate; positive because the sample period divides by it"});
+    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "delay from measurement to delivery; a whole number of vehicle periods", .source = "docs/sensors.md", .range_source = "the acoustic and processing delays of underwater sensors are below about 1 s (a USBL fix from 1.5 km takes about 1 s of travel time); 10 s is ten times that"});
+    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is lost (no bottom lock)", .source = "docs/sensors.md", .range_source = "a probability; 1 would mean that no sample ever arrives"});
+    v.Field("noise_mps", noise_mps, {.unit = "m/s", .bounds = {0.0, 10.0}, .doc = "1-sigma white noise on each velocity component, per sample", .source = "docs/sensors.md", .range_source = "DVL noise is a few mm/s to cm/s; 10 m/s, the largest current, is beyond any"});
+    v.Field("bias_mps", bias_mps, {.unit = "m/s", .bounds = {-10.0, 10.0}, .doc = "constant bias of (u, v, w)", .source = "docs/sensors.md", .range_source = "at most the largest current (10 m/s); DVL biases are fractions of a percent of the speed"});
+    v.Field("bias_walk_mps", bias_walk_mps, {.unit = "m/s/sqrt(s)", .bounds = {0.0, 1.0}, .doc = "random walk of each bias component", .source = "docs/sensors.md", .range_source = "DVL biases drift by far less than 1 cm/s a second; 1 m/s per square-root second is beyond any"});
+    v.Field("resolution_mps", resolution_mps, {.unit = "m/s", .bounds = {0.0, 1.0}, .doc = "quantisation step of each component (0 = none)", .source = "docs/sensors.md", .range_source = "DVLs output mm/s; a step of 1 m/s is coarser than any"});
+    v.Field("outlier", outlier, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is an outlier", .source = "docs/sensors.md", .range_source = "a probability; 1 would mean that every sample is wrong"});
+    v.Field("outlier_mps", outlier_mps, {.unit = "m/s", .bounds = {0.0, 100.0}, .doc = "size of an outlier, added in a random direction", .source = "docs/sensors.md", .range_source = "twice the speed range (50 m/s): an outlier larger than any speed the vehicle or the water can have"});
   }
 };
 
@@ -114,15 +114,15 @@ struct DepthParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "depth samples per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md"});
-    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "delay from measurement to delivery; a whole number of vehicle periods", .source = "docs/sensors.md"});
-    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is lost", .source = "docs/sensors.md"});
-    v.Field("noise_m", noise_m, {.unit = "m", .bounds = {0.0, 100.0}, .doc = "1-sigma white noise on the depth, per sample", .source = "docs/sensors.md"});
-    v.Field("bias_m", bias_m, {.unit = "m", .bounds = {-100.0, 100.0}, .doc = "constant bias of the depth (surface pressure offset)", .source = "docs/sensors.md"});
-    v.Field("bias_walk_m", bias_walk_m, {.unit = "m/sqrt(s)", .bounds = {0.0, 10.0}, .doc = "random walk of the depth bias", .source = "docs/sensors.md"});
-    v.Field("resolution_m", resolution_m, {.unit = "m", .bounds = {0.0, 10.0}, .doc = "quantisation step of the depth (0 = none)", .source = "docs/sensors.md"});
-    v.Field("outlier", outlier, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is an outlier", .source = "docs/sensors.md"});
-    v.Field("outlier_m", outlier_m, {.unit = "m", .bounds = {0.0, 1000.0}, .doc = "size of an outlier (random sign)", .source = "docs/sensors.md"});
+    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "depth samples per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md", .range_source = "underwater navigation sensors deliver at most a few hundred samples a second; 10 kHz is far beyond, and the model check also demands at most the vehicle rate; positive because the sample period divides by it"});
+    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "delay from measurement to delivery; a whole number of vehicle periods", .source = "docs/sensors.md", .range_source = "the acoustic and processing delays of underwater sensors are below about 1 s (a USBL fix from 1.5 km takes about 1 s of travel time); 10 s is ten times that"});
+    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is lost", .source = "docs/sensors.md", .range_source = "a probability; 1 would mean that no sample ever arrives"});
+    v.Field("noise_m", noise_m, {.unit = "m", .bounds = {0.0, 100.0}, .doc = "1-sigma white noise on the depth, per sample", .source = "docs/sensors.md", .range_source = "pressure depth sensors resolve centimetres; 100 m of noise is beyond any"});
+    v.Field("bias_m", bias_m, {.unit = "m", .bounds = {-100.0, 100.0}, .doc = "constant bias of the depth (surface pressure offset)", .source = "docs/sensors.md", .range_source = "an offset of 10 bar (1 bar is about 10 m of water), far beyond a surface-pressure or water-density error (0.1 to 1 m)"});
+    v.Field("bias_walk_m", bias_walk_m, {.unit = "m/sqrt(s)", .bounds = {0.0, 10.0}, .doc = "random walk of the depth bias", .source = "docs/sensors.md", .range_source = "depth-sensor drift is millimetres an hour; 10 m per square-root second is beyond any"});
+    v.Field("resolution_m", resolution_m, {.unit = "m", .bounds = {0.0, 10.0}, .doc = "quantisation step of the depth (0 = none)", .source = "docs/sensors.md", .range_source = "a quantisation step of 10 m is coarser than any depth sensor (mm to cm)"});
+    v.Field("outlier", outlier, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a sample is an outlier", .source = "docs/sensors.md", .range_source = "a probability; 1 would mean that every sample is wrong"});
+    v.Field("outlier_m", outlier_m, {.unit = "m", .bounds = {0.0, 1000.0}, .doc = "size of an outlier (random sign)", .source = "docs/sensors.md", .range_source = "a sixth of the depth rating of the deepest AUVs (6000 m): larger than any plausible glitch of a pressure sensor"});
   }
 };
 
@@ -137,12 +137,12 @@ struct FixParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "position fixes per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md"});
-    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "the fix describes the position this long before it arrives (acoustic travel and processing); a whole number of vehicle periods", .source = "docs/sensors.md"});
-    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a fix is lost", .source = "docs/sensors.md"});
-    v.Field("noise_m", noise_m, {.unit = "m", .bounds = {0.0, 1000.0}, .doc = "1-sigma white noise on each world coordinate of the fix", .source = "docs/sensors.md"});
-    v.Field("outlier", outlier, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a fix is an outlier (multipath)", .source = "docs/sensors.md"});
-    v.Field("outlier_m", outlier_m, {.unit = "m", .bounds = {0.0, 1e4}, .doc = "size of an outlier, added in a random direction", .source = "docs/sensors.md"});
+    v.Field("rate", rate, {.unit = "Hz", .bounds = {0.0, 1e4, true, false}, .doc = "position fixes per second; at most the vehicle rate, which it must divide", .source = "docs/sensors.md", .range_source = "underwater navigation sensors deliver at most a few hundred samples a second; 10 kHz is far beyond, and the model check also demands at most the vehicle rate; positive because the sample period divides by it"});
+    v.Field("latency", latency, {.unit = "s", .bounds = {0.0, 10.0}, .doc = "the fix describes the position this long before it arrives (acoustic travel and processing); a whole number of vehicle periods", .source = "docs/sensors.md", .range_source = "the acoustic and processing delays of underwater sensors are below about 1 s (a USBL fix from 1.5 km takes about 1 s of travel time); 10 s is ten times that"});
+    v.Field("dropout", dropout, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a fix is lost", .source = "docs/sensors.md", .range_source = "a probability; 1 would mean that no sample ever arrives"});
+    v.Field("noise_m", noise_m, {.unit = "m", .bounds = {0.0, 1000.0}, .doc = "1-sigma white noise on each world coordinate of the fix", .source = "docs/sensors.md", .range_source = "USBL and GNSS fixes are good to 0.1 to 10 m; 1000 m is a hundred times the worst"});
+    v.Field("outlier", outlier, {.unit = "", .bounds = {0.0, 1.0, false, true}, .doc = "probability that a fix is an outlier (multipath)", .source = "docs/sensors.md", .range_source = "a probability; 1 would mean that every sample is wrong"});
+    v.Field("outlier_m", outlier_m, {.unit = "m", .bounds = {0.0, 1e4}, .doc = "size of an outlier, added in a random direction", .source = "docs/sensors.md", .range_source = "10 km, a tenth of the workspace: farther than any multipath or false lock"});
   }
 };
 
@@ -153,8 +153,8 @@ struct EncoderParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Angle("noise_deg", noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on each measured joint angle theta_i, per servo sample (the joint rates are not affected)", .source = "docs/sensors.md"});
-    v.Angle("resolution_deg", resolution, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "quantisation step of the measured joint angles (rounded to the nearest multiple; 0 = ideal)", .source = "docs/sensors.md"});
+    v.Angle("noise_deg", noise, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "1-sigma white noise on each measured joint angle theta_i, per servo sample (the joint rates are not affected)", .source = "docs/sensors.md", .range_source = "an encoder of 4 counts a turn resolves 90°; real joint encoders resolve well under 1°"});
+    v.Angle("resolution_deg", resolution, {.unit = "deg", .bounds = {0.0, 90.0}, .doc = "quantisation step of the measured joint angles (rounded to the nearest multiple; 0 = ideal)", .source = "docs/sensors.md", .range_source = "an encoder of 4 counts a turn resolves 90°; real joint encoders resolve well under 1°"});
   }
 };
 
@@ -178,7 +178,7 @@ struct SensorParams {
   void Visit(V& v) {
     v.Enum("profile", profile, std::span<const EnumName<SensorProfile>>(kSensorProfileNames), {.doc = "sensor figures: ideal (the controller sees the true state, as in the paper), exact (every sensor at its rate with no error, through the navigation filter) or mems_nav (navigation-grade MEMS AHRS, DVL, depth sensor and USBL fixes); the keys below override single figures", .source = "docs/sensors.md"});
     if constexpr (requires { V::kLoadsValues; }) ApplyProfile(profile);
-    v.Field("seed", seed, {.bounds = {0.0, 2147483647.0}, .doc = "seed of the sensor random sequences (independent of environment.seed)", .source = "docs/sensors.md"});
+    v.Field("seed", seed, {.bounds = {0.0, 2147483647.0}, .doc = "seed of the sensor random sequences (independent of environment.seed)", .source = "docs/sensors.md", .range_source = "a seed of the random generator: any non-negative 32-bit signed integer, as YAML, JSON and Python carry it without loss"});
     v.Group("ahrs", ahrs);
     v.Group("dvl", dvl);
     v.Group("depth", depth);

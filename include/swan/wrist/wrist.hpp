@@ -33,14 +33,14 @@ struct WristParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Angle("alpha1_deg", alpha1, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "proximal link arc α1 (u to w_i)", .source = "math.md §9"});
-    v.Angle("alpha2_deg", alpha2, {.unit = "deg", .bounds = {0, 180, true, true}, .doc = "distal link arc α2 (w_i to v_i)", .source = "math.md §9"});
-    v.Angle("eta0_deg", eta0, {.unit = "deg", .bounds = {-180, 180}, .doc = "azimuth of leg 1 on the platform", .source = "math.md §9"});
-    v.Field("branch", branch, {.bounds = {-1, 1}, .doc = "IK working-mode branch s, +1 or -1", .source = "math.md §3.3"});
+    v.Angle("alpha1_deg", alpha1, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "proximal link arc α1 (u to w_i)", .source = "math.md §9", .range_source = "an arc of a proximal link of the spherical wrist: at 0 the link has no length and at 90° the base joints' axes degenerate; the model check also demands that the tilt limit lies in the usable workspace (docs/wrist.md)"});
+    v.Angle("alpha2_deg", alpha2, {.unit = "deg", .bounds = {0, 180, true, true}, .doc = "distal link arc α2 (w_i to v_i)", .source = "math.md §9", .range_source = "an arc of a distal link: strictly between 0 and a half turn, where the link folds onto itself; the workspace check (docs/wrist.md) refuses unusable combinations"});
+    v.Angle("eta0_deg", eta0, {.unit = "deg", .bounds = {-180, 180}, .doc = "azimuth of leg 1 on the platform", .source = "math.md §9", .range_source = "an azimuth: half a turn either way covers every one"});
+    v.Field("branch", branch, {.bounds = {-1, 1}, .doc = "IK working-mode branch s, +1 or -1", .source = "math.md §3.3", .range_source = "the inverse kinematics' working mode is a sign, -1 or +1 (math.md §3.3; the model check refuses 0)"});
     v.Enum("limit", limit, std::span<const EnumName<TiltLimitKind>>(kTiltLimitNames), {.doc = "which tilt limit applies: cone (|tilt| <= tilt_max) or box (|delta_d|, |delta_r| each limited)", .source = "math.md §1.4"});
-    v.Angle("tilt_max_deg", tilt_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "cone limit on the thrust-axis tilt", .source = "math.md §9"});
-    v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "box limit on delta_d", .source = "paper"});
-    v.Angle("delta_r_max_deg", delta_r_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "box limit on delta_r", .source = "paper"});
+    v.Angle("tilt_max_deg", tilt_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "cone limit on the thrust-axis tilt", .source = "math.md §9", .range_source = "a tilt of the thrust axis below a right angle, beyond which the thrust would point sideways; the model check also demands that it lies in the wrist's usable workspace"});
+    v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "box limit on delta_d", .source = "paper", .range_source = "a deflection of the thrust axis in one plane, below a right angle, beyond which the thrust would point sideways"});
+    v.Angle("delta_r_max_deg", delta_r_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "box limit on delta_r", .source = "paper", .range_source = "a deflection of the thrust axis in one plane, below a right angle, beyond which the thrust would point sideways"});
   }
 };
 

@@ -112,7 +112,7 @@ TEST(KeyReference, HasOneRowPerLeafKeyWithItsMetadata) {
   std::size_t lines = 0;
   for (char c : md) lines += c == '\n' ? 1 : 0;
   EXPECT_EQ(lines, leaves + 2);  // header + separator
-  EXPECT_NE(md.find("| `vehicle.mass` | kg | `80` | > 0 kg | paper | dry mass |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `vehicle.mass` | kg | `80` | > 0 kg |  | paper | dry mass |\n"), std::string::npos) << md;
   EXPECT_NE(md.find("| `tilt_max_deg` | deg | `35` | in [0, 90) deg |"), std::string::npos) << md;
   EXPECT_NE(md.find("| `shape` |  | `cone` | one of: cone, box |"), std::string::npos) << md;
   EXPECT_NE(md.find("| `deep.inner.x` |  | `1` | finite number |"), std::string::npos) << md;

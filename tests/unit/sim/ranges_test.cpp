@@ -14,6 +14,7 @@
 
 #include "swan/common/error.hpp"
 #include "swan/common/params.hpp"
+#include "swan/common/ranges.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
@@ -27,6 +28,7 @@ namespace {
 struct NumericKey {
   std::string path;
   Bounds bounds;
+  std::string_view range_source;  ///< the key's own reason for its range (FieldInfo::range_source)
   enum class Shape { kScalar, kInteger, kTriple, kTripleList, kRowList, kList } shape;
 };
 
@@ -53,7 +55,7 @@ class NumericKeys {
 
  private:
   std::string Path(std::string_view n) const { return prefix_.empty() ? std::string(n) : prefix_ + "." + std::string(n); }
-  void Add(std::string_view n, const FieldInfo& i, NumericKey::Shape s) { out_.push_back({Path(n), i.bounds, s}); }
+  void Add(std::string_view n, const FieldInfo& i, NumericKey::Shape s) { out_.push_back({Path(n), i.bounds, i.range_source, s}); }
   std::vector<NumericKey>& out_;
   std::string prefix_;
 };
@@ -100,6 +102,42 @@ TEST(Ranges, EveryNumericKeyHasAFiniteRange) {
   for (const NumericKey& k : keys) {
     EXPECT_TRUE(std::isfinite(k.bounds.min) && std::isfinite(k.bounds.max))
         << k.path << ": [" << k.bounds.min << ", " << k.bounds.max << "]";
+  }
+}
+
+TEST(Ranges, EveryNumericKeyStatesWhereItsRangeComesFrom) {
+  // Exactly one reason per key: a shared range of swan/common/ranges.hpp (whose entry states why)
+  // or a reason of the key's own; docs/scenario.md prints it in its "range from" column.
+  const std::vector<NumericKey> keys = AllNumericKeys();
+  ASSERT_GT(keys.size(), 200u);
+  int shared = 0, own = 0;
+  for (const NumericKey& k : keys) {
+    const bool has_basis = !k.bounds.basis.empty(), has_own = !k.range_source.empty();
+    EXPECT_TRUE(has_basis != has_own) << k.path << ": needs either a shared range (Bounds::basis) or its own "
+                                      << "FieldInfo::range_source, not " << (has_basis ? "both" : "neither");
+    if (has_basis) {
+      const ranges::SharedRange* r = ranges::FindSharedRange(k.bounds.basis);
+      ASSERT_NE(r, nullptr) << k.path << ": shared range '" << k.bounds.basis << "' is not in ranges::kSharedRanges";
+      EXPECT_GT(r->why.size(), 20u) << r->name;
+      ++shared;
+    } else if (has_own) {
+      EXPECT_GT(k.range_source.size(), 20u) << k.path << ": '" << k.range_source << "' explains nothing";
+      ++own;
+    }
+  }
+  std::printf("%zu numeric keys: %d on a shared range, %d with a range of their own\n", keys.size(), shared, own);
+}
+
+TEST(Ranges, EveryDivisorOfAFeedForwardHasAPhysicalLowerBound) {
+  // The controller divides by these estimates (math.md §4.1, §4.2, §5, §7); just above zero they made
+  // the references non-finite (issue 18). Each now has a positive lower bound of its own.
+  for (const char* path : {"controller.model.torque_constant", "controller.model.duct_drag", "controller.model.k_t",
+                           "controller.vehicle_model.d2x", "controller.vehicle_model.prop_kt"}) {
+    const std::vector<NumericKey> keys = AllNumericKeys();
+    const auto it = std::find_if(keys.begin(), keys.end(), [&](const NumericKey& k) { return k.path == path; });
+    ASSERT_NE(it, keys.end()) << path;
+    EXPECT_GE(it->bounds.min, 1e-5) << path;
+    EXPECT_THROW(LoadScenarioText("name: t\n", "t", {std::string(path) + "=1e-300"}), ConfigError) << path;
   }
 }
 

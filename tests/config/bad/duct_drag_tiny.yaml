@@ -1,0 +1,3 @@
+controller:
+  model:
+    duct_drag: 5e-324

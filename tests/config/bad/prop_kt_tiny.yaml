@@ -1,0 +1,3 @@
+controller:
+  vehicle_model:
+    prop_kt: 1e-9

@@ -1,0 +1,3 @@
+controller:
+  vehicle_model:
+    d2x: 0.001

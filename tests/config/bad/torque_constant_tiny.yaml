@@ -1,0 +1,3 @@
+controller:
+  model:
+    torque_constant: 1e-300
