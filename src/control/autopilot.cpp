@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "swan/common/rotation.hpp"
 
@@ -59,6 +60,24 @@ double Autopilot::LevelPitch(double height_error, double heave_speed) const {
   const double k = guidance_p_.level_pitch_gain;
   return std::clamp(-k * height_error + guidance_p_.level_heave_gain * heave_speed,
                     -guidance_p_.level_pitch_max, guidance_p_.level_pitch_max);
+}
+
+// Straight legs (docs/guidance.md §4.2, math.md §7.1): steady flight at slope γ has a low branch
+// (α → 0 on a level line) and a nose-up high branch. Measured-α compensation makes every α an
+// equilibrium and lets the hull drift onto the high branch, so legs the low branch can fly get the
+// model's pitch for the slope and the level_pitch law about the model's steady heave instead.
+double Autopilot::StraightLegPitch(double slope, double height_error, double heave_speed, double speed,
+                                   bool& low) const {
+  const double alpha = LowBranchAngleOfAttack(vehicle_, slope, speed);
+  low = std::abs(slope) <= LowBranchMaxClimb(vehicle_, speed) &&
+        std::abs(alpha) <= guidance_p_.low_branch_alpha_max;
+  if (!low) return slope;
+  const double heave_steady = -speed * std::sin(alpha);  // (u, v) = V (cos α, −sin α)
+  return slope + alpha + LevelPitch(height_error, heave_speed - heave_steady);
+}
+
+double Autopilot::TurnRadius(double speed) const {
+  return MinTurnRadius(vehicle_, guidance_p_.min_speed_margin * vehicle_.delta_d_max, speed, speed_p_.thrust_max);
 }
 
 double Autopilot::ClimbLength(double leg_length) const {
@@ -161,6 +180,51 @@ PlanReport Autopilot::Plan(const Vec3& start) {
         return {st, "mission.path: fewer than two distinct points, or zero length", shape_key};
       }
       if (st != PlanStatus::kOk) return {st, "mission.path.helix: radius and turns must be positive", shape_key};
+      guide_ = path_;
+      corner_zones_.clear();
+      if (pp.kind == PathKind::kPolyline) {
+        // Corners (docs/guidance.md §8.1): each sharp vertex is steered on the arc of the largest
+        // radius its deviation budget and segments allow; below the turn radius it is refused.
+        const std::vector<PathCorner> corners = FindCorners(pp.points, pp.corner_turn_min, pp.corner_deviation);
+        for (const PathCorner& c : corners) {
+          const double v_corner = std::max(PathSpeedRef(pp, c.in), PathSpeedRef(pp, c.out));
+          const double r_turn = TurnRadius(v_corner);
+          if (c.radius >= r_turn) continue;
+          PlanReport r{PlanStatus::kCornerTooSharp, "", "mission.path.points[" + std::to_string(c.vertex) + "]"};
+          const bool by_segments = c.radius_by_segments < c.radius_by_deviation;
+          r.message = Format(
+              "mission.path: the corner at point %.0f (%.1f, %.1f, %.1f) turns by %.1f deg", c.vertex,
+              c.point.x(), c.point.y(), c.point.z(), RadToDeg(c.turn));
+          r.message += Format(
+              "; it needs a turn radius of at least %.2f m (the vehicle's smallest at %.2f m/s within "
+              "thrust_max %.0f N and %.1f deg of deflection), but ",
+              r_turn, v_corner, speed_p_.thrust_max,
+              RadToDeg(guidance_p_.min_speed_margin * vehicle_.delta_d_max));
+          if (by_segments) {
+            r.message += Format(
+                "its segments leave room for %.2f m only (an arc of radius R starts R tan(theta/2) before the "
+                "point, within half of each segment): make the segments next to it at least %.1f m long",
+                c.radius_by_segments, 2.0 * r_turn * std::tan(0.5 * c.turn));
+          } else {
+            r.message += Format(
+                "within mission.path.corner_deviation = %.2f m of the path the arc may have a radius of %.2f m "
+                "only: allow corner_deviation >= %.2f m, or round the corner in the points",
+                pp.corner_deviation, c.radius_by_deviation, r_turn * (1.0 - std::cos(0.5 * c.turn)));
+          }
+          return r;
+        }
+        if (!corners.empty()) {
+          PathParams filleted = pp;
+          filleted.points = FilletCorners(pp.points, corners, pp.sample_spacing);
+          if (Path3::Build(filleted, guide_) != PlanStatus::kOk) guide_ = path_;
+          for (const PathCorner& c : corners) {
+            // The arc starts and ends R tan(θ/2) either side of the vertex.
+            const double s_vertex = guide_.Project(c.point).along;
+            const double half = c.radius * c.turn / 2.0;
+            corner_zones_.emplace_back(s_vertex - half, s_vertex + half + guidance_p_.lookahead);
+          }
+        }
+      }
       if (std::min(pp.speed, pp.speed_max) > v_top) return too_fast(std::min(pp.speed, pp.speed_max), "mission.path.speed");
       for (int i = 0; i < path_.segment_count(); ++i) {
         const Vec3 t = path_.SegmentTangent(i);
@@ -204,6 +268,7 @@ PlanReport Autopilot::Start(const SensorData& s) {
   leg_ = 0;
   arc_progress_ = 0.0;
   path_s_ = 0.0;
+  guide_s_ = 0.0;
   dock_retries_ = 0;
   backing_off_ = false;
   started_ = true;
@@ -223,6 +288,7 @@ PlanReport Autopilot::Start(const SensorData& s) {
   } else if (mission_.type == MissionType::kPath) {
     phase_ = AutopilotPhase::kContour;
     path_s_ = path_.Project(s.p_0G).along;
+    guide_s_ = guide_.Project(s.p_0G).along;
   } else {
     phase_ = AutopilotPhase::kTransit;
   }
@@ -493,16 +559,31 @@ void Autopilot::UpdateWaypoints(const SensorData& s, AutopilotOutput& out) {
 void Autopilot::UpdatePath(const SensorData& s, AutopilotOutput& out) {
   const PathParams& pp = mission_.path;
   const double window = 2.0 * guidance_p_.lookahead + 5.0;
+  // Deviation and progress are measured on the mission's path; the guidance steers on guide_,
+  // the same path with its sharp corners replaced by arcs (docs/guidance.md §8.1).
   const PathProjection proj = path_.ProjectNear(s.p_0G, path_s_, window);
   path_s_ = proj.along;
+  const PathProjection steer = guide_.ProjectNear(s.p_0G, guide_s_, window);
+  guide_s_ = steer.along;
+  double lookahead = guidance_p_.lookahead;
+  for (const Vec2& zone : corner_zones_) {
+    if (steer.along >= zone.x() && steer.along <= zone.y()) lookahead = std::min(lookahead, pp.corner_lookahead);
+  }
   const LosSetpoint los =
       guidance_p_.path_tangent_los
-          ? PathTangentLos(path_, s.p_0G, proj, guidance_p_.lookahead, guidance_p_.depth_lookahead,
+          ? PathTangentLos(guide_, s.p_0G, steer, lookahead, guidance_p_.depth_lookahead,
                            guidance_p_.path_tangent_lead)
-          : PathLos(path_, s.p_0G, proj, guidance_p_.lookahead);
+          : PathLos(guide_, s.p_0G, steer, lookahead);
   out.heading_ref = los.heading;
-  out.pitch_ref = los.pitch;
-  out.speed_ref = PathSpeedRef(pp, path_.SegmentTangent(proj.segment));
+  out.speed_ref = PathSpeedRef(pp, guide_.SegmentTangent(steer.segment));
+  // Straight legs the low branch can fly (docs/guidance.md §4.2); the rest keep the vertical LOS
+  // with the measured angle of attack (the nose-up branch).
+  const Vec3 t = guide_.TangentAt(std::min(steer.along + std::max(guidance_p_.path_tangent_lead, 0.0), guide_.length()));
+  bool low = false;
+  const double slope = std::asin(std::clamp(t.y(), -1.0, 1.0));
+  const double level_pitch = StraightLegPitch(slope, steer.closest.y() - s.p_0G.y(), s.v_b.y(), out.speed_ref, low);
+  out.pitch_ref = low ? level_pitch : los.pitch;
+  climbing_ = !low;
   out.cross_track = proj.distance;
   out.phase = AutopilotPhase::kContour;
   leg_ = path_.SourceIndex(proj.segment);

@@ -14,6 +14,7 @@ const char* PlanStatusName(PlanStatus s) {
     case PlanStatus::kNoTermination: return "no_termination";
     case PlanStatus::kStartAtTarget: return "start_at_target";
     case PlanStatus::kPitchBeyondLimit: return "pitch_beyond_limit";
+    case PlanStatus::kCornerTooSharp: return "corner_too_sharp";
     case PlanStatus::kSpeedBeyondLimit: return "speed_beyond_limit";
     case PlanStatus::kEmptyPath: return "empty_path";
     case PlanStatus::kInvalidRequest: return "invalid_request";

@@ -117,6 +117,74 @@ PathProjection Path3::ProjectNear(const Vec3& p, double s_hint, double window) c
   return ProjectRange(p, SegmentAt(s_hint - window), SegmentAt(s_hint + window));
 }
 
+namespace {
+
+/// The points without consecutive duplicates, with their indices in the input.
+void DistinctPoints(const std::vector<Vec3>& points, std::vector<Vec3>& out, std::vector<int>& index) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!out.empty() && (points[i] - out.back()).norm() < 1e-9) continue;
+    out.push_back(points[i]);
+    index.push_back(static_cast<int>(i));
+  }
+}
+
+}  // namespace
+
+// math.md §6.5: an arc of radius R tangent to both segments leaves them R tan(θ/2) before and
+// after the vertex; its midpoint lies R (1 − cos(θ/2)) from either segment.
+std::vector<PathCorner> FindCorners(const std::vector<Vec3>& points, double min_turn, double deviation) {
+  std::vector<Vec3> p;
+  std::vector<int> index;
+  DistinctPoints(points, p, index);
+  std::vector<PathCorner> corners;
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    const Vec3 in = p[i] - p[i - 1];
+    const Vec3 out = p[i + 1] - p[i];
+    const double turn = std::acos(std::clamp(in.normalized().dot(out.normalized()), -1.0, 1.0));
+    if (!(turn > min_turn)) continue;
+    PathCorner c;
+    c.vertex = index[i];
+    c.point = p[i];
+    c.turn = turn;
+    c.in = in.normalized();
+    c.out = out.normalized();
+    c.radius_by_deviation = deviation / (1.0 - std::cos(0.5 * turn));
+    c.radius_by_segments = 0.5 * std::min(in.norm(), out.norm()) / std::tan(0.5 * turn);
+    c.radius = std::min(c.radius_by_deviation, c.radius_by_segments);
+    corners.push_back(c);
+  }
+  return corners;
+}
+
+std::vector<Vec3> FilletCorners(const std::vector<Vec3>& points, const std::vector<PathCorner>& corners,
+                                double spacing) {
+  std::vector<Vec3> p;
+  std::vector<int> index;
+  DistinctPoints(points, p, index);
+  std::vector<Vec3> out;
+  std::size_t next = 0;  // next corner to place
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (next < corners.size() && corners[next].vertex == index[i] && i > 0 && i + 1 < p.size()) {
+      const PathCorner& c = corners[next++];
+      const Vec3 t1 = (p[i] - p[i - 1]).normalized();
+      const Vec3 t2 = (p[i + 1] - p[i]).normalized();
+      const double d = c.radius * std::tan(0.5 * c.turn);
+      const Vec3 start = p[i] - d * t1;
+      const Vec3 inward = (t2 - t1).normalized();
+      const Vec3 centre = p[i] + inward * (c.radius / std::cos(0.5 * c.turn));
+      const Vec3 u = (start - centre) / c.radius;
+      const int pieces = std::max(2, static_cast<int>(std::ceil(c.radius * c.turn / spacing)));
+      for (int k = 0; k <= pieces; ++k) {
+        const double a = c.turn * k / pieces;
+        out.push_back(centre + c.radius * (std::cos(a) * u + std::sin(a) * t1));
+      }
+    } else {
+      out.push_back(p[i]);
+    }
+  }
+  return out;
+}
+
 LosSetpoint PathLos(const Path3& path, const Vec3& p_0, const PathProjection& proj, double lookahead) {
   return LosToPoint(p_0, path.PointAt(proj.along + lookahead));
 }

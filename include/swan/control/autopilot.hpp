@@ -4,6 +4,7 @@
 /// propeller speed). The thrust-vector-control half turns the deflection demand into motor
 /// voltages. Planning happens once in Start() (it may allocate); Update() never allocates or throws.
 #include <string>
+#include <vector>
 
 #include "swan/common/signals.hpp"
 #include "swan/control/attitude.hpp"
@@ -93,6 +94,16 @@ class Autopilot {
   /// Pitch set-point of the level legs for a height error y_d − y [m] and the body heave speed
   /// v_b,y [m/s]: ψ* = −k_e·(y_d − y) + k_v·v_b,y, limited (docs/guidance.md §4.1, §11) [rad].
   double LevelPitch(double height_error, double heave_speed = 0.0) const;
+  /// Pitch set-point of a straight leg of slope γ flown at speed V on the low (α ≈ 0) branch of
+  /// steady flight (docs/guidance.md §4.2): ψ* = γ + α_low(γ, V) + LevelPitch about the model's
+  /// steady heave; `low` is false (and the return value γ) when the slope needs more than
+  /// low_branch_alpha_max there, so the leg flies the nose-up branch [rad].
+  double StraightLegPitch(double slope, double height_error, double heave_speed, double speed, bool& low) const;
+  /// Smallest turn radius the guidance plans corners with at surge speed v: MinTurnRadius with
+  /// min_speed_margin·δd,max and controller.speed.thrust_max [m].
+  double TurnRadius(double speed) const;
+  /// The path the guidance steers on: the mission's path with its corner arcs (math.md §6.5).
+  const Path3& guide_path() const { return guide_; }
   /// Speed set-point of the first docking leg: the cruise speed, raised when the climb needs it [m/s].
   double transit_speed() const { return transit_speed_; }
 
@@ -122,6 +133,9 @@ class Autopilot {
   PlanReport report_{};
   DockingPlan dock_{};
   Path3 path_{};
+  Path3 guide_{};              ///< path_ with its corners replaced by arcs (steering only)
+  double guide_s_{0.0};        ///< arc length on guide_ [m]
+  std::vector<Vec2> corner_zones_{};  ///< [from, to] arc lengths on guide_ flown with corner_lookahead [m]
   MissionState state_{MissionState::kRunning};
   AutopilotPhase phase_{AutopilotPhase::kIdle};
   int leg_{0};

@@ -24,6 +24,7 @@ enum class PlanStatus {
   kStartAtTarget,             ///< start coincides with the target in the horizontal plane
   kPitchBeyondLimit,          ///< a leg climbs/dives steeper than ψ_max at the mission speed
   kSpeedBeyondLimit,          ///< the required speed exceeds what the vehicle can reach
+  kCornerTooSharp,            ///< a path corner needs a tighter turn than the vehicle can make
   kEmptyPath,                 ///< no points, or a path of zero length
   kInvalidRequest,            ///< parameters that make no plan (e.g. zero turn angle)
   kNotPlanned,                ///< Start() not called yet, or open-loop mission

@@ -35,6 +35,7 @@ struct GuidanceParams {
   double slip_min_speed{0.2};             ///< below this speed the slip estimates decay to 0 [m/s]
   bool path_tangent_los{true};            ///< paths: tangent-relative LOS (false: carrot point Δ ahead)
   double path_tangent_lead{1.0};          ///< paths: the tangent is taken this far ahead of the projection [m]
+  double low_branch_alpha_max{DegToRad(3.0)};  ///< straight legs fly the α ≈ 0 branch while its |α| is below this [rad]
 
   template <class V>
   void Visit(V& v) {
@@ -53,6 +54,7 @@ struct GuidanceParams {
     v.Field("slip_filter_time", slip_filter_time, {.unit = "s", .bounds = ranges::Time(false), .doc = "time constant of the low-pass filter on the measured sideslip and angle of attack (acts as integral action on the course and flight-path errors)", .source = "docs/guidance.md §4.1"});
     v.Field("path_tangent_los", path_tangent_los, {.doc = "paths: true steers chi* = chi_path - atan(e/lookahead), gamma* = gamma_path - atan(e_y/depth_lookahead) relative to the path tangent (does not cut curves); false aims at the path point lookahead ahead", .source = "docs/guidance.md §11"});
     v.Field("path_tangent_lead", path_tangent_lead, {.unit = "m", .bounds = ranges::Length(true), .doc = "paths: the path tangent used by the tangent LOS is taken this far ahead of the closest point (anticipates the turn for the attitude loop's lag)", .source = "docs/guidance.md §11"});
+    v.Angle("low_branch_alpha_max_deg", low_branch_alpha_max, {.unit = "deg", .bounds = {0, 10}, .doc = "straight path segments whose slope the low (alpha near 0) branch of steady flight can fly with |alpha| at most this are flown on it, with the level_pitch law about the model's pitch for the slope; steeper legs fly the nose-up branch with the measured angle of attack; 0: only level legs", .source = "docs/guidance.md §4.2, math.md §7.1"});
     v.Field("slip_min_speed", slip_min_speed, {.unit = "m/s", .bounds = ranges::Speed(true), .doc = "below this speed over ground the slip estimates decay to zero (the angles are undefined at rest)", .source = "docs/guidance.md §4.1"});
   }
 };

@@ -24,6 +24,7 @@ struct VehicleModelParams {
   double water_density{1025.0};          ///< ρ [kg/m³]
   double prop_diameter{0.2};             ///< D [m]
   double prop_kt{0.15};                  ///< K_T, thrust coefficient (T = ρ D⁴ K_T n|n|)
+  double yaw_damping{8.6};               ///< k_r, quadratic yaw damping N = −k_r r|r| [N·m·s²]
 
   template <class V>
   void Visit(V& v) {
@@ -35,6 +36,7 @@ struct VehicleModelParams {
     v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "largest vertical deflection the min-speed bound may count on (before the guidance margin)", .source = "paper"});
     v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = ranges::Density(), .doc = "water density for the thrust-to-propeller-speed map", .source = "paper"});
     v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = ranges::Size(false), .doc = "propeller diameter D for the thrust-to-propeller-speed map", .source = "paper"});
+    v.Field("yaw_damping", yaw_damping, {.unit = "N*m*s^2", .bounds = ranges::Damping(false), .doc = "k_r, quadratic yaw damping N = -k_r r|r| assumed by the controller; sets the smallest turn radius used to plan path corners", .source = "math.md §6.5 (the plant's rotational_damping_quadratic)"});
     v.Field("prop_kt", prop_kt, {.unit = "", .bounds = ranges::ScrewCoefficient(false), .doc = "propeller thrust coefficient K_T for the thrust-to-propeller-speed map", .source = "math.md §9"});
   }
 };
@@ -68,6 +70,43 @@ double MinClimbSpeed(const VehicleModelParams& m, double flight_path_angle, doub
 /// Largest |flight-path angle| of a steady climb at surge speed u with |δd| ≤ delta_d_max:
 /// ψ_max(u) − α(delta_d_max), not below 0   [rad]
 double MaxClimbAngle(const VehicleModelParams& m, double speed, double delta_d_max);
+
+/// The two equilibria of steady straight flight at speed V and flight-path angle γ (math.md §7.1):
+/// the cross-flow drag d2y V² sin α|sin α| balances the transverse thrust whose moment holds the
+/// pitch ψ = γ + α, |PG| d2y V² sin α|sin α| = m g Y_c sin(γ + α). In small angles, with
+/// k = |PG| d2y V² and c = m g Y_c, k α|α| = c (γ + α). The low branch is the root that is 0 on a
+/// level line, α_low = −sgn(γ)·(c − sqrt(c² − 4 k c |γ|))/(2k); it exists for
+/// |γ| ≤ c/(4k) (LowBranchMaxClimb) and ends there at α = −sgn(γ)·c/(2k). The high branch (the
+/// nose-up one for a climb) starts at |α| = c/k on a level line.   [rad]
+/// Beyond the fold it returns the fold's α. V ≤ 0 or Y_c = 0: returns 0.
+double LowBranchAngleOfAttack(const VehicleModelParams& m, double flight_path_angle, double speed);
+
+/// Steepest |γ| of the low branch at speed V: c/(4k) = m g Y_c/(4 |PG| d2y V²), capped at π/2 [rad].
+double LowBranchMaxClimb(const VehicleModelParams& m, double speed);
+
+/// |α| of the level-flight high branch at speed V: c/k = m g Y_c/(|PG| d2y V²) [rad] (small angles).
+double HighBranchLevelAngleOfAttack(const VehicleModelParams& m, double speed);
+
+/// Steady level turn at rudder deflection δr, per unit surge speed u (math.md §6.5). Every force of
+/// the model is quadratic in the velocities, so the turn scales with u: with yaw rate r, sway w
+/// (outwards) and thrust T,
+///   surge  T cos δr = d2x u² + m w r          (the centripetal coupling of the skidding hull)
+///   sway   d2y w² = m u r + T sin δr           (cross-flow drag against centripetal force and the thrust's side push)
+///   yaw    |PG| T sin δr = k_r r²              (thrust moment against the quadratic yaw damping)
+/// The path radius V/r = sqrt(u² + w²)/r does not depend on u at a given δr; the thrust it needs is
+/// T = thrust_per_speed2 · u².
+struct SteadyTurn {
+  double thrust_per_speed2{0.0};  ///< T/u² [kg/m]
+  double rate_per_speed{0.0};     ///< r/u [1/m]
+  double drift{0.0};              ///< w/u = tan β, β the drift angle [-]
+  double radius{0.0};             ///< path radius [m]
+};
+SteadyTurn SteadyTurnAt(const VehicleModelParams& m, double delta_r);
+
+/// Smallest path radius of a steady level turn flown at surge speed u with |δr| ≤ delta_max and
+/// T ≤ thrust_max (math.md §6.5): the radius at delta_max while its thrust fits, otherwise at the
+/// deflection whose thrust is thrust_max. It grows with u once the thrust limit binds [m].
+double MinTurnRadius(const VehicleModelParams& m, double delta_max, double speed, double thrust_max);
 
 /// Top speed in straight flight with the thrust axis deflected by δd: sqrt(T_max cos δd / d2x) [m/s].
 double MaxSpeedAtThrust(const VehicleModelParams& m, double thrust_max, double delta_d);

@@ -128,6 +128,9 @@ struct PathParams {
   double speed{1.0};                  ///< X0 component or along-path speed [m/s]
   double speed_max{1.5};              ///< cap on the along-path speed set-point [m/s]
   double sample_spacing{0.25};        ///< curves are sampled into a polyline at this spacing [m]
+  double corner_turn_min{DegToRad(20.0)};  ///< polyline vertices turning more than this get an arc [rad]
+  double corner_deviation{0.5};       ///< the corner arc stays this close to the polyline [m]
+  double corner_lookahead{2.0};       ///< LOS lookahead on a corner arc and one lookahead after it [m]
 
   template <class V>
   void Visit(V& v) {
@@ -138,6 +141,9 @@ struct PathParams {
     v.Field("speed", speed, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "speed set-point (meaning per speed_mode)", .source = "paper §6.2 (1 m/s)"});
     v.Field("speed_max", speed_max, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "cap on the along-path speed set-point (x0_component mode divides by the path's X0 direction cosine)", .source = "math.md §7 (v_max = 1.9 m/s at T_max)"});
     v.Field("sample_spacing", sample_spacing, {.unit = "m", .bounds = {0.01, 10.0}, .doc = "parametric curves are sampled into a polyline at this arc-length spacing", .source = "docs/guidance.md §8"});
+    v.Angle("corner_turn_min_deg", corner_turn_min, {.unit = "deg", .bounds = {0, 180}, .doc = "polyline vertices whose direction changes by more than this are flown on a circular arc tangent to both segments (the guidance steers on the arc, deviations are still measured from the polyline); 180: never", .source = "docs/guidance.md §8.1"});
+    v.Field("corner_lookahead", corner_lookahead, {.unit = "m", .bounds = ranges::Length(false), .doc = "lookahead of the path LOS from the start of a corner arc to controller.guidance.lookahead past its end, where the sway left by the turn would otherwise carry the vehicle across the next segment", .source = "docs/guidance.md §8.1"});
+    v.Field("corner_deviation", corner_deviation, {.unit = "m", .bounds = ranges::Length(false), .doc = "largest distance of a corner arc from the polyline, R (1 - cos(theta/2)); a corner whose arc would need a radius below the vehicle's smallest turn radius is refused before the run", .source = "docs/guidance.md §8.1"});
   }
 };
 

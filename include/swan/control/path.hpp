@@ -55,6 +55,29 @@ class Path3 {
   std::vector<int> source_;
 };
 
+/// One interior vertex of a polyline and the circular arc that replaces it (math.md §6.5).
+struct PathCorner {
+  int vertex{-1};              ///< index into the user's points
+  Vec3 point{Vec3::Zero()};    ///< the vertex [m]
+  double turn{0.0};            ///< change of direction θ at the vertex [rad]
+  Vec3 in{Vec3::UnitX()};      ///< unit direction of the segment into the vertex
+  Vec3 out{Vec3::UnitX()};     ///< unit direction of the segment out of it
+  double radius{0.0};          ///< largest arc radius allowed by the deviation and the segments [m]
+  double radius_by_deviation{0.0};  ///< deviation/(1 − cos(θ/2)) [m]
+  double radius_by_segments{0.0};   ///< half the shorter adjacent segment / tan(θ/2) [m]
+};
+
+/// The corners of a polyline that turn by more than `min_turn` [rad]. Each gets the largest arc
+/// radius R whose arc stays within `deviation` of the polyline, R (1 − cos(θ/2)) ≤ deviation,
+/// and whose tangent points lie within half of each adjacent segment, R tan(θ/2) ≤ half the
+/// shorter one (so neighbouring arcs never overlap). Allocates (planning only).
+std::vector<PathCorner> FindCorners(const std::vector<Vec3>& points, double min_turn, double deviation);
+
+/// The polyline with each corner replaced by its arc (tangent to both segments, sampled at
+/// `spacing`), as points for Path3::FromPoints. Allocates (planning only).
+std::vector<Vec3> FilletCorners(const std::vector<Vec3>& points, const std::vector<PathCorner>& corners,
+                                double spacing);
+
 /// Lookahead LOS on a path: the set-point aims at the path point Δ ahead of the projection
 /// (3-D carrot; φ* and ψ* as LosToPoint).
 LosSetpoint PathLos(const Path3& path, const Vec3& p_0, const PathProjection& proj, double lookahead);

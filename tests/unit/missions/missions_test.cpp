@@ -3,7 +3,9 @@
 // against the steady state of an open-loop run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "swan/common/angles.hpp"
 #include "swan/common/types.hpp"
 #include "swan/control/min_speed.hpp"
+#include "swan/control/path.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
 #include "swan/sim/telemetry.hpp"
@@ -189,6 +192,148 @@ TEST(Missions, MinimumSpeedFormulaMatchesTheSteadyStateSimulation) {
         std::asin(vehicle.thrust_arm * s->thrust() * std::sin(dd) / RestoringMomentScale(vehicle));
     EXPECT_NEAR(s->pitch(), expected_pitch, DegToRad(0.3));
     EXPECT_NEAR(vehicle.d2x * s->u() * s->u(), s->thrust() * std::cos(dd), 0.02 * s->thrust());
+  }
+}
+
+// ---- the vertical channel on straight legs and path corners (docs/guidance.md §4.2, §8.1) ----
+
+std::string StudyScenario(const char* name) {
+  return std::string(SWAN_SOURCE_DIR) + "/scenarios/studies/" + name + ".yaml";
+}
+
+/// Averages of the steady state and the largest true distance from a path, from the plant state
+/// (not from what the controller believes).
+class PathFlight final : public TelemetrySink {
+ public:
+  PathFlight(const Path3& path, double t_from) : path_(&path), t_from_(t_from) {}
+  void Write(const TelemetryRow& row) override {
+    const auto at = [&row](Col c) { return row[static_cast<int>(c)]; };
+    const Vec3 p(at(Col::kX), at(Col::kY), at(Col::kZ));
+    deviation_ = std::max(deviation_, path_->Project(p).distance);
+    if (at(Col::kT) < t_from_) return;
+    ++n_;
+    pitch_ += at(Col::kPitch);
+    u_ += at(Col::kU);
+    v_ += at(Col::kV);
+    thrust_ += at(Col::kThrust);
+  }
+  double pitch() const { return pitch_ / n_; }
+  double u() const { return u_ / n_; }
+  double v() const { return v_ / n_; }
+  double thrust() const { return thrust_ / n_; }
+  double deviation() const { return deviation_; }
+
+ private:
+  const Path3* path_;
+  double t_from_;
+  double n_{0.0}, pitch_{0.0}, u_{0.0}, v_{0.0}, thrust_{0.0}, deviation_{0.0};
+};
+
+struct PathRun {
+  RunResult result;
+  PathFlight flight;
+  HullParams hull;
+};
+
+PathRun FlyPath(const std::string& file, double t_from, const std::vector<std::string>& overrides = {}) {
+  const ScenarioModel model = LoadAndBuildScenario(file, overrides);
+  Path3 path;  // the user's path, as written in the scenario
+  EXPECT_EQ(Path3::Build(model.params.mission.path, path), PlanStatus::kOk);
+  PathRun run{{}, PathFlight(path, t_from), model.params.vehicle};
+  run.result = RunScenario(model, &run.flight);
+  EXPECT_EQ(run.result.status, RunStatus::kCompleted) << file << ": " << run.result.message;
+  return run;
+}
+
+TEST(Missions, OnALevelLineThePitchSettlesLevelAndTheThrustAtTheSurgeDrag) {
+  const PathRun run = FlyPath(StudyScenario("path_level_line"), 150.0);
+  // Drag-minimal thrust at the flown surge speed: the hull's own surge drag at zero angle of
+  // attack, d2x u² (the plant's coefficient, not the controller's estimate).
+  const double drag = run.hull.d2x * run.flight.u() * run.flight.u();
+  EXPECT_LE(std::abs(RadToDeg(run.flight.pitch())), 2.0);
+  EXPECT_LE(std::abs(run.flight.thrust() - drag), 0.05 * drag) << run.flight.thrust() << " N against " << drag;
+  // The second equilibrium flies at |α| = m g Y_c/(|PG| d2y u²) ≈ 12° with a heave of u tan α.
+  EXPECT_LE(std::abs(run.flight.v()), 0.01);
+  EXPECT_LE(run.flight.deviation(), kPathDeviationBound);
+}
+
+TEST(Missions, OnAShallowClimbTheHullFliesTheLowBranchAngleOfAttack) {
+  const PathRun run = FlyPath(StudyScenario("path_climb_line"), 150.0);
+  const double slope = std::atan(8.730 / 250.0);
+  const double speed = std::hypot(run.flight.u(), run.flight.v());
+  // The plant's angle of attack from its body velocity, (u, v) = V (cos α, −sin α), against the
+  // root of |PG| d2y V² α|α| = m g Y_c (γ + α) that vanishes on a level line, solved here.
+  const double alpha = std::atan2(-run.flight.v(), run.flight.u());
+  const double k = run.hull.thrust_arm * run.hull.d2y * speed * speed;
+  const double c = run.hull.mass * 9.81 * run.hull.metacentric_height;
+  const double alpha_low = -(c - std::sqrt(c * c - 4 * k * c * slope)) / (2 * k);
+  EXPECT_NEAR(RadToDeg(alpha), RadToDeg(alpha_low), 0.3);
+  EXPECT_NEAR(RadToDeg(run.flight.pitch()), RadToDeg(slope + alpha_low), 0.3);
+  const double drag = run.hull.d2x * speed * speed;
+  EXPECT_LE(std::abs(run.flight.thrust() - drag), 0.05 * drag) << run.flight.thrust() << " N against " << drag;
+  EXPECT_LE(run.flight.deviation(), kPathDeviationBound);
+}
+
+TEST(Missions, SharpCornersAndAClimbingHelixAreFlownWithinTheBound) {
+  for (const char* name : {"path_zigzag", "path_helix_climb"}) {
+    const PathRun run = FlyPath(StudyScenario(name), 0.0);
+    EXPECT_LE(MetricValue(run.result, "cross_track_max_m"), kPathDeviationBound) << name;
+    EXPECT_LE(run.flight.deviation(), kPathDeviationBound) << name;  // true position, user's path
+  }
+  // Without the corner arcs the zig-zag leaves the bound (2.1 m in the 90° corners).
+  const PathRun sharp = FlyPath(StudyScenario("path_zigzag"), 0.0, {"mission.path.corner_turn_min_deg=180"});
+  EXPECT_GT(sharp.flight.deviation(), kPathDeviationBound);
+}
+
+TEST(Missions, ACornerTooSharpForTheTurnRadiusIsRefusedBeforeTheRun) {
+  try {
+    LoadAndBuildScenario(StudyScenario("path_zigzag"), {"mission.path.corner_deviation=0.3"});
+    ADD_FAILURE() << "a 90 deg corner within 0.3 m needs a 1.02 m arc, below the 1.29 m turn radius";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("turns by 90.0 deg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("corner_deviation >= 0.38 m"), std::string::npos) << e.what();
+  }
+}
+
+// Open loop at a constant rudder deflection: the steady turn of math.md §6.5 (SteadyTurnAt) against
+// the plant, radius and drift angle, at two thrusts (the radius does not depend on speed).
+TEST(Missions, TurnRadiusFormulaMatchesTheSteadyTurnOfThePlant) {
+  const VehicleModelParams vehicle;
+  const SteadyTurn predicted = SteadyTurnAt(vehicle, DegToRad(17.5));
+  for (double thrust : {25.0, 50.0}) {
+    const std::string yaml =
+        "name: turn_check\n"
+        "initial: {position: [0, 0, 0], heading_deg: 0, pitch_deg: 0}\n"
+        "mission: {type: open_loop}\n"
+        "controller:\n"
+        "  duct: {mode: feedforward_and_roll_feedback}\n"
+        "  open_loop: {prop_mode: thrust, thrust0: " + std::to_string(thrust) +
+        ", thrust1: " + std::to_string(thrust) +
+        ", t_step: 0, deflection_mode: constant, delta_d_deg: 0, delta_r_deg: 17.5}\n"
+        "simulation: {duration: 120, record_rate: 10}\n";
+    const ScenarioModel model = LoadAndBuildScenarioText(yaml, "turn_check", {});
+    class Circle final : public TelemetrySink {
+     public:
+      void Write(const TelemetryRow& row) override {
+        if (row[static_cast<int>(Col::kT)] < 60.0) return;
+        xs.push_back(row[static_cast<int>(Col::kX)]);
+        zs.push_back(row[static_cast<int>(Col::kZ)]);
+        u += row[static_cast<int>(Col::kU)];
+        w += row[static_cast<int>(Col::kW)];
+      }
+      std::vector<double> xs, zs;
+      double u{0.0}, w{0.0};
+    } circle;
+    RunScenario(model, &circle);
+    ASSERT_GT(circle.xs.size(), 100u);
+    const auto [xmin, xmax] = std::minmax_element(circle.xs.begin(), circle.xs.end());
+    const auto [zmin, zmax] = std::minmax_element(circle.zs.begin(), circle.zs.end());
+    const double cx = 0.5 * (*xmin + *xmax), cz = 0.5 * (*zmin + *zmax);
+    double radius = 0.0;
+    for (std::size_t i = 0; i < circle.xs.size(); ++i) radius += std::hypot(circle.xs[i] - cx, circle.zs[i] - cz);
+    radius /= static_cast<double>(circle.xs.size());
+    EXPECT_NEAR(radius, predicted.radius, 0.03 * predicted.radius) << thrust << " N";
+    EXPECT_NEAR(std::abs(circle.w / circle.u), predicted.drift, 0.03 * predicted.drift) << thrust << " N";
   }
 }
 
