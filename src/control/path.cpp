@@ -141,7 +141,9 @@ std::vector<PathCorner> FindCorners(const std::vector<Vec3>& points, double min_
     const Vec3 in = p[i] - p[i - 1];
     const Vec3 out = p[i + 1] - p[i];
     const double turn = std::acos(std::clamp(in.normalized().dot(out.normalized()), -1.0, 1.0));
-    if (!(turn > min_turn)) continue;
+    // Below a microradian the arc's centre lies too far out to be computed accurately, and the
+    // arc would be indistinguishable from the vertex anyway.
+    if (!(turn > std::max(min_turn, 1e-6))) continue;
     PathCorner c;
     c.vertex = index[i];
     c.point = p[i];
