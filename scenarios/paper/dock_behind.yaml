@@ -11,9 +11,9 @@ mission:
     constrained: true
     final_heading_deg: 0
     method: broken_line
-# The run goes on for 30 s after the mission reports docked, so the metrics are those of a
-# vehicle that has stopped and stayed at P0, not of the completion instant.
-simulation: {duration: 400, record_rate: 10, hold_after_complete: 30}
+# The docking completes after keeping station at P0 for mission.dock.hold (120 s by default);
+# the dock_* criteria are the worst values over that hold.
+simulation: {duration: 400, record_rate: 10}
 criteria:
   dock_position_error_m: 0.5
   dock_final_speed_mps: 0.05

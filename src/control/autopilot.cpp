@@ -10,18 +10,7 @@ namespace swan {
 
 namespace {
 
-constexpr double kHoldGain = 0.5;  // [1/s] speed set-point per metre of along-track error when holding
-constexpr int kMaxDockRetries = 3;  // back-off-and-retry attempts before the docking is declared failed
-constexpr double kBackOffSpeedRatio = 0.5;  // reverse speed while backing off, times cruise speed
-// Cross-axis drift monitor while stopping at P0 (docs/guidance.md §5, "Current"): the drift over
-// ground is low-pass filtered with this time constant, and a drift above the speed tolerance that
-// lasts kDriftWindow without docking means a current across the axis that cannot be held.
-constexpr double kDriftFilterTime = 3.0;  // [s]
-constexpr double kDriftWindow = 12.0;     // [s]
-constexpr double kDriftRange = 3.0;       // the monitor runs within this many braking-leg lengths of P0
 
-/// Measured velocity over ground in world axes.
-Vec3 GroundVelocityWorld(const SensorData& s) { return RotationFromEuler({s.heading, s.pitch, s.roll}) * s.v_b; }
 
 std::string Format(const char* fmt, double a = 0, double b = 0, double c = 0, double d = 0,
                    double e = 0) {
@@ -44,7 +33,8 @@ Autopilot::Autopilot(const AttitudeParams& attitude, const SpeedParams& speed,
       vehicle_(vehicle),
       attitude_(attitude),
       speed_(speed, vehicle),
-      hysteresis_(guidance.turn_hysteresis) {}
+      hysteresis_(guidance.turn_hysteresis),
+      dock_supervisor_(mission.dock, guidance, vehicle) {}
 
 double Autopilot::PitchLimit(double speed) const {
   return MaxPitchAtSpeed(vehicle_, speed, guidance_p_.min_speed_margin * vehicle_.delta_d_max);
@@ -202,19 +192,15 @@ PlanReport Autopilot::Start(const SensorData& s) {
   speed_.Reset();
   hysteresis_.Reset();
   leg_ = 0;
-  arc_progress_ = 0.0;
   path_s_ = 0.0;
-  dock_retries_ = 0;
-  backing_off_ = false;
   started_ = true;
-  drift_ = 0.0;
-  stop_time_ = 0.0;
-  failure_[0] = '\0';
+  hold_ = HoldForce{};
   start_y_ = s.p_0G.y();
   transit_speed_ = mission_.dock.cruise_speed;
   sideslip_ = 0.0;
   angle_of_attack_ = 0.0;
   report_ = Plan(s.p_0G);
+  dock_supervisor_.Start(start_y_, transit_speed_);
   state_ = report_.status == PlanStatus::kOk ? MissionState::kRunning : MissionState::kFailed;
   if (state_ == MissionState::kFailed) {
     phase_ = AutopilotPhase::kDone;
@@ -229,242 +215,15 @@ PlanReport Autopilot::Start(const SensorData& s) {
   return report_;
 }
 
-bool Autopilot::Docked(const SensorData& s) const {
-  const DockParams& d = mission_.dock;
-  if ((s.p_0G - d.target).norm() > d.position_tolerance) return false;
-  if (s.v_b.norm() > d.speed_tolerance) return false;
-  if (dock_.constrained && std::abs(WrapPi(s.heading - dock_.final_heading)) > d.heading_tolerance) return false;
-  return true;
-}
-
 void Autopilot::UpdateDock(const SensorData& s, double dt, AutopilotOutput& out) {
-  const DockParams& d = mission_.dock;
-  const Vec3& p = s.p_0G;
-  const Vec2 q = ToPlane(p);
-  const double y_d = d.target.y();
-  // Vertical LOS in the target's plane: flight-path angle γ* = −atan(e_y/Δ_v) (all legs but
-  // the first are at y = y_d).
-  // Level legs: either the vertical LOS γ* = atan(e_y/Δ_v) flown with the angle-of-attack
-  // compensation (the nose-up branch, as on a path; docs/guidance.md §11), or the small
-  // nose-down law of docs/guidance.md §4.1.
-  const bool level_los = guidance_p_.level_depth_los;
-  const double depth_pitch = level_los ? std::atan2(y_d - p.y(), guidance_p_.depth_lookahead)
-                                       : LevelPitch(y_d - p.y(), s.v_b.y());
-  const Leg& leg = dock_.legs[static_cast<std::size_t>(leg_)];
-  climbing_ = level_los;
-  const bool last = leg_ + 1 == static_cast<int>(dock_.legs.size());
-  bool advance = false;
-  out.speed_ref = d.cruise_speed;
-  switch (leg.kind) {
-    case LegKind::kTransit: {
-      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, guidance_p_.lookahead);
-      const LosSetpoint los = LosToPoint(p, FromPlane(leg.to, y_d));
-      out.heading_ref = los.heading;
-      // Vertical LOS along the straight 3-D line from the leg's start (the start height on the
-      // first leg) to its end at y_d: γ* = γ_line − atan(e_y/Δ_v).
-      // The line reaches y_d level_length before the leg's end; the rest is flown level.
-      const double y_from = leg_ == 0 ? start_y_ : y_d;
-      const double climb_length = std::max(ClimbLength(tr.length), 1e-9);
-      const double frac = std::clamp(tr.along / climb_length, 0.0, 1.0);
-      const double y_line = y_from + (y_d - y_from) * frac;
-      const double gamma_line = frac < 1.0 ? std::atan2(y_d - y_from, climb_length) : 0.0;
-      out.pitch_ref = frac < 1.0 ? gamma_line + std::atan2(y_line - p.y(), guidance_p_.depth_lookahead)
-                                 : depth_pitch;
-      out.speed_ref = leg_ == 0 && frac < 1.0 ? transit_speed_ : d.cruise_speed;
-      climbing_ = level_los || std::abs(gamma_line) > 1e-6;
-      out.cross_track = tr.cross_track;
-      out.phase = AutopilotPhase::kTransit;
-      advance = (leg.to - q).norm() <= guidance_p_.acceptance || tr.along >= tr.length - guidance_p_.acceptance;
-      break;
-    }
-    case LegKind::kLine: {
-      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, guidance_p_.lookahead);
-      out.heading_ref = tr.heading_ref;
-      out.pitch_ref = depth_pitch;
-      if (leg.approach) {
-        // Final approach: leave the nose-up branch (α̂ decays) and fly the α = 0 branch at the
-        // approach speed, so that no heave velocity is left when the vehicle stops.
-        // The pitch-down happens at the cruise speed over the first third of the approach (the
-        // hull turns into the velocity vector), then the speed is ramped down to the approach
-        // speed over the second third.
-        out.pitch_ref = LevelPitch(y_d - p.y(), s.v_b.y());
-        const double f = std::clamp(3.0 * tr.along / std::max(tr.length, 1e-9) - 1.0, 0.0, 1.0);
-        out.speed_ref = d.cruise_speed + (d.approach_speed - d.cruise_speed) * f;
-        climbing_ = false;
-      }
-      out.cross_track = tr.cross_track;
-      out.phase = AutopilotPhase::kContour;
-      advance = tr.along >= tr.length - guidance_p_.acceptance;
-      break;
-    }
-    case LegKind::kArc: {
-      const ArcTrack at = TrackArc(q, leg.centre, leg.radius, leg.turn, guidance_p_.lookahead);
-      arc_progress_ += WrapPi(leg.turn * (at.angle - arc_angle_prev_));
-      arc_angle_prev_ = at.angle;
-      out.heading_ref = at.heading_ref;
-      out.pitch_ref = depth_pitch;
-      out.cross_track = at.cross_track;
-      out.phase = AutopilotPhase::kContour;
-      advance = arc_progress_ >= leg.sweep - guidance_p_.acceptance / leg.radius;
-      break;
-    }
-    case LegKind::kBraking: {
-      // A shorter lookahead on the short braking leg: the cross-track error must be gone before
-      // the vehicle stops, since there is no lateral authority at rest.
-      const double lookahead = std::min(guidance_p_.lookahead, leg.length);
-      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, lookahead);
-      const double s_rem = tr.length - tr.along;
-      const double v_brake = d.approach_length > 0.0 ? d.approach_speed : d.cruise_speed;
-      out.heading_ref = tr.heading_ref;
-      out.pitch_ref = LevelPitch(y_d - p.y(), s.v_b.y());
-      climbing_ = false;
-      out.cross_track = tr.cross_track;
-      // math.md §6.4: v_ref = v0 sqrt(s_rem/R_b) down to the creep speed, then a gentle hold.
-      const double stop_zone = 0.5 * d.position_tolerance;
-      const double hold = std::abs(s_rem) < stop_zone
-                              ? 0.0
-                              : std::clamp(kHoldGain * s_rem, -d.creep_speed, d.creep_speed);
-      if (state_ == MissionState::kComplete) {
-        // Holding P0: no cross-track steering (no lateral authority at rest), creep along the
-        // axis only when pushed out of the stop zone.
-        out.heading_ref = tr.course;
-        out.speed_ref = hold;
-        out.phase = AutopilotPhase::kHolding;
-      } else if (backing_off_) {
-        // Reverse along the axis back to P1; moving backwards the cross-track law flips sign.
-        out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
-        out.speed_ref = -kBackOffSpeedRatio * d.cruise_speed;
-        out.phase = AutopilotPhase::kBraking;
-        if (s_rem >= tr.length) backing_off_ = false;
-      } else {
-        out.speed_ref = s_rem > stop_zone
-                            ? std::max(d.creep_speed, v_brake * std::sqrt(std::min(1.0, s_rem / tr.length)))
-                            : hold;
-        // Creeping backwards to P0 (after an overshoot, or pushed past it by a current) the
-        // cross-track law flips sign, as when backing off.
-        if (out.speed_ref < 0.0) out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
-        out.phase = AutopilotPhase::kBraking;
-        // Drift across the axis while stopping: at rest the only lateral force, the deflected
-        // thrust, also turns the vehicle, so a current across the axis carries it off sideways
-        // (docs/guidance.md §5, "Current").
-        const Vec3 v_0 = GroundVelocityWorld(s);
-        const double drift = Vec2(v_0.x(), -v_0.z()).dot(LeftNormal(tr.course));
-        // Only near P0: a vehicle swept far off by a current stronger than it is not "stopping".
-        if (s_rem <= stop_zone && (q - leg.to).norm() <= kDriftRange * tr.length) {
-          drift_ += (1.0 - std::exp(-dt / kDriftFilterTime)) * (drift - drift_);
-          stop_time_ += dt;
-        } else {
-          drift_ = 0.0;
-          stop_time_ = 0.0;
-        }
-        if (Docked(s)) {
-          state_ = MissionState::kComplete;
-          out.phase = AutopilotPhase::kHolding;
-          out.heading_ref = tr.course;
-          out.speed_ref = hold;
-          speed_.Reset();  // drop the braking integral so it does not push the vehicle off P0
-        } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.speed_tolerance) {
-          // Stopped at P0 but outside the heading or cross-track tolerance: there is no
-          // authority at rest, so back off to P1 and approach again, a bounded number of times.
-          if (++dock_retries_ > kMaxDockRetries) {
-            state_ = MissionState::kFailed;
-            phase_ = AutopilotPhase::kDone;
-            WriteStoppedOutsideReason(s, tr.course, (p - d.target).norm());
-          } else {
-            backing_off_ = true;
-            drift_ = 0.0;
-            stop_time_ = 0.0;
-          }
-        } else if (stop_time_ >= kDriftWindow && std::abs(drift_) > d.speed_tolerance) {
-          state_ = MissionState::kFailed;
-          phase_ = AutopilotPhase::kDone;
-          WriteDriftReason(s, tr.course);
-        }
-      }
-      break;
-    }
-  }
-  if (advance && !last) {
-    ++leg_;
-    const Leg& next = dock_.legs[static_cast<std::size_t>(leg_)];
-    if (next.kind == LegKind::kArc) {
-      arc_progress_ = 0.0;
-      arc_angle_prev_ = Bearing(next.from - next.centre);
-    }
-  }
-}
-
-// ---- failure reasons, from the navigation estimate -------------------------------------------
-
-namespace {
-
-/// The estimated current's component across a docking axis of course χ (left positive) and its
-/// 1-sigma, and whether the estimate says there is a current there at all.
-struct CrossCurrent {
-  double across{0.0};  // [m/s]
-  double sigma{0.0};   // [m/s]
-  bool present{false};
-};
-
-CrossCurrent EstimatedCrossCurrent(const SensorData& s, double course) {
-  const Vec2 c(s.current_0.x(), -s.current_0.z());  // world (X0, −Z0): the docking plane
-  const Vec2 n = LeftNormal(course);
-  CrossCurrent out;
-  out.across = c.dot(n);
-  out.sigma = std::hypot(s.sigma_current.x() * n.x(), s.sigma_current.z() * n.y());
-  // A current counts when it is clearly above its own uncertainty and above 5 mm/s.
-  out.present = std::abs(out.across) > std::max(0.005, 2.0 * out.sigma);
-  return out;
-}
-
-}  // namespace
-
-void Autopilot::WriteDriftReason(const SensorData& s, double course) {
-  const DockParams& d = mission_.dock;
-  const CrossCurrent cc = EstimatedCrossCurrent(s, course);
-  int n = std::snprintf(failure_, sizeof failure_,
-                        "docking: stopping at P0, the vehicle drifts across the docking axis at %.3f m/s over ground "
-                        "(speed_tolerance %.3f m/s) for %.0f s without docking",
-                        std::abs(drift_), d.speed_tolerance, stop_time_);
-  if (n < 0 || n >= static_cast<int>(sizeof failure_)) return;
-  char* rest = failure_ + n;
-  const std::size_t room = sizeof failure_ - static_cast<std::size_t>(n);
-  if (cc.present && d.constrained) {
-    std::snprintf(rest, room,
-                  ": the estimated water current across the axis is %.3f m/s; at rest the only lateral force, "
-                  "the deflected thrust, also turns the vehicle, so it can hold a point only heading into the "
-                  "current, not with the final heading %.1f deg",
-                  cc.across, RadToDeg(dock_.final_heading));
-  } else if (cc.present) {
-    std::snprintf(rest, room,
-                  ": the estimated water current across the axis is %.3f m/s, more than the vehicle holds while "
-                  "it turns into it", cc.across);
-  } else {
-    std::snprintf(rest, room,
-                  ": no water current is estimated across the axis (%.3f +- %.3f m/s), so the drift is the "
-                  "vehicle's own sideways motion left from the approach, which it has no lateral force to stop at rest",
-                  cc.across, cc.sigma);
-  }
-}
-
-void Autopilot::WriteStoppedOutsideReason(const SensorData& s, double course, double position_error) {
-  const DockParams& d = mission_.dock;
-  const CrossCurrent cc = EstimatedCrossCurrent(s, course);
-  int n = std::snprintf(failure_, sizeof failure_,
-                        "docking: %d approaches stopped at P0 outside the tolerances (position error %.2f m",
-                        dock_retries_, position_error);
-  if (n < 0 || n >= static_cast<int>(sizeof failure_)) return;
-  if (d.constrained) {
-    const int m = std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n), ", heading error %.1f deg",
-                                RadToDeg(std::abs(WrapPi(s.heading - dock_.final_heading))));
-    if (m < 0) return;
-    n += m;
-    if (n >= static_cast<int>(sizeof failure_)) return;
-  }
-  std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n),
-                cc.present ? "; estimated water current across the axis %.3f m/s)"
-                           : "; no water current estimated across the axis: %.3f m/s)",
-                cc.across);
+  const DockingTick tick = dock_supervisor_.Update(s, dt, dock_, *this, out);
+  climbing_ = tick.climbing;
+  if (tick.reset_speed_integral) speed_.Reset();
+  hold_ = tick.hold;
+  sideslip_compensation_ = tick.sideslip_compensation;
+  leg_ = dock_supervisor_.leg();
+  state_ = dock_supervisor_.state();
+  if (state_ == MissionState::kFailed) phase_ = AutopilotPhase::kDone;
 }
 
 void Autopilot::UpdateWaypoints(const SensorData& s, AutopilotOutput& out) {
@@ -568,9 +327,10 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   out.sideslip = sideslip_;
   out.angle_of_attack = angle_of_attack_;
   if (out.phase != AutopilotPhase::kHolding) {
-    out.heading_ref = WrapPi(out.heading_ref + sideslip_);
+    if (sideslip_compensation_) out.heading_ref = WrapPi(out.heading_ref + sideslip_);
     out.pitch_ref += angle_of_attack_;
   }
+  sideslip_compensation_ = true;
 
   // Pitch set-point limited by what the current forward speed can hold (math.md §7).
   const double u = s.v_b.x();
@@ -587,7 +347,13 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   rates.heading_ref = out.heading_ref;
   rates.pitch_ref = pitch_ref;
   SpeedOutput sp;
-  if (out.target_behind) {
+  if (out.phase == AutopilotPhase::kHolding && hold_.active) {
+    // Holding station (math.md §6.6): the supervisor gives the thrust and the axis directly.
+    sp = speed_.Fixed(hold_.thrust);
+    out.deflection_ref = DeflectionFromAxisBody(hold_.axis);
+    attitude_.Reset();
+    speed_.Reset();
+  } else if (out.target_behind) {
     // math.md §6.1: target behind: manoeuvring thrust, δr saturated towards sgn(e_φ).
     sp = speed_.Fixed(guidance_p_.behind_thrust);
     out.deflection_ref = attitude_.UpdateSaturatedTurn(e_heading > 0.0 ? 1 : -1, e_heading, e_pitch, sp.thrust, dt, &rates);
@@ -598,7 +364,7 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   out.thrust_ref = sp.thrust;
   out.prop_speed_ref = sp.prop_speed;
   out.leg = leg_;
-  out.dock_retries = dock_retries_;
+  out.dock_retries = dock_supervisor_.retries();
   out.state = state_;
   return out;
 }

@@ -33,6 +33,7 @@ void VehicleController::TickVehicle(const SensorData& s) {
   telemetry_.thrust_ref = last_.thrust_ref;
   telemetry_.cross_track = last_.cross_track;
   telemetry_.leg = last_.leg;
+  telemetry_.holding = last_.phase == AutopilotPhase::kHolding;
   tvc_.FillTelemetry(telemetry_);
 }
 

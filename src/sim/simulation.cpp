@@ -100,6 +100,7 @@ class MetricsAccumulator {
     if (t >= steady_start_) roll_steady_.Add(roll_deg);
     if (t >= mp.roll_peak_start && t <= mp.roll_peak_end) roll_peak_.Add(roll_deg);
     if (t >= mp.cross_track_start) cross_track_.Add(c.cross_track);
+    if (p_->mission.type == MissionType::kDock) UpdateDock(t, s, meas, c.holding);
     path_length_ += (s.q_0b * s.v_b).norm() * dt;
     thrust_.Add(out.thrust);
   }
@@ -124,11 +125,20 @@ class MetricsAccumulator {
     add("final_pitch_deg", RadToDeg(meas.pitch), "deg");
     const MissionParams& mp = p_->mission;
     if (mp.type == MissionType::kDock) {
-      add("dock_position_error_m", (s.p_0G - mp.dock.target).norm(), "m");
-      add("dock_final_speed_mps", s.v_b.norm(), "m/s");
-      const double herr = mp.dock.constrained ? RadToDeg(WrapPi(meas.heading - mp.dock.final_heading)) : 0.0;
-      add("dock_heading_error_deg", std::abs(herr), "deg");
+      // Worst over the last hold window (from the last arrival to the end of the run), or the
+      // last sample when the vehicle never arrived (docs/telemetry.md).
+      const DockSample last = DockErrors(s, meas);
+      const bool held = arrival_time_ >= 0.0;
+      add("dock_position_error_m", held ? hold_worst_.position : last.position, "m");
+      add("dock_final_speed_mps", held ? hold_worst_.speed : last.speed, "m/s");
+      add("dock_heading_error_deg", held ? hold_worst_.heading : last.heading, "deg");
       add("dock_time_s", t_end, "s");
+      add("dock_arrival_time_s", held ? arrival_time_ : 0.0, "s");
+      add("dock_arrival_position_error_m", held ? arrival_.position : last.position, "m");
+      add("dock_arrival_speed_mps", held ? arrival_.speed : last.speed, "m/s");
+      add("dock_arrival_heading_error_deg", held ? arrival_.heading : last.heading, "deg");
+      add("dock_hold_time_s", held ? hold_end_ - arrival_time_ : 0.0, "s");
+      add("dock_arrivals", arrivals_, "");
     }
     if (mp.type == MissionType::kPath || mp.type == MissionType::kWaypoints) {
       add("cross_track_max_m", cross_track_.max_abs, "m");
@@ -146,6 +156,42 @@ class MetricsAccumulator {
   }
 
  private:
+  struct DockSample {
+    double position{0.0};  // |p − P0| [m]
+    double speed{0.0};     // |v| [m/s]
+    double heading{0.0};   // |φ − φ0| (constrained docking only) [deg]
+  };
+  DockSample DockErrors(const PlantState& s, const SensorData& meas) const {
+    const DockParams& d = p_->mission.dock;
+    return {(s.p_0G - d.target).norm(), s.v_b.norm(),
+            d.constrained ? std::abs(RadToDeg(WrapPi(meas.heading - d.final_heading))) : 0.0};
+  }
+  void UpdateDock(double t, const PlantState& s, const SensorData& meas, bool holding) {
+    if (!holding) {
+      was_holding_ = false;
+      return;
+    }
+    hold_end_ = t;
+    const DockSample e = DockErrors(s, meas);
+    if (!was_holding_) {  // an arrival: a new hold window starts
+      was_holding_ = true;
+      arrival_time_ = t;
+      arrival_ = e;
+      hold_worst_ = e;
+      ++arrivals_;
+      return;
+    }
+    hold_worst_.position = std::max(hold_worst_.position, e.position);
+    hold_worst_.speed = std::max(hold_worst_.speed, e.speed);
+    hold_worst_.heading = std::max(hold_worst_.heading, e.heading);
+  }
+  bool was_holding_{false};
+  double arrival_time_{-1.0};
+  double hold_end_{0.0};  // last sample of the last hold window [s]
+  int arrivals_{0};
+  DockSample arrival_{};
+  DockSample hold_worst_{};
+
   const ScenarioParams* p_;  // a pointer, so a reset can assign a fresh accumulator
   double steady_start_;
   bool estimated_;

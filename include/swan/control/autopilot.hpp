@@ -9,6 +9,7 @@
 #include "swan/control/attitude.hpp"
 #include "swan/control/controller.hpp"
 #include "swan/control/docking.hpp"
+#include "swan/control/docking_supervisor.hpp"
 #include "swan/control/guidance.hpp"
 #include "swan/control/min_speed.hpp"
 #include "swan/control/mission_params.hpp"
@@ -76,13 +77,13 @@ class Autopilot {
   const Path3& path() const { return path_; }
   MissionState mission_state() const { return state_; }
   const MissionParams& mission() const { return mission_; }
-  int dock_retries() const { return dock_retries_; }
+  int dock_retries() const { return dock_supervisor_.retries(); }
   /// Why the mission failed, one sentence ("" while it has not failed or for a failed plan, whose
   /// reason is plan_report().message). Filled without allocation.
-  const char* failure_reason() const { return failure_; }
+  const char* failure_reason() const { return dock_supervisor_.failure_reason(); }
   /// Filtered velocity over ground across the docking axis while stopping at P0 [m/s]
   /// (positive to the left of the axis; docs/guidance.md §5, "Current").
-  double dock_drift() const { return drift_; }
+  double dock_drift() const { return dock_supervisor_.drift(); }
   /// Largest |ψ*| holdable at speed v with the guidance margin [rad] (math.md §7).
   double PitchLimit(double speed) const;
   /// Surge speed needed for a steady climb or dive at flight-path angle γ with the guidance
@@ -103,12 +104,6 @@ class Autopilot {
   void UpdateWaypoints(const SensorData& s, AutopilotOutput& out);
   void UpdatePath(const SensorData& s, AutopilotOutput& out);
   void UpdateSlip(const SensorData& s, double dt, bool climbing);
-  bool Docked(const SensorData& s) const;
-  /// failure_ for a vehicle drifting off P0 / for approaches that kept stopping outside the
-  /// tolerances: the cause named from the navigation estimate (the current across the axis only
-  /// when one is estimated; the final heading only when the mission constrains it).
-  void WriteDriftReason(const SensorData& s, double course);
-  void WriteStoppedOutsideReason(const SensorData& s, double course, double position_error);
 
   AttitudeParams attitude_p_;
   SpeedParams speed_p_;
@@ -118,6 +113,9 @@ class Autopilot {
   AttitudeController attitude_;
   SpeedController speed_;
   TurnHysteresis hysteresis_;
+  DockingSupervisor dock_supervisor_;
+  bool sideslip_compensation_{true};  ///< this tick's leg steers the course (β̂ added to φ*)
+  HoldForce hold_{};            ///< the supervisor's direct thrust-vector request while holding
 
   PlanReport report_{};
   DockingPlan dock_{};
@@ -125,20 +123,13 @@ class Autopilot {
   MissionState state_{MissionState::kRunning};
   AutopilotPhase phase_{AutopilotPhase::kIdle};
   int leg_{0};
-  double arc_progress_{0.0};
-  double arc_angle_prev_{0.0};
   double path_s_{0.0};
   double start_y_{0.0};        ///< height of the start point [m]
   double transit_speed_{0.0};  ///< speed set-point of the first docking leg [m/s]
   double sideslip_{0.0};       ///< filtered β [rad]
   double angle_of_attack_{0.0};///< filtered α [rad]
   bool climbing_{true};        ///< the current leg changes height (α compensation on)
-  int dock_retries_{0};
-  bool backing_off_{false};
   bool started_{false};
-  double drift_{0.0};          ///< filtered cross-axis velocity over ground while stopping [m/s]
-  double stop_time_{0.0};      ///< time spent stopping at P0 without docking [s]
-  char failure_[640]{};        ///< failure_reason()
 };
 
 /// Plans a mission from `start` without running it (for validation before a run).

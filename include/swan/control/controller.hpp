@@ -23,6 +23,7 @@ struct ControlTelemetry {
   Vec3 theta_ref{Vec3::Zero()};  ///< θ_i* [rad]
   double cross_track{0.0};    ///< guidance cross-track error [m] (signed)
   int leg{0};                 ///< index of the mission leg/segment being flown
+  bool holding{false};        ///< docking: arrived, keeping station at P0
   int fault_drive{0};         ///< drive found faulty, 1..3 (0 = none)
   int fault_class{0};         ///< DriveFaultClass of that drive (0 none, 1 stuck, 2 runaway)
   double fault_time{0.0};     ///< when it was found [s] (0 while none)

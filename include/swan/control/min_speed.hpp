@@ -24,6 +24,9 @@ struct VehicleModelParams {
   double water_density{1025.0};          ///< ρ [kg/m³]
   double prop_diameter{0.2};             ///< D [m]
   double prop_kt{0.15};                  ///< K_T, thrust coefficient (T = ρ D⁴ K_T n|n|)
+  double surge_mass{85.3};               ///< m − X_u̇, mass with surge added mass [kg]
+  double lateral_mass{150.7};            ///< m − Y_v̇ = m − Z_ẇ, mass with heave/sway added mass [kg]
+  double yaw_inertia{14.8};              ///< J_yy − M_q̇, yaw inertia with added inertia [kg·m²]
 
   template <class V>
   void Visit(V& v) {
@@ -35,6 +38,9 @@ struct VehicleModelParams {
     v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "largest vertical deflection the min-speed bound may count on (before the guidance margin)", .source = "paper"});
     v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = ranges::Density(), .doc = "water density for the thrust-to-propeller-speed map", .source = "paper"});
     v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = ranges::Size(false), .doc = "propeller diameter D for the thrust-to-propeller-speed map", .source = "paper"});
+    v.Field("surge_mass", surge_mass, {.unit = "kg", .bounds = ranges::Mass(false), .doc = "mass plus surge added mass assumed by the station-keeping loop", .source = "paper mass + math.md §9 added mass"});
+    v.Field("lateral_mass", lateral_mass, {.unit = "kg", .bounds = ranges::Mass(false), .doc = "mass plus heave (and sway) added mass assumed by the station-keeping loop", .source = "paper mass + math.md §9 added mass"});
+    v.Field("yaw_inertia", yaw_inertia, {.unit = "kg*m^2", .bounds = ranges::Inertia(false), .doc = "yaw moment of inertia plus added inertia assumed by the station-keeping heading loop", .source = "paper inertia + math.md §9 added inertia"});
     v.Field("prop_kt", prop_kt, {.unit = "", .bounds = ranges::ScrewCoefficient(false), .doc = "propeller thrust coefficient K_T for the thrust-to-propeller-speed map", .source = "math.md §9"});
   }
 };

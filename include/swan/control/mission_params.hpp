@@ -46,6 +46,8 @@ struct DockParams {
   double speed_tolerance{0.05};       ///< success: |v| ≤ this [m/s]
   double heading_tolerance{DegToRad(3.0)};  ///< success: |φ − φ0| ≤ this (constrained only) [rad]
   bool allow_staging{true};           ///< plan via a staging point when the start is too close
+  double hold{120.0};                 ///< station keeping at P0 before the docking counts as done [s]
+  double hold_bandwidth{0.2};         ///< natural frequency of the station-keeping position loop [rad/s]
 
   template <class V>
   void Visit(V& v) {
@@ -65,6 +67,8 @@ struct DockParams {
     v.Field("position_tolerance", position_tolerance, {.unit = "m", .bounds = ranges::Length(false), .doc = "docking succeeds within this distance of P0", .source = "brief"});
     v.Field("speed_tolerance", speed_tolerance, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "docking succeeds below this speed", .source = "brief"});
     v.Angle("heading_tolerance_deg", heading_tolerance, {.unit = "deg", .bounds = {0, 180, true, false}, .doc = "docking succeeds within this heading error (constrained docking only)", .source = "brief"});
+    v.Field("hold", hold, {.unit = "s", .bounds = ranges::Time(true), .doc = "after arriving within the tolerances, keep station at P0 this long, within them all the time, before the docking counts as complete (0: complete on arrival); leaving them for 2 s starts a re-approach", .source = "docs/guidance.md §12"});
+    v.Field("hold_bandwidth", hold_bandwidth, {.unit = "rad/s", .bounds = {0.0, 2.0, true, false}, .doc = "natural frequency of the critically damped station-keeping position loop; the heading loop runs 2.5x faster", .source = "math.md §6.6"});
     v.Field("allow_staging", allow_staging, {.doc = "when no plan exists from the start (too close to P0), fly to a staging point on the approach axis first; false: the plan fails with a status", .source = "math.md §6.2"});
   }
 };

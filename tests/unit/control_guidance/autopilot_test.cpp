@@ -104,6 +104,10 @@ MissionParams Dock(DockMethod method, double phi0_deg, bool constrained = true) 
   m.dock.method = method;
   m.dock.final_heading = DegToRad(phi0_deg);
   m.dock.constrained = constrained;
+  // The toy tests the planner, the legs and the braking: the mission completes on arrival. The
+  // station keeping that follows (mission.dock.hold) needs the real plant's sway and heave and is
+  // tested there (missions_test.cpp).
+  m.dock.hold = 0.0;
   return m;
 }
 

@@ -3,6 +3,7 @@
 // against the steady state of an open-loop run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -21,6 +22,12 @@ namespace {
 std::string PaperScenario(const char* name) {
   return std::string(SWAN_SOURCE_DIR) + "/scenarios/paper/" + name + ".yaml";
 }
+
+class CollectingRows final : public TelemetrySink {
+ public:
+  void Write(const TelemetryRow& row) override { rows.push_back(row); }
+  std::vector<TelemetryRow> rows;
+};
 
 double MetricValue(const RunResult& r, std::string_view name) {
   for (const Metric& m : r.metrics) {
@@ -71,6 +78,56 @@ TEST(Missions, DockingWithFinalHeadingMinus90StopsAtTheObjectAligned) {
 
 TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) {
   ExpectDocked("dock_behind", true);
+}
+
+// Station keeping (docs/guidance.md §12, math.md §6.6): after arriving, the docking is complete
+// only once the vehicle has kept within the tolerances for the whole `mission.dock.hold`. The
+// check here reads the telemetry (10 Hz, from the plant state), independently of the metric
+// code: from the first row of the holding phase to the end of the run the distance to P0, the
+// speed and the heading error stay inside the paper's bounds, the hold lasted its 120 s, and the
+// metric (the worst over the hold at the servo rate) is no better than what the rows show.
+// Before station keeping existed, the vehicle drifted 0.96–1.12 m off P0 within 120 s.
+void ExpectHeld(const char* scenario, bool heading_constrained) {
+  const ScenarioModel model = LoadAndBuildScenario(PaperScenario(scenario), {});
+  CollectingRows sink;
+  const RunResult r = RunScenario(model, &sink);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << scenario << ": " << r.message;
+  const DockParams& d = model.params.mission.dock;
+  ASSERT_GT(d.hold, 100.0) << "the shipped docking scenarios use the default 120 s hold";
+  const double arrival = MetricValue(r, "dock_arrival_time_s");
+  ASSERT_GT(arrival, 0.0);
+  EXPECT_GE(r.sim_time - arrival, d.hold - 0.02) << scenario;
+  double worst_position = 0.0, worst_speed = 0.0, worst_heading = 0.0;
+  int rows = 0;
+  for (const TelemetryRow& row : sink.rows) {
+    const double t = row[static_cast<std::size_t>(Col::kT)];
+    if (t < arrival) continue;
+    ++rows;
+    const Vec3 p(row[static_cast<std::size_t>(Col::kX)], row[static_cast<std::size_t>(Col::kY)],
+                 row[static_cast<std::size_t>(Col::kZ)]);
+    const Vec3 v(row[static_cast<std::size_t>(Col::kU)], row[static_cast<std::size_t>(Col::kV)],
+                 row[static_cast<std::size_t>(Col::kW)]);
+    worst_position = std::max(worst_position, (p - d.target).norm());
+    worst_speed = std::max(worst_speed, v.norm());
+    if (heading_constrained) {
+      worst_heading = std::max(worst_heading, std::abs(RadToDeg(WrapPi(row[static_cast<std::size_t>(Col::kHeading)] -
+                                                                          d.final_heading))));
+    }
+  }
+  EXPECT_GT(rows, static_cast<int>(10 * d.hold * 0.9)) << "the hold must be in the telemetry";
+  EXPECT_LE(worst_position, kDockPositionBound) << scenario;
+  EXPECT_LE(worst_speed, kDockSpeedBound) << scenario;
+  EXPECT_LE(worst_heading, kDockHeadingBound) << scenario;
+  EXPECT_GE(MetricValue(r, "dock_position_error_m"), worst_position - 1e-9) << scenario;
+  EXPECT_GE(MetricValue(r, "dock_final_speed_mps"), worst_speed - 1e-9) << scenario;
+  EXPECT_GE(MetricValue(r, "dock_heading_error_deg"), worst_heading - 1e-9) << scenario;
+}
+
+TEST(Missions, EveryPaperDockingKeepsStationAtTheObjectForTheWholeHold) {
+  ExpectHeld("fig8_dock_free", false);
+  ExpectHeld("fig8_dock_plus90", true);
+  ExpectHeld("fig8_dock_minus90", true);
+  ExpectHeld("dock_behind", true);
 }
 
 // A steady current as an `environment.current` override: `along` m/s along the docking axis

@@ -248,7 +248,9 @@ RunResult DocsExample() {
   // #include "swan/sim/step.hpp"        // Simulation
   const swan::Preset* preset = swan::FindPreset("fig8_dock_plus90");
   const swan::ScenarioParams params =
-      swan::LoadScenarioText(std::string(preset->yaml), "fig8_dock_plus90", {"sensors.profile=mems_nav"});
+      swan::LoadScenarioText(std::string(preset->yaml), "fig8_dock_plus90",
+                             // a 30 s hold: on these sensors the 120 s default is not yet kept
+                             {"sensors.profile=mems_nav", "mission.dock.hold=30"});
   const swan::ScenarioModel model = swan::ScenarioModel::Build(params);  // must outlive `sim`
 
   swan::Simulation sim(model);  // no telemetry sink: nothing is recorded

@@ -1,0 +1,94 @@
+#pragma once
+/// The docking state machine (docs/guidance.md §5, §12; math.md §6.4, §6.6): it flies the legs of
+/// a DockingPlan, brakes onto P0, holds station there for `mission.dock.hold` seconds, and backs
+/// off to re-approach when the vehicle stops, or is pushed, outside the tolerances. It writes the
+/// guidance part of an AutopilotOutput (course, flight-path angle, speed set-point, phase, leg);
+/// while holding it also asks for a thrust vector directly (HoldForce), because at rest the speed
+/// and attitude loops have no authority. Allocation-free; Start() resets everything.
+#include "swan/common/rotation.hpp"
+#include "swan/control/controller.hpp"
+#include "swan/control/docking.hpp"
+#include "swan/control/min_speed.hpp"
+#include "swan/control/mission_params.hpp"
+
+namespace swan {
+
+class Autopilot;
+
+/// Measured velocity over ground in world axes.
+inline Vec3 GroundVelocityWorld(const SensorData& s) {
+  return RotationFromEuler({s.heading, s.pitch, s.roll}) * s.v_b;
+}
+
+struct AutopilotOutput;
+
+/// A thrust command asked for directly while holding station: the signed thrust T and the unit
+/// thrust axis in the roll-free frame (x along the hull's heading-and-pitch axis, y up, z
+/// starboard). The force the supervisor wants is T·axis once the propeller has the sign of T.
+struct HoldForce {
+  bool active{false};
+  double thrust{0.0};                  ///< T* [N]
+  Vec3 axis{Vec3::UnitX()};            ///< unit thrust axis, inside the tilt the hold may use
+  Vec3 force{Vec3::Zero()};            ///< the force asked for, roll-free frame [N] (telemetry, tests)
+};
+
+/// What one tick of the supervisor tells the autopilot besides the set-points.
+struct DockingTick {
+  bool climbing{false};           ///< the leg changes height: angle-of-attack compensation on
+  bool reset_speed_integral{false};
+  bool sideslip_compensation{true};  ///< false: steer the heading, not the course (final approach, braking)
+  HoldForce hold{};
+};
+
+class DockingSupervisor {
+ public:
+  DockingSupervisor(const DockParams& dock, const GuidanceParams& guidance, const VehicleModelParams& vehicle);
+
+  void Start(double start_y, double transit_speed);
+  /// One vehicle tick on `plan`; `ap` gives the vertical laws (LevelPitch, ClimbLength).
+  DockingTick Update(const SensorData& s, double dt, const DockingPlan& plan, const Autopilot& ap,
+                     AutopilotOutput& out);
+
+  MissionState state() const { return state_; }
+  int leg() const { return leg_; }
+  int retries() const { return retries_; }
+  /// Filtered velocity over ground across the docking axis while stopping [m/s].
+  double drift() const { return drift_; }
+  const char* failure_reason() const { return failure_; }
+  bool holding() const { return holding_; }
+  /// Time held at P0 since the last arrival [s].
+  double hold_time() const { return hold_time_; }
+
+ private:
+  bool Docked(const SensorData& s, const DockingPlan& plan) const;
+  bool InsideHoldTolerance(const SensorData& s) const;
+  HoldForce StationKeeping(const SensorData& s, double budget);
+  void Hold(const SensorData& s, const DockingPlan& plan, double dt, double course, AutopilotOutput& out,
+            DockingTick& tick);
+  void WriteDriftReason(const SensorData& s, const DockingPlan& plan, double course);
+  void WriteStoppedOutsideReason(const SensorData& s, const DockingPlan& plan, double course, double position_error);
+
+  DockParams d_;
+  GuidanceParams g_;
+  VehicleModelParams vehicle_;
+
+  MissionState state_{MissionState::kRunning};
+  int leg_{0};
+  double arc_progress_{0.0};
+  double arc_angle_prev_{0.0};
+  double start_y_{0.0};
+  double transit_speed_{0.0};
+  int retries_{0};
+  bool backing_off_{false};
+  double drift_{0.0};
+  double stop_time_{0.0};
+  bool holding_{false};        ///< arrived: station keeping at P0
+  double hold_time_{0.0};      ///< time held since the last arrival [s]
+  double outside_time_{0.0};   ///< time spent outside the tolerances while holding [s]
+  double hold_heading_{0.0};   ///< heading held at P0 [rad]
+  double hold_sign_{1.0};      ///< latched sign of the station-keeping thrust
+  double hold_offset_{0.0};    ///< heading offset steering sideways while holding [rad]
+  char failure_[640]{};
+};
+
+}  // namespace swan

@@ -1,0 +1,409 @@
+#include "swan/control/docking_supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "swan/common/rotation.hpp"
+#include "swan/control/attitude.hpp"
+#include "swan/control/autopilot.hpp"
+
+namespace swan {
+
+namespace {
+
+constexpr double kHoldGain = 0.5;  // [1/s] speed set-point per metre of along-track error when holding
+constexpr int kMaxDockRetries = 3;  // back-off-and-retry attempts before the docking is declared failed
+constexpr double kBackOffSpeedRatio = 0.5;  // reverse speed while backing off, times cruise speed
+// Cross-axis drift monitor while stopping at P0 (docs/guidance.md §5, "Current"): the drift over
+// ground is low-pass filtered with this time constant, and a drift above the speed tolerance that
+// lasts kDriftWindow without docking means a current across the axis that cannot be held.
+constexpr double kDriftFilterTime = 3.0;  // [s]
+constexpr double kDriftWindow = 12.0;     // [s]
+constexpr double kDriftRange = 3.0;       // the monitor runs within this many braking-leg lengths of P0
+// Station keeping (math.md §6.6).
+constexpr double kHoldHeadingBandwidthRatio = 1.5;  // heading loop bandwidth / position loop bandwidth
+constexpr double kHoldTiltShare = 0.8;              // share of delta_d_max the hold may tilt the axis
+constexpr double kHoldGraceTime = 2.0;              // [s] outside the tolerances this long: re-approach
+constexpr double kHoldFlipForce = 0.3;              // [N] pull against the latched thrust sign that turns it over
+constexpr double kFreeOffsetMax = 0.26;             // [rad] heading offset budget of a free-heading hold (15°)
+constexpr double kHoldOffsetShare = 0.5;            // share of the heading tolerance the hold steers sideways with
+constexpr double kPaceDeadForce = 0.005;            // [N] sideways force below which the hold does not pace
+constexpr double kPaceMin = 0.1;                    // [N] smallest pacing thrust
+constexpr double kPaceMax = 0.4;                    // [N] largest pacing thrust
+constexpr double kPaceAlign = 0.01;                // [rad] heading within this of the stroke's offset: push
+constexpr double kPaceAlignRate = 0.005;            // [rad/s] ... and turning slower than this
+constexpr double kPaceBand = 0.05;                  // [m] hysteresis of the pacing relay on the axial error
+constexpr double kPaceTurnTime = 1.5;               // [s] the switching curve allows this long for the turn to the next offset
+constexpr double kHoldPropSignSpeed = 0.3;          // [rev/s] below this the propeller's sign is taken as the latched one
+
+
+}  // namespace
+
+DockingSupervisor::DockingSupervisor(const DockParams& dock, const GuidanceParams& guidance,
+                                     const VehicleModelParams& vehicle)
+    : d_(dock), g_(guidance), vehicle_(vehicle) {}
+
+void DockingSupervisor::Start(double start_y, double transit_speed) {
+  state_ = MissionState::kRunning;
+  leg_ = 0;
+  arc_progress_ = 0.0;
+  arc_angle_prev_ = 0.0;
+  start_y_ = start_y;
+  transit_speed_ = transit_speed;
+  retries_ = 0;
+  backing_off_ = false;
+  drift_ = 0.0;
+  stop_time_ = 0.0;
+  holding_ = false;
+  hold_time_ = 0.0;
+  outside_time_ = 0.0;
+  hold_heading_ = 0.0;
+  hold_sign_ = 1.0;
+  hold_offset_ = 0.0;
+  failure_[0] = '\0';
+}
+
+bool DockingSupervisor::InsideHoldTolerance(const SensorData& s) const {
+  if ((s.p_0G - d_.target).norm() > d_.position_tolerance) return false;
+  if (s.v_b.norm() > d_.speed_tolerance) return false;
+  if (d_.constrained && std::abs(WrapPi(s.heading - hold_heading_)) > d_.heading_tolerance) return false;
+  return true;
+}
+
+// Station keeping at P0 (math.md §6.6). At rest the speed and attitude loops have no authority,
+// so the thrust vector is asked for directly, in the roll-free frame {f} (x along the hull's
+// heading-and-pitch axis, y up, z starboard):
+//  * vertical: a critically damped PD on the height error, plus the drag of the relative flow;
+//  * heading: a PD whose lateral thrust component turns the hull about G (M_y = |PG|·F_z);
+//  * along the axis: a PD, plus the drag of the relative flow;
+//  * sideways: nothing acts across the hull but the thrust, and at rest a lateral thrust
+//    component only trades sideways momentum for yaw (m'·Δv_z = (I'/|PG|)·Δr), so the sideways
+//    error is corrected by turning the hull by a small offset Δφ (within the heading budget) and
+//    pushing along it, T·sin Δφ = −f_z. While a sideways force is wanted the axial channel
+//    paces: a relay with hysteresis on the axial error left after braking alternates the
+//    thrust between ±F_p, F_p = |f_z|/sin(budget) within [kPaceMin, kPaceMax], and the offset
+//    follows the propeller's present sign, so both halves push the same way sideways.
+HoldForce DockingSupervisor::StationKeeping(const SensorData& s, double budget) {
+  const Mat3 r_free = RotationFromEuler({s.heading, s.pitch, 0.0});
+  const Vec3 e = r_free.transpose() * (d_.target - s.p_0G);
+  const Vec3 v = r_free.transpose() * GroundVelocityWorld(s);
+  const Vec3 w = v - r_free.transpose() * s.current_0;  // velocity through the water
+  const double om = d_.hold_bandwidth;
+  const double drag_x = vehicle_.d2x * w.x() * std::abs(w.x());
+  const double fy = vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
+  const double f_side = vehicle_.lateral_mass * (om * om * e.z() - 2.0 * om * v.z()) + vehicle_.d2y * w.z() * std::abs(w.z());
+
+  // Axial channel: the PD, or pacing while a sideways force is wanted. Pacing turns the hull to
+  // the offset of the coming stroke first and pushes only once it is there, so that the stroke's
+  // thrust pushes sideways the right way from its start.
+  const double heading_rate = HeadingPitchRates(s.w_b, s.pitch, s.roll).heading_rate;
+  double fx = vehicle_.surge_mass * (om * om * e.x() - 2.0 * om * v.x()) + drag_x;
+  const bool pacing = std::abs(f_side) > kPaceDeadForce;
+  hold_offset_ = 0.0;
+  if (pacing) {
+    const double pace = std::clamp(std::abs(f_side) / std::sin(budget), kPaceMin, kPaceMax);
+    // Bang-bang with the time-optimal switching curve: the axial error left once the present
+    // axial speed is braked at the pacing acceleration, with a hysteresis band.
+    const double accel = pace / vehicle_.surge_mass;
+    const double predicted = e.x() - v.x() * kPaceTurnTime - v.x() * std::abs(v.x()) / (2.0 * accel);
+    if (predicted * hold_sign_ < -kPaceBand) hold_sign_ = -hold_sign_;
+    // A hull turned by Δφ (counter-clockwise) pushes a thrust T to port: f_z = −T sin Δφ.
+    hold_offset_ = -std::asin(std::clamp(f_side / (hold_sign_ * pace), -std::sin(budget), std::sin(budget)));
+    const bool aligned = std::abs(WrapPi(hold_heading_ + hold_offset_ - s.heading)) < kPaceAlign &&
+                         std::abs(heading_rate) < kPaceAlignRate;
+    fx = (aligned ? hold_sign_ * pace : 0.0) + drag_x;
+  } else if (fx * hold_sign_ < -kHoldFlipForce) {
+    // The latched sign turns over only on a clear pull the other way: the propeller takes
+    // seconds to reverse at these speeds.
+    hold_sign_ = -hold_sign_;
+  }
+
+  const double om_h = kHoldHeadingBandwidthRatio * om;
+  const double e_h = WrapPi(hold_heading_ + hold_offset_ - s.heading);
+  const double fz = vehicle_.yaw_inertia * (om_h * om_h * e_h - 2.0 * om_h * heading_rate) / vehicle_.thrust_arm;
+
+  // Keep the axis inside the tilt the hold may use: a forward (or reverse) component of at least
+  // |F_yz|/tan δ in the latched direction; a pull against it below the flip force is dropped.
+  const double fx_min = std::hypot(fy, fz) / std::tan(kHoldTiltShare * vehicle_.delta_d_max);
+  const double along = std::max(hold_sign_ * fx, fx_min);  // ≥ 0, in the latched direction
+  HoldForce h;
+  h.active = true;
+  h.force = Vec3(hold_sign_ * along, fy, fz);
+  h.thrust = hold_sign_ * h.force.norm();
+  // The axis is chosen for the sign the propeller has now, so that while it reverses the
+  // vertical and lateral components still push the right way: T_now·axis ∥ (·, fy, fz).
+  const double sign_now = std::abs(s.prop_speed) > kHoldPropSignSpeed ? (s.prop_speed > 0.0 ? 1.0 : -1.0) : hold_sign_;
+  const double norm = h.force.norm();
+  h.axis = norm > 0.0 ? Vec3(Vec3(along, sign_now * fy, sign_now * fz) / norm) : Vec3(Vec3::UnitX());
+  return h;
+}
+
+void DockingSupervisor::Hold(const SensorData& s, const DockingPlan& plan, double dt, double course,
+                             AutopilotOutput& out, DockingTick& tick) {
+  const double budget = d_.constrained ? kHoldOffsetShare * d_.heading_tolerance : kFreeOffsetMax;
+  tick.hold = StationKeeping(s, budget);
+  tick.climbing = false;
+  out.phase = AutopilotPhase::kHolding;
+  out.heading_ref = WrapPi(hold_heading_ + hold_offset_);
+  out.pitch_ref = 0.0;
+  out.speed_ref = 0.0;
+  hold_time_ += dt;
+  outside_time_ = InsideHoldTolerance(s) ? 0.0 : outside_time_ + dt;
+  if (state_ == MissionState::kRunning && hold_time_ >= d_.hold) state_ = MissionState::kComplete;
+  if (state_ == MissionState::kRunning && outside_time_ >= kHoldGraceTime) {
+    // Pushed out of the tolerances while holding: back off to P1 and approach again.
+    holding_ = false;
+    if (++retries_ > kMaxDockRetries) {
+      state_ = MissionState::kFailed;
+      WriteStoppedOutsideReason(s, plan, course, (s.p_0G - d_.target).norm());
+    } else {
+      backing_off_ = true;
+    }
+  }
+}
+
+bool DockingSupervisor::Docked(const SensorData& s, const DockingPlan& plan) const {
+  const DockParams& d = d_;
+  if ((s.p_0G - d.target).norm() > d.position_tolerance) return false;
+  if (s.v_b.norm() > d.speed_tolerance) return false;
+  if (plan.constrained && std::abs(WrapPi(s.heading - plan.final_heading)) > d.heading_tolerance) return false;
+  return true;
+}
+
+DockingTick DockingSupervisor::Update(const SensorData& s, double dt, const DockingPlan& plan, const Autopilot& ap,
+                                      AutopilotOutput& out) {
+  DockingTick tick;
+  const DockParams& d = d_;
+  const Vec3& p = s.p_0G;
+  const Vec2 q = ToPlane(p);
+  const double y_d = d.target.y();
+  // Vertical LOS in the target's plane: flight-path angle γ* = −atan(e_y/Δ_v) (all legs but
+  // the first are at y = y_d).
+  // Level legs: either the vertical LOS γ* = atan(e_y/Δ_v) flown with the angle-of-attack
+  // compensation (the nose-up branch, as on a path; docs/guidance.md §11), or the small
+  // nose-down law of docs/guidance.md §4.1.
+  const bool level_los = g_.level_depth_los;
+  const double depth_pitch = level_los ? std::atan2(y_d - p.y(), g_.depth_lookahead)
+                                       : ap.LevelPitch(y_d - p.y(), s.v_b.y());
+  const Leg& leg = plan.legs[static_cast<std::size_t>(leg_)];
+  tick.climbing = level_los;
+  const bool last = leg_ + 1 == static_cast<int>(plan.legs.size());
+  bool advance = false;
+  out.speed_ref = d.cruise_speed;
+  switch (leg.kind) {
+    case LegKind::kTransit: {
+      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, g_.lookahead);
+      const LosSetpoint los = LosToPoint(p, FromPlane(leg.to, y_d));
+      out.heading_ref = los.heading;
+      // Vertical LOS along the straight 3-D line from the leg's start (the start height on the
+      // first leg) to its end at y_d: γ* = γ_line − atan(e_y/Δ_v).
+      // The line reaches y_d level_length before the leg's end; the rest is flown level.
+      const double y_from = leg_ == 0 ? start_y_ : y_d;
+      const double climb_length = std::max(ap.ClimbLength(tr.length), 1e-9);
+      const double frac = std::clamp(tr.along / climb_length, 0.0, 1.0);
+      const double y_line = y_from + (y_d - y_from) * frac;
+      const double gamma_line = frac < 1.0 ? std::atan2(y_d - y_from, climb_length) : 0.0;
+      out.pitch_ref = frac < 1.0 ? gamma_line + std::atan2(y_line - p.y(), g_.depth_lookahead)
+                                 : depth_pitch;
+      out.speed_ref = leg_ == 0 && frac < 1.0 ? transit_speed_ : d.cruise_speed;
+      tick.climbing = level_los || std::abs(gamma_line) > 1e-6;
+      out.cross_track = tr.cross_track;
+      out.phase = AutopilotPhase::kTransit;
+      advance = (leg.to - q).norm() <= g_.acceptance || tr.along >= tr.length - g_.acceptance;
+      break;
+    }
+    case LegKind::kLine: {
+      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, g_.lookahead);
+      out.heading_ref = tr.heading_ref;
+      out.pitch_ref = depth_pitch;
+      if (leg.approach) {
+        // Final approach: leave the nose-up branch (α̂ decays) and fly the α = 0 branch at the
+        // approach speed, so that no heave velocity is left when the vehicle stops.
+        // The pitch-down happens at the cruise speed over the first third of the approach (the
+        // hull turns into the velocity vector), then the speed is ramped down to the approach
+        // speed over the second third.
+        out.pitch_ref = ap.LevelPitch(y_d - p.y(), s.v_b.y());
+        const double f = std::clamp(3.0 * tr.along / std::max(tr.length, 1e-9) - 1.0, 0.0, 1.0);
+        out.speed_ref = d.cruise_speed + (d.approach_speed - d.cruise_speed) * f;
+        tick.climbing = false;
+      }
+      out.cross_track = tr.cross_track;
+      out.phase = AutopilotPhase::kContour;
+      advance = tr.along >= tr.length - g_.acceptance;
+      break;
+    }
+    case LegKind::kArc: {
+      const ArcTrack at = TrackArc(q, leg.centre, leg.radius, leg.turn, g_.lookahead);
+      arc_progress_ += WrapPi(leg.turn * (at.angle - arc_angle_prev_));
+      arc_angle_prev_ = at.angle;
+      out.heading_ref = at.heading_ref;
+      out.pitch_ref = depth_pitch;
+      out.cross_track = at.cross_track;
+      out.phase = AutopilotPhase::kContour;
+      advance = arc_progress_ >= leg.sweep - g_.acceptance / leg.radius;
+      break;
+    }
+    case LegKind::kBraking: {
+      // A shorter lookahead on the short braking leg: the cross-track error must be gone before
+      // the vehicle stops, since there is no lateral authority at rest.
+      const double lookahead = std::min(g_.lookahead, leg.length);
+      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, lookahead);
+      const double s_rem = tr.length - tr.along;
+      const double v_brake = d.approach_length > 0.0 ? d.approach_speed : d.cruise_speed;
+      out.heading_ref = tr.heading_ref;
+      out.pitch_ref = ap.LevelPitch(y_d - p.y(), s.v_b.y());
+      tick.climbing = false;
+      out.cross_track = tr.cross_track;
+      // math.md §6.4: v_ref = v0 sqrt(s_rem/R_b) down to the creep speed, then a gentle hold.
+      const double stop_zone = 0.5 * d.position_tolerance;
+      const double creep_hold = std::abs(s_rem) < stop_zone
+                              ? 0.0
+                              : std::clamp(kHoldGain * s_rem, -d.creep_speed, d.creep_speed);
+      if (holding_) {
+        Hold(s, plan, dt, tr.course, out, tick);
+      } else if (backing_off_) {
+        // Reverse along the axis back to P1; moving backwards the cross-track law flips sign.
+        out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
+        out.speed_ref = -kBackOffSpeedRatio * d.cruise_speed;
+        out.phase = AutopilotPhase::kBraking;
+        if (s_rem >= tr.length) backing_off_ = false;
+      } else {
+        out.speed_ref = s_rem > stop_zone
+                            ? std::max(d.creep_speed, v_brake * std::sqrt(std::min(1.0, s_rem / tr.length)))
+                            : creep_hold;
+        // Creeping backwards to P0 (after an overshoot, or pushed past it by a current) the
+        // cross-track law flips sign, as when backing off.
+        // The same while the propeller brakes (reversed thrust): a hull turned towards the axis
+        // would then be pushed away from it.
+        if (out.speed_ref < 0.0 || s.prop_speed < 0.0) out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
+        out.phase = AutopilotPhase::kBraking;
+        // Drift across the axis while stopping: at rest the only lateral force, the deflected
+        // thrust, also turns the vehicle, so a current across the axis carries it off sideways
+        // (docs/guidance.md §5, "Current").
+        const Vec3 v_0 = GroundVelocityWorld(s);
+        const double drift = Vec2(v_0.x(), -v_0.z()).dot(LeftNormal(tr.course));
+        // Only near P0: a vehicle swept far off by a current stronger than it is not "stopping".
+        if (s_rem <= stop_zone && (q - leg.to).norm() <= kDriftRange * tr.length) {
+          drift_ += (1.0 - std::exp(-dt / kDriftFilterTime)) * (drift - drift_);
+          stop_time_ += dt;
+        } else {
+          drift_ = 0.0;
+          stop_time_ = 0.0;
+        }
+        if (Docked(s, plan)) {
+          // Arrived: hold station from here on (math.md §6.6).
+          holding_ = true;
+          hold_time_ = 0.0;
+          outside_time_ = 0.0;
+          hold_heading_ = d.constrained ? plan.final_heading : s.heading;
+          drift_ = 0.0;
+          stop_time_ = 0.0;
+          if (d.hold <= 0.0) state_ = MissionState::kComplete;
+          tick.reset_speed_integral = true;  // drop the braking integral so it does not push the vehicle off P0
+          Hold(s, plan, 0.0, tr.course, out, tick);
+        } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.speed_tolerance) {
+          // Stopped at P0 but outside the heading or cross-track tolerance: there is no
+          // authority at rest, so back off to P1 and approach again, a bounded number of times.
+          if (++retries_ > kMaxDockRetries) {
+            state_ = MissionState::kFailed;
+            WriteStoppedOutsideReason(s, plan, tr.course, (p - d.target).norm());
+          } else {
+            backing_off_ = true;
+            drift_ = 0.0;
+            stop_time_ = 0.0;
+          }
+        } else if (stop_time_ >= kDriftWindow && std::abs(drift_) > d.speed_tolerance) {
+          state_ = MissionState::kFailed;
+          WriteDriftReason(s, plan, tr.course);
+        }
+      }
+      break;
+    }
+  }
+  if (advance && !last) {
+    ++leg_;
+    const Leg& next = plan.legs[static_cast<std::size_t>(leg_)];
+    if (next.kind == LegKind::kArc) {
+      arc_progress_ = 0.0;
+      arc_angle_prev_ = Bearing(next.from - next.centre);
+    }
+  }
+  return tick;
+}
+
+// ---- failure reasons, from the navigation estimate -------------------------------------------
+
+namespace {
+
+/// The estimated current's component across a docking axis of course χ (left positive) and its
+/// 1-sigma, and whether the estimate says there is a current there at all.
+struct CrossCurrent {
+  double across{0.0};  // [m/s]
+  double sigma{0.0};   // [m/s]
+  bool present{false};
+};
+
+CrossCurrent EstimatedCrossCurrent(const SensorData& s, double course) {
+  const Vec2 c(s.current_0.x(), -s.current_0.z());  // world (X0, −Z0): the docking plane
+  const Vec2 n = LeftNormal(course);
+  CrossCurrent out;
+  out.across = c.dot(n);
+  out.sigma = std::hypot(s.sigma_current.x() * n.x(), s.sigma_current.z() * n.y());
+  // A current counts when it is clearly above its own uncertainty and above 5 mm/s.
+  out.present = std::abs(out.across) > std::max(0.005, 2.0 * out.sigma);
+  return out;
+}
+
+}  // namespace
+
+void DockingSupervisor::WriteDriftReason(const SensorData& s, const DockingPlan& plan, double course) {
+  const DockParams& d = d_;
+  const CrossCurrent cc = EstimatedCrossCurrent(s, course);
+  int n = std::snprintf(failure_, sizeof failure_,
+                        "docking: stopping at P0, the vehicle drifts across the docking axis at %.3f m/s over ground "
+                        "(speed_tolerance %.3f m/s) for %.0f s without docking",
+                        std::abs(drift_), d.speed_tolerance, stop_time_);
+  if (n < 0 || n >= static_cast<int>(sizeof failure_)) return;
+  char* rest = failure_ + n;
+  const std::size_t room = sizeof failure_ - static_cast<std::size_t>(n);
+  if (cc.present && d.constrained) {
+    std::snprintf(rest, room,
+                  ": the estimated water current across the axis is %.3f m/s; at rest the only lateral force, "
+                  "the deflected thrust, also turns the vehicle, so it can hold a point only heading into the "
+                  "current, not with the final heading %.1f deg",
+                  cc.across, RadToDeg(plan.final_heading));
+  } else if (cc.present) {
+    std::snprintf(rest, room,
+                  ": the estimated water current across the axis is %.3f m/s, more than the vehicle holds while "
+                  "it turns into it", cc.across);
+  } else {
+    std::snprintf(rest, room,
+                  ": no water current is estimated across the axis (%.3f +- %.3f m/s), so the drift is the "
+                  "vehicle's own sideways motion left from the approach, which it has no lateral force to stop at rest",
+                  cc.across, cc.sigma);
+  }
+}
+
+void DockingSupervisor::WriteStoppedOutsideReason(const SensorData& s, const DockingPlan& plan, double course,
+                                                  double position_error) {
+  const DockParams& d = d_;
+  const CrossCurrent cc = EstimatedCrossCurrent(s, course);
+  int n = std::snprintf(failure_, sizeof failure_,
+                        "docking: %d approaches stopped at P0 outside the tolerances (position error %.2f m",
+                        retries_, position_error);
+  if (n < 0 || n >= static_cast<int>(sizeof failure_)) return;
+  if (d.constrained) {
+    const int m = std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n), ", heading error %.1f deg",
+                                RadToDeg(std::abs(WrapPi(s.heading - plan.final_heading))));
+    if (m < 0) return;
+    n += m;
+    if (n >= static_cast<int>(sizeof failure_)) return;
+  }
+  std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n),
+                cc.present ? "; estimated water current across the axis %.3f m/s)"
+                           : "; no water current estimated across the axis: %.3f m/s)",
+                cc.across);
+}
+
+}  // namespace swan
