@@ -25,6 +25,9 @@ struct VehicleModelParams {
   double prop_diameter{0.2};             ///< D [m]
   double prop_kt{0.15};                  ///< K_T, thrust coefficient (T = ρ D⁴ K_T n|n|)
   double yaw_damping{8.6};               ///< k_r, quadratic yaw damping N = −k_r r|r| [N·m·s²]
+  double surge_mass{85.3};               ///< m − X_u̇, mass with surge added mass [kg]
+  double lateral_mass{150.7};            ///< m − Y_v̇ = m − Z_ẇ, mass with heave/sway added mass [kg]
+  double yaw_inertia{14.8};              ///< J_yy − M_q̇, yaw inertia with added inertia [kg·m²]
 
   template <class V>
   void Visit(V& v) {
@@ -37,6 +40,9 @@ struct VehicleModelParams {
     v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = ranges::Density(), .doc = "water density for the thrust-to-propeller-speed map", .source = "paper"});
     v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = ranges::Size(false), .doc = "propeller diameter D for the thrust-to-propeller-speed map", .source = "paper"});
     v.Field("yaw_damping", yaw_damping, {.unit = "N*m*s^2", .bounds = ranges::Damping(false), .doc = "k_r, quadratic yaw damping N = -k_r r|r| assumed by the controller; sets the smallest turn radius used to plan path corners", .source = "math.md §6.5 (the plant's rotational_damping_quadratic)"});
+    v.Field("surge_mass", surge_mass, {.unit = "kg", .bounds = ranges::Mass(false), .doc = "mass plus surge added mass assumed by the station-keeping loop", .source = "paper mass + math.md §9 added mass"});
+    v.Field("lateral_mass", lateral_mass, {.unit = "kg", .bounds = ranges::Mass(false), .doc = "mass plus heave (and sway) added mass assumed by the station-keeping loop", .source = "paper mass + math.md §9 added mass"});
+    v.Field("yaw_inertia", yaw_inertia, {.unit = "kg*m^2", .bounds = ranges::Inertia(false), .doc = "yaw moment of inertia plus added inertia assumed by the station-keeping heading loop", .source = "paper inertia + math.md §9 added inertia"});
     v.Field("prop_kt", prop_kt, {.unit = "", .bounds = {0.01, ranges::kMaxScrewCoefficient}, .doc = "propeller thrust coefficient K_T for the thrust-to-propeller-speed map", .source = "math.md §9", .range_source = "divided by in the thrust-to-speed map n = sqrt(T / (rho D^4 K_T)): at least 0.01, ten times below the open-water K_T0 of real screws (0.1 to 0.6); at most the screw-chart range (10)"});
   }
 };

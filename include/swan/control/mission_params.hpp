@@ -46,6 +46,8 @@ struct DockParams {
   double speed_tolerance{0.05};       ///< success: |v| ≤ this [m/s]
   double heading_tolerance{DegToRad(3.0)};  ///< success: |φ − φ0| ≤ this (constrained only) [rad]
   bool allow_staging{true};           ///< plan via a staging point when the start is too close
+  double hold{120.0};                 ///< station keeping at P0 before the docking counts as done [s]
+  double hold_bandwidth{0.2};         ///< natural frequency of the station-keeping position loop [rad/s]
 
   template <class V>
   void Visit(V& v) {
@@ -65,6 +67,8 @@ struct DockParams {
     v.Field("position_tolerance", position_tolerance, {.unit = "m", .bounds = ranges::Length(false), .doc = "docking succeeds within this distance of P0", .source = "brief"});
     v.Field("speed_tolerance", speed_tolerance, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "docking succeeds below this speed", .source = "brief"});
     v.Angle("heading_tolerance_deg", heading_tolerance, {.unit = "deg", .bounds = {0, 180, true, false}, .doc = "docking succeeds within this heading error (constrained docking only)", .source = "brief", .range_source = "an angle error is at most half a turn; positive, since 0 can never be met"});
+    v.Field("hold", hold, {.unit = "s", .bounds = ranges::Time(true), .doc = "after arriving within the tolerances, keep station at P0 this long, within them all the time, before the docking counts as complete (0: complete on arrival); leaving them for 2 s starts a re-approach", .source = "docs/guidance.md §12"});
+    v.Field("hold_bandwidth", hold_bandwidth, {.unit = "rad/s", .bounds = {0.0, 2.0, true, false}, .doc = "natural frequency of the critically damped station-keeping position loop; the heading loop runs 1.5x faster", .source = "math.md §6.6", .range_source = "positive; above 2 rad/s the loop would be faster than the 10 Hz-sampled navigation and the propeller's reversal allow"});
     v.Field("allow_staging", allow_staging, {.doc = "when no plan exists from the start (too close to P0), fly to a staging point on the approach axis first; false: the plan fails with a status", .source = "math.md §6.2"});
   }
 };
@@ -141,7 +145,7 @@ struct PathParams {
     v.Field("speed", speed, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "speed set-point (meaning per speed_mode)", .source = "paper §6.2 (1 m/s)"});
     v.Field("speed_max", speed_max, {.unit = "m/s", .bounds = ranges::Speed(false), .doc = "cap on the along-path speed set-point (x0_component mode divides by the path's X0 direction cosine)", .source = "math.md §7 (v_max = 1.9 m/s at T_max)"});
     v.Field("sample_spacing", sample_spacing, {.unit = "m", .bounds = {0.01, 10.0}, .doc = "parametric curves are sampled into a polyline at this arc-length spacing", .source = "docs/guidance.md §8", .range_source = "the polyline that samples a curve must follow its curvature (docs/guidance.md §8): 1 cm to 10 m covers radii from metres to kilometres without a list beyond the 10,000-element limit for ordinary paths"});
-    v.Angle("corner_turn_min_deg", corner_turn_min, {.unit = "deg", .bounds = {0, 180}, .range_source = "a change of direction lies between 0 and 180 degrees", .doc = "polyline vertices whose direction changes by more than this are flown on a circular arc tangent to both segments (the guidance steers on the arc, deviations are still measured from the polyline); 180: never", .source = "docs/guidance.md §8.1"});
+    v.Angle("corner_turn_min_deg", corner_turn_min, {.unit = "deg", .bounds = {0, 180}, .doc = "polyline vertices whose direction changes by more than this are flown on a circular arc tangent to both segments (the guidance steers on the arc, deviations are still measured from the polyline); 180: never", .source = "docs/guidance.md §8.1", .range_source = "a change of direction lies between 0 and 180 degrees"});
     v.Field("corner_lookahead", corner_lookahead, {.unit = "m", .bounds = ranges::Length(false), .doc = "lookahead of the path LOS from the start of a corner arc to controller.guidance.lookahead past its end, where the sway left by the turn would otherwise carry the vehicle across the next segment", .source = "docs/guidance.md §8.1"});
     v.Field("corner_deviation", corner_deviation, {.unit = "m", .bounds = ranges::Length(false), .doc = "largest distance of a corner arc from the polyline, R (1 - cos(theta/2)); a corner whose arc would need a radius below the vehicle's smallest turn radius is refused before the run", .source = "docs/guidance.md §8.1"});
   }
