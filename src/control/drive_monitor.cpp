@@ -1,22 +1,46 @@
 #include "swan/control/drive_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swan {
+namespace {
+
+/// x / threshold for a peak, kept finite (a zero or denormal threshold gives the cap).
+inline double Ratio(double x, double threshold) {
+  constexpr double kCap = 1e6;
+  return x < kCap * threshold ? x / threshold : kCap;
+}
+
+}  // namespace
 
 DriveMonitor::DriveMonitor(const DriveMonitorParams& p, const ControllerModelParams& model, const ServoParams& servo)
-    : p_(p), m_(model), stuck_current_(p.stuck_torque_ratio * servo.friction_torque / model.torque_constant) {}
+    : p_(p),
+      m_(model),
+      stuck_current_(p.stuck_torque_ratio * servo.friction_torque / model.torque_constant),
+      weak_current_(p.weak_min_torque * servo.friction_torque / model.torque_constant),
+      friction_(servo.friction_torque) {}
 
 void DriveMonitor::Reset() {
   d_ = DriveDiagnosis{};
+  peaks_ = DriveMonitorPeaks{};
   stuck_for_.setZero();
   runaway_for_.setZero();
+  weak_for_.setZero();
+  i_f_.setZero();
+  w_f_.setZero();
+  fr_f_.setZero();
+  slip_for_.setZero();
   have_last_ = false;
 }
 
 const DriveDiagnosis& DriveMonitor::Update(const SensorData& s, const Vec3& u_prev, double dt) {
   if (!p_.enabled || faulted() || !(dt > 0.0)) return d_;
   const bool integrate = have_last_;
+  // One low-pass coefficient for both sides of the shaft equation (math.md §5.1.1).
+  const double a = dt / (p_.weak_filter_time + dt);
+  const double inv_accel = 1.0 / (p_.weak_filter_time + dt);
+  const bool watch_weak = d_.kind == DriveFaultClass::kNone;
   for (int k = 0; k < 3; ++k) {
     const double rate = s.theta_rate[k];
     const double i = s.motor_current[k];
@@ -26,17 +50,44 @@ const DriveDiagnosis& DriveMonitor::Update(const SensorData& s, const Vec3& u_pr
     const double r_u = u_prev[k] - m_.motor_resistance * i_mean - m_.back_emf_constant * m_.gear_ratio * rate_mean -
                        p_.motor_inductance * di / dt;
     d_.voltage_residual[k] = r_u;
-    runaway_for_[k] = std::abs(r_u) > p_.voltage_residual ? runaway_for_[k] + dt : 0.0;
-    stuck_for_[k] = (std::abs(rate) < p_.stuck_rate && std::abs(i) > stuck_current_) ? stuck_for_[k] + dt : 0.0;
+    const double abs_ru = std::abs(r_u);
+    peaks_.runaway = std::max(peaks_.runaway, Ratio(abs_ru, p_.voltage_residual));
+    runaway_for_[k] = abs_ru > p_.voltage_residual ? runaway_for_[k] + dt : 0.0;
+    const bool still = std::abs(rate) < p_.stuck_rate;
+    if (still) peaks_.stuck = std::max(peaks_.stuck, Ratio(std::abs(i), stuck_current_));
+    stuck_for_[k] = (still && std::abs(i) > stuck_current_) ? stuck_for_[k] + dt : 0.0;
+
+    // Weak drive: the torque the motion took against the torque the current should give.
+    const double w_m = m_.gear_ratio * rate;
+    const double w_prev = w_f_[k];
+    i_f_[k] += a * (i - i_f_[k]);
+    w_f_[k] += a * (w_m - w_f_[k]);
+    fr_f_[k] += a * (m_.viscous_friction * w_m + std::copysign(friction_, w_m) - fr_f_[k]);
+    const bool slipping = std::abs(rate) > p_.weak_min_rate && (slip_for_[k] == 0.0 || (rate > 0.0) == (last_rate_[k] > 0.0));
+    slip_for_[k] = slipping ? slip_for_[k] + dt : 0.0;
+    bool weak = false;
+    if (watch_weak && slip_for_[k] > 3.0 * p_.weak_filter_time && std::abs(i_f_[k]) > weak_current_) {
+      const double drive_torque = m_.torque_constant * i_f_[k];
+      const double taken = p_.rotor_inertia * (w_m - w_prev) * inv_accel + fr_f_[k];
+      const double ratio = taken / drive_torque;
+      peaks_.weak = std::max(peaks_.weak, Ratio(1.0 - ratio, 1.0 - p_.weak_torque_ratio));
+      weak = ratio < p_.weak_torque_ratio;
+      if (weak && weak_for_[k] + dt >= p_.weak_persistence) d_.torque_ratio = ratio;
+    }
+    weak_for_[k] = weak ? weak_for_[k] + dt : 0.0;
+    if (watch_weak) peaks_.weak_time = std::max(peaks_.weak_time, Ratio(weak_for_[k], p_.weak_persistence));
+    peaks_.runaway_time = std::max(peaks_.runaway_time, Ratio(runaway_for_[k], p_.persistence));
+    peaks_.stuck_time = std::max(peaks_.stuck_time, Ratio(stuck_for_[k], p_.persistence));
     // The runaway test first: a runaway drive blocked by the mechanism also looks stuck.
     const DriveFaultClass kind = runaway_for_[k] >= p_.persistence ? DriveFaultClass::kRunaway
                                  : stuck_for_[k] >= p_.persistence ? DriveFaultClass::kStuck
-                                                                   : DriveFaultClass::kNone;
-    if (kind != DriveFaultClass::kNone) {
+                                 : weak_for_[k] >= p_.weak_persistence ? DriveFaultClass::kWeak
+                                                                      : DriveFaultClass::kNone;
+    if (kind != DriveFaultClass::kNone && !(kind == DriveFaultClass::kWeak && !watch_weak)) {
       d_.kind = kind;
       d_.drive = k;
       d_.time = s.t;
-      break;
+      if (kind != DriveFaultClass::kWeak) break;
     }
   }
   last_current_ = s.motor_current;

@@ -34,6 +34,7 @@ ThrustVectorControl::ThrustVectorControl(const WristModel& wrist, const TvcParam
 
 void ThrustVectorControl::Start(const SensorData& s) {
   held_leg_ = -1;
+  held_solved_ = true;
   allocator_.Reset(s.theta);
   balance_.Reset();
   servo_state_ = {};
@@ -87,6 +88,7 @@ void ThrustVectorControl::TickServo(const SensorData& s, double dt, ActuatorComm
     LimitStatus ls{};
     const HeldJointDuct h = SolveDuctForHeldJoint(allocator_.wrist(), ApplyTiltLimit(allocator_.wrist(), demand_, &ls),
                                                   s.roll, held_leg_, s.theta(held_leg_), duct_angle_ff_);
+    held_solved_ = h.ok;
     if (h.ok) {
       duct_angle_ff_ = h.duct_angle;
     } else {

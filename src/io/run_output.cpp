@@ -37,6 +37,39 @@ std::string SummaryJson(const ScenarioModel& m, const RunResult& r, const std::s
   }
   j["metrics"] = metrics;
   j["failed_criteria"] = r.failed_criteria;
+  const FaultSummary& f = r.fault;
+  if (f.monitored || f.injected_drive > 0) {
+    nlohmann::ordered_json fb;
+    fb["monitored"] = f.monitored;
+    if (f.injected_drive > 0) {
+      fb["injected"] = {{"drive", f.injected_drive}, {"kind", f.injected_kind}, {"time_s", f.injected_time}};
+      if (f.injected_kind == "slowed") fb["injected"]["torque_scale"] = f.injected_torque_scale;
+    }
+    fb["detected"] = f.drive > 0;
+    if (f.drive > 0) {
+      fb["drive"] = f.drive;
+      fb["class"] = f.kind;
+      fb["time_s"] = f.time;
+      if (f.injected_drive > 0) fb["delay_s"] = f.time - f.injected_time;
+      if (f.kind == "weak") fb["torque_ratio"] = f.torque_ratio;
+    }
+    if (f.held) {
+      fb["degraded"] = {{"held_drive", f.drive},
+                        {"held_angle_rad", f.held_angle},
+                        {"roll_bound_deg", f.roll_bound_deg},
+                        {"prop_speed_max_rps", f.prop_speed_max},
+                        {"speed_max_mps", f.speed_max},
+                        {"tilt_limit_deg", f.tilt_limit_deg},
+                        {"reachable_tilt_min_deg", f.reach_tilt_min_deg},
+                        {"reachable_tilt_max_deg", f.reach_tilt_max_deg},
+                        {"roll_max_abs_deg", f.roll_max_abs_deg}};
+    }
+    if (f.monitored) {
+      fb["peaks"] = {{"runaway", f.peak_runaway}, {"stuck", f.peak_stuck}, {"weak", f.peak_weak},
+                     {"runaway_time", f.peak_runaway_time}, {"stuck_time", f.peak_stuck_time}, {"weak_time", f.peak_weak_time}};
+    }
+    j["fault"] = fb;
+  }
   j["sim_time_s"] = r.sim_time;
   j["wall_time_s"] = r.wall_time;
   j["real_time_factor"] = r.wall_time > 0.0 ? r.sim_time / r.wall_time : 0.0;

@@ -15,6 +15,7 @@
 #include "swan/common/angles.hpp"
 #include "swan/common/rotation.hpp"
 #include "swan/control/onboard.hpp"
+#include "swan/control/vehicle_controller.hpp"
 #include "swan/nav/navigation_filter.hpp"
 #include "swan/wrist/thrust.hpp"
 #include "swan/sim/scenario.hpp"
@@ -30,6 +31,7 @@ std::string_view ToString(RunStatus s) {
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kFkFailed: return "fk_failed";
     case RunStatus::kWallTimeout: return "wall_timeout";
+    case RunStatus::kDegradedUnreachable: return "degraded_unreachable";
   }
   return "unknown";
 }
@@ -102,7 +104,9 @@ class MetricsAccumulator {
     if (t >= mp.cross_track_start) cross_track_.Add(c.cross_track);
     path_length_ += (s.q_0b * s.v_b).norm() * dt;
     thrust_.Add(out.thrust);
+    if (c.fault_class == 1 || c.fault_class == 2) roll_degraded_.Add(roll_deg);
   }
+  double roll_degraded_max_abs() const { return roll_degraded_.max_abs; }
 
   void Finish(const PlantState& s, const SensorData& meas, double t_end, RunResult& r) const {
     auto add = [&r](std::string_view name, double value, std::string_view unit) {
@@ -149,7 +153,7 @@ class MetricsAccumulator {
   const ScenarioParams* p_;  // a pointer, so a reset can assign a fresh accumulator
   double steady_start_;
   bool estimated_;
-  RunningStats axis_error_, roll_all_, roll_steady_, roll_peak_, cross_track_, thrust_;
+  RunningStats axis_error_, roll_all_, roll_steady_, roll_peak_, cross_track_, thrust_, roll_degraded_;
   RunningStats nav_position_, nav_velocity_, nav_heading_, nav_tilt_, nav_current_;
   double path_length_{0.0};
 };
@@ -455,6 +459,13 @@ struct Simulation::Impl {
         End(RunStatus::kMissionFailed, j);
         return Result();
       }
+      if (ms == MissionState::kDegradedUnreachable) {
+        FmtInto(r.message, "the degraded mode cannot reach the target at t = %.6g s", t);
+        r.message += ": ";
+        r.message += ctrl->failure_reason();
+        End(RunStatus::kDegradedUnreachable, j);
+        return Result();
+      }
       if (ms == MissionState::kComplete && complete_at < 0) complete_at = j + 1;
       if (complete_at >= 0 && sc.stop_when_complete && j + 1 >= complete_at + hold_steps) {
         End(RunStatus::kCompleted, j);
@@ -481,6 +492,7 @@ struct Simulation::Impl {
     // The last state is always in the telemetry, unless it is not finite.
     if (!recorded_last && k > 0 && !Record(out_r.sim_time)) out_r.status = RunStatus::kDiverged;
     metrics.Finish(s, meas, out_r.sim_time, out_r);
+    FillFaultSummary(out_r);
     // A metric that is not finite is dropped and named: summary.json never holds null.
     for (auto it = out_r.metrics.begin(); it != out_r.metrics.end();) {
       if (std::isfinite(it->value)) {
@@ -514,6 +526,56 @@ struct Simulation::Impl {
     finished = true;
     result = out_r;
     return result;
+  }
+
+  /// The fault block of the summary, and the false-alarm statistics as metrics (sweeps read them).
+  void FillFaultSummary(RunResult& out_r) const {
+    FaultSummary& f = out_r.fault;
+    f = FaultSummary{};
+    const DriveParams& dp = m.params.drives;
+    if (dp.fault_motor > 0) {
+      f.injected_drive = dp.fault_motor;
+      for (const auto& e : kDriveFaultNames) if (e.value == dp.fault_kind) f.injected_kind = std::string(e.name);
+      f.injected_time = dp.fault_time;
+      f.injected_torque_scale = dp.fault_kind == DriveFault::kSlowed ? dp.fault_torque_scale : 0.0;
+    }
+    const auto* vc = dynamic_cast<const VehicleController*>(ctrl);
+    if (vc == nullptr || !vc->drive_monitor().params().enabled) return;
+    f.monitored = true;
+    const DriveMonitor& mon = vc->drive_monitor();
+    const DriveDiagnosis& d = mon.diagnosis();
+    if (d.kind != DriveFaultClass::kNone) {
+      f.drive = d.drive + 1;
+      for (const auto& e : kDriveFaultClassNames) if (e.value == d.kind) f.kind = std::string(e.name);
+      f.time = d.time;
+      f.torque_ratio = d.kind == DriveFaultClass::kWeak ? d.torque_ratio : 1.0;
+    }
+    f.roll_bound_deg = RadToDeg(mon.params().roll_max);
+    f.tilt_limit_deg = RadToDeg(vc->tvc().wrist().tilt_limit());
+    const HeldReachableSet& reach = vc->degraded_reachable_set();
+    if (reach.leg >= 0) {
+      f.held = true;
+      f.prop_speed_max = vc->degraded_prop_speed_max();
+      f.speed_max = vc->degraded_speed_max();
+      f.held_angle = reach.theta_held;
+      f.reach_tilt_min_deg = RadToDeg(reach.tilt_min_over_azimuths);
+      f.reach_tilt_max_deg = RadToDeg(reach.tilt_max_over_azimuths);
+      f.roll_max_abs_deg = metrics.roll_degraded_max_abs();
+    }
+    f.peak_runaway = mon.peaks().runaway;
+    f.peak_stuck = mon.peaks().stuck;
+    f.peak_weak = mon.peaks().weak;
+    f.peak_runaway_time = mon.peaks().runaway_time;
+    f.peak_stuck_time = mon.peaks().stuck_time;
+    f.peak_weak_time = mon.peaks().weak_time;
+    out_r.metrics.push_back({"fault_detected", d.kind == DriveFaultClass::kNone ? 0.0 : 1.0, ""});
+    out_r.metrics.push_back({"fault_peak_runaway", f.peak_runaway, ""});
+    out_r.metrics.push_back({"fault_peak_stuck", f.peak_stuck, ""});
+    out_r.metrics.push_back({"fault_peak_weak", f.peak_weak, ""});
+    out_r.metrics.push_back({"fault_peak_runaway_time", f.peak_runaway_time, ""});
+    out_r.metrics.push_back({"fault_peak_stuck_time", f.peak_stuck_time, ""});
+    out_r.metrics.push_back({"fault_peak_weak_time", f.peak_weak_time, ""});
+    if (f.held) out_r.metrics.push_back({"fault_roll_max_abs_deg", f.roll_max_abs_deg, "deg"});
   }
 
   const ScenarioModel& m;

@@ -1,4 +1,5 @@
 // Closed-form inverse kinematics and the exact three-term command (math.md §3.3, §3.4).
+#include <algorithm>
 #include <cmath>
 
 #include "swan/common/angles.hpp"
@@ -230,6 +231,37 @@ HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, do
   out.residual = g0;
   out.ok = std::abs(g0) <= 1e-9 && ik.status == IkStatus::kOk;
   return out;
+}
+
+HeldReachableSet ComputeHeldReachableSet(const WristModel& m, int leg, double theta_held, double roll,
+                                         double tilt_search) {
+  HeldReachableSet r;
+  if (leg < 0 || leg > 2 || !(tilt_search > 0.0)) return r;
+  r.leg = leg;
+  r.theta_held = theta_held;
+  r.roll = roll;
+  r.tilt_search = tilt_search;
+  const double guess = theta_held - m.theta_home()[leg] + roll;
+  const auto ok = [&](double azimuth, double tilt) {
+    return SolveDuctForHeldJoint(m, ToDeflection({tilt, azimuth}), roll, leg, theta_held, guess).ok;
+  };
+  r.tilt_min_over_azimuths = tilt_search;
+  for (int j = 0; j < HeldReachableSet::kAzimuths; ++j) {
+    const double a = 2.0 * kPi * j / HeldReachableSet::kAzimuths;
+    double lo = 0.0, hi = tilt_search;
+    if (ok(a, hi)) {
+      lo = hi;
+    } else {
+      while (hi - lo > 1e-6) {
+        const double mid = 0.5 * (lo + hi);
+        (ok(a, mid) ? lo : hi) = mid;
+      }
+    }
+    r.tilt_max[static_cast<std::size_t>(j)] = lo;
+    r.tilt_min_over_azimuths = std::min(r.tilt_min_over_azimuths, lo);
+    r.tilt_max_over_azimuths = std::max(r.tilt_max_over_azimuths, lo);
+  }
+  return r;
 }
 
 }  // namespace swan

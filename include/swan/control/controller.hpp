@@ -8,7 +8,9 @@
 namespace swan {
 
 /// Mission outcome reported by a controller.
-enum class MissionState { kRunning, kComplete, kFailed };
+/// kDegradedUnreachable: a drive failed and the degraded mode cannot reach the target
+/// (docs/faults.md); failure_reason() says why.
+enum class MissionState { kRunning, kComplete, kFailed, kDegradedUnreachable };
 
 /// Internal references a controller exposes for telemetry (NaN-free; 0 when unused).
 struct ControlTelemetry {
@@ -24,7 +26,7 @@ struct ControlTelemetry {
   double cross_track{0.0};    ///< guidance cross-track error [m] (signed)
   int leg{0};                 ///< index of the mission leg/segment being flown
   int fault_drive{0};         ///< drive found faulty, 1..3 (0 = none)
-  int fault_class{0};         ///< DriveFaultClass of that drive (0 none, 1 stuck, 2 runaway)
+  int fault_class{0};         ///< DriveFaultClass of that drive (0 none, 1 stuck, 2 runaway, 3 weak)
   double fault_time{0.0};     ///< when it was found [s] (0 while none)
 };
 

@@ -53,6 +53,8 @@ class ThrustVectorControl {
   /// Start.
   void HoldDrive(int leg);
   int held_drive() const { return held_leg_; }  ///< −1 when every drive is in use
+  /// Degraded mode: whether the last servo tick found a duct angle for the demanded axis.
+  bool held_solved() const { return held_solved_; }
 
   /// Replaces the torque balance by a fixed duct rate σ̇ [rad/s] (identification runs).
   void OverrideDuctRate(double duct_rate);
@@ -89,6 +91,7 @@ class ThrustVectorControl {
   double duct_rate_ff_{0.0};
   double duct_rate_roll_{0.0};
   int held_leg_{-1};
+  bool held_solved_{true};
   bool rate_override_{false};
   double override_rate_{0.0};
 };

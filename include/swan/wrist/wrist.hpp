@@ -207,6 +207,23 @@ struct HeldJointDuct {
 HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, double roll, int leg,
                                     double theta_fixed, double sigma_guess);
 
+/// The thrust axes reachable with joint `leg` held at theta_held and the hull at roll ϑ
+/// (math.md §3.4.1): along each of kAzimuths azimuths a_j = 2π j / kAzimuths, the largest tilt
+/// ε ≤ tilt_search at which SolveDuctForHeldJoint finds a duct angle with the IK not scaled back
+/// (bisection to 10⁻⁶ rad from ε = 0, which is always reachable). Never allocates.
+struct HeldReachableSet {
+  static constexpr int kAzimuths = 24;
+  int leg{-1};                 ///< 0..2; −1 while not computed
+  double theta_held{0.0};      ///< [rad]
+  double roll{0.0};            ///< [rad]
+  double tilt_search{0.0};     ///< largest tilt tried [rad]
+  std::array<double, kAzimuths> tilt_max{};  ///< per azimuth [rad]
+  double tilt_min_over_azimuths{0.0};  ///< the smallest of tilt_max [rad]
+  double tilt_max_over_azimuths{0.0};  ///< the largest [rad]
+};
+HeldReachableSet ComputeHeldReachableSet(const WristModel& m, int leg, double theta_held, double roll,
+                                         double tilt_search);
+
 /// Platform orientation R_sp commanded by SolveThrustIk for the tilt actually used.
 Mat3 ThrustIkOrientation(const Deflection& d, double tilt_used, double duct_angle, double roll);
 
