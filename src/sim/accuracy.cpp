@@ -29,6 +29,10 @@ AccuracyReport CompareWithRefined(const ScenarioModel& m, const RunResult& run, 
   rep.reference = RunScenario(RefinedModel(m, factor), nullptr);
   rep.ok = rep.run.status == rep.reference.status && rep.run.metrics.size() == rep.reference.metrics.size();
   for (const Metric& ref : rep.reference.metrics) {
+    // The drive monitor's false-alarm statistics (fault_peak_*) are maxima of sampled detector
+    // ratios, set by a few servo ticks of the break-away from rest: they are not quantities that
+    // converge with the plant step, so they are not compared (fault_detected still is).
+    if (ref.name.substr(0, 11) == "fault_peak_") continue;
     MetricAgreement a;
     a.name = std::string(ref.name);
     a.unit = std::string(ref.unit);
