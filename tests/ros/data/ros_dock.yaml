@@ -6,7 +6,7 @@ initial: {position: [0, 0, 0], heading_deg: 0, pitch_deg: 0}
 mission:
   type: dock
   dock: {method: broken_line}
-simulation: {duration: 400, record_rate: 10, hold_after_complete: 5}
+simulation: {duration: 400, record_rate: 10}
 criteria:
   dock_position_error_m: 0.5
   dock_final_speed_mps: 0.05
