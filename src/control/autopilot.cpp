@@ -292,7 +292,6 @@ void Autopilot::UpdateDock(const SensorData& s, double dt, AutopilotOutput& out)
   climbing_ = tick.climbing;
   if (tick.reset_speed_integral) speed_.Reset();
   hold_ = tick.hold;
-  sideslip_compensation_ = tick.sideslip_compensation;
   leg_ = dock_supervisor_.leg();
   state_ = dock_supervisor_.state();
   if (state_ == MissionState::kFailed) phase_ = AutopilotPhase::kDone;
@@ -414,10 +413,9 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   out.sideslip = sideslip_;
   out.angle_of_attack = angle_of_attack_;
   if (out.phase != AutopilotPhase::kHolding) {
-    if (sideslip_compensation_) out.heading_ref = WrapPi(out.heading_ref + sideslip_);
+    out.heading_ref = WrapPi(out.heading_ref + sideslip_);
     out.pitch_ref += angle_of_attack_;
   }
-  sideslip_compensation_ = true;
 
   // Pitch set-point limited by what the current forward speed can hold (math.md §7).
   const double u = s.v_b.x();

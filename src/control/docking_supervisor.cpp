@@ -129,12 +129,12 @@ HoldForce DockingSupervisor::StationKeeping(const SensorData& s, double budget) 
   const double along = std::max(hold_sign_ * fx, fx_min);  // ≥ 0, in the latched direction
   HoldForce h;
   h.active = true;
-  h.force = Vec3(hold_sign_ * along, fy, fz);
-  h.thrust = hold_sign_ * h.force.norm();
+  const Vec3 force(hold_sign_ * along, fy, fz);
+  const double norm = force.norm();
+  h.thrust = hold_sign_ * norm;
   // The axis is chosen for the sign the propeller has now, so that while it reverses the
   // vertical and lateral components still push the right way: T_now·axis ∥ (·, fy, fz).
   const double sign_now = std::abs(s.prop_speed) > kHoldPropSignSpeed ? (s.prop_speed > 0.0 ? 1.0 : -1.0) : hold_sign_;
-  const double norm = h.force.norm();
   h.axis = norm > 0.0 ? Vec3(Vec3(along, sign_now * fy, sign_now * fz) / norm) : Vec3(Vec3::UnitX());
   return h;
 }

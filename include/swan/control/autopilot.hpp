@@ -125,7 +125,6 @@ class Autopilot {
   SpeedController speed_;
   TurnHysteresis hysteresis_;
   DockingSupervisor dock_supervisor_;
-  bool sideslip_compensation_{true};  ///< this tick's leg steers the course (β̂ added to φ*)
   HoldForce hold_{};            ///< the supervisor's direct thrust-vector request while holding
 
   PlanReport report_{};

@@ -29,14 +29,12 @@ struct HoldForce {
   bool active{false};
   double thrust{0.0};                  ///< T* [N]
   Vec3 axis{Vec3::UnitX()};            ///< unit thrust axis, inside the tilt the hold may use
-  Vec3 force{Vec3::Zero()};            ///< the force asked for, roll-free frame [N] (telemetry, tests)
 };
 
 /// What one tick of the supervisor tells the autopilot besides the set-points.
 struct DockingTick {
   bool climbing{false};           ///< the leg changes height: angle-of-attack compensation on
   bool reset_speed_integral{false};
-  bool sideslip_compensation{true};  ///< false: steer the heading, not the course (final approach, braking)
   HoldForce hold{};
 };
 
@@ -55,9 +53,6 @@ class DockingSupervisor {
   /// Filtered velocity over ground across the docking axis while stopping [m/s].
   double drift() const { return drift_; }
   const char* failure_reason() const { return failure_; }
-  bool holding() const { return holding_; }
-  /// Time held at P0 since the last arrival [s].
-  double hold_time() const { return hold_time_; }
 
  private:
   bool Docked(const SensorData& s, const DockingPlan& plan) const;
