@@ -7,7 +7,7 @@ pkgs=(cmake ninja-build g++ pkg-config
       libgtest-dev libgmock-dev libbenchmark-dev
       pybind11-dev python3-dev python3-numpy python3-pandas python3-matplotlib python3-pytest python3-distributed
       python3-yaml python3-plotly python3-tqdm chromium
-      clang libclang-rt-14-dev
+      clang libclang-rt-14-dev clang-tidy clang-format
       # ROS 1 from Debian (docs/ros.md): the swan_ros node, and its tests' rosmaster and rospy client
       libroscpp-dev librosbag-dev libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
       libros-rosgraph-msgs-dev python3-rospy python3-rosmaster python3-rosbag python3-roslaunch

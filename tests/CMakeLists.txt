@@ -14,6 +14,17 @@ set_tests_properties(outputs_reset PROPERTIES FIXTURES_SETUP swan_outputs_reset)
 set_tests_properties(outputs_make PROPERTIES FIXTURES_SETUP swan_outputs FIXTURES_REQUIRED swan_outputs_reset)
 set_tests_properties(outputs_are_finite PROPERTIES FIXTURES_CLEANUP swan_outputs LABELS unit)
 
+# The repository's own rules (citations of docs/ resolve, size limits of files and functions;
+# tests/repo). The C++ function sizes are read by clang-tidy from this tree's compile commands,
+# once: not in the sanitizer build, which compiles the same sources.
+set(swan_repo_env SWAN_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+if(NOT SWAN_SANITIZE)
+  list(APPEND swan_repo_env SWAN_BUILD_DIR=${PROJECT_BINARY_DIR})
+endif()
+add_test(NAME repo_checks
+  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/repo)
+set_tests_properties(repo_checks PROPERTIES ENVIRONMENT "${swan_repo_env}" LABELS unit)
+
 # swan_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable registered with CTest.
 function(swan_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
