@@ -36,12 +36,6 @@ std::string FormatViolation(const std::string& file, const Violation& v) {
   return out;
 }
 
-std::string FormatNumber(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
 ConfigError::ConfigError(std::string file, std::vector<Violation> violations)
     : std::runtime_error(JoinReport(file, violations)),
       file_(std::move(file)),

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "swan/common/format.hpp"
+
 namespace swan {
 
 /// One violated constraint of a scenario or command line.
@@ -33,9 +35,6 @@ class ConfigError : public std::runtime_error {
 
 /// Formats one violation the way ConfigError::what() does.
 std::string FormatViolation(const std::string& file, const Violation& v);
-
-/// A number as it should appear in a message (6 significant digits, no trailing zeros).
-std::string FormatNumber(double x);
 
 [[noreturn]] inline void DemandFailed(const char* cond, const char* file, int line) {
   std::fprintf(stderr, "swan: internal invariant violated: %s (%s:%d)\n", cond, file, line);
