@@ -45,23 +45,26 @@ const Poses& Samples() {
   return p;
 }
 
-void BM_Ik(benchmark::State& state) {
-  const Poses& p = Samples();
+// Runs `f(k)` once per iteration over the sample poses k = 0, 1, ... (cycling), and keeps its
+// result alive.
+template <class F>
+void OverPoses(benchmark::State& state, F&& f) {
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(SolveIk(Model(), p.R[i], &p.theta[i]));
+    benchmark::DoNotOptimize(f(i));
     i = (i + 1) % kPoses;
   }
+}
+
+void BM_Ik(benchmark::State& state) {
+  const Poses& p = Samples();
+  OverPoses(state, [&](std::size_t i) { return SolveIk(Model(), p.R[i], &p.theta[i]); });
 }
 BENCHMARK(BM_Ik);
 
 void BM_ThrustIk(benchmark::State& state) {
   const Poses& p = Samples();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(SolveThrustIk(Model(), p.d[i], p.sigma[i], 0.01, &p.theta[i]));
-    i = (i + 1) % kPoses;
-  }
+  OverPoses(state, [&](std::size_t i) { return SolveThrustIk(Model(), p.d[i], p.sigma[i], 0.01, &p.theta[i]); });
 }
 BENCHMARK(BM_ThrustIk);
 
@@ -70,52 +73,32 @@ void BM_FkWarm(benchmark::State& state) {
   const Poses& p = Samples();
   std::array<Mat3, kPoses> guess;
   for (std::size_t k = 0; k < kPoses; ++k) guess[k] = Eigen::AngleAxisd(DegToRad(0.2), Vec3(1, 2, 3).normalized()) * p.R[k];
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(SolveFk(Model(), p.theta[i], &guess[i]));
-    i = (i + 1) % kPoses;
-  }
+  OverPoses(state, [&](std::size_t i) { return SolveFk(Model(), p.theta[i], &guess[i]); });
 }
 BENCHMARK(BM_FkWarm);
 
 void BM_FkCold(benchmark::State& state) {
   const Poses& p = Samples();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(SolveFk(Model(), p.theta[i]));
-    i = (i + 1) % kPoses;
-  }
+  OverPoses(state, [&](std::size_t i) { return SolveFk(Model(), p.theta[i]); });
 }
 BENCHMARK(BM_FkCold);
 
 void BM_Jacobian(benchmark::State& state) {
   const Poses& p = Samples();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(CalcJacobian(Model(), p.theta[i], p.R[i]));
-    i = (i + 1) % kPoses;
-  }
+  OverPoses(state, [&](std::size_t i) { return CalcJacobian(Model(), p.theta[i], p.R[i]); });
 }
 BENCHMARK(BM_Jacobian);
 
 void BM_JointTorques(benchmark::State& state) {
   const Poses& p = Samples();
-  std::size_t i = 0;
   const Vec3 m_s(0.3, -0.2, 2.0);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(CalcJointTorques(Model(), p.theta[i], p.R[i], m_s));
-    i = (i + 1) % kPoses;
-  }
+  OverPoses(state, [&](std::size_t i) { return CalcJointTorques(Model(), p.theta[i], p.R[i], m_s); });
 }
 BENCHMARK(BM_JointTorques);
 
 void BM_Singularity(benchmark::State& state) {
   const Poses& p = Samples();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(CalcSingularity(Model(), p.theta[i], p.R[i]));
-    i = (i + 1) % kPoses;
-  }
+  OverPoses(state, [&](std::size_t i) { return CalcSingularity(Model(), p.theta[i], p.R[i]); });
 }
 BENCHMARK(BM_Singularity);
 

@@ -27,6 +27,18 @@ quiet() {
   echo "swan test: $name ok ($((SECONDS - start)) s)"
 }
 
+# fuzz_target STEP TARGET CORPUS SECONDS MAX_LEN WHAT: one bounded libFuzzer run of
+# build/fuzz/tests/fuzz/TARGET (findings go to build/fuzz/artifacts), then its execution count.
+fuzz_target() {
+  local step="$1" target="$2" corpus="$3" seconds="$4" max_len="$5" what="$6"
+  quiet "$step" "build/fuzz/tests/fuzz/$target" "$corpus" -max_total_time="$seconds" \
+    -rss_limit_mb=2048 -timeout=10 -max_len="$max_len" -print_final_stats=1 \
+    -artifact_prefix="$PWD/build/fuzz/artifacts/"
+  local execs
+  execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log_dir/$step.log" | tail -1)"
+  echo "swan test: fuzzed $what for ${seconds} s: ${execs:-?} executions, no finding"
+}
+
 scripts/deps.sh
 
 if [ "${SWAN_SKIP_SANITIZERS:-0}" != 1 ]; then
@@ -48,28 +60,16 @@ if [ "${SWAN_SKIP_SANITIZERS:-0}" != 1 ]; then
     find scenarios tests/config/bad -name '*.yaml' | while read -r f; do
       cp "$f" "$corpus/$(echo "$f" | tr '/' '_')"
     done
-    quiet fuzz-run build/fuzz/tests/fuzz/scenario_fuzz "$corpus" -max_total_time="$fuzz_seconds" \
-      -rss_limit_mb=2048 -timeout=10 -max_len=16384 -print_final_stats=1 \
-      -artifact_prefix="$artifacts/"
-    execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log_dir/fuzz-run.log" | tail -1)"
-    echo "swan test: fuzzed the scenario loader for ${fuzz_seconds} s: ${execs:-?} executions, no finding"
+    fuzz_target fuzz-run scenario_fuzz "$corpus" "$fuzz_seconds" 16384 "the scenario loader"
     # `--set` overrides: one override per line of the input, on a small valid scenario.
     override_corpus="$log_dir/override_corpus"
     cp -r tests/fuzz/override_seeds "$override_corpus"
-    quiet fuzz-overrides build/fuzz/tests/fuzz/override_fuzz "$override_corpus" -max_total_time="$fuzz_seconds" \
-      -rss_limit_mb=2048 -timeout=10 -max_len=4096 -print_final_stats=1 \
-      -artifact_prefix="$artifacts/"
-    execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log_dir/fuzz-overrides.log" | tail -1)"
-    echo "swan test: fuzzed the --set overrides for ${fuzz_seconds} s: ${execs:-?} executions, no finding"
+    fuzz_target fuzz-overrides override_fuzz "$override_corpus" "$fuzz_seconds" 4096 "the --set overrides"
     # The ROS node's command parsing (cmd_vehicle arrays, dock goals) through its bridge, for half
     # the time: its inputs are short programs of numbers, and the bridge steps a simulation each.
     ros_corpus="$log_dir/ros_corpus"
     mkdir -p "$ros_corpus"
-    quiet fuzz-ros-commands build/fuzz/tests/fuzz/ros_command_fuzz "$ros_corpus" -max_total_time="$half_seconds" \
-      -rss_limit_mb=2048 -timeout=10 -max_len=512 -print_final_stats=1 \
-      -artifact_prefix="$artifacts/"
-    execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log_dir/fuzz-ros-commands.log" | tail -1)"
-    echo "swan test: fuzzed the ROS command parsing for ${half_seconds} s: ${execs:-?} executions, no finding"
+    fuzz_target fuzz-ros-commands ros_command_fuzz "$ros_corpus" "$half_seconds" 512 "the ROS command parsing"
   fi
   unset ASAN_OPTIONS UBSAN_OPTIONS
 fi

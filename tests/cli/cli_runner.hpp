@@ -1,6 +1,7 @@
 #pragma once
 // Runs the swan binary in a subprocess and captures exit code, stdout and stderr.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -23,6 +24,18 @@ inline std::string ReadFile(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
+}
+
+/// A file of the source tree, by its path relative to the root.
+inline std::filesystem::path SourcePath(const std::string& rel) { return std::filesystem::path(SWAN_SOURCE_DIR) / rel; }
+
+/// A path of its own for one test under the temporary directory (`PREFIX_PID_NAME`), removed if a
+/// previous run left it there; not created.
+inline std::filesystem::path FreshTempPath(const std::string& prefix, const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()) + "_" + name);
+  std::filesystem::remove_all(d);
+  return d;
 }
 
 /// Runs `swan ARGS` (ARGS is passed to /bin/sh, so quote as in a shell).

@@ -17,13 +17,9 @@ using swan::testing::RunSwan;
 
 namespace {
 
-fs::path Source(const std::string& rel) { return fs::path(SWAN_SOURCE_DIR) / rel; }
+fs::path Source(const std::string& rel) { return swan::testing::SourcePath(rel); }
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("swan_run_cli_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path FreshDir(const std::string& name) { return swan::testing::FreshTempPath("swan_run_cli", name); }
 
 TEST(RunCli, WritesTheThreeOutputsWithTheRequiredColumns) {
   const fs::path out = FreshDir("outputs");

@@ -25,11 +25,10 @@ using swan::testing::RunSwan;
 
 namespace {
 
-fs::path Source(const std::string& rel) { return fs::path(SWAN_SOURCE_DIR) / rel; }
+fs::path Source(const std::string& rel) { return swan::testing::SourcePath(rel); }
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("swan_signals_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
+  const fs::path d = swan::testing::FreshTempPath("swan_signals", name);
   fs::create_directories(d);
   return d;
 }
