@@ -55,10 +55,11 @@ def check(repo):
     docs = os.path.join(repo, "docs")
     known = {}
     problems = []
-    this = os.path.relpath(os.path.abspath(__file__), os.path.abspath(repo))
+    # The checker and its own tests hold wrong citations on purpose.
+    own = (os.path.relpath(os.path.abspath(__file__), os.path.abspath(repo)), "tests/repo/")
     for rel in tracked_files(repo):
         path = os.path.join(repo, rel)
-        if rel == this or not os.path.isfile(path):
+        if rel.startswith(own) or not os.path.isfile(path):
             continue
         try:
             with open(path, encoding="utf-8") as f:
