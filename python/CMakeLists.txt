@@ -22,15 +22,19 @@ target_link_libraries(_swan PRIVATE swan::io swan::sim swan::wrist swan_warnings
 set_target_properties(_swan PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SWAN_PY_PACKAGE_DIR})
 
 # Copy the pure-Python part (and the typing files) next to the extension; re-copied on change.
+# The sub-package swan/sweeps/ keeps its directory.
 file(GLOB SWAN_PY_FILES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/swan/*.py
      ${CMAKE_CURRENT_SOURCE_DIR}/swan/*.pyi
      ${CMAKE_CURRENT_SOURCE_DIR}/swan/py.typed)
+file(GLOB SWAN_PY_SWEEPS_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/swan/sweeps/*.py)
 set(SWAN_PY_COPIES)
-foreach(src ${SWAN_PY_FILES})
-  get_filename_component(fname ${src} NAME)
+foreach(src ${SWAN_PY_FILES} ${SWAN_PY_SWEEPS_FILES})
+  file(RELATIVE_PATH fname ${CMAKE_CURRENT_SOURCE_DIR}/swan ${src})
   set(dst ${SWAN_PY_PACKAGE_DIR}/${fname})
+  get_filename_component(dst_dir ${dst} DIRECTORY)
   add_custom_command(OUTPUT ${dst}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${dst_dir}
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${src} ${dst}
     DEPENDS ${src}
     COMMENT "Copying python/swan/${fname}")
@@ -39,7 +43,7 @@ endforeach()
 add_custom_target(swan_python_package ALL DEPENDS ${SWAN_PY_COPIES})
 add_dependencies(_swan swan_python_package)
 
-# `swan sweep` (apps/swan/cmd_sweep.cpp) runs `-m swan.sweep` with this interpreter and finds the
+# `swan sweep` (apps/swan/cmd_sweep.cpp) runs `-m swan.sweeps` with this interpreter and finds the
 # package in the build tree (SWAN_BUILD_PYTHON_DIR) or here once installed.
 target_compile_definitions(swan_cli PRIVATE
   SWAN_PYTHON3="${Python3_EXECUTABLE}"
@@ -47,6 +51,7 @@ target_compile_definitions(swan_cli PRIVATE
 
 install(TARGETS _swan LIBRARY DESTINATION ${SWAN_PYTHON_INSTALL_DIR}/swan)
 install(FILES ${SWAN_PY_FILES} DESTINATION ${SWAN_PYTHON_INSTALL_DIR}/swan)
+install(FILES ${SWAN_PY_SWEEPS_FILES} DESTINATION ${SWAN_PYTHON_INSTALL_DIR}/swan/sweeps)
 
 # The distribution metadata, so that pip (`pip list`, `pip show swan`, importlib.metadata) sees the
 # installed package, e.g. in a venv made with --system-site-packages and installed into with

@@ -1,6 +1,6 @@
 // `swan sweep SPEC.yaml [--out DIR] [--scheduler ADDR] [--workers N] [--serial] [--resume]
 // [--overwrite] [--n N] [--seed S] [--batch-size B]`: runs a sweep spec on Dask by replacing this
-// process with `python3 -m swan.sweep ...` (python/swan/sweep.py, docs/sweeps.md), the Python
+// process with `python3 -m swan.sweeps ...` (python/swan/sweeps/, docs/sweeps.md), the Python
 // package of this build tree or install prefix on PYTHONPATH. The exit code is Python's.
 #include <unistd.h>
 
@@ -62,7 +62,7 @@ std::vector<std::string> PackageCandidates() {
 bool HasSweepModule(const std::string& dir) {
   std::error_code ec;
   return fs::is_regular_file(fs::path(dir) / "swan" / "__init__.py", ec) &&
-         fs::is_regular_file(fs::path(dir) / "swan" / "sweep.py", ec);
+         fs::is_regular_file(fs::path(dir) / "swan" / "sweeps" / "__main__.py", ec);
 }
 
 void RunSweep(const SweepOptions& o, int& exit_code) {
@@ -85,7 +85,7 @@ void RunSweep(const SweepOptions& o, int& exit_code) {
     tried += "\n  " + d;
   }
   if (package.empty()) {
-    std::cerr << "swan sweep: the Python package swan (with swan/sweep.py) was not found; looked in:"
+    std::cerr << "swan sweep: the Python package swan (with swan/sweeps/__main__.py) was not found; looked in:"
               << (tried.empty() ? std::string("\n  (no candidate directory)") : tried)
               << "\nBuild it (-DSWAN_BUILD_PYTHON=ON), install it, or set SWAN_PYTHONPATH to the directory "
                  "holding swan/\nswan sweep: nothing was run or written\n";
@@ -93,7 +93,7 @@ void RunSweep(const SweepOptions& o, int& exit_code) {
     return;
   }
 
-  std::vector<std::string> args{python, "-m", "swan.sweep", o.spec};
+  std::vector<std::string> args{python, "-m", "swan.sweeps", o.spec};
   auto opt = [&args](const char* name, const std::string& value, bool given) {
     if (!given) return;
     args.emplace_back(name);
@@ -127,7 +127,7 @@ void RunSweep(const SweepOptions& o, int& exit_code) {
 void AddSweepCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<SweepOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "sweep", "Run a Monte Carlo / grid sweep spec on Dask (python3 -m swan.sweep; docs/sweeps.md)");
+      "sweep", "Run a Monte Carlo / grid sweep spec on Dask (python3 -m swan.sweeps; docs/sweeps.md)");
   cmd->add_option("spec", o->spec, "sweep spec file (YAML)")->required();
   cmd->add_option("--out", o->out, "output directory (default: the spec's name plus -sweep)");
   cmd->add_option("--scheduler", o->scheduler, "Dask scheduler address tcp://HOST:PORT (default: a local cluster)");

@@ -7,29 +7,19 @@
 
 Modules: :mod:`swan.wrist` (kinematics with numpy), :mod:`swan.rundata` (read run directories),
 :mod:`swan.plot` (``python3 -m swan.plot RUN_DIR``), :mod:`swan.report`
-(``python3 -m swan.report DIR``), :func:`swan.sweep` (Monte Carlo and grid sweeps on Dask,
-``python3 -m swan.sweep SPEC.yaml``, docs/sweeps.md) and :mod:`swan.sweep_plot`. Units: SI and
-radians everywhere except keys ending in ``_deg`` and functions called with ``degrees=True``.
-See docs/python.md.
-
-``swan.sweep`` is the function; its module is ``sys.modules["swan.sweep"]``
-(``from swan.sweep import SweepResult`` works as usual).
+(``python3 -m swan.report DIR``), :func:`swan.sweep` (Monte Carlo and grid sweeps on Dask, from the
+package :mod:`swan.sweeps`: ``python3 -m swan.sweeps SPEC.yaml``, docs/sweeps.md) and
+:mod:`swan.sweep_plot`. Units: SI and radians everywhere except keys ending in ``_deg`` and
+functions called with ``degrees=True``. See docs/python.md.
 """
-import warnings as _warnings
-
-# `python3 -m swan.sweep` runs a module this package has already imported (for swan.sweep()).
-# runpy warns about that; the module's __main__ block hands over to the imported module, so the
-# warning says nothing useful. Only that one message is silenced.
-_warnings.filterwarnings("ignore", message="'swan.sweep' found in sys.modules", category=RuntimeWarning)
-
-from . import _swan  # noqa: E402
-from .core import (COLUMNS, Result, Scenario, format_overrides, format_value, load_scenario,  # noqa: E402
+from . import _swan
+from .core import (COLUMNS, Result, Scenario, format_overrides, format_value, load_scenario,
                    load_scenario_text, metric_names, presets, run, run_to_dir, scenario_keys, scenario_params)
-from .rundata import RunData, read_run, read_telemetry_csv  # noqa: E402
-from .simulation import Simulation, wrap_angle  # noqa: E402
-from . import wrist  # noqa: E402
-from .sweep import (SweepDirError, SweepPlan, SweepResult, SweepSpecError, SweepWorkerError,  # noqa: E402
-                    load_sweep_spec, preflight, read_sweep, run_plan, sweep, sweep_plan)
+from .rundata import RunData, read_run, read_telemetry_csv
+from .simulation import Simulation, wrap_angle
+from . import wrist
+from .sweeps import (SweepDirError, SweepPlan, SweepResult, SweepSpecError, SweepWorkerError,
+                     load_sweep_spec, preflight, read_sweep, run_plan, sweep, sweep_plan)
 
 __version__ = "0.1.0"
 

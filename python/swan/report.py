@@ -904,7 +904,7 @@ def _png_tag(path: str, title: str, caption: str) -> str:
 def sweep_section(sweep_dir: str, fig_root: str) -> str:
     """HTML of one sweep: spec, outcome, percentiles of the metrics of interest, plots. Anything
     that cannot be read or drawn becomes a warning in the section, never an exception."""
-    from .sweep import read_sweep
+    from .sweeps import read_sweep
     from .sweep_plot import file_stem, sweep_figures
     name = os.path.basename(os.path.normpath(sweep_dir))
     parts: List[str] = [f"<section class=\"sweep\" id=\"sweep-{html.escape(file_stem(name))}\">\n"

@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .plot import LEGEND_FONTSIZE, no_data, save_figure  # noqa: E402
-from .sweep import SweepResult, read_sweep  # noqa: E402
+from .sweeps import SweepResult, read_sweep  # noqa: E402
 
 DPI = 100
 HIST_SIZE_IN = (8.0, 5.0)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Bounded-time mutation fuzzer of the sweep spec parser (swan.sweep.load_sweep_spec).
+"""Bounded-time mutation fuzzer of the sweep spec parser (swan.sweeps.load_sweep_spec).
 
 Seeds are the shipped specs (scenarios/studies/*.sweep.yaml). Each round takes a seed, applies a
 few random byte-level and YAML-token mutations (flip, insert, delete, duplicate a span, splice in
@@ -62,7 +62,7 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--artifacts", default="build/fuzz/artifacts")
     args = ap.parse_args()
-    from swan.sweep import SweepSpecError, load_sweep_spec
+    from swan.sweeps import SweepSpecError, load_sweep_spec
 
     root = pathlib.Path(__file__).resolve().parents[2]
     seeds = sorted((root / "scenarios" / "studies").glob("*.sweep.yaml"))

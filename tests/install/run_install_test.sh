@@ -18,7 +18,7 @@ cmake --build "$work/build" >/dev/null
 # `swan sweep` from the prefix runs the installed Python package (found through SWAN_PYTHONPATH,
 # since the compiled-in install path is that of the configured prefix).
 site="$(echo "$work"/prefix/lib/python3*/site-packages)"
-if [ -f "$site/swan/sweep.py" ]; then
+if [ -f "$site/swan/sweeps/__main__.py" ]; then
   cat >"$work/tiny.sweep.yaml" <<SPEC
 base: preset:fig4_sine_comp
 parameters: {simulation.duration: 0.5, controller.servo.k_y: [200, 400]}

@@ -1,11 +1,11 @@
-"""swan.sweep: Dask and serial runs agree, resume keeps finished rows, failures are rows, sampling
-is reproducible from the seed alone and has the documented distributions, grids are products;
+"""swan.sweep (the package swan.sweeps): Dask and serial runs agree, resume keeps finished rows,
+failures are rows, sampling is reproducible from the seed alone and has the documented
+distributions, grids are products;
 `swan sweep` on a real `dask scheduler` + `dask worker`; bad spec files; plots and report.
 
 Every run is the 2 s open-loop scenario of tests/python/data (about 10 ms each).
 """
 import csv
-import importlib
 import io
 import json
 import math
@@ -20,12 +20,12 @@ import numpy as np
 import pytest
 
 import swan
+from swan.sweeps import execute, spec as sweep_spec, store  # the modules behind swan.sweep()
 from conftest import DATA_DIR, SOURCE_DIR, hang_guard, png_is_not_blank, png_size, python_env, run_on_a_terminal
 
 # distributed 2022.12 on Debian's tornado warns when a LocalCluster starts its event loop.
 pytestmark = pytest.mark.filterwarnings("ignore:make_current is deprecated:DeprecationWarning")
 
-SW = sys.modules["swan.sweep"]  # the module (swan.sweep is the function)
 BASE = os.path.join(DATA_DIR, "open_loop_short.yaml")
 
 # 2 grid points × 5 samples; the friction grid point -0.01 is out of bounds, so half the rows
@@ -180,8 +180,8 @@ def test_resume_reruns_nothing_that_finished(tmp_path, monkeypatch):
     assert read(out / "rows.csv") == before
 
     calls = []
-    real = SW._run_one
-    monkeypatch.setattr(SW, "_run_one", lambda base, row, ov: calls.append(row) or real(base, row, ov))
+    real = execute._run_one
+    monkeypatch.setattr(execute, "_run_one", lambda base, row, ov: calls.append(row) or real(base, row, ov))
     res = swan.sweep(BASE, params, n=4, seed=3, client="serial", out=out, resume=True, progress=False)
     assert sorted(calls) == [i for i in range(8) if i not in kept]
     assert res.stats["resumed"] == 3 and res.stats["ran"] == 5
@@ -191,32 +191,31 @@ def test_resume_reruns_nothing_that_finished(tmp_path, monkeypatch):
         if int(r["row"]) in kept:
             assert r["wall_time"] == kept[int(r["row"])]
 
-    monkeypatch.setattr(SW, "_run_one", real)
+    monkeypatch.setattr(execute, "_run_one", real)
     whole = swan.sweep(BASE, params, n=4, seed=3, client="serial", out=tmp_path / "whole", progress=False)
     assert strip_wall_time(read(out / "rows.csv")) == strip_wall_time(read(tmp_path / "whole" / "rows.csv"))
     assert all(same_row(a, b) for a, b in zip(res.rows, whole.rows))
 
 
-# Runs `python -m swan.sweep ARGS` with the row writer wrapped so that the process SIGKILLs itself
+# Runs `python -m swan.sweeps ARGS` with the row writer wrapped so that the process SIGKILLs itself
 # in the middle of writing row KILL_AT (half of the line flushed): the kill lands at a known point
 # whatever the machine's speed (no polling race with a sweep that may finish first).
 KILLING_SWEEP = """
 import os, signal, sys
-import importlib
-sw = importlib.import_module("swan.sweep")  # the module (swan.sweep is also a function)
+from swan.sweeps import cli, store
 kill_at = int(sys.argv[1])
 written = []
-plain_write = sw._RowWriter.write
+plain_write = store._RowWriter.write
 def write(self, row):
     if len(written) == kill_at:
-        text = sw._csv_text(self._columns, [row], header=False)
+        text = store._csv_text(self._columns, [row], header=False)
         self._f.write(text[: len(text) // 2])
         self._f.flush()
         os.kill(os.getpid(), signal.SIGKILL)
     plain_write(self, row)
     written.append(row)
-sw._RowWriter.write = write
-sys.exit(sw.main(sys.argv[2:]))
+store._RowWriter.write = write
+sys.exit(cli.main(sys.argv[2:]))
 """
 
 
@@ -234,7 +233,7 @@ def test_resume_after_a_sigkill(tmp_path):
     assert not text.endswith("\n"), "the kill was meant to cut the last line"
     kept = {int(r["row"]): r["wall_time"] for r in csv.DictReader(io.StringIO(text[: text.rfind("\n") + 1]))}
     assert len(kept) == 5
-    cmd = [sys.executable, "-m", "swan.sweep", *args]
+    cmd = [sys.executable, "-m", "swan.sweeps", *args]
     p = subprocess.run(cmd + ["--resume"], env=python_env(), capture_output=True, text=True, timeout=hang_guard(600))
     assert p.returncode == 0, p.stderr
     assert f"({30 - len(kept)} run now, {len(kept)} kept from before)" in p.stdout
@@ -248,18 +247,17 @@ def test_resume_after_a_sigkill(tmp_path):
 
 STOPPING_SWEEP = """
 import os, signal, sys
-import importlib
-sw = importlib.import_module("swan.sweep")
+from swan.sweeps import cli, store
 stop_at, signum = int(sys.argv[1]), int(sys.argv[2])
 written = [0]
-plain_write = sw._RowWriter.write
+plain_write = store._RowWriter.write
 def write(self, row):
     plain_write(self, row)
     written[0] += 1
     if written[0] == stop_at:  # the signal lands right after a whole row, at the same point everywhere
         os.kill(os.getpid(), signum)
-sw._RowWriter.write = write
-code = sw.main(sys.argv[3:])
+store._RowWriter.write = write
+code = cli.main(sys.argv[3:])
 me = str(os.getpid())
 children = 0
 for d in os.listdir("/proc"):
@@ -302,7 +300,7 @@ def test_sigterm_and_sigint_stop_the_sweep_with_whole_rows_and_exit_128_plus_the
     kept = list(csv.DictReader(io.StringIO(text)))
     assert len(kept) == 4 and all(len(r) == len(kept[0]) for r in kept)
     assert sorted(os.listdir(out)) == ["rows.csv", "sweep.json"]  # no .tmp, no summary of an unfinished sweep
-    p = subprocess.run([sys.executable, "-m", "swan.sweep", *args, "--resume"], env=python_env(), capture_output=True,
+    p = subprocess.run([sys.executable, "-m", "swan.sweeps", *args, "--resume"], env=python_env(), capture_output=True,
                        text=True, timeout=hang_guard(600))
     assert p.returncode == 0, p.stderr
     assert "(8 run now, 4 kept from before)" in p.stdout
@@ -312,14 +310,13 @@ def test_sigterm_and_sigint_stop_the_sweep_with_whole_rows_and_exit_128_plus_the
 
 
 def test_an_interrupted_atomic_write_leaves_no_temporary_file(tmp_path, monkeypatch):
-    sw = importlib.import_module("swan.sweep")  # the module (swan.sweep is also a function)
     target = tmp_path / "sweep.json"
 
     def stop(*_args):
         raise KeyboardInterrupt
-    monkeypatch.setattr(sw.os, "replace", stop)
+    monkeypatch.setattr(store.os, "replace", stop)
     with pytest.raises(KeyboardInterrupt):
-        sw._write_atomic(str(target), "{}\n")
+        store._write_atomic(str(target), "{}\n")
     assert os.listdir(tmp_path) == []
 
 
@@ -367,7 +364,7 @@ def test_samples_follow_their_distributions():
     params = {"a.x": {"uniform": [2.0, 5.0]}, "b.x": {"normal": [1.0, 0.5]},
               "c.x": {"lognormal": [-4.6, 0.3]}, "d.x": {"choice": [1, 2, 3, 4]}}
     # Keys need not exist to draw (the plan's key check needs the base; build the parameters only).
-    ps = [SW._parse_param(k, v, []) for k, v in params.items()]
+    ps = [sweep_spec._parse_param(k, v, []) for k, v in params.items()]
 
     def draws(p):
         out = []
@@ -711,7 +708,7 @@ def test_sweep_axes_carry_the_units_of_the_scenario_reference_and_the_legend_lea
 def test_the_sweep_progress_bar_is_tqdms_and_ends_at_the_total(tmp_path):
     pytest.importorskip("tqdm")
     spec = write_spec(tmp_path / "small.sweep.yaml", GOOD_SPEC)
-    p, text = run_on_a_terminal([sys.executable, "-m", "swan.sweep", str(spec), "--serial", "--out", str(tmp_path / "o")],
+    p, text = run_on_a_terminal([sys.executable, "-m", "swan.sweeps", str(spec), "--serial", "--out", str(tmp_path / "o")],
                                 env=python_env())
     assert p.returncode == 0
     last = text.split("\r")[-1]
