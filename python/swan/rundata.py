@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, Mapping, Optional
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 
@@ -134,26 +134,34 @@ class RunData:
             return None
 
 
+def _read_part(path: str, name: str, reader: Callable[[str], Any], problems: List[str]) -> Tuple[bool, Any]:
+    """(True, what ``reader`` makes of DIR/NAME), or (False, None) with a note in ``problems`` when
+    the file is missing or unreadable."""
+    file = os.path.join(path, name)
+    if not os.path.exists(file):
+        problems.append(f"{name} missing")
+        return False, None
+    try:
+        return True, reader(file)
+    except (OSError, ValueError) as e:
+        problems.append(f"{name} unreadable: {e}")
+        return False, None
+
+
+def _read_json(file: str) -> Any:
+    with open(file, "r", encoding="utf-8") as f:
+        return json.load(f)
+
+
 def read_run(path: str) -> RunData:
     """Reads a run directory. Missing or unreadable files become notes in ``problems``."""
     data = RunData(path=path)
-    summary = os.path.join(path, "summary.json")
-    if os.path.exists(summary):
-        try:
-            with open(summary, "r", encoding="utf-8") as f:
-                data.summary = json.load(f)
-        except (OSError, ValueError) as e:
-            data.problems.append(f"summary.json unreadable: {e}")
-    else:
-        data.problems.append("summary.json missing")
-    csv = os.path.join(path, "telemetry.csv")
-    if os.path.exists(csv):
-        try:
-            data.telemetry = read_telemetry_csv(csv)
-        except (OSError, ValueError) as e:
-            data.problems.append(f"telemetry.csv unreadable: {e}")
-    else:
-        data.problems.append("telemetry.csv missing")
+    ok, summary = _read_part(path, "summary.json", _read_json, data.problems)
+    if ok:
+        data.summary = summary
+    ok, telemetry = _read_part(path, "telemetry.csv", read_telemetry_csv, data.problems)
+    if ok:
+        data.telemetry = telemetry
     resolved = os.path.join(path, "scenario.resolved.yaml")
     if os.path.exists(resolved):
         with open(resolved, "r", encoding="utf-8") as f:

@@ -32,7 +32,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .plot import LEGEND_FONTSIZE, no_data, save_figure  # noqa: E402
+from .plot import LEGEND_FONTSIZE, cli_action, no_data, save_figure  # noqa: E402
 from .sweeps import SweepResult, read_sweep  # noqa: E402
 
 DPI = 100
@@ -257,11 +257,9 @@ def main(argv: Optional[Iterable[str]] = None) -> int:
     ap.add_argument("dir", help="sweep directory (sweep.json, rows.csv)")
     ap.add_argument("--out", help="directory for the PNG files (default: DIR)")
     args = ap.parse_args(list(argv) if argv is not None else None)
-    try:
-        paths = write_sweep_plots(args.dir, args.out)
-    except (FileNotFoundError, ValueError, OSError) as e:
-        print(f"swan sweep_plot: {e}", file=sys.stderr)
-        return 2
+    paths, code = cli_action("sweep_plot", lambda: write_sweep_plots(args.dir, args.out))
+    if paths is None:
+        return code
     for p in paths:
         print(p)
     return 0
