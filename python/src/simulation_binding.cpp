@@ -28,13 +28,18 @@ ControlLevel LevelFromName(const std::string& name) {
   throw std::invalid_argument("Simulation: control must be 'scenario', 'vehicle' or 'drive', not '" + name + "'");
 }
 
+/// Heading, pitch and roll [rad] of a navigation solution (or of the truth).
+void PutEuler(const NavigationState& n, py::dict& d) {
+  d["heading"] = n.heading;
+  d["pitch"] = n.pitch;
+  d["roll"] = n.roll;
+}
+
 /// The navigation-solution fields every estimate and sensor dict has.
 void PutNavigation(const NavigationState& n, py::dict& d) {
   d["position"] = Array3(n.p_0G);
   d["velocity_body"] = Array3(n.v_b);
-  d["heading"] = n.heading;
-  d["pitch"] = n.pitch;
-  d["roll"] = n.roll;
+  PutEuler(n, d);
   d["rates_body"] = Array3(n.w_b);
   d["velocity_water_body"] = Array3(n.v_water_b);
   d["current"] = Array3(n.current_0);
@@ -119,9 +124,7 @@ class PySimulation {
     d["quaternion"] = py::array_t<double>(4, std::array<double, 4>{s.q_0b.w(), s.q_0b.x(), s.q_0b.y(), s.q_0b.z()}.data());
     d["velocity_body"] = Array3(s.v_b);
     d["rates_body"] = Array3(s.w_b);
-    d["heading"] = truth.heading;
-    d["pitch"] = truth.pitch;
-    d["roll"] = truth.roll;
+    PutEuler(truth, d);
     d["theta"] = Array3(s.theta);
     d["motor_speed"] = Array3(Vec3(s.motor[0].speed, s.motor[1].speed, s.motor[2].speed));
     d["motor_current"] = Array3(Vec3(s.motor[0].current, s.motor[1].current, s.motor[2].current));
@@ -154,15 +157,14 @@ class PySimulation {
   }
   py::dict Control() const {
     const ControlTelemetry& c = sim_->control();
+    using Ref = double ControlTelemetry::*;
+    static constexpr std::array<std::pair<const char*, Ref>, 8> kRefs{{
+        {"heading_ref", &ControlTelemetry::heading_ref}, {"pitch_ref", &ControlTelemetry::pitch_ref},
+        {"speed_ref", &ControlTelemetry::speed_ref}, {"thrust_ref", &ControlTelemetry::thrust_ref},
+        {"delta_d_ref", &ControlTelemetry::delta_d_ref}, {"delta_r_ref", &ControlTelemetry::delta_r_ref},
+        {"duct_angle_ref", &ControlTelemetry::duct_angle_ref}, {"duct_rate_ref", &ControlTelemetry::duct_rate_ref}}};
     py::dict d;
-    d["heading_ref"] = c.heading_ref;
-    d["pitch_ref"] = c.pitch_ref;
-    d["speed_ref"] = c.speed_ref;
-    d["thrust_ref"] = c.thrust_ref;
-    d["delta_d_ref"] = c.delta_d_ref;
-    d["delta_r_ref"] = c.delta_r_ref;
-    d["duct_angle_ref"] = c.duct_angle_ref;
-    d["duct_rate_ref"] = c.duct_rate_ref;
+    for (const auto& [name, ref] : kRefs) d[name] = c.*ref;
     d["theta_ref"] = Array3(c.theta_ref);
     d["cross_track"] = c.cross_track;
     d["leg"] = c.leg;
