@@ -22,7 +22,6 @@ ARTIFACTS/ with its traceback, and the run fails. Deterministic for a given --se
 
 Needs the built Python package on PYTHONPATH (build/release/python), like the Python suite.
 """
-import argparse
 import math
 import pathlib
 import random
@@ -30,7 +29,7 @@ import sys
 import time
 import traceback
 
-import sweep_spec_fuzz  # tests/fuzz, this script's directory: its byte-level mutations
+import sweep_spec_fuzz  # tests/fuzz, this script's directory: its byte-level mutations and options
 
 HOSTILE_TEXT = [b"1e308", b"-1e308", b".nan", b".inf", b"-.inf", b"~", b"[]", b"{}", b"''", b"999999999999999999999",
                 b"0", b"-1", b"5e-324", b"true", b"*a", b"&a x", b"[1, 2]", b"[[1, 2, 3], [1, 2, 3]]",
@@ -126,11 +125,7 @@ def round_commands(swan, rng, presets, log):
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seconds", type=float, default=60.0)
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--artifacts", default="build/fuzz/artifacts")
-    args = ap.parse_args()
+    args = sweep_spec_fuzz.parse_args(__doc__)
     import swan
 
     root = pathlib.Path(__file__).resolve().parents[2]
@@ -160,18 +155,14 @@ def main() -> int:
         except (ValueError, TypeError):
             refused += 1
         except Exception:  # noqa: BLE001 - every other exception (and a non-finite result) is a finding
-            art = pathlib.Path(args.artifacts)
-            art.mkdir(parents=True, exist_ok=True)
-            name = art / f"python-api-finding-{len(findings)}.txt"
+            name = sweep_spec_fuzz.artifact_path(args.artifacts, f"python-api-finding-{len(findings)}.txt")
             name.write_text("\n".join(repr(x) for x in log) + "\n\n" + traceback.format_exc())
             findings.append(name)
     total = sum(counts.values())
-    print(f"python_api_fuzz: {total} rounds in {args.seconds:g} s ({counts['text']} scenario texts, "
-          f"{counts['overrides']} override sets, {counts['commands']} command sequences): {ran} ran, "
-          f"{refused} refused, {len(findings)} finding(s)")
-    for f in findings:
-        print(f"  finding: {f}", file=sys.stderr)
-    return 1 if findings else 0
+    return sweep_spec_fuzz.report(
+        f"python_api_fuzz: {total} rounds in {args.seconds:g} s ({counts['text']} scenario texts, "
+        f"{counts['overrides']} override sets, {counts['commands']} command sequences): {ran} ran, "
+        f"{refused} refused, {len(findings)} finding(s)", [str(f) for f in findings])
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ import sys
 import tempfile
 import time
 import traceback
+from typing import List
 
 HOSTILE = [b"1e308", b"-1e308", b".nan", b".inf", b"-.inf", b"~", b"[]", b"{}", b"''", b"999999999999999999999",
            b"0", b"-1", b"true", b"*a", b"&a x", b"!!binary AAAA", b"[[[[[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]]]]]]",
@@ -56,12 +57,32 @@ def mutate(data: bytes, others, rng: random.Random) -> bytes:
     return bytes(b)
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def parse_args(doc: str) -> argparse.Namespace:
+    """The options of the Python fuzzers of tests/fuzz: --seconds, --seed and --artifacts."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--artifacts", default="build/fuzz/artifacts")
-    args = ap.parse_args()
+    return ap.parse_args()
+
+
+def artifact_path(artifacts: str, name: str) -> pathlib.Path:
+    """ARTIFACTS/NAME, where a finding is saved (the directory made when it is not there)."""
+    art = pathlib.Path(artifacts)
+    art.mkdir(parents=True, exist_ok=True)
+    return art / name
+
+
+def report(summary: str, findings: List[str]) -> int:
+    """Prints the summary line on stdout and each finding on stderr; the exit code, 1 with findings."""
+    print(summary)
+    for f in findings:
+        print(f"  finding: {f}", file=sys.stderr)
+    return 1 if findings else 0
+
+
+def main() -> int:
+    args = parse_args(__doc__)
     from swan.sweeps import SweepSpecError, load_sweep_spec
 
     root = pathlib.Path(__file__).resolve().parents[2]
@@ -90,9 +111,7 @@ def main() -> int:
             except (SweepSpecError, OSError, UnicodeDecodeError):
                 refused += 1
             except Exception:  # noqa: BLE001 - every other exception is the finding
-                art = pathlib.Path(args.artifacts)
-                art.mkdir(parents=True, exist_ok=True)
-                name = art / f"sweep-spec-crash-{len(findings)}.yaml"
+                name = artifact_path(args.artifacts, f"sweep-spec-crash-{len(findings)}.yaml")
                 name.write_bytes(data)
                 name.with_suffix(".txt").write_text(traceback.format_exc())
                 findings.append(name)
@@ -100,11 +119,8 @@ def main() -> int:
                     break
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    print(f"sweep_spec_fuzz: {runs} specs in {args.seconds:g} s: {accepted} accepted, {refused} refused, "
-          f"{len(findings)} finding(s)")
-    for f in findings:
-        print(f"  finding: {f} (traceback in {f.with_suffix('.txt')})", file=sys.stderr)
-    return 1 if findings else 0
+    return report(f"sweep_spec_fuzz: {runs} specs in {args.seconds:g} s: {accepted} accepted, {refused} refused, "
+                  f"{len(findings)} finding(s)", [f"{f} (traceback in {f.with_suffix('.txt')})" for f in findings])
 
 
 if __name__ == "__main__":
