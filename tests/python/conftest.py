@@ -4,6 +4,8 @@ CTest sets PYTHONPATH (the build tree's python/ dir), SWAN_CLI (the `swan` binar
 SWAN_SOURCE_DIR. Run by hand, the defaults are the release build of the source tree:
     PYTHONPATH=build/release/python /usr/bin/python3 -m pytest -q tests/python
 """
+import csv
+import io
 import os
 import subprocess
 import sys
@@ -105,3 +107,18 @@ def run_on_a_terminal(args, env=None, cwd=None):
             os.close(slave)
         os.close(master)
     return p, seen.decode("utf-8", "replace").replace("\r\n", "\n")
+
+
+def strip_wall_time(csv_text):
+    """rows.csv text without its last column (wall_time, the one non-deterministic column)."""
+    rows = list(csv.reader(io.StringIO(csv_text)))
+    assert rows[0][-1] == "wall_time"
+    out = io.StringIO()
+    csv.writer(out, lineterminator="\n").writerows(r[:-1] for r in rows)
+    return out.getvalue()
+
+
+
+def read(path):
+    with open(path, encoding="utf-8") as f:
+        return f.read()
