@@ -7,6 +7,7 @@
 #include "swan/io/presets.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 
 namespace {
 

@@ -17,6 +17,7 @@
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/accuracy.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 
 namespace swan::cli {
 namespace {
@@ -81,25 +82,102 @@ double LoadAverage() {
   return one;
 }
 
-int RunBench(const BenchOptions& o) {
-  const std::vector<std::string>& names = o.missions.empty() ? kDefaultMissions : o.missions;
-  // Load everything first: a bad name is bad input, and nothing is run or written.
-  std::vector<ScenarioModel> models;
+/// Loads every mission before anything runs: a bad name is bad input (message, false).
+bool LoadModels(const std::vector<std::string>& names, const std::vector<std::string>& overrides,
+                std::vector<ScenarioModel>& models) {
   for (const std::string& n : names) {
     if (n != kOpenLoopName && FindPreset(n) == nullptr && !std::filesystem::is_regular_file(n)) {
       std::cerr << "swan bench: --mission " << n
                 << ": not a preset, not open_loop_120s and not a scenario file (presets:";
       for (const Preset& p : PaperPresets()) std::cerr << " " << p.name;
       std::cerr << ")\n";
-      return 2;
+      return false;
     }
     try {
-      models.push_back(LoadMission(n, o.overrides));
+      models.push_back(LoadMission(n, overrides));
     } catch (const ConfigError& e) {
       std::cerr << e.what() << "\nswan bench: " << n << " is not a valid scenario; nothing was run\n";
-      return 2;
+      return false;
     }
   }
+  return true;
+}
+
+/// The --accuracy comparison of `last` with a run at o.factor times smaller plant steps, printed
+/// where it differs; `ok` is cleared when any metric does.
+nlohmann::ordered_json AccuracyJson(const ScenarioModel& m, const RunResult& last, const BenchOptions& o, bool& ok) {
+  const AccuracyReport rep = CompareWithRefined(m, last, o.factor);
+  ok = ok && rep.ok;
+  nlohmann::ordered_json ja{{"factor", o.factor},
+                            {"ok", rep.ok},
+                            {"status", std::string(ToString(rep.run.status))},
+                            {"reference_status", std::string(ToString(rep.reference.status))},
+                            {"metrics", nlohmann::ordered_json::array()}};
+  for (const MetricAgreement& a : rep.metrics) {
+    ja["metrics"].push_back({{"name", a.name}, {"unit", a.unit}, {"value", a.value},
+                             {"reference", a.reference}, {"allowed", a.allowed}, {"ok", a.ok}});
+    if (!a.ok) {
+      std::printf("    accuracy: %-26s %12.6g vs %12.6g at dt/%d (allowed +-%.3g %s)\n", a.name.c_str(),
+                  a.value, a.reference, o.factor, a.allowed, a.unit.c_str());
+    }
+  }
+  std::printf("    accuracy vs dt/%d: %s (%zu metrics)\n", o.factor, rep.ok ? "all agree" : "DIFFERS",
+              rep.metrics.size());
+  return ja;
+}
+
+/// o.repeat runs of one mission: its line of the table and its entry of the JSON.
+nlohmann::ordered_json BenchMission(const ScenarioModel& m, const std::string& name, const BenchOptions& o,
+                                    bool& ok) {
+  std::vector<double> wall, rtf, steps, ticks;
+  RunResult last;
+  for (int r = 0; r < o.repeat; ++r) {
+    last = RunScenario(m, nullptr);
+    const double w = std::max(last.wall_time, 1e-9);
+    wall.push_back(w);
+    rtf.push_back(last.sim_time / w);
+    steps.push_back(static_cast<double>(last.plant_steps) / w);
+    ticks.push_back(static_cast<double>(last.servo_ticks + last.vehicle_ticks) / w);
+  }
+  const Stats sw = Summarise(wall), sr = Summarise(rtf), sp = Summarise(steps), st = Summarise(ticks);
+  const std::string status(ToString(last.status));
+  std::printf("%-20s %9.2f %10s %8.1f (%5.1f-%6.1f) %8.0fx (%5.0f-%5.0f) %13.3gM %13.3gM\n", name.c_str(),
+              last.sim_time, status.c_str(), 1e3 * sw.median, 1e3 * sw.min, 1e3 * sw.max, sr.median, sr.min,
+              sr.max, sp.median / 1e6, st.median / 1e6);
+  nlohmann::ordered_json jm{{"name", name},
+                            {"status", status},
+                            {"sim_time_s", last.sim_time},
+                            {"plant_steps", last.plant_steps},
+                            {"servo_ticks", last.servo_ticks},
+                            {"vehicle_ticks", last.vehicle_ticks},
+                            {"wall_time_s", ToJson(sw)},
+                            {"real_time_factor", ToJson(sr)},
+                            {"plant_steps_per_s", ToJson(sp)},
+                            {"controller_ticks_per_s", ToJson(st)}};
+  if (o.accuracy) jm["accuracy"] = AccuracyJson(m, last, o, ok);
+  return jm;
+}
+
+/// Writes the JSON results to `path` ('-': stdout); false (with a message) when it cannot.
+bool WriteJson(const nlohmann::ordered_json& j, const std::string& path) {
+  const std::string text = j.dump(2) + "\n";
+  if (path == "-") {
+    std::fputs(text.c_str(), stdout);
+    return true;
+  }
+  std::ofstream f(path);
+  f << text;
+  if (!f) {
+    std::cerr << "swan bench: cannot write " << path << "\n";
+    return false;
+  }
+  return true;
+}
+
+int RunBench(const BenchOptions& o) {
+  const std::vector<std::string>& names = o.missions.empty() ? kDefaultMissions : o.missions;
+  std::vector<ScenarioModel> models;
+  if (!LoadModels(names, o.overrides, models)) return 2;
 
   nlohmann::ordered_json j;
   j["machine"] = {{"cpu", CpuModel()},
@@ -113,71 +191,11 @@ int RunBench(const BenchOptions& o) {
   std::printf("%-20s %9s %10s %20s %22s %14s %14s\n", "mission", "sim [s]", "status", "wall [ms] med (min-max)",
               "real-time factor", "plant steps/s", "ctrl ticks/s");
   bool all_ok = true;
-  for (std::size_t i = 0; i < models.size(); ++i) {
-    const ScenarioModel& m = models[i];
-    std::vector<double> wall, rtf, steps, ticks;
-    RunResult last;
-    for (int r = 0; r < o.repeat; ++r) {
-      last = RunScenario(m, nullptr);
-      const double w = std::max(last.wall_time, 1e-9);
-      wall.push_back(w);
-      rtf.push_back(last.sim_time / w);
-      steps.push_back(static_cast<double>(last.plant_steps) / w);
-      ticks.push_back(static_cast<double>(last.servo_ticks + last.vehicle_ticks) / w);
-    }
-    const Stats sw = Summarise(wall), sr = Summarise(rtf), sp = Summarise(steps), st = Summarise(ticks);
-    const std::string status(ToString(last.status));
-    std::printf("%-20s %9.2f %10s %8.1f (%5.1f-%6.1f) %8.0fx (%5.0f-%5.0f) %13.3gM %13.3gM\n", names[i].c_str(),
-                last.sim_time, status.c_str(), 1e3 * sw.median, 1e3 * sw.min, 1e3 * sw.max, sr.median, sr.min,
-                sr.max, sp.median / 1e6, st.median / 1e6);
-    nlohmann::ordered_json jm{{"name", names[i]},
-                              {"status", status},
-                              {"sim_time_s", last.sim_time},
-                              {"plant_steps", last.plant_steps},
-                              {"servo_ticks", last.servo_ticks},
-                              {"vehicle_ticks", last.vehicle_ticks},
-                              {"wall_time_s", ToJson(sw)},
-                              {"real_time_factor", ToJson(sr)},
-                              {"plant_steps_per_s", ToJson(sp)},
-                              {"controller_ticks_per_s", ToJson(st)}};
-    if (o.accuracy) {
-      const AccuracyReport rep = CompareWithRefined(m, last, o.factor);
-      all_ok = all_ok && rep.ok;
-      nlohmann::ordered_json ja{{"factor", o.factor},
-                                {"ok", rep.ok},
-                                {"status", std::string(ToString(rep.run.status))},
-                                {"reference_status", std::string(ToString(rep.reference.status))},
-                                {"metrics", nlohmann::ordered_json::array()}};
-      for (const MetricAgreement& a : rep.metrics) {
-        ja["metrics"].push_back({{"name", a.name}, {"unit", a.unit}, {"value", a.value},
-                                 {"reference", a.reference}, {"allowed", a.allowed}, {"ok", a.ok}});
-        if (!a.ok) {
-          std::printf("    accuracy: %-26s %12.6g vs %12.6g at dt/%d (allowed +-%.3g %s)\n", a.name.c_str(),
-                      a.value, a.reference, o.factor, a.allowed, a.unit.c_str());
-        }
-      }
-      std::printf("    accuracy vs dt/%d: %s (%zu metrics)\n", o.factor, rep.ok ? "all agree" : "DIFFERS",
-                  rep.metrics.size());
-      jm["accuracy"] = ja;
-    }
-    j["missions"].push_back(jm);
-  }
+  for (std::size_t i = 0; i < models.size(); ++i) j["missions"].push_back(BenchMission(models[i], names[i], o, all_ok));
   std::printf("machine: %s, %u hardware threads, load average %.2f at start; one core per run\n",
               CpuModel().c_str(), std::thread::hardware_concurrency(), LoadAverage());
 
-  if (!o.json_path.empty()) {
-    const std::string text = j.dump(2) + "\n";
-    if (o.json_path == "-") {
-      std::fputs(text.c_str(), stdout);
-    } else {
-      std::ofstream f(o.json_path);
-      f << text;
-      if (!f) {
-        std::cerr << "swan bench: cannot write " << o.json_path << "\n";
-        return 2;
-      }
-    }
-  }
+  if (!o.json_path.empty() && !WriteJson(j, o.json_path)) return 2;
   return all_ok ? 0 : 1;
 }
 

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 #include "swan/common/error.hpp"
 #include "swan/io/output.hpp"
 #include "swan/io/presets.hpp"

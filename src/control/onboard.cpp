@@ -20,7 +20,6 @@ void OnboardController::Start(const SensorData& first) {
     filter_->Reset(first, first.t);
     static_cast<NavigationState&>(seen_) = filter_->state();
   }
-  axis_delta_d_ = axis_delta_r_ = NAN;
   law_->Start(seen_);
 }
 
@@ -34,16 +33,6 @@ void OnboardController::SetDriveSensors(const SensorData& drives) {
 
 void OnboardController::SetNavigation(const NavigationState& nav) {
   if (!filter_) static_cast<NavigationState&>(seen_) = nav;
-}
-
-const Vec3& OnboardController::reference_axis_free() const {
-  const ControlTelemetry& c = law_->telemetry();
-  if (!(c.delta_d_ref == axis_delta_d_ && c.delta_r_ref == axis_delta_r_)) {
-    axis_delta_d_ = c.delta_d_ref;
-    axis_delta_r_ = c.delta_r_ref;
-    axis_free_ = ThrustAxisBody({axis_delta_d_, axis_delta_r_});
-  }
-  return axis_free_;
 }
 
 NavInput OnboardController::ThrustInput() const {

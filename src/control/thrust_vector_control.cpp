@@ -2,28 +2,22 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "swan/common/bounds_check.hpp"
 
 namespace swan {
 namespace {
 
-void DemandPositive(double x, const char* what) {
-  if (!(x > 0.0)) throw std::invalid_argument(std::string("ThrustVectorControl: ") + what + " must be > 0");
-}
-
+/// The parameters, once they are inside the bounds their Visit declares (the YAML loader checks
+/// the same bounds; params built in C++ or Python are checked here).
 const TvcParams& CheckedParams(const TvcParams& p) {
-  DemandPositive(p.servo.k_y, "servo.k_y");
-  DemandPositive(p.servo.t_f, "servo.t_f");
-  DemandPositive(p.servo.u_max, "servo.u_max");
-  DemandPositive(p.servo.friction_speed_band, "servo.friction_speed_band");
-  DemandPositive(p.model.motor_resistance, "model.motor_resistance");
-  DemandPositive(p.model.torque_constant, "model.torque_constant");
-  DemandPositive(p.model.gear_ratio, "model.gear_ratio");
-  DemandPositive(p.model.duct_drag, "model.duct_drag");
-  DemandPositive(p.model.water_density, "model.water_density");
-  DemandPositive(p.model.prop_diameter, "model.prop_diameter");
-  DemandPositive(p.model.k_q, "model.k_q");
-  DemandPositive(p.allocation.joint_rate_max, "allocation.joint_rate_max");
-  DemandPositive(p.duct.duct_rate_max, "duct.duct_rate_max");
+  std::vector<Violation> bad;
+  CheckBounds("controller", p, bad);
+  if (!bad.empty()) {
+    const Violation& v = bad.front();
+    throw std::invalid_argument("ThrustVectorControl: " + v.key + " = " + v.value + " " + v.allowed);
+  }
   return p;
 }
 
@@ -121,6 +115,11 @@ void ThrustVectorControl::FillTelemetry(ControlTelemetry& t) const {
   const AllocationOutput& a = allocator_.output();
   t.delta_d_ref = a.limited.delta_d;
   t.delta_r_ref = a.limited.delta_r;
+  if (!(a.limited.delta_d == axis_of_.delta_d && a.limited.delta_r == axis_of_.delta_r)) {
+    axis_of_ = a.limited;
+    axis_ref_ = ThrustAxisBody(axis_of_);
+  }
+  t.thrust_axis_ref = axis_ref_;
   t.theta_ref = a.theta_ref;
   t.duct_angle_ref = duct_angle();
   t.duct_rate_ref = duct_rate();

@@ -175,6 +175,15 @@ double GaussianSource::Next() {
 
 namespace {
 
+/// An empty sample taken at t, marked fresh.
+template <class S>
+S FreshSample(double t) {
+  S s;
+  s.fresh = true;
+  s.t = t;
+  return s;
+}
+
 /// Seed of sensor `index`'s generator: SplitMix64 of (seed, index), so streams are unrelated.
 std::uint64_t StreamSeed(int seed, std::uint64_t index) {
   std::uint64_t z = static_cast<std::uint64_t>(seed) * 0x9E3779B97F4A7C15ULL + (index + 1) * 0xBF58476D1CE4E5B9ULL;
@@ -281,9 +290,7 @@ Vec3 SensorSuite::RandomDirection(GaussianSource& g) {
 AhrsSample SensorSuite::MeasureAhrs(double t, const SensorData& truth) {
   const AhrsParams& a = p_.ahrs;
   const double period = static_cast<double>(t_ahrs_.every) * vehicle_period_;
-  AhrsSample s;
-  s.fresh = true;
-  s.t = t;
+  auto s = FreshSample<AhrsSample>(t);
   if (a.heading_bias_walk != 0.0) heading_walk_ += a.heading_bias_walk * std::sqrt(period) * g_ahrs_.Next();
   double h = truth.heading + a.heading_bias + heading_walk_;
   double th = truth.pitch + a.pitch_bias;
@@ -306,9 +313,7 @@ AhrsSample SensorSuite::MeasureAhrs(double t, const SensorData& truth) {
 DvlSample SensorSuite::MeasureDvl(double t, const SensorData& truth) {
   const DvlParams& d = p_.dvl;
   const double period = static_cast<double>(t_dvl_.every) * vehicle_period_;
-  DvlSample s;
-  s.fresh = true;
-  s.t = t;
+  auto s = FreshSample<DvlSample>(t);
   s.v_b = Corrupt3(truth.v_b, dvl_bias_, d.bias_walk_mps * std::sqrt(period), d.noise_mps, g_dvl_);
   if (d.outlier > 0.0 && odd_[0].NextUniform() < d.outlier) s.v_b += d.outlier_mps * RandomDirection(odd_[0]);
   for (int k = 0; k < 3; ++k) s.v_b[k] = Quantise(s.v_b[k], d.resolution_mps);
@@ -318,9 +323,7 @@ DvlSample SensorSuite::MeasureDvl(double t, const SensorData& truth) {
 DepthSample SensorSuite::MeasureDepth(double t, const SensorData& truth) {
   const DepthParams& d = p_.depth;
   const double period = static_cast<double>(t_depth_.every) * vehicle_period_;
-  DepthSample s;
-  s.fresh = true;
-  s.t = t;
+  auto s = FreshSample<DepthSample>(t);
   double z = Corrupt(-truth.p_0G.y(), depth_bias_, d.bias_walk_m * std::sqrt(period), d.noise_m, g_depth_);
   if (d.outlier > 0.0 && odd_[1].NextUniform() < d.outlier) z += (odd_[1].NextSymmetricUniform() < 0.0 ? -1.0 : 1.0) * d.outlier_m;
   s.depth = Quantise(z, d.resolution_m);
@@ -329,9 +332,7 @@ DepthSample SensorSuite::MeasureDepth(double t, const SensorData& truth) {
 
 FixSample SensorSuite::MeasureFix(double t, const SensorData& truth) {
   const FixParams& f = p_.fix;
-  FixSample s;
-  s.fresh = true;
-  s.t = t;
+  auto s = FreshSample<FixSample>(t);
   s.p_0G = truth.p_0G;
   if (f.noise_m != 0.0) {
     for (int k = 0; k < 3; ++k) s.p_0G[k] += f.noise_m * g_fix_.Next();

@@ -20,6 +20,7 @@ struct ControlTelemetry {
   double thrust_ref{0.0};     ///< T* [N]
   double delta_d_ref{0.0};    ///< δd* after limits [rad]
   double delta_r_ref{0.0};    ///< δr* after limits [rad]
+  Vec3 thrust_axis_ref{Vec3::UnitX()};  ///< t(δd*, δr*): the thrust axis asked for, roll-free frame (math.md §3.4, D2)
   double duct_angle_ref{0.0}; ///< σ* [rad]
   double duct_rate_ref{0.0};  ///< σ̇* [rad/s]
   Vec3 theta_ref{Vec3::Zero()};  ///< θ_i* [rad]

@@ -60,9 +60,9 @@ class OnboardController {
   /// The filter's thrust input: T = gain · n|n| (measured n) along the thrust axis the law asks
   /// for (its δd*, δr* in the roll-free frame), turned into body axes by the estimated roll.
   NavInput ThrustInput() const;
-  /// The thrust axis the law asks for (its δd*, δr*), in the roll-free frame; recomputed only when
-  /// those references change (they change at the vehicle rate).
-  const Vec3& reference_axis_free() const;
+  /// The thrust axis the law asks for, in the roll-free frame, as the law publishes it
+  /// (ControlTelemetry::thrust_axis_ref).
+  const Vec3& reference_axis_free() const { return law_->telemetry().thrust_axis_ref; }
 
   const SensorData& seen() const { return seen_; }  ///< what the law sees (drives + navigation)
   const Controller& law() const { return *law_; }
@@ -75,9 +75,6 @@ class OnboardController {
   std::unique_ptr<NavigationFilter> filter_;
   double thrust_gain_;
   SensorData seen_{};
-  // The roll-free thrust axis of the law's last references, recomputed only when they change.
-  mutable double axis_delta_d_{NAN}, axis_delta_r_{NAN};
-  mutable Vec3 axis_free_{Vec3::UnitX()};
 };
 
 }  // namespace swan

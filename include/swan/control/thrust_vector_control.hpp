@@ -4,6 +4,7 @@
 /// (servo rate, exact three-term command D2) and one servo loop per motor. It reads SensorData
 /// only: encoder angles, IMU roll and roll rate, propeller speed.
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "swan/common/signals.hpp"
@@ -60,8 +61,8 @@ class ThrustVectorControl {
   void OverrideDuctRate(double duct_rate);
   void ReleaseDuctRate();
 
-  /// Writes delta_d_ref, delta_r_ref, theta_ref, duct_angle_ref, duct_rate_ref; leaves the
-  /// other fields of `t` untouched.
+  /// Writes delta_d_ref, delta_r_ref, thrust_axis_ref, theta_ref, duct_angle_ref, duct_rate_ref;
+  /// leaves the other fields of `t` untouched.
   void FillTelemetry(ControlTelemetry& t) const;
 
   double duct_angle() const { return duct_angle_ff_ + duct_angle_roll_; }  ///< σ [rad]
@@ -94,6 +95,10 @@ class ThrustVectorControl {
   bool held_solved_{true};
   bool rate_override_{false};
   double override_rate_{0.0};
+  // The thrust axis of the last limited deflection, recomputed only when it changes (it changes
+  // at the vehicle rate, telemetry is filled at the servo rate).
+  mutable Deflection axis_of_{NAN, NAN};
+  mutable Vec3 axis_ref_{Vec3::UnitX()};
 };
 
 }  // namespace swan

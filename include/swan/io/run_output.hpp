@@ -7,6 +7,7 @@
 #include <string>
 
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 
 namespace swan {
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 
 namespace swan {
 

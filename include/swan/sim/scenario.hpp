@@ -1,7 +1,6 @@
 #pragma once
 /// A whole scenario: every parameter block of the YAML file (docs/scenario.md), the validated
 /// models built from it, and the controller it asks for.
-#include <functional>
 #include <memory>
 #include <string>
 
@@ -19,7 +18,7 @@
 #include "swan/sim/metrics.hpp"
 #include "swan/nav/nav_params.hpp"
 #include "swan/sim/sensors.hpp"
-#include "swan/sim/simulation.hpp"
+#include "swan/sim/scheduler_params.hpp"
 #include "swan/wrist/wrist.hpp"
 
 namespace swan {
@@ -106,19 +105,5 @@ struct ScenarioModel {
 
 /// The controller the scenario asks for (open loop, or autopilot + thrust-vector control).
 std::unique_ptr<Controller> MakeController(const ScenarioModel& m);
-
-/// Called now and then during a run with the fraction of the duration done (0..1).
-using ProgressFn = std::function<void(double)>;
-
-/// A monotonic clock in seconds from an arbitrary origin. RunScenario reads it for the wall-clock
-/// limit and RunResult::wall_time; empty means std::chrono::steady_clock. Tests give their own to
-/// exercise the limit without depending on the machine's speed.
-using WallClockFn = std::function<double()>;
-
-/// Runs the scenario to its end (mission complete, time up, divergence, wall-clock limit).
-/// Telemetry rows go to `sink` (may be null). Deterministic: the same model gives bitwise the
-/// same rows and metrics (a wall-clock timeout aside, which depends on the clock).
-RunResult RunScenario(const ScenarioModel& m, TelemetrySink* sink, const ProgressFn& progress = {},
-                      const WallClockFn& wall_clock = {});
 
 }  // namespace swan

@@ -10,8 +10,8 @@
 ///   while (!sim.done()) sim.Step();          // one vehicle period each
 ///   const RunResult r = sim.Finish();        // last row, metrics, criteria
 ///
-/// It lives in its own header (not simulation.hpp) because it needs the whole ScenarioModel, and
-/// scenario.hpp itself includes simulation.hpp for SchedulerParams and RunStatus.
+/// It lives in its own header (not simulation.hpp, which RunScenario's callers include) because
+/// it needs the whole ScenarioModel; both are defined in simulation.cpp.
 ///
 /// The controller in the loop is the scenario's own (SWAN's, made by MakeController) unless the
 /// caller chooses another level (ControlLevel): vehicle-level or drive-level set-points given

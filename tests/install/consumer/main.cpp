@@ -4,6 +4,7 @@
 
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 #include "swan/wrist/wrist.hpp"
 
 int main() {

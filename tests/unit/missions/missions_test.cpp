@@ -16,6 +16,7 @@
 #include "swan/control/path.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 #include "swan/sim/telemetry.hpp"
 
 namespace swan {

@@ -14,6 +14,7 @@
 #include "swan/io/scenario_io.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 #include "unit/sim/sim_test_util.hpp"
 #include "swan/wrist/wrist.hpp"
 

@@ -11,6 +11,7 @@
 #include "swan/common/angles.hpp"
 #include "swan/common/rotation.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 #include "unit/sim/sim_test_util.hpp"
 
 namespace swan {

@@ -11,6 +11,7 @@
 #include "swan/io/presets.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 #include "unit/sim/sim_test_util.hpp"
 
 namespace swan {
