@@ -92,12 +92,7 @@ CircleApproach BuildCircleApproach(const Vec2& a, const Vec2& p0, double phi0,
 namespace {
 
 Leg MakeLine(LegKind kind, const Vec2& from, const Vec2& to) {
-  Leg l;
-  l.kind = kind;
-  l.from = from;
-  l.to = to;
-  l.length = (to - from).norm();
-  return l;
+  return {.kind = kind, .from = from, .to = to, .length = (to - from).norm()};
 }
 
 // Legs of a broken line entered from `entry` (the start or the staging point).
@@ -134,23 +129,91 @@ CircleApproach BestCircle(const Vec2& a, const DockParams& p) {
 
 void AppendCircleLegs(const CircleApproach& c, const Vec2& p0, std::vector<Leg>& legs) {
   if (c.sweep > 0.0) {
-    Leg arc;
-    arc.kind = LegKind::kArc;
-    arc.from = c.tangent;
-    arc.to = c.p1;
-    arc.centre = c.centre;
-    arc.radius = c.radius;
-    arc.turn = c.turn;
-    arc.sweep = c.sweep;
-    arc.length = c.radius * c.sweep;
-    legs.push_back(arc);
+    legs.push_back({.kind = LegKind::kArc, .from = c.tangent, .to = c.p1, .centre = c.centre, .radius = c.radius,
+                    .turn = c.turn, .sweep = c.sweep, .length = c.radius * c.sweep});
   }
   legs.push_back(MakeLine(LegKind::kBraking, c.p1, p0));
 }
 
-}  // namespace
+double TotalLength(const std::vector<Leg>& legs) {
+  double length = 0.0;
+  for (const Leg& l : legs) length += l.length;
+  return length;
+}
 
-namespace {
+// Paper mode 1: straight LOS to P0, braking over the last R_b on the same line. False (and
+// plan.status set) when there is nothing to plan.
+bool PlanLineOfSight(const DockParams& p, const Vec2& a, const Vec2& p0, DockingPlan& plan) {
+  const double range = (p0 - a).norm();
+  if (range < 1e-6) {
+    plan.status = PlanStatus::kStartAtTarget;
+    return false;
+  }
+  plan.final_heading = Bearing(p0 - a);
+  plan.turn = 0;
+  const double braking = std::min(p.braking_length, range);
+  const Vec2 p1 = p0 - braking * HeadingDir(plan.final_heading);
+  if (range > braking) plan.legs.push_back(MakeLine(LegKind::kTransit, a, p1));
+  plan.legs.push_back(MakeLine(LegKind::kBraking, p1, p0));
+  return true;
+}
+
+// Constrained docking on the broken line (math.md §6.2), through a staging point when the start
+// is too close and staging is allowed. False (and plan.status set) when it cannot be planned.
+bool PlanBrokenLineApproach(const DockParams& p, const Vec2& a, const Vec2& p0, DockingPlan& plan) {
+  BrokenLine b = BestBrokenLine(a, p);
+  Vec2 entry = a;
+  if (b.status != PlanStatus::kOk) {
+    if (!p.allow_staging || b.status == PlanStatus::kInvalidRequest) {
+      plan.status = b.status;
+      plan.broken_line = b;
+      return false;
+    }
+    // Staging point on the approach axis, well outside the polygon's circle (math.md §6.2).
+    const double r_poly = PolygonRadius(p.segment_length, p.turn_angle);
+    entry = p0 - (2.0 * r_poly + 2.0 * p.segment_length) * HeadingDir(plan.final_heading);
+    plan.staged = true;
+    plan.staging_point = entry;
+    b = BestBrokenLine(entry, p);
+    SWAN_DEMAND(b.status == PlanStatus::kOk);
+  }
+  // Forward-time turn at the vertices: heading[i] − heading[i+1] (n ≥ 2), else none.
+  plan.turn = b.n >= 2 ? (WrapPi(b.headings[1] - b.headings[2]) > 0.0 ? +1 : -1) : 0;
+  if (plan.staged) plan.legs.push_back(MakeLine(LegKind::kTransit, a, entry));
+  plan.legs.push_back(MakeLine(plan.staged ? LegKind::kLine : LegKind::kTransit, entry,
+                               b.vertices[static_cast<std::size_t>(b.n)]));
+  if (plan.legs.back().length < 1e-9) plan.legs.pop_back();
+  AppendBrokenLineLegs(b, plan.legs);
+  plan.broken_line = std::move(b);
+  return true;
+}
+
+// Constrained docking on the circle (math.md §6.3), through a staging point as above.
+bool PlanCircleApproach(const DockParams& p, const Vec2& a, const Vec2& p0, DockingPlan& plan) {
+  CircleApproach c = BestCircle(a, p);
+  Vec2 entry = a;
+  if (c.status != PlanStatus::kOk) {
+    if (!p.allow_staging) {
+      plan.status = c.status;
+      plan.circle = c;
+      return false;
+    }
+    // Staging point on the approach axis: from there the line to P1 is itself tangent.
+    const Vec2 p1 = p0 - p.braking_length * HeadingDir(plan.final_heading);
+    entry = p1 - (2.0 * p.circle_radius + p.segment_length) * HeadingDir(plan.final_heading);
+    plan.staged = true;
+    plan.staging_point = entry;
+    c = BestCircle(entry, p);
+    SWAN_DEMAND(c.status == PlanStatus::kOk);
+  }
+  plan.turn = c.turn;
+  if (plan.staged) plan.legs.push_back(MakeLine(LegKind::kTransit, a, entry));
+  Leg first = MakeLine(plan.staged ? LegKind::kLine : LegKind::kTransit, entry, c.tangent);
+  if (first.length > 1e-9) plan.legs.push_back(first);
+  AppendCircleLegs(c, p0, plan.legs);
+  plan.circle = c;
+  return true;
+}
 
 DockingPlan PlanDockingCore(const DockParams& p, const Vec3& start) {
   DockingPlan plan;
@@ -161,7 +224,6 @@ DockingPlan PlanDockingCore(const DockParams& p, const Vec3& start) {
   plan.final_heading = WrapPi(p.final_heading);
   const Vec2 a = ToPlane(start);
   const Vec2 p0 = ToPlane(p.target);
-  const double range = (p0 - a).norm();
   plan.legs.reserve(static_cast<std::size_t>(std::ceil(kTwoPi / std::max(std::abs(p.turn_angle), 1e-3))) + 6);
 
   if (!(p.segment_length > 0.0) || !(p.braking_length > 0.0) || !(p.circle_radius > 0.0) ||
@@ -169,71 +231,11 @@ DockingPlan PlanDockingCore(const DockParams& p, const Vec3& start) {
     plan.status = PlanStatus::kInvalidRequest;
     return plan;
   }
-
-  if (!p.constrained) {
-    // Paper mode 1: straight LOS to P0, braking over the last R_b on the same line.
-    if (range < 1e-6) {
-      plan.status = PlanStatus::kStartAtTarget;
-      return plan;
-    }
-    plan.final_heading = Bearing(p0 - a);
-    plan.turn = 0;
-    const double braking = std::min(p.braking_length, range);
-    const Vec2 p1 = p0 - braking * HeadingDir(plan.final_heading);
-    if (range > braking) plan.legs.push_back(MakeLine(LegKind::kTransit, a, p1));
-    plan.legs.push_back(MakeLine(LegKind::kBraking, p1, p0));
-  } else if (p.method == DockMethod::kBrokenLine) {
-    BrokenLine b = BestBrokenLine(a, p);
-    Vec2 entry = a;
-    if (b.status != PlanStatus::kOk) {
-      if (!p.allow_staging || b.status == PlanStatus::kInvalidRequest) {
-        plan.status = b.status;
-        plan.broken_line = b;
-        return plan;
-      }
-      // Staging point on the approach axis, well outside the polygon's circle (math.md §6.2).
-      const double r_poly = PolygonRadius(p.segment_length, p.turn_angle);
-      entry = p0 - (2.0 * r_poly + 2.0 * p.segment_length) * HeadingDir(plan.final_heading);
-      plan.staged = true;
-      plan.staging_point = entry;
-      b = BestBrokenLine(entry, p);
-      SWAN_DEMAND(b.status == PlanStatus::kOk);
-    }
-    // Forward-time turn at the vertices: heading[i] − heading[i+1] (n ≥ 2), else none.
-    plan.turn = b.n >= 2 ? (WrapPi(b.headings[1] - b.headings[2]) > 0.0 ? +1 : -1) : 0;
-    if (plan.staged) plan.legs.push_back(MakeLine(LegKind::kTransit, a, entry));
-    plan.legs.push_back(MakeLine(plan.staged ? LegKind::kLine : LegKind::kTransit, entry,
-                                 b.vertices[static_cast<std::size_t>(b.n)]));
-    if (plan.legs.back().length < 1e-9) plan.legs.pop_back();
-    AppendBrokenLineLegs(b, plan.legs);
-    plan.broken_line = std::move(b);
-  } else {
-    CircleApproach c = BestCircle(a, p);
-    Vec2 entry = a;
-    if (c.status != PlanStatus::kOk) {
-      if (!p.allow_staging) {
-        plan.status = c.status;
-        plan.circle = c;
-        return plan;
-      }
-      // Staging point on the approach axis: from there the line to P1 is itself tangent.
-      const Vec2 p1 = p0 - p.braking_length * HeadingDir(plan.final_heading);
-      entry = p1 - (2.0 * p.circle_radius + p.segment_length) * HeadingDir(plan.final_heading);
-      plan.staged = true;
-      plan.staging_point = entry;
-      c = BestCircle(entry, p);
-      SWAN_DEMAND(c.status == PlanStatus::kOk);
-    }
-    plan.turn = c.turn;
-    if (plan.staged) plan.legs.push_back(MakeLine(LegKind::kTransit, a, entry));
-    Leg first = MakeLine(plan.staged ? LegKind::kLine : LegKind::kTransit, entry, c.tangent);
-    if (first.length > 1e-9) plan.legs.push_back(first);
-    AppendCircleLegs(c, p0, plan.legs);
-    plan.circle = c;
-  }
-
-  plan.length = 0.0;
-  for (const Leg& l : plan.legs) plan.length += l.length;
+  const bool planned = !p.constrained                       ? PlanLineOfSight(p, a, p0, plan)
+                       : p.method == DockMethod::kBrokenLine ? PlanBrokenLineApproach(p, a, p0, plan)
+                                                             : PlanCircleApproach(p, a, p0, plan);
+  if (!planned) return plan;
+  plan.length = TotalLength(plan.legs);
   plan.status = PlanStatus::kOk;
   return plan;
 }
@@ -267,8 +269,7 @@ DockingPlan PlanDocking(const DockParams& p, const Vec3& start) {
   } else {
     last = MakeLine(LegKind::kBraking, last.from, p0);
   }
-  plan.length = 0.0;
-  for (const Leg& l : plan.legs) plan.length += l.length;
+  plan.length = TotalLength(plan.legs);
   return plan;
 }
 

@@ -174,152 +174,25 @@ bool DockingSupervisor::Docked(const SensorData& s, const DockingPlan& plan) con
 DockingTick DockingSupervisor::Update(const SensorData& s, double dt, const DockingPlan& plan, const Autopilot& ap,
                                       AutopilotOutput& out) {
   DockingTick tick;
-  const DockParams& d = d_;
-  const Vec3& p = s.p_0G;
-  const Vec2 q = ToPlane(p);
-  const double y_d = d.target.y();
+  const double y_d = d_.target.y();
   // Vertical LOS in the target's plane: flight-path angle γ* = −atan(e_y/Δ_v) (all legs but
   // the first are at y = y_d).
   // Level legs: either the vertical LOS γ* = atan(e_y/Δ_v) flown with the angle-of-attack
   // compensation (the nose-up branch, as on a path; docs/guidance.md §11), or the small
   // nose-down law of docs/guidance.md §4.1.
   const bool level_los = g_.level_depth_los;
-  const double depth_pitch = level_los ? std::atan2(y_d - p.y(), g_.depth_lookahead)
-                                       : ap.LevelPitch(y_d - p.y(), s.v_b.y());
-  const Leg& leg = plan.legs[static_cast<std::size_t>(leg_)];
+  const double depth_pitch = level_los ? std::atan2(y_d - s.p_0G.y(), g_.depth_lookahead)
+                                       : ap.LevelPitch(y_d - s.p_0G.y(), s.v_b.y());
+  const LegTick t{s, plan, ap, plan.legs[static_cast<std::size_t>(leg_)], ToPlane(s.p_0G), y_d, depth_pitch, dt};
   tick.climbing = level_los;
   const bool last = leg_ + 1 == static_cast<int>(plan.legs.size());
   bool advance = false;
-  out.speed_ref = d.cruise_speed;
-  switch (leg.kind) {
-    case LegKind::kTransit: {
-      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, g_.lookahead);
-      const LosSetpoint los = LosToPoint(p, FromPlane(leg.to, y_d));
-      out.heading_ref = los.heading;
-      // Vertical LOS along the straight 3-D line from the leg's start (the start height on the
-      // first leg) to its end at y_d: γ* = γ_line − atan(e_y/Δ_v).
-      // The line reaches y_d level_length before the leg's end; the rest is flown level.
-      const double y_from = leg_ == 0 ? start_y_ : y_d;
-      const double climb_length = std::max(ap.ClimbLength(tr.length), 1e-9);
-      const double frac = std::clamp(tr.along / climb_length, 0.0, 1.0);
-      const double y_line = y_from + (y_d - y_from) * frac;
-      const double gamma_line = frac < 1.0 ? std::atan2(y_d - y_from, climb_length) : 0.0;
-      out.pitch_ref = frac < 1.0 ? gamma_line + std::atan2(y_line - p.y(), g_.depth_lookahead)
-                                 : depth_pitch;
-      out.speed_ref = leg_ == 0 && frac < 1.0 ? transit_speed_ : d.cruise_speed;
-      tick.climbing = level_los || std::abs(gamma_line) > 1e-6;
-      out.cross_track = tr.cross_track;
-      out.phase = AutopilotPhase::kTransit;
-      advance = (leg.to - q).norm() <= g_.acceptance || tr.along >= tr.length - g_.acceptance;
-      break;
-    }
-    case LegKind::kLine: {
-      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, g_.lookahead);
-      out.heading_ref = tr.heading_ref;
-      out.pitch_ref = depth_pitch;
-      if (leg.approach) {
-        // Final approach: leave the nose-up branch (α̂ decays) and fly the α = 0 branch at the
-        // approach speed, so that no heave velocity is left when the vehicle stops.
-        // The pitch-down happens at the cruise speed over the first third of the approach (the
-        // hull turns into the velocity vector), then the speed is ramped down to the approach
-        // speed over the second third.
-        out.pitch_ref = ap.LevelPitch(y_d - p.y(), s.v_b.y());
-        const double f = std::clamp(3.0 * tr.along / std::max(tr.length, 1e-9) - 1.0, 0.0, 1.0);
-        out.speed_ref = d.cruise_speed + (d.approach_speed - d.cruise_speed) * f;
-        tick.climbing = false;
-      }
-      out.cross_track = tr.cross_track;
-      out.phase = AutopilotPhase::kContour;
-      advance = tr.along >= tr.length - g_.acceptance;
-      break;
-    }
-    case LegKind::kArc: {
-      const ArcTrack at = TrackArc(q, leg.centre, leg.radius, leg.turn, g_.lookahead);
-      arc_progress_ += WrapPi(leg.turn * (at.angle - arc_angle_prev_));
-      arc_angle_prev_ = at.angle;
-      out.heading_ref = at.heading_ref;
-      out.pitch_ref = depth_pitch;
-      out.cross_track = at.cross_track;
-      out.phase = AutopilotPhase::kContour;
-      advance = arc_progress_ >= leg.sweep - g_.acceptance / leg.radius;
-      break;
-    }
-    case LegKind::kBraking: {
-      // A shorter lookahead on the short braking leg: the cross-track error must be gone before
-      // the vehicle stops, since there is no lateral authority at rest.
-      const double lookahead = std::min(g_.lookahead, leg.length);
-      const SegmentTrack tr = TrackSegment(q, leg.from, leg.to, lookahead);
-      const double s_rem = tr.length - tr.along;
-      const double v_brake = d.approach_length > 0.0 ? d.approach_speed : d.cruise_speed;
-      out.heading_ref = tr.heading_ref;
-      out.pitch_ref = ap.LevelPitch(y_d - p.y(), s.v_b.y());
-      tick.climbing = false;
-      out.cross_track = tr.cross_track;
-      // math.md §6.4: v_ref = v0 sqrt(s_rem/R_b) down to the creep speed, then a gentle hold.
-      const double stop_zone = 0.5 * d.position_tolerance;
-      const double creep_hold = std::abs(s_rem) < stop_zone
-                              ? 0.0
-                              : std::clamp(kHoldGain * s_rem, -d.creep_speed, d.creep_speed);
-      if (holding_) {
-        Hold(s, plan, dt, tr.course, out, tick);
-      } else if (backing_off_) {
-        // Reverse along the axis back to P1; moving backwards the cross-track law flips sign.
-        out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
-        out.speed_ref = -kBackOffSpeedRatio * d.cruise_speed;
-        out.phase = AutopilotPhase::kBraking;
-        if (s_rem >= tr.length) backing_off_ = false;
-      } else {
-        out.speed_ref = s_rem > stop_zone
-                            ? std::max(d.creep_speed, v_brake * std::sqrt(std::min(1.0, s_rem / tr.length)))
-                            : creep_hold;
-        // Creeping backwards to P0 (after an overshoot, or pushed past it by a current) the
-        // cross-track law flips sign, as when backing off.
-        // The same while the propeller brakes (reversed thrust): a hull turned towards the axis
-        // would then be pushed away from it.
-        if (out.speed_ref < 0.0 || s.prop_speed < 0.0) out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
-        out.phase = AutopilotPhase::kBraking;
-        // Drift across the axis while stopping: at rest the only lateral force, the deflected
-        // thrust, also turns the vehicle, so a current across the axis carries it off sideways
-        // (docs/guidance.md §5, "Current").
-        const Vec3 v_0 = GroundVelocityWorld(s);
-        const double drift = Vec2(v_0.x(), -v_0.z()).dot(LeftNormal(tr.course));
-        // Only near P0: a vehicle swept far off by a current stronger than it is not "stopping".
-        if (s_rem <= stop_zone && (q - leg.to).norm() <= kDriftRange * tr.length) {
-          drift_ += (1.0 - std::exp(-dt / kDriftFilterTime)) * (drift - drift_);
-          stop_time_ += dt;
-        } else {
-          drift_ = 0.0;
-          stop_time_ = 0.0;
-        }
-        if (Docked(s, plan)) {
-          // Arrived: hold station from here on (math.md §6.6).
-          holding_ = true;
-          hold_time_ = 0.0;
-          outside_time_ = 0.0;
-          hold_heading_ = d.constrained ? plan.final_heading : s.heading;
-          drift_ = 0.0;
-          stop_time_ = 0.0;
-          if (d.hold <= 0.0) state_ = MissionState::kComplete;
-          tick.reset_speed_integral = true;  // drop the braking integral so it does not push the vehicle off P0
-          Hold(s, plan, 0.0, tr.course, out, tick);
-        } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.speed_tolerance) {
-          // Stopped at P0 but outside the heading or cross-track tolerance: there is no
-          // authority at rest, so back off to P1 and approach again, a bounded number of times.
-          if (++retries_ > kMaxDockRetries) {
-            state_ = MissionState::kFailed;
-            WriteStoppedOutsideReason(s, plan, tr.course, (p - d.target).norm());
-          } else {
-            backing_off_ = true;
-            drift_ = 0.0;
-            stop_time_ = 0.0;
-          }
-        } else if (stop_time_ >= kDriftWindow && std::abs(drift_) > d.speed_tolerance) {
-          state_ = MissionState::kFailed;
-          WriteDriftReason(s, plan, tr.course);
-        }
-      }
-      break;
-    }
+  out.speed_ref = d_.cruise_speed;
+  switch (t.leg.kind) {
+    case LegKind::kTransit: advance = FlyTransit(t, out, tick); break;
+    case LegKind::kLine: advance = FlyLine(t, out, tick); break;
+    case LegKind::kArc: advance = FlyArc(t, out); break;
+    case LegKind::kBraking: FlyBraking(t, out, tick); break;
   }
   if (advance && !last) {
     ++leg_;
@@ -330,6 +203,143 @@ DockingTick DockingSupervisor::Update(const SensorData& s, double dt, const Dock
     }
   }
   return tick;
+}
+
+bool DockingSupervisor::FlyTransit(const LegTick& t, AutopilotOutput& out, DockingTick& tick) const {
+  const SensorData& s = t.s;
+  const SegmentTrack tr = TrackSegment(t.q, t.leg.from, t.leg.to, g_.lookahead);
+  const LosSetpoint los = LosToPoint(s.p_0G, FromPlane(t.leg.to, t.y_d));
+  out.heading_ref = los.heading;
+  // Vertical LOS along the straight 3-D line from the leg's start (the start height on the
+  // first leg) to its end at y_d: γ* = γ_line − atan(e_y/Δ_v).
+  // The line reaches y_d level_length before the leg's end; the rest is flown level.
+  const double y_from = leg_ == 0 ? start_y_ : t.y_d;
+  const double climb_length = std::max(t.ap.ClimbLength(tr.length), 1e-9);
+  const double frac = std::clamp(tr.along / climb_length, 0.0, 1.0);
+  const double y_line = y_from + (t.y_d - y_from) * frac;
+  const double gamma_line = frac < 1.0 ? std::atan2(t.y_d - y_from, climb_length) : 0.0;
+  out.pitch_ref = frac < 1.0 ? gamma_line + std::atan2(y_line - s.p_0G.y(), g_.depth_lookahead)
+                             : t.depth_pitch;
+  out.speed_ref = leg_ == 0 && frac < 1.0 ? transit_speed_ : d_.cruise_speed;
+  tick.climbing = g_.level_depth_los || std::abs(gamma_line) > 1e-6;
+  out.cross_track = tr.cross_track;
+  out.phase = AutopilotPhase::kTransit;
+  return (t.leg.to - t.q).norm() <= g_.acceptance || tr.along >= tr.length - g_.acceptance;
+}
+
+bool DockingSupervisor::FlyLine(const LegTick& t, AutopilotOutput& out, DockingTick& tick) const {
+  const SegmentTrack tr = TrackSegment(t.q, t.leg.from, t.leg.to, g_.lookahead);
+  out.heading_ref = tr.heading_ref;
+  out.pitch_ref = t.depth_pitch;
+  if (t.leg.approach) {
+    // Final approach: leave the nose-up branch (α̂ decays) and fly the α = 0 branch at the
+    // approach speed, so that no heave velocity is left when the vehicle stops.
+    // The pitch-down happens at the cruise speed over the first third of the approach (the
+    // hull turns into the velocity vector), then the speed is ramped down to the approach
+    // speed over the second third.
+    out.pitch_ref = t.ap.LevelPitch(t.y_d - t.s.p_0G.y(), t.s.v_b.y());
+    const double f = std::clamp(3.0 * tr.along / std::max(tr.length, 1e-9) - 1.0, 0.0, 1.0);
+    out.speed_ref = d_.cruise_speed + (d_.approach_speed - d_.cruise_speed) * f;
+    tick.climbing = false;
+  }
+  out.cross_track = tr.cross_track;
+  out.phase = AutopilotPhase::kContour;
+  return tr.along >= tr.length - g_.acceptance;
+}
+
+bool DockingSupervisor::FlyArc(const LegTick& t, AutopilotOutput& out) {
+  const ArcTrack at = TrackArc(t.q, t.leg.centre, t.leg.radius, t.leg.turn, g_.lookahead);
+  arc_progress_ += WrapPi(t.leg.turn * (at.angle - arc_angle_prev_));
+  arc_angle_prev_ = at.angle;
+  out.heading_ref = at.heading_ref;
+  out.pitch_ref = t.depth_pitch;
+  out.cross_track = at.cross_track;
+  out.phase = AutopilotPhase::kContour;
+  return arc_progress_ >= t.leg.sweep - g_.acceptance / t.leg.radius;
+}
+
+void DockingSupervisor::FlyBraking(const LegTick& t, AutopilotOutput& out, DockingTick& tick) {
+  // A shorter lookahead on the short braking leg: the cross-track error must be gone before
+  // the vehicle stops, since there is no lateral authority at rest.
+  const double lookahead = std::min(g_.lookahead, t.leg.length);
+  const SegmentTrack tr = TrackSegment(t.q, t.leg.from, t.leg.to, lookahead);
+  const double s_rem = tr.length - tr.along;
+  out.heading_ref = tr.heading_ref;
+  out.pitch_ref = t.ap.LevelPitch(t.y_d - t.s.p_0G.y(), t.s.v_b.y());
+  tick.climbing = false;
+  out.cross_track = tr.cross_track;
+  if (holding_) {
+    Hold(t.s, t.plan, t.dt, tr.course, out, tick);
+  } else if (backing_off_) {
+    // Reverse along the axis back to P1; moving backwards the cross-track law flips sign.
+    out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
+    out.speed_ref = -kBackOffSpeedRatio * d_.cruise_speed;
+    out.phase = AutopilotPhase::kBraking;
+    if (s_rem >= tr.length) backing_off_ = false;
+  } else {
+    Stop(t, tr, lookahead, out, tick);
+  }
+}
+
+void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lookahead, AutopilotOutput& out,
+                             DockingTick& tick) {
+  const SensorData& s = t.s;
+  const DockParams& d = d_;
+  const double s_rem = tr.length - tr.along;
+  const double v_brake = d.approach_length > 0.0 ? d.approach_speed : d.cruise_speed;
+  // math.md §6.4: v_ref = v0 sqrt(s_rem/R_b) down to the creep speed, then a gentle hold.
+  const double stop_zone = 0.5 * d.position_tolerance;
+  const double creep_hold = std::abs(s_rem) < stop_zone
+                          ? 0.0
+                          : std::clamp(kHoldGain * s_rem, -d.creep_speed, d.creep_speed);
+  out.speed_ref = s_rem > stop_zone
+                      ? std::max(d.creep_speed, v_brake * std::sqrt(std::min(1.0, s_rem / tr.length)))
+                      : creep_hold;
+  // Creeping backwards to P0 (after an overshoot, or pushed past it by a current) the
+  // cross-track law flips sign, as when backing off.
+  // The same while the propeller brakes (reversed thrust): a hull turned towards the axis
+  // would then be pushed away from it.
+  if (out.speed_ref < 0.0 || s.prop_speed < 0.0) out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
+  out.phase = AutopilotPhase::kBraking;
+  // Drift across the axis while stopping: at rest the only lateral force, the deflected
+  // thrust, also turns the vehicle, so a current across the axis carries it off sideways
+  // (docs/guidance.md §5, "Current").
+  const Vec3 v_0 = GroundVelocityWorld(s);
+  const double drift = Vec2(v_0.x(), -v_0.z()).dot(LeftNormal(tr.course));
+  // Only near P0: a vehicle swept far off by a current stronger than it is not "stopping".
+  if (s_rem <= stop_zone && (t.q - t.leg.to).norm() <= kDriftRange * tr.length) {
+    drift_ += (1.0 - std::exp(-t.dt / kDriftFilterTime)) * (drift - drift_);
+    stop_time_ += t.dt;
+  } else {
+    drift_ = 0.0;
+    stop_time_ = 0.0;
+  }
+  if (Docked(s, t.plan)) {
+    // Arrived: hold station from here on (math.md §6.6).
+    holding_ = true;
+    hold_time_ = 0.0;
+    outside_time_ = 0.0;
+    hold_heading_ = d.constrained ? t.plan.final_heading : s.heading;
+    drift_ = 0.0;
+    stop_time_ = 0.0;
+    if (d.hold <= 0.0) state_ = MissionState::kComplete;
+    tick.reset_speed_integral = true;  // drop the braking integral so it does not push the vehicle off P0
+    Hold(s, t.plan, 0.0, tr.course, out, tick);
+  } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.speed_tolerance) {
+    // Stopped at P0 but outside the heading or cross-track tolerance: there is no
+    // authority at rest, so back off to P1 and approach again, a bounded number of times.
+    if (++retries_ > kMaxDockRetries) {
+      state_ = MissionState::kFailed;
+      WriteStoppedOutsideReason(s, t.plan, tr.course, (s.p_0G - d.target).norm());
+    } else {
+      backing_off_ = true;
+      drift_ = 0.0;
+      stop_time_ = 0.0;
+    }
+  } else if (stop_time_ >= kDriftWindow && std::abs(drift_) > d.speed_tolerance) {
+    state_ = MissionState::kFailed;
+    WriteDriftReason(s, t.plan, tr.course);
+  }
 }
 
 // ---- failure reasons, from the navigation estimate -------------------------------------------

@@ -1,7 +1,7 @@
 # swan::io: scenario YAML (yaml-cpp is a PRIVATE dependency: no yaml-cpp type in an installed
 # header), resolved YAML, key reference, CSV and atomic output directories.
 swan_add_library(io
-  SOURCES params_text.cpp yaml_load.cpp output.cpp scenario_io.cpp run_output.cpp
+  SOURCES params_text.cpp yaml_load.cpp yaml_document.cpp output.cpp scenario_io.cpp run_output.cpp
   PUBLIC_DEPS swan::sim
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
 

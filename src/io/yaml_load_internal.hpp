@@ -3,32 +3,10 @@
 /// (the protocol of swan/common/params.hpp). Internal to swan::io: yaml-cpp types appear here and
 /// must never reach an installed header.
 ///
-/// How the lead wires the public API of swan/io/scenario_io.hpp (in src/io/scenario_io.cpp):
-///
-///     #include "swan/io/scenario_io.hpp"
-///     #include "io/yaml_load_internal.hpp"
-///     #include "io/yaml_write_internal.hpp"
-///     #include "swan/sim/scenario.hpp"   // wherever ScenarioParams lives
-///
-///     namespace swan {
-///     ScenarioParams LoadScenarioFile(const std::string& path,
-///                                     const std::vector<std::string>& overrides) {
-///       return io_internal::LoadYamlFile<ScenarioParams>(path, overrides);
-///     }
-///     ScenarioParams LoadScenarioText(const std::string& text, const std::string& name_for_messages,
-///                                     const std::vector<std::string>& overrides) {
-///       return io_internal::LoadYamlText<ScenarioParams>(text, name_for_messages, overrides);
-///     }
-///     std::string WriteResolvedYaml(const ScenarioParams& p) {
-///       return io_internal::WriteYaml(p, "scenario.resolved.yaml: every key with its value");
-///     }
-///     std::string ScenarioKeyReference() {
-///       return io_internal::MakeKeyReference(ScenarioParams{});
-///     }
-///     }  // namespace swan
-///
-/// and adds scenario_io.cpp to src/io/CMakeLists.txt. A built-in preset with `--set` on top:
-/// `ScenarioParams p = MakePreset(); io_internal::ApplyOverrides(overrides, p);`.
+/// The public API of swan/io/scenario_io.hpp (src/io/scenario_io.cpp) is LoadYamlFile and
+/// LoadYamlText instantiated for ScenarioParams; a built-in preset with `--set` on top is
+/// `ApplyOverrides(overrides, p)` on the preset's params. The text checks before any key is read
+/// (size, encoding, documents, limits) are in yaml_document.cpp, the visitor in yaml_load.cpp.
 ///
 /// Rules (DESIGN.md "Bad input"): a missing key keeps the struct's value (the default); unknown
 /// keys, wrong types, null values, NaN/inf, out-of-range values, integers written with a fraction,

@@ -109,8 +109,16 @@ class Autopilot {
   double transit_speed() const { return transit_speed_; }
 
  private:
+  // Planning (autopilot_plan.cpp): one step per mission type; v_top is the top speed at thrust_max.
   PlanReport Plan(const Vec3& start);
+  PlanReport PlanDock(const Vec3& start, double v_top);
+  PlanReport PlanWaypoints(const Vec3& start, double v_top) const;
+  PlanReport PlanPath(double v_top);
+  PlanReport PlanCorners(const PathParams& pp);
+  PlanReport CornerTooSharp(const PathParams& pp, const PathCorner& c, double v_corner, double r_turn) const;
+  PlanReport CheckPathSpeeds(const PathParams& pp, const std::string& shape_key) const;
   PlanReport CheckPitch(const Vec3& from, const Vec3& to, double speed, const char* what) const;
+  PlanReport TooFast(double v, const char* key, double v_top) const;
   void UpdateDock(const SensorData& s, double dt, AutopilotOutput& out);
   void UpdateWaypoints(const SensorData& s, AutopilotOutput& out);
   void UpdatePath(const SensorData& s, AutopilotOutput& out);

@@ -8,6 +8,7 @@
 #include "swan/common/rotation.hpp"
 #include "swan/control/controller.hpp"
 #include "swan/control/docking.hpp"
+#include "swan/control/guidance.hpp"
 #include "swan/control/min_speed.hpp"
 #include "swan/control/mission_params.hpp"
 
@@ -55,6 +56,24 @@ class DockingSupervisor {
   const char* failure_reason() const { return failure_; }
 
  private:
+  /// What the tracking of the current leg needs of one tick.
+  struct LegTick {
+    const SensorData& s;
+    const DockingPlan& plan;
+    const Autopilot& ap;
+    const Leg& leg;
+    Vec2 q;              // position in the docking plane
+    double y_d;          // the target's height [m]
+    double depth_pitch;  // pitch set-point of the level legs [rad]
+    double dt;
+  };
+  // One step per leg kind; those that can end their leg return whether it is done.
+  bool FlyTransit(const LegTick& t, AutopilotOutput& out, DockingTick& tick) const;
+  bool FlyLine(const LegTick& t, AutopilotOutput& out, DockingTick& tick) const;
+  bool FlyArc(const LegTick& t, AutopilotOutput& out);
+  void FlyBraking(const LegTick& t, AutopilotOutput& out, DockingTick& tick);
+  /// Braking onto P0 (neither holding nor backing off): arrival, retry or failure.
+  void Stop(const LegTick& t, const SegmentTrack& tr, double lookahead, AutopilotOutput& out, DockingTick& tick);
   bool Docked(const SensorData& s, const DockingPlan& plan) const;
   bool InsideHoldTolerance(const SensorData& s) const;
   HoldForce StationKeeping(const SensorData& s, double budget);

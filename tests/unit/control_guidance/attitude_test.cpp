@@ -104,12 +104,14 @@ TEST(AttitudeController, WeakThrustFreezesIntegratorsAndZeroThrustKeepsTheLastSi
   AttitudeController c{AttitudeParams{}};
   static_cast<void>(c.Update(0.01, 0.01, -25.0, 0.01));
   const double held = c.heading_block().state().integral;
+  const double held_pitch = c.pitch_block().state().integral;
+  ASSERT_NE(held_pitch, 0.0);  // the first tick integrated the pitch error too
   const Deflection at_zero = c.Update(0.01, 0.01, 0.0, 0.01);
   EXPECT_EQ(c.thrust_sign(), -1);
   EXPECT_LT(at_zero.delta_r, 0.0);  // still the reverse-thrust sign
   const Deflection weak = c.Update(0.01, 0.01, 0.5, 0.01);  // |T| < freeze_thrust
   EXPECT_EQ(c.heading_block().state().integral, held);
-  EXPECT_EQ(c.pitch_block().state().integral, c.pitch_block().state().integral);
+  EXPECT_EQ(c.pitch_block().state().integral, held_pitch);
   EXPECT_GT(weak.delta_r, 0.0);  // the sign of the actual (small) thrust
   static_cast<void>(c.Update(0.01, 0.01, 25.0, 0.01));
   EXPECT_GT(c.heading_block().state().integral, held);

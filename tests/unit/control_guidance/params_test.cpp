@@ -77,7 +77,10 @@ TEST(GuidanceParams, PaperPresetCarriesThePapersGainsInBothBlocks) {
     EXPECT_EQ(b.t2, 0.06);
     EXPECT_EQ(b.k_y, 10.0);
   }
-  EXPECT_EQ(CheckingVisitor{}.problems.size(), 0u);
+  // The paper's values lie inside the bounds the block declares, and keep its docs and sources.
+  const CheckingVisitor v = VisitAll(p, "controller.attitude");
+  EXPECT_TRUE(v.problems.empty()) << v.problems.front();
+  EXPECT_EQ(v.keys, VisitAll(AttitudeParams{}, "controller.attitude").keys);
 }
 
 }  // namespace
