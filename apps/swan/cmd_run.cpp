@@ -115,19 +115,39 @@ bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overr
   }
 }
 
+namespace {
+
+/// The two arguments every scenario command takes, the scenario and its --set overrides, with
+/// the command's own options (`between`) listed between them in the help.
+template <class Between>
+void AddScenarioArguments(CLI::App* cmd, RunOptions& opts, const char* scenario_help, const char* set_help,
+                          Between between) {
+  cmd->add_option("scenario", opts.scenario, scenario_help)->required();
+  between();
+  cmd->add_option("--set", opts.overrides, set_help);
+}
+
+/// LoadAndBuild of the command's scenario; on bad input the exit code is 2.
+bool LoadForCommand(const RunOptions& opts, ScenarioModel& model, int& exit_code) {
+  if (LoadAndBuild(opts.scenario, opts.overrides, model)) return true;
+  exit_code = 2;
+  return false;
+}
+
+}  // namespace
+
 void AddRunCommands(CLI::App& app, int& exit_code) {
   auto opts = std::make_shared<RunOptions>();
   CLI::App* run = app.add_subcommand("run", "Run a scenario and write telemetry.csv, summary.json, scenario.resolved.yaml");
-  run->add_option("scenario", opts->scenario, "scenario YAML file, or preset:NAME for a built-in preset")->required();
-  run->add_option("--out", opts->out_dir, "output directory (replaced whole if it holds a previous run)")
-      ->capture_default_str();
-  run->add_option("--set", opts->overrides, "override a key: --set vehicle.mass=85 (repeatable)");
+  AddScenarioArguments(run, *opts, "scenario YAML file, or preset:NAME for a built-in preset",
+                       "override a key: --set vehicle.mass=85 (repeatable)", [&] {
+                         run->add_option("--out", opts->out_dir,
+                                         "output directory (replaced whole if it holds a previous run)")
+                             ->capture_default_str();
+                       });
   run->callback([opts, &exit_code]() {
     ScenarioModel model;
-    if (!LoadAndBuild(opts->scenario, opts->overrides, model)) {
-      exit_code = 2;
-      return;
-    }
+    if (!LoadForCommand(*opts, model, exit_code)) return;
     ProgressBar bar;
     try {
       RunOutputOptions o;
@@ -162,14 +182,10 @@ void AddRunCommands(CLI::App& app, int& exit_code) {
 
   auto vopts = std::make_shared<RunOptions>();
   CLI::App* validate = app.add_subcommand("validate", "Check a scenario file strictly without running it");
-  validate->add_option("scenario", vopts->scenario, "scenario YAML file, or preset:NAME")->required();
-  validate->add_option("--set", vopts->overrides, "override a key (as for run)");
+  AddScenarioArguments(validate, *vopts, "scenario YAML file, or preset:NAME", "override a key (as for run)", [] {});
   validate->callback([vopts, &exit_code]() {
     ScenarioModel model;
-    if (!LoadAndBuild(vopts->scenario, vopts->overrides, model)) {
-      exit_code = 2;
-      return;
-    }
+    if (!LoadForCommand(*vopts, model, exit_code)) return;
     std::printf("%s: valid (%s, %.6g s)\n", vopts->scenario.c_str(), model.params.name.c_str(),
                 model.params.simulation.scheduler.duration);
     exit_code = 0;
