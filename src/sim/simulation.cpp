@@ -2,10 +2,7 @@
 // plant step -> metrics -> telemetry, in fixed plant steps with integer rate ratios.
 #include "swan/sim/simulation.hpp"
 
-#include "sim/loop_internal.hpp"
-
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,10 +11,9 @@
 #include <string>
 #include <utility>
 
+#include "sim/loop_internal.hpp"
 #include "swan/common/angles.hpp"
-#include "swan/common/rotation.hpp"
 #include "swan/control/onboard.hpp"
-#include "swan/control/vehicle_controller.hpp"
 #include "swan/nav/navigation_filter.hpp"
 #include "swan/wrist/thrust.hpp"
 #include "swan/sim/scenario.hpp"
@@ -61,8 +57,8 @@ void FmtInto(std::string& out, const char* fmt, double a, double b = 0.0) {
   out.assign(buf);
 }
 
-/// The thrust axis the controller asked for, in body axes: its roll-free axis t_free (math.md
-/// §3.4, D2) turned by the hull's roll ϑ, Rx(−ϑ)·t_free. cos ϑ and sin ϑ come from the attitude
+/// The thrust axis the controller asked for, in body axes: the roll-free axis t_free it publishes
+/// (ControlTelemetry::thrust_axis_ref, math.md §3.4, D2) turned by the hull's true roll ϑ, Rx(−ϑ)·t_free. cos ϑ and sin ϑ come from the attitude
 /// itself (ϑ = atan2(−R₁₂, R₁₁), the Euler convention of EulerFromRotation), which spares a sincos
 /// per servo tick.
 Vec3 ReferenceAxisBody(const Vec3& t_free, const Quat& q_0b) {
