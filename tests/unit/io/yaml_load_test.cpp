@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -43,6 +44,32 @@ Violation OnlyViolation(const std::string& text, const std::vector<std::string>&
   Failure f = FailureOf(text, overrides);
   EXPECT_EQ(f.violations.size(), 1u) << f.what;
   return f.violations.empty() ? Violation{} : f.violations.front();
+}
+
+/// The fields of a violation a test names; the others are not checked.
+struct Expected {
+  std::optional<std::string> key{}, value{}, allowed{};
+  std::optional<int> line{}, column{};
+};
+
+/// Expects exactly one violation for `text`, with the fields `want` names.
+void ExpectOnlyViolation(const std::string& text, const Expected& want) {
+  const Violation v = OnlyViolation(text);
+  if (want.key) {
+    EXPECT_EQ(v.key, *want.key) << text;
+  }
+  if (want.value) {
+    EXPECT_EQ(v.value, *want.value) << text;
+  }
+  if (want.allowed) {
+    EXPECT_EQ(v.allowed, *want.allowed) << text;
+  }
+  if (want.line) {
+    EXPECT_EQ(v.line, *want.line) << text;
+  }
+  if (want.column) {
+    EXPECT_EQ(v.column, *want.column) << text;
+  }
 }
 
 // ---- values that load ------------------------------------------------------------------------
@@ -127,18 +154,14 @@ TEST(YamlLoad, ReportTellsWhichKeysWereGivenAndWhere) {
 // ---- unknown keys ----------------------------------------------------------------------------
 
 TEST(YamlLoad, UnknownKeyIsReportedWithAHintForAClosedName) {
-  const Violation v = OnlyViolation("vehicle:\n  mas: 3\n");
-  EXPECT_EQ(v.key, "vehicle.mas");
-  EXPECT_EQ(v.value, "3");
-  EXPECT_EQ(v.allowed, "unknown key; did you mean 'mass'?");
-  EXPECT_EQ(v.line, 2);
-  EXPECT_EQ(v.column, 3);
+  ExpectOnlyViolation("vehicle:\n  mas: 3\n",
+                      {.key = "vehicle.mas", .value = "3", .allowed = "unknown key; did you mean 'mass'?", .line = 2,
+                       .column = 3});
 }
 
 TEST(YamlLoad, UnknownKeyWithNoCloseNameListsTheKnownOnes) {
-  const Violation v = OnlyViolation("motor:\n  colour: red\n");
-  EXPECT_EQ(v.key, "motor.colour");
-  EXPECT_EQ(v.allowed, "unknown key; expected one of: resistance, poles, enabled");
+  ExpectOnlyViolation("motor:\n  colour: red\n",
+                      {.key = "motor.colour", .allowed = "unknown key; expected one of: resistance, poles, enabled"});
 }
 
 TEST(YamlLoad, TransposedLettersStillGetAHint) {
@@ -154,21 +177,14 @@ TEST(YamlLoad, WhatNamesFileLineKeyValueAndAllowed) {
 // ---- wrong types, non-finite and out-of-range values -----------------------------------------
 
 TEST(YamlLoad, WordWhereANumberIsExpectedIsAViolation) {
-  const Violation v = OnlyViolation("dt: fast\n");
-  EXPECT_EQ(v.key, "dt");
-  EXPECT_EQ(v.value, "fast");
-  EXPECT_EQ(v.allowed, "a number in (0, 1] s");
-  EXPECT_EQ(v.line, 1);
-  EXPECT_EQ(v.column, 5);
+  ExpectOnlyViolation("dt: fast\n",
+                      {.key = "dt", .value = "fast", .allowed = "a number in (0, 1] s", .line = 1, .column = 5});
 }
 
 TEST(YamlLoad, QuotedNumberMappingAndSequenceAreNotNumbers) {
   EXPECT_EQ(OnlyViolation("dt: \"0.1\"\n").value, "\"0.1\"");
   EXPECT_EQ(OnlyViolation("dt: {a: 1}\n").value, "{...}");
-  const Violation v = OnlyViolation("vehicle:\n  mass: [1, 2]\n");
-  EXPECT_EQ(v.value, "[1, 2]");
-  EXPECT_EQ(v.allowed, "a number > 0 kg");
-  EXPECT_EQ(v.line, 2);
+  ExpectOnlyViolation("vehicle:\n  mass: [1, 2]\n", {.value = "[1, 2]", .allowed = "a number > 0 kg", .line = 2});
 }
 
 TEST(YamlLoad, NotANumberAndInfinitiesAreViolations) {
@@ -213,10 +229,7 @@ TEST(YamlLoad, BooleansAreOnlyTrueOrFalse) {
 }
 
 TEST(YamlLoad, EnumOutsideItsNameTableIsAViolation) {
-  const Violation v = OnlyViolation("shape: sphere\n");
-  EXPECT_EQ(v.key, "shape");
-  EXPECT_EQ(v.value, "sphere");
-  EXPECT_EQ(v.allowed, "one of: cone, box");
+  ExpectOnlyViolation("shape: sphere\n", {.key = "shape", .value = "sphere", .allowed = "one of: cone, box"});
 }
 
 TEST(YamlLoad, NullValuesAreMissingValues) {
@@ -251,16 +264,12 @@ TEST(YamlLoad, VectorsCheckShapeAndEachComponent) {
 }
 
 TEST(YamlLoad, GroupGivenAsScalarIsAViolation) {
-  const Violation v = OnlyViolation("vehicle: 3\n");
-  EXPECT_EQ(v.key, "vehicle");
-  EXPECT_EQ(v.allowed, "a mapping");
+  ExpectOnlyViolation("vehicle: 3\n", {.key = "vehicle", .allowed = "a mapping"});
 }
 
 TEST(YamlLoad, DuplicateKeysAreViolations) {
-  const Violation v = OnlyViolation("dt: 0.1\nseed: 1\ndt: 0.2\n");
-  EXPECT_EQ(v.key, "dt");
-  EXPECT_EQ(v.line, 3);
-  EXPECT_EQ(v.allowed, "duplicate key (first given at line 1)");
+  ExpectOnlyViolation("dt: 0.1\nseed: 1\ndt: 0.2\n",
+                      {.key = "dt", .allowed = "duplicate key (first given at line 1)", .line = 3});
 }
 
 TEST(YamlLoad, EveryViolationIsReportedAtOnceInLineOrder) {
@@ -311,9 +320,7 @@ TEST(YamlLoad, TopLevelThatIsNotAMappingIsAViolation) {
 }
 
 TEST(YamlLoad, SeveralDocumentsAreAViolation) {
-  const Violation v = OnlyViolation("dt: 0.1\n---\ndt: 0.2\n");
-  EXPECT_EQ(v.allowed, "only one YAML document is allowed");
-  EXPECT_EQ(v.line, 2);
+  ExpectOnlyViolation("dt: 0.1\n---\ndt: 0.2\n", {.allowed = "only one YAML document is allowed", .line = 2});
 }
 
 TEST(YamlLoad, StrayCommaIsASyntaxErrorNotAnEndlessLoop) {
