@@ -17,6 +17,7 @@
 
 #include "commands.hpp"
 #include "swan/common/error.hpp"
+#include "swan/common/format.hpp"
 #include "swan/wrist/wrist.hpp"
 
 namespace swan::cli {
@@ -55,11 +56,7 @@ struct BadArgument {
   std::string message;
 };
 
-std::string Fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
+std::string Fmt(double x) { return FormatNumber(x, 10); }
 
 /// A finite number in [lo, hi] (CLI::Range alone lets nan through); the message names the value
 /// and the unit.

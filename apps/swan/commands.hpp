@@ -16,7 +16,7 @@ void AddWristCommand(CLI::App& app, int& exit_code);  // cmd_wrist.cpp
 void AddRunCommands(CLI::App& app, int& exit_code);   // cmd_run.cpp: run, validate
 void AddReproduceCommand(CLI::App& app, int& exit_code);  // cmd_reproduce.cpp: reproduce, plot
 void AddBenchCommand(CLI::App& app, int& exit_code);      // cmd_bench.cpp
-void AddSweepCommand(CLI::App& app, int& exit_code);  // cmd_sweep.cpp: sweep (python3 -m swan.sweep)
+void AddSweepCommand(CLI::App& app, int& exit_code);  // cmd_sweep.cpp: sweep (python3 -m swan.sweeps)
 
 /// The signal that asked the command to stop (0: none). Set by the handler CatchStopSignals
 /// installs; `run` and `reproduce` pass it to RunToDirectory (RunOutputOptions::interrupt).

@@ -31,13 +31,6 @@
 
 namespace py = pybind11;
 
-namespace swan::io_internal {
-// The scenario loader's file reader (src/io/yaml_load.cpp, declared in its internal header): the
-// one LoadAndBuildScenario uses, with its checks and messages (a directory, an unreadable file,
-// more than kMaxScenarioBytes).
-std::string ReadTextFile(const std::string& path);
-}  // namespace swan::io_internal
-
 namespace swan::python {
 
 std::size_t MaxRows(const ScenarioModel& m) {
@@ -96,7 +89,7 @@ Scenario MakeScenario(ScenarioModel model, std::string text, std::string source,
 // The same entry points as the CLI (LoadAndBuildScenario*), so every message is identical. A file
 // is read once, by the loader's own reader, and its text kept for with_overrides and sweeps.
 Scenario LoadFile(const std::string& path, const std::vector<std::string>& overrides) {
-  std::string text = io_internal::ReadTextFile(path);
+  std::string text = ReadScenarioFile(path);
   ScenarioModel m = LoadAndBuildScenarioText(text, path, overrides);
   return MakeScenario(std::move(m), std::move(text), path, path, overrides);
 }

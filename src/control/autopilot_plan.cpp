@@ -6,17 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "swan/common/format.hpp"
 #include "swan/control/autopilot.hpp"
 
 namespace swan {
 namespace {
-
-std::string Format(const char* fmt, double a = 0, double b = 0, double c = 0, double d = 0,
-                   double e = 0) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, a, b, c, d, e);
-  return buf;
-}
 
 PlanReport Ok() { return {PlanStatus::kOk, "ok"}; }
 
@@ -32,19 +26,19 @@ PlanReport Autopilot::CheckPitch(const Vec3& from, const Vec3& to, double speed,
   if (climb < 1e-9 || v_needed <= speed + 1e-12) return Ok();
   const double margin_dd = guidance_p_.min_speed_margin * vehicle_.delta_d_max;
   PlanReport r{PlanStatus::kPitchBeyondLimit, what};
-  r.message += Format(
+  r.message += Printf(
       " climbs or dives at %.1f deg, but at %.2f m/s the vehicle can climb or dive at most %.1f deg "
       "(pitch limit %.1f deg less the angle of attack %.1f deg",
       RadToDeg(climb), speed, RadToDeg(MaxClimbAngle(vehicle_, speed, margin_dd)),
       RadToDeg(PitchLimit(speed)), RadToDeg(SteadyAngleOfAttack(vehicle_, margin_dd)));
-  r.message += Format(" at delta_d = %.1f deg, min_speed_margin %.2f); it needs at least %.2f m/s",
+  r.message += Printf(" at delta_d = %.1f deg, min_speed_margin %.2f); it needs at least %.2f m/s",
                       RadToDeg(margin_dd), guidance_p_.min_speed_margin, v_needed);
   return r;
 }
 
 PlanReport Autopilot::TooFast(double v, const char* key, double v_top) const {
   PlanReport r{PlanStatus::kSpeedBeyondLimit, key, key};
-  r.message += Format(" = %.2f m/s exceeds the top speed %.2f m/s at thrust_max %.0f N", v, v_top,
+  r.message += Printf(" = %.2f m/s exceeds the top speed %.2f m/s at thrust_max %.0f N", v, v_top,
                       speed_p_.thrust_max);
   return r;
 }
@@ -69,10 +63,10 @@ PlanReport Autopilot::PlanDock(const Vec3& start, double v_top) {
     PlanReport r{dock_.status, "mission.dock: ", "mission.dock.target"};
     switch (dock_.status) {
       case PlanStatus::kStartInsideTurningCircle:
-        r.message += Format("the start point lies inside the turning circle (R_c = %.2f m) of the requested turn and allow_staging is false", d.circle_radius);
+        r.message += Printf("the start point lies inside the turning circle (R_c = %.2f m) of the requested turn and allow_staging is false", d.circle_radius);
         break;
       case PlanStatus::kNoTermination:
-        r.message += Format("the broken line from the target does not reach the start point (start within about %.1f m of the target) and allow_staging is false", 2.0 * PolygonRadius(d.segment_length, d.turn_angle));
+        r.message += Printf("the broken line from the target does not reach the start point (start within about %.1f m of the target) and allow_staging is false", 2.0 * PolygonRadius(d.segment_length, d.turn_angle));
         break;
       case PlanStatus::kStartAtTarget:
         r.message += "the start point coincides with the target; nothing to fly";
@@ -93,7 +87,7 @@ PlanReport Autopilot::PlanDock(const Vec3& start, double v_top) {
                             "mission.dock: the first leg (to the target's depth)");
   r.key = "mission.dock.target";
   if (r.status != PlanStatus::kOk) {
-    r.message += Format(", more than the top speed %.2f m/s; start further away or nearer the target's depth", v_top);
+    r.message += Printf(", more than the top speed %.2f m/s; start further away or nearer the target's depth", v_top);
   }
   return r;
 }
@@ -120,7 +114,7 @@ PlanReport Autopilot::PlanPath(double v_top) {
   const PathParams& pp = mission_.path;
   if (const double n = Path3::SampleCount(pp); !(n <= kMaxPathSamples)) {
     return {PlanStatus::kInvalidRequest,
-            Format("mission.path: sampled every sample_spacing = %g m it has %.3g points, more than the limit "
+            Printf("mission.path: sampled every sample_spacing = %g m it has %.3g points, more than the limit "
                    "of %.0f (a longer sample_spacing or a shorter path)", pp.sample_spacing, n, kMaxPathSamples),
             "mission.path.sample_spacing"};
   }
@@ -168,21 +162,21 @@ PlanReport Autopilot::CornerTooSharp(const PathParams& pp, const PathCorner& c, 
                                      double r_turn) const {
   PlanReport r{PlanStatus::kCornerTooSharp, "", "mission.path.points[" + std::to_string(c.vertex) + "]"};
   const bool by_segments = c.radius_by_segments < c.radius_by_deviation;
-  r.message = Format(
-      "mission.path: the corner at point %.0f (%.1f, %.1f, %.1f) turns by %.1f deg", c.vertex,
+  r.message = Printf(
+      "mission.path: the corner at point %.0f (%.1f, %.1f, %.1f) turns by %.1f deg", static_cast<double>(c.vertex),
       c.point.x(), c.point.y(), c.point.z(), RadToDeg(c.turn));
-  r.message += Format(
+  r.message += Printf(
       "; it needs a turn radius of at least %.2f m (the vehicle's smallest at %.2f m/s within "
       "thrust_max %.0f N and %.1f deg of deflection), but ",
       r_turn, v_corner, speed_p_.thrust_max,
       RadToDeg(guidance_p_.min_speed_margin * vehicle_.delta_d_max));
   if (by_segments) {
-    r.message += Format(
+    r.message += Printf(
         "its segments leave room for %.2f m only (an arc of radius R starts R tan(theta/2) before the "
         "point, within half of each segment): make the segments next to it at least %.1f m long",
         c.radius_by_segments, 2.0 * r_turn * std::tan(0.5 * c.turn));
   } else {
-    r.message += Format(
+    r.message += Printf(
         "within mission.path.corner_deviation = %.2f m of the path the arc may have a radius of %.2f m "
         "only: allow corner_deviation >= %.2f m, or round the corner in the points",
         pp.corner_deviation, c.radius_by_deviation, r_turn * (1.0 - std::cos(0.5 * c.turn)));
@@ -195,7 +189,7 @@ PlanReport Autopilot::CheckPathSpeeds(const PathParams& pp, const std::string& s
     const Vec3 t = path_.SegmentTangent(i);
     if (pp.speed_mode == PathSpeedMode::kX0Component && t.x() * pp.speed_max <= pp.speed) {
       PlanReport r{PlanStatus::kSpeedBeyondLimit, "", shape_key};
-      r.message = Format(
+      r.message = Printf(
           "mission.path: at s = %.1f m the path's direction has an X0 component of %.3g, so holding "
           "%.2f m/s along X0 would need more than speed_max = %.2f m/s along the path",
           path_.arc()[static_cast<std::size_t>(i)], t.x(), pp.speed, pp.speed_max);
@@ -212,7 +206,7 @@ PlanReport Autopilot::CheckPathSpeeds(const PathParams& pp, const std::string& s
     if (climb > 1e-9 && v_needed > v + 1e-12) {
       const double margin_dd = guidance_p_.min_speed_margin * vehicle_.delta_d_max;
       PlanReport r{PlanStatus::kPitchBeyondLimit, "", shape_key};
-      r.message = Format(
+      r.message = Printf(
           "mission.path: at s = %.1f m the path climbs or dives at %.1f deg, but at %.2f m/s the "
           "vehicle can climb or dive at most %.1f deg; it needs at least %.2f m/s",
           path_.arc()[static_cast<std::size_t>(i)], RadToDeg(climb), v,

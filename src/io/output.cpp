@@ -243,7 +243,7 @@ CsvWriter::CsvWriter(const fs::path& path, std::vector<std::string> header)
     }
   }
   // Room for the longest possible row, so a row never needs a second buffer.
-  const std::size_t row_max = header_.size() * (io_internal::kMaxDoubleChars + 1) + 1;
+  const std::size_t row_max = header_.size() * (static_cast<std::size_t>(kMaxShortestChars) + 1) + 1;
   buffer_.resize(std::max(kCsvBufferBytes, 2 * row_max));
 
   file_ = std::fopen(path_.c_str(), "wb");
@@ -287,12 +287,12 @@ void CsvWriter::WriteRow(std::span<const double> values) {
                                   std::string(std::isnan(values[k]) ? "nan" : "inf") + "); no output holds one");
     }
   }
-  const std::size_t row_max = header_.size() * (io_internal::kMaxDoubleChars + 1) + 1;
+  const std::size_t row_max = header_.size() * (static_cast<std::size_t>(kMaxShortestChars) + 1) + 1;
   if (buffer_.size() - used_ < row_max) Flush();
   char* p = buffer_.data() + used_;
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (k > 0) *p++ = ',';
-    p = io_internal::FormatDoubleTo(p, values[k]);
+    p = FormatShortestTo(p, values[k]);
   }
   *p++ = '\n';
   used_ = static_cast<std::size_t>(p - buffer_.data());

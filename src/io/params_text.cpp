@@ -11,28 +11,16 @@
 
 namespace swan::io_internal {
 
-char* FormatDoubleTo(char* first, double x) {
-  const auto res = std::to_chars(first, first + kMaxDoubleChars, x);
-  SWAN_DEMAND(res.ec == std::errc());
-  return res.ptr;
-}
-
-std::string FormatDouble(double x) {
-  std::array<char, kMaxDoubleChars> buf{};
-  char* end = FormatDoubleTo(buf.data(), x);
-  return std::string(buf.data(), end);
-}
-
 std::string FormatAngleDegrees(double rad) {
   const double deg = RadToDeg(rad);
-  if (!std::isfinite(deg)) return FormatDouble(deg);
+  if (!std::isfinite(deg)) return FormatShortest(deg);
   // Walk a few ulps either side of RadToDeg(rad) and keep the shortest text whose conversion
   // back to radians reproduces rad exactly (the writer's round-trip promise).
   constexpr int kSearchUlps = 8;
   std::string best;
   auto consider = [&](double d) {
     if (DegToRad(d) != rad) return;
-    std::string text = FormatDouble(d);
+    std::string text = FormatShortest(d);
     if (best.empty() || text.size() < best.size()) best = std::move(text);
   };
   consider(deg);
@@ -43,7 +31,7 @@ std::string FormatAngleDegrees(double rad) {
     consider(lo);
     consider(hi);
   }
-  return best.empty() ? FormatDouble(deg) : best;
+  return best.empty() ? FormatShortest(deg) : best;
 }
 
 std::string DescribeBounds(const Bounds& b, std::string_view unit) {
@@ -53,12 +41,12 @@ std::string DescribeBounds(const Bounds& b, std::string_view unit) {
   if (has_min && has_max) {
     out = "in ";
     out += b.min_open ? '(' : '[';
-    out += FormatDouble(b.min) + ", " + FormatDouble(b.max);
+    out += FormatShortest(b.min) + ", " + FormatShortest(b.max);
     out += b.max_open ? ')' : ']';
   } else if (has_min) {
-    out = (b.min_open ? "> " : ">= ") + FormatDouble(b.min);
+    out = (b.min_open ? "> " : ">= ") + FormatShortest(b.min);
   } else if (has_max) {
-    out = (b.max_open ? "< " : "<= ") + FormatDouble(b.max);
+    out = (b.max_open ? "< " : "<= ") + FormatShortest(b.max);
   } else {
     return {};
   }

@@ -1,25 +1,16 @@
 #pragma once
 /// Text helpers shared by the parameter visitors of swan::io (internal, never installed):
-/// shortest round-trip number formatting, human descriptions of bounds, key paths, edit distance.
+/// degrees text that round-trips, human descriptions of bounds, key paths, edit distance.
 /// Nothing here depends on yaml-cpp.
 #include <cstddef>
 #include <initializer_list>
 #include <string>
 #include <string_view>
 
+#include "swan/common/format.hpp"
 #include "swan/common/params.hpp"
 
 namespace swan::io_internal {
-
-/// Longest text FormatDoubleTo can produce ("-2.2250738585072014e-308" is 24 chars).
-inline constexpr std::size_t kMaxDoubleChars = 32;
-
-/// Writes the shortest decimal text that parses back to exactly x (std::to_chars), returns the
-/// end pointer. Non-finite values come out as "inf", "-inf", "nan". Needs kMaxDoubleChars of room.
-char* FormatDoubleTo(char* first, double x);
-
-/// Shortest round-trip text of x ("80", "0.1", "1e-05", "-0").
-std::string FormatDouble(double x);
 
 /// Degrees text for an angle stored in radians, chosen so that DegToRad(parse(text)) == rad bit
 /// for bit whenever such a decimal exists near RadToDeg(rad) (the shortest one is preferred);

@@ -74,6 +74,8 @@ ScenarioModel LoadAndBuildScenarioText(const std::string& text, const std::strin
   }
 }
 
+std::string ReadScenarioFile(const std::string& path) { return io_internal::ReadTextFile(path); }
+
 ScenarioModel LoadAndBuildScenario(const std::string& path, const std::vector<std::string>& overrides) {
   return LoadAndBuildScenarioText(io_internal::ReadTextFile(path), path, overrides);
 }

@@ -20,22 +20,22 @@ namespace swan::io_internal {
 
 // ---- value texts shared by both visitors ------------------------------------------------------
 
-inline std::string ValueText(double x) { return FormatDouble(x); }
+inline std::string ValueText(double x) { return FormatShortest(x); }
 inline std::string ValueText(int x) { return std::to_string(x); }
 inline std::string ValueText(bool x) { return x ? "true" : "false"; }
 inline std::string ValueText(const std::string& x) { return QuoteYamlString(x); }
 inline std::string ValueText(const Vec3& x) {
-  return Cat({"[", FormatDouble(x.x()), ", ", FormatDouble(x.y()), ", ", FormatDouble(x.z()), "]"});
+  return Cat({"[", FormatShortest(x.x()), ", ", FormatShortest(x.y()), ", ", FormatShortest(x.z()), "]"});
 }
 inline std::string ValueText(const Vec4& x) {
-  return Cat({"[", FormatDouble(x[0]), ", ", FormatDouble(x[1]), ", ", FormatDouble(x[2]), ", ",
-              FormatDouble(x[3]), "]"});
+  return Cat({"[", FormatShortest(x[0]), ", ", FormatShortest(x[1]), ", ", FormatShortest(x[2]), ", ",
+              FormatShortest(x[3]), "]"});
 }
 inline std::string ValueText(const std::vector<double>& x) {
   std::string out = "[";
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (i > 0) out += ", ";
-    out += FormatDouble(x[i]);
+    out += FormatShortest(x[i]);
   }
   return out + "]";
 }

@@ -152,24 +152,7 @@ double GaussianSource::NextSymmetricUniform() {
   return (2.0 * k + 1.0 - kTwo53) / kTwo53;
 }
 
-double GaussianSource::Next() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  // Marsaglia polar method: a point uniform in the unit disc (rejection), radius mapped to a
-  // chi-square with 2 degrees of freedom.
-  double u = 0.0, v = 0.0, s = 0.0;
-  do {
-    u = NextSymmetricUniform();
-    v = NextSymmetricUniform();
-    s = u * u + v * v;
-  } while (s >= 1.0 || s == 0.0);
-  const double f = std::sqrt(-2.0 * std::log(s) / s);
-  spare_ = v * f;
-  has_spare_ = true;
-  return u * f;
-}
+double GaussianSource::Next() { return normal_.Next([this] { return NextSymmetricUniform(); }); }
 
 // ---- the suite ------------------------------------------------------------------------------
 
@@ -186,10 +169,7 @@ S FreshSample(double t) {
 
 /// Seed of sensor `index`'s generator: SplitMix64 of (seed, index), so streams are unrelated.
 std::uint64_t StreamSeed(int seed, std::uint64_t index) {
-  std::uint64_t z = static_cast<std::uint64_t>(seed) * 0x9E3779B97F4A7C15ULL + (index + 1) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return SplitMix64Mix(static_cast<std::uint64_t>(seed) * 0x9E3779B97F4A7C15ULL + (index + 1) * 0xBF58476D1CE4E5B9ULL);
 }
 
 double Quantise(double x, double q) { return q > 0.0 ? q * std::round(x / q) : x; }

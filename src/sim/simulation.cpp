@@ -13,6 +13,7 @@
 
 #include "sim/loop_internal.hpp"
 #include "swan/common/angles.hpp"
+#include "swan/common/format.hpp"
 #include "swan/control/onboard.hpp"
 #include "swan/nav/navigation_filter.hpp"
 #include "swan/wrist/thrust.hpp"
@@ -48,14 +49,6 @@ namespace {
 
 constexpr double kExplodingSpeed = 1e3;  // [m/s] or [rad/s]: far beyond anything physical here
 constexpr double kExplodingDistance = 1e6;  // [m]: ten times the workspace of swan/common/ranges.hpp
-
-/// printf-style text into `out`, which keeps its capacity (no allocation when it was reserved
-/// large enough).
-void FmtInto(std::string& out, const char* fmt, double a, double b = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, a, b);
-  out.assign(buf);
-}
 
 /// The thrust axis the controller asked for, in body axes: the roll-free axis t_free it publishes
 /// (ControlTelemetry::thrust_axis_ref, math.md §3.4, D2) turned by the hull's true roll ϑ, Rx(−ϑ)·t_free. cos ϑ and sin ϑ come from the attitude
@@ -201,7 +194,7 @@ struct Simulation::Impl {
     sim_internal::FillRow(m.plant, t, s, out, meas, onboard->seen(), ctrl->telemetry(), cmd, AxisErrorNow(), row);
     const auto bad = std::find_if(row.begin(), row.end(), [](double x) { return !std::isfinite(x); });
     if (bad != row.end()) {
-      FmtInto(r.message, "telemetry column %.0f became non-finite at t = %.6g s",
+      PrintfInto(r.message, "telemetry column %.0f became non-finite at t = %.6g s",
               static_cast<double>(bad - row.begin()), t);
       r.message += " (";
       r.message += kColumnNames[static_cast<std::size_t>(bad - row.begin())];
@@ -291,13 +284,13 @@ struct Simulation::Impl {
   /// Ends the run when plant step j (reaching time t) diverged or lost the wrist's working mode.
   bool PlantFailed(StepStatus st, long j, double t) {
     if (st == StepStatus::kNonFinite || Exploding(s)) {
-      FmtInto(r.message, "plant state became non-finite or exploded at t = %.6g s (plant step %.0f)", t,
+      PrintfInto(r.message, "plant state became non-finite or exploded at t = %.6g s (plant step %.0f)", t,
               static_cast<double>(j + 1));
       End(RunStatus::kDiverged, j);
       return true;
     }
     if (st == StepStatus::kFkFailed) {
-      FmtInto(r.message, "wrist forward kinematics lost the working mode at t = %.6g s (step %.0f)", t,
+      PrintfInto(r.message, "wrist forward kinematics lost the working mode at t = %.6g s (step %.0f)", t,
               static_cast<double>(j + 1));
       End(RunStatus::kFkFailed, j);
       return true;
@@ -310,7 +303,7 @@ struct Simulation::Impl {
   bool MissionEnded(long j, double t) {
     const MissionState ms = ctrl->mission_state();
     if (ms == MissionState::kFailed) {
-      FmtInto(r.message, "the controller reported a failed mission at t = %.6g s", t);
+      PrintfInto(r.message, "the controller reported a failed mission at t = %.6g s", t);
       const char* why = ctrl->failure_reason();
       if (why != nullptr && why[0] != '\0') {
         r.message += ": ";
@@ -320,7 +313,7 @@ struct Simulation::Impl {
       return true;
     }
     if (ms == MissionState::kDegradedUnreachable) {
-      FmtInto(r.message, "the degraded mode cannot reach the target at t = %.6g s", t);
+      PrintfInto(r.message, "the degraded mode cannot reach the target at t = %.6g s", t);
       r.message += ": ";
       r.message += ctrl->failure_reason();
       End(RunStatus::kDegradedUnreachable, j);
@@ -340,7 +333,7 @@ struct Simulation::Impl {
     if (progress) progress(static_cast<double>(j + 1) / static_cast<double>(m.total_steps));
     const double limit = m.params.simulation.scheduler.wall_time_limit;
     if (clock && clock() - wall_start > limit) {
-      FmtInto(r.message, "wall-clock limit of %.6g s exceeded at simulated t = %.6g s", limit, t);
+      PrintfInto(r.message, "wall-clock limit of %.6g s exceeded at simulated t = %.6g s", limit, t);
       End(RunStatus::kWallTimeout, j);
       return true;
     }

@@ -86,41 +86,41 @@ constexpr const SharedRange* FindSharedRange(std::string_view name) {
   return nullptr;
 }
 
-namespace detail {
+/// A non-negative quantity up to `max` (zero excluded unless allowed), with the name of the
+/// shared range it comes from.
 constexpr Bounds UpTo(double max, bool zero_allowed, std::string_view basis) {
   return {0.0, max, !zero_allowed, false, basis};
 }
-}  // namespace detail
 
 /// A coordinate of a point in the world, or a signed length along an axis.
 constexpr Bounds Coordinate() { return {-kWorkspace, kWorkspace, false, false, "workspace"}; }
 /// A distance or length in the world (lookaheads, tolerances, radii).
-constexpr Bounds Length(bool zero_allowed = false) { return detail::UpTo(kWorkspace, zero_allowed, "workspace"); }
-constexpr Bounds Speed(bool zero_allowed = false) { return detail::UpTo(kMaxSpeed, zero_allowed, "speed"); }
-constexpr Bounds Time(bool zero_allowed = true) { return detail::UpTo(kMaxTime, zero_allowed, "time"); }
-constexpr Bounds Mass(bool zero_allowed = false) { return detail::UpTo(kMaxMass, zero_allowed, "mass"); }
-constexpr Bounds Inertia(bool zero_allowed = false) { return detail::UpTo(kMaxInertia, zero_allowed, "mass"); }
-constexpr Bounds Drag(bool zero_allowed = true) { return detail::UpTo(kMaxDrag, zero_allowed, "drag"); }
-constexpr Bounds Damping(bool zero_allowed = true) { return detail::UpTo(kMaxDamping, zero_allowed, "drag"); }
-constexpr Bounds Size(bool zero_allowed = false) { return detail::UpTo(kMaxSize, zero_allowed, "size"); }
+constexpr Bounds Length(bool zero_allowed = false) { return UpTo(kWorkspace, zero_allowed, "workspace"); }
+constexpr Bounds Speed(bool zero_allowed = false) { return UpTo(kMaxSpeed, zero_allowed, "speed"); }
+constexpr Bounds Time(bool zero_allowed = true) { return UpTo(kMaxTime, zero_allowed, "time"); }
+constexpr Bounds Mass(bool zero_allowed = false) { return UpTo(kMaxMass, zero_allowed, "mass"); }
+constexpr Bounds Inertia(bool zero_allowed = false) { return UpTo(kMaxInertia, zero_allowed, "mass"); }
+constexpr Bounds Drag(bool zero_allowed = true) { return UpTo(kMaxDrag, zero_allowed, "drag"); }
+constexpr Bounds Damping(bool zero_allowed = true) { return UpTo(kMaxDamping, zero_allowed, "drag"); }
+constexpr Bounds Size(bool zero_allowed = false) { return UpTo(kMaxSize, zero_allowed, "size"); }
 constexpr Bounds ScrewCoefficient(bool zero_allowed = true) {
-  return detail::UpTo(kMaxScrewCoefficient, zero_allowed, "screw charts");
+  return UpTo(kMaxScrewCoefficient, zero_allowed, "screw charts");
 }
-constexpr Bounds Force(bool zero_allowed = true) { return detail::UpTo(kMaxForce, zero_allowed, "force"); }
-constexpr Bounds Torque(bool zero_allowed = true) { return detail::UpTo(kMaxTorque, zero_allowed, "drive"); }
-constexpr Bounds Gain(bool zero_allowed = true) { return detail::UpTo(kMaxGain, zero_allowed, "gain"); }
+constexpr Bounds Force(bool zero_allowed = true) { return UpTo(kMaxForce, zero_allowed, "force"); }
+constexpr Bounds Torque(bool zero_allowed = true) { return UpTo(kMaxTorque, zero_allowed, "drive"); }
+constexpr Bounds Gain(bool zero_allowed = true) { return UpTo(kMaxGain, zero_allowed, "gain"); }
 constexpr Bounds SignedGain() { return {-kMaxGain, kMaxGain, false, false, "gain"}; }
-constexpr Bounds Density() { return detail::UpTo(kMaxDensity, false, "density"); }
-constexpr Bounds Gravity() { return detail::UpTo(kMaxGravity, false, "gravity"); }
-constexpr Bounds Electric(bool zero_allowed = false) { return detail::UpTo(kMaxElectric, zero_allowed, "drive"); }
+constexpr Bounds Density() { return UpTo(kMaxDensity, false, "density"); }
+constexpr Bounds Gravity() { return UpTo(kMaxGravity, false, "gravity"); }
+constexpr Bounds Electric(bool zero_allowed = false) { return UpTo(kMaxElectric, zero_allowed, "drive"); }
 constexpr Bounds MotorConstant(bool zero_allowed = false) {
-  return detail::UpTo(kMaxMotorConstant, zero_allowed, "drive");
+  return UpTo(kMaxMotorConstant, zero_allowed, "drive");
 }
-constexpr Bounds ShaftRate(bool zero_allowed = false) { return detail::UpTo(kMaxShaftRate, zero_allowed, "drive"); }
-constexpr Bounds GearRatio() { return detail::UpTo(kMaxGearRatio, false, "drive"); }
+constexpr Bounds ShaftRate(bool zero_allowed = false) { return UpTo(kMaxShaftRate, zero_allowed, "drive"); }
+constexpr Bounds GearRatio() { return UpTo(kMaxGearRatio, false, "drive"); }
 constexpr Bounds ShaftInertia(bool zero_allowed = false) {
-  return detail::UpTo(kMaxShaftInertia, zero_allowed, "drive");
+  return UpTo(kMaxShaftInertia, zero_allowed, "drive");
 }
-constexpr Bounds CriterionAngle() { return detail::UpTo(kMaxCriterionAngle, true, "angle"); }
+constexpr Bounds CriterionAngle() { return UpTo(kMaxCriterionAngle, true, "angle"); }
 
 }  // namespace swan::ranges

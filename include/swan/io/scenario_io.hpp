@@ -53,6 +53,10 @@ struct ScenarioModel;
 /// every key that appears in `yaml_text` and returns the annotated error.
 ConfigError AnnotateLines(const ConfigError& e, const std::string& yaml_text);
 
+/// The text of a scenario file, read with the loader's checks and messages (a directory, an
+/// unreadable file, more than the largest scenario allowed): throws ConfigError naming the file.
+std::string ReadScenarioFile(const std::string& path);
+
 /// Loads a scenario file with overrides and builds its models; every violation (of the file or
 /// of the models) is reported in one ConfigError with file and line where the key was written.
 ScenarioModel LoadAndBuildScenario(const std::string& path, const std::vector<std::string>& overrides);

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "swan/common/random.hpp"
 #include "swan/common/error.hpp"
 #include "swan/common/params.hpp"
 #include "swan/common/signals.hpp"
@@ -212,8 +213,7 @@ class GaussianSource {
 
  private:
   std::mt19937_64 engine_;
-  double spare_{0.0};
-  bool has_spare_{false};
+  PolarNormal normal_;
 };
 
 /// The sensor suite of one run. Holds every sensor's random state, bias and pending (delayed)

@@ -55,14 +55,14 @@ TEST(YamlWrite, SeededRandomScenariosRoundTripBitForBit) {
   for (int trial = 0; trial < 300; ++trial) {
     // Load from text (the round-trip promise is load(write(load(x))) == load(x)).
     std::string text;
-    text += "dt: " + io_internal::FormatDouble(std::nextafter(unit(rng), 2.0)) + "\n";
-    text += "tilt_max_deg: " + io_internal::FormatDouble(unit(rng) * 89.999) + "\n";
-    text += "heading_deg: " + io_internal::FormatDouble((unit(rng) - 0.5) * 360.0) + "\n";
-    text += "quarter_deg: " + io_internal::FormatDouble(any_double()) + "\n";
+    text += "dt: " + FormatShortest(std::nextafter(unit(rng), 2.0)) + "\n";
+    text += "tilt_max_deg: " + FormatShortest(unit(rng) * 89.999) + "\n";
+    text += "heading_deg: " + FormatShortest((unit(rng) - 0.5) * 360.0) + "\n";
+    text += "quarter_deg: " + FormatShortest(any_double()) + "\n";
     text += "seed: " + std::to_string(trial) + "\n";
-    text += "deep: {inner: {x: " + io_internal::FormatDouble(any_double()) + "}}\n";
-    text += "vehicle: {mass: " + io_internal::FormatDouble(std::abs(any_double()) + 1e-300) + "}\n";
-    text += "gains: [" + io_internal::FormatDouble(unit(rng)) + ", " + io_internal::FormatDouble(unit(rng) * 1e-5) + "]\n";
+    text += "deep: {inner: {x: " + FormatShortest(any_double()) + "}}\n";
+    text += "vehicle: {mass: " + FormatShortest(std::abs(any_double()) + 1e-300) + "}\n";
+    text += "gains: [" + FormatShortest(unit(rng)) + ", " + FormatShortest(unit(rng) * 1e-5) + "]\n";
     const TestParams once = LoadYamlText<TestParams>(text, "in.yaml", {});
     ASSERT_EQ(Bits(Reload(once)), Bits(once)) << text;
   }
