@@ -30,15 +30,16 @@ struct MidMission {
     model = swan::LoadAndBuildScenarioText(std::string(p->yaml), std::string(p->name), {});
     ctrl = swan::MakeController(model);
     swan::PlantState s = swan::MakeInitialState(model.plant, model.params.initial);
-    meas = swan::Measure(model.plant, s, 0.0);
+    swan::PlantScratch w = swan::MakeScratch(model.plant, s);
+    meas = swan::Measure(model.plant, s, w, 0.0);
     ctrl->Start(meas);
     const double dt = model.params.simulation.numerics.dt;
     const long steps = static_cast<long>(seconds / dt), extra = static_cast<long>(record / dt);
     for (long k = 0; k < steps + extra; ++k) {
       if (k % model.vehicle_every == 0) ctrl->TickVehicle(meas);
       if (k % model.servo_every == 0) ctrl->TickServo(meas, cmd);
-      (void)swan::StepPlant(model.plant, cmd, s);
-      meas = swan::Measure(model.plant, s, s.t);
+      (void)swan::StepPlant(model.plant, cmd, s, w);
+      meas = swan::Measure(model.plant, s, w, s.t);
       if (k >= steps && (k + 1) % model.servo_every == 0) samples.push_back(meas);
     }
   }

@@ -42,13 +42,16 @@ ActuatorCommand WorkingCommand() {
 void BM_StepPlant(benchmark::State& st, MotorIntegrator integrator, int substeps) {
   const PlantModel m = DefaultModel(integrator, substeps);
   PlantState s = WorkingState(m);
+  PlantScratch w = MakeScratch(m, s);
   const PlantState s0 = s;
+  const PlantScratch w0 = w;
   const ActuatorCommand cmd = WorkingCommand();
   PlantOutputs out;
   int k = 0;
   for (auto _ : st) {
-    if (StepPlant(m, cmd, s, &out) != StepStatus::kOk || ++k == 2000) {  // stay near the working point
+    if (StepPlant(m, cmd, s, w, &out) != StepStatus::kOk || ++k == 2000) {  // stay near the working point
       s = s0;
+      w = w0;
       k = 0;
     }
     benchmark::DoNotOptimize(s);
@@ -96,7 +99,7 @@ void BM_WristFkWarm(benchmark::State& st) {
   const PlantModel m = DefaultModel();
   PlantState s = WorkingState(m);
   Vec3 theta = s.theta;
-  const Mat3 guess = s.R_sp;
+  const Mat3 guess = MakeScratch(m, s).R_sp;
   double phase = 0.0;
   for (auto _ : st) {
     phase += 1e-3;
@@ -109,11 +112,13 @@ BENCHMARK(BM_WristFkWarm);
 void BM_SimulatedSecond(benchmark::State& st) {
   const PlantModel m = DefaultModel();
   const PlantState s0 = WorkingState(m);
+  const PlantScratch w0 = MakeScratch(m, s0);
   const ActuatorCommand cmd = WorkingCommand();
   for (auto _ : st) {
     PlantState s = s0;
+    PlantScratch w = w0;
     for (int k = 0; k < 1000; ++k) {
-      if (StepPlant(m, cmd, s, nullptr) != StepStatus::kOk) st.SkipWithError("step failed");
+      if (StepPlant(m, cmd, s, w, nullptr) != StepStatus::kOk) st.SkipWithError("step failed");
     }
     benchmark::DoNotOptimize(s);
   }

@@ -126,7 +126,7 @@ class PySimulation {
     d["motor_speed"] = Array3(Vec3(s.motor[0].speed, s.motor[1].speed, s.motor[2].speed));
     d["motor_current"] = Array3(Vec3(s.motor[0].current, s.motor[1].current, s.motor[2].current));
     d["prop_speed"] = s.prop_speed;
-    const Deflection live = ThrustDeflection(s);
+    const Deflection live = ThrustDeflection(sim_->scratch());
     d["delta_d"] = live.delta_d;
     d["delta_r"] = live.delta_r;
     d["thrust"] = out.thrust;

@@ -76,7 +76,7 @@ EulerAngles EulerFromRotation(const Mat3& R, EulerCarry& carry) {
   const double hx = R(0, 0), hy = -R(2, 0), rx = R(1, 1), ry = -R(1, 2);
   const double py = R(1, 0), px = std::sqrt(hx * hx + hy * hy);
   double dh = 0.0, dp = 0.0, dr = 0.0;
-  const bool carried = carry.valid && carry.age < EulerCarry::kRefresh && px > 0.1 &&
+  const bool carried = carry.CanCarry() && px > 0.1 &&
                        SmallTurn(carry.heading_x, carry.heading_y, hx, hy, &dh) &&
                        SmallTurn(carry.pitch_x, carry.pitch_y, px, py, &dp) &&
                        SmallTurn(carry.roll_x, carry.roll_y, rx, ry, &dr);
@@ -84,12 +84,10 @@ EulerAngles EulerFromRotation(const Mat3& R, EulerCarry& carry) {
     carry.e.heading = WrapPi(carry.e.heading + dh);
     carry.e.pitch += dp;
     carry.e.roll = WrapPi(carry.e.roll + dr);
-    ++carry.age;
   } else {
     carry.e = EulerFromRotation(R);
-    carry.age = 0;
   }
-  carry.valid = px > 0.1;  // away from gimbal lock the pairs define the angles
+  carry.Close(carried, px > 0.1);  // away from gimbal lock the pairs define the angles
   carry.heading_x = hx, carry.heading_y = hy;
   carry.pitch_x = px, carry.pitch_y = py;
   carry.roll_x = rx, carry.roll_y = ry;

@@ -33,20 +33,10 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
   ScenarioModel m;
   m.params = p;
 
-  bool wrist_ok = true;
-  try {
-    m.wrist = WristModel::Build(p.wrist, "wrist");
-  } catch (const ConfigError& e) {
-    violations.insert(violations.end(), e.violations().begin(), e.violations().end());
-    wrist_ok = false;
-  }
-  if (wrist_ok) {
-    try {
-      m.plant = PlantModel::Build(p.vehicle, p.propeller, p.duct, p.drives, p.environment,
-                                  p.simulation.numerics, m.wrist);
-    } catch (const ConfigError& e) {
-      violations.insert(violations.end(), e.violations().begin(), e.violations().end());
-    }
+  m.wrist = WristModel::Build(p.wrist, violations, "wrist");
+  if (violations.empty()) {  // the plant is built on a valid wrist only
+    m.plant = PlantModel::Build(p.vehicle, p.propeller, p.duct, p.drives, p.environment,
+                                p.simulation.numerics, m.wrist, violations);
   }
 
   CheckSensorParams(p.sensors, p.simulation.scheduler.vehicle_rate, violations);

@@ -204,8 +204,8 @@ class MetricsAccumulator {
   double path_length_{0.0};
 };
 
-void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOutputs& out, const SensorData& meas,
-             const NavigationState& nav, const ControlTelemetry& c, const ActuatorCommand& cmd,
+void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantScratch& w, const PlantOutputs& out,
+             const SensorData& meas, const NavigationState& nav, const ControlTelemetry& c, const ActuatorCommand& cmd,
              double axis_error, TelemetryRow& row) {
   auto set = [&row](Col col, double x) { row[static_cast<std::size_t>(col)] = x; };
   set(Col::kT, t);
@@ -223,12 +223,12 @@ void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOut
   set(Col::kRoll, meas.roll);
   set(Col::kThrust, out.thrust);
   set(Col::kPropSpeed, s.prop_speed);
-  const Deflection live = ThrustDeflection(s);
+  const Deflection live = ThrustDeflection(w);
   set(Col::kDeltaD, live.delta_d);
   set(Col::kDeltaR, live.delta_r);
   set(Col::kDeltaDRef, c.delta_d_ref);
   set(Col::kDeltaRRef, c.delta_r_ref);
-  set(Col::kDuctAngle, DuctAngle(pm, s));
+  set(Col::kDuctAngle, DuctAngle(pm, s, w));
   set(Col::kTheta1, s.theta.x());
   set(Col::kTheta2, s.theta.y());
   set(Col::kTheta3, s.theta.z());
@@ -331,9 +331,9 @@ struct Simulation::Impl {
     const ScenarioParams& p = m.params;
     MakeControllerForLevel();
     s = MakeInitialState(m.plant, p.initial);
+    w = MakeScratch(m.plant, s);
     out = PlantOutputs{};
-    euler = EulerCarry{};
-    meas = Measure(m.plant, s, 0.0, &euler);  // the truth (telemetry, metrics)
+    meas = Measure(m.plant, s, w, 0.0);  // the truth (telemetry, metrics)
     // What the controller sees: the drives' sensors at every servo sample and, from the navigation
     // filter at every vehicle tick, the navigation solution (the truth with the ideal profile).
     SensorParams sp = p.sensors;
@@ -398,14 +398,14 @@ struct Simulation::Impl {
 
   double AxisErrorNow() {
     const Vec3 t_ref = ReferenceAxisBody(onboard->reference_axis_free(), s.q_0b);
-    return std::acos(std::clamp(t_ref.dot(FkThrustAxisBody(s.R_sp)), -1.0, 1.0));
+    return std::acos(std::clamp(t_ref.dot(FkThrustAxisBody(w.R_sp)), -1.0, 1.0));
   }
 
   /// Writes the telemetry row of time t. A row with a non-finite value is not written: false,
   /// and the caller ends the run as diverged (no output may hold nan or inf).
   [[nodiscard]] bool Record(double t) {
     if (sink == nullptr) return true;
-    FillRow(m.plant, t, s, out, meas, onboard->seen(), ctrl->telemetry(), cmd, AxisErrorNow(), row);
+    FillRow(m.plant, t, s, w, out, meas, onboard->seen(), ctrl->telemetry(), cmd, AxisErrorNow(), row);
     const auto bad = std::find_if(row.begin(), row.end(), [](double x) { return !std::isfinite(x); });
     if (bad != row.end()) {
       FmtInto(r.message, "telemetry column %.0f became non-finite at t = %.6g s",
@@ -450,10 +450,10 @@ struct Simulation::Impl {
         next_servo += m.servo_every;
       }
       const bool servo_sample = j + 1 == next_servo;  // the controller samples next at step j + 1
-      const StepStatus st = StepPlant(m.plant, cmd, s, &out);
+      const StepStatus st = StepPlant(m.plant, cmd, s, w, &out);
       ++r.plant_steps;
       const double t = static_cast<double>(j + 1) * dt;
-      meas = Measure(m.plant, s, t, &euler);
+      meas = Measure(m.plant, s, w, t);
       if (servo_sample) {
         // The drives' sensors (and, with the ideal profile, the true navigation state with the
         // water current) as the controller samples them next.
@@ -637,8 +637,8 @@ struct Simulation::Impl {
   VehicleLevelController* vehicle_level{nullptr};
   DriveLevelController* drive_level{nullptr};
   PlantState s{};
+  PlantScratch w{};  // what the plant carries between steps (wrist pose, attitude angles, ...)
   PlantOutputs out{};
-  EulerCarry euler{};  // the attitude angles move by small increments from step to step
   SensorData meas{};
   SensorSuite sensors;
   bool truth_nav{true};
@@ -722,6 +722,7 @@ RunStatus Simulation::status() const { return impl_->status(); }
 const std::string& Simulation::message() const { return impl_->r.message; }
 const ScenarioModel& Simulation::model() const { return impl_->m; }
 const PlantState& Simulation::state() const { return impl_->s; }
+const PlantScratch& Simulation::scratch() const { return impl_->w; }
 const PlantOutputs& Simulation::outputs() const { return impl_->out; }
 const SensorData& Simulation::truth() const { return impl_->meas; }
 const SensorData& Simulation::sensors() const { return impl_->onboard->seen(); }

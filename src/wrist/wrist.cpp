@@ -5,10 +5,10 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "swan/common/bounds_check.hpp"
 #include "swan/common/error.hpp"
 #include "swan/common/rotation.hpp"
 #include "wrist/wrist_internal.hpp"
@@ -19,11 +19,7 @@ namespace {
 using wrist_internal::LegIk;
 using wrist_internal::TiltMatrix;
 
-std::string Deg(double rad) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", RadToDeg(rad));
-  return buf;
-}
+std::string Deg(double rad) { return FormatNumber(RadToDeg(rad)); }
 
 // cos/sin of the coarse tilt grid ε_k = min(k·step, eps_hi), k = 0..n, computed once per scan.
 struct TiltGrid {
@@ -147,29 +143,90 @@ double InverseCondition(const Mat3& J) {
 
 }  // namespace wrist_internal
 
-WristModel WristModel::Build(const WristParams& p, const char* key_prefix) {
-  const std::string prefix = key_prefix ? key_prefix : "wrist";
-  auto key = [&](const char* k) { return prefix + "." + k; };
-  std::vector<Violation> bad;
-  auto angle_in = [&](const char* k, double v, double lo_deg, double hi_deg) {
-    if (!std::isfinite(v) || !(v > DegToRad(lo_deg)) || !(v < DegToRad(hi_deg))) {
-      bad.push_back({key(k), Deg(v), "must be a finite angle in (" + FormatNumber(lo_deg) + ", " + FormatNumber(hi_deg) + ") deg"});
-    }
-  };
-  angle_in("alpha1_deg", p.alpha1, 0, 90);
-  angle_in("alpha2_deg", p.alpha2, 0, 180);
-  if (!std::isfinite(p.eta0) || std::fabs(p.eta0) > kPi) {
-    bad.push_back({key("eta0_deg"), Deg(p.eta0), "must be a finite angle in [-180, 180] deg"});
-  }
-  if (p.branch != 1 && p.branch != -1) {
-    bad.push_back({key("branch"), std::to_string(p.branch), "must be +1 or -1"});
-  }
-  angle_in("tilt_max_deg", p.tilt_max, 0, 90);
-  angle_in("delta_d_max_deg", p.delta_d_max, 0, 90);
-  angle_in("delta_r_max_deg", p.delta_r_max, 0, 90);
-  if (!bad.empty()) throw ConfigError("", bad);
+namespace {
 
+// The parameter checks of WristModel::Build: the Visit bounds, then the one value set no bound can
+// state (a branch of 0 lies inside [-1, 1]).
+void CheckWristParams(const WristParams& p, const std::string& prefix, std::vector<Violation>& bad) {
+  CheckBounds(prefix.c_str(), p, bad);
+  if (p.branch == 0) bad.push_back({prefix + ".branch", std::to_string(p.branch), "must be +1 or -1"});
+}
+
+// Leg geometry at home: platform axes, home joint angles and the signs FK's working-mode test
+// compares with. Needs the arcs of m set and |cos α2| < sin α1 (checked before).
+struct HomeGeometry {
+  std::array<double, 3> eta{};
+  std::array<Vec3, 3> v0{};
+  Vec3 theta_home{Vec3::Zero()};
+  double b_sign{0.0}, det_sign{0.0};
+};
+HomeGeometry CalcHomeGeometry(const WristModel& m, const WristParams& p) {
+  HomeGeometry h;
+  const double s = static_cast<double>(p.branch);
+  const double gamma_home = std::acos(m.cos_a2() / m.sin_a1());
+  for (int i = 0; i < 3; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    h.eta[ui] = p.eta0 + 2.0 * kPi * i / 3.0;
+    h.v0[ui] = Vec3(std::cos(h.eta[ui]), std::sin(h.eta[ui]), 0.0);
+    h.theta_home[i] = h.eta[ui] + s * gamma_home;
+  }
+  Vec3 rows[3];
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 w = ProximalAxis(m, h.theta_home[i]);
+    const Vec3& v = h.v0[static_cast<std::size_t>(i)];
+    rows[i] = w.cross(v);
+    h.b_sign = std::copysign(1.0, w.x() * v.y() - w.y() * v.x());  // (u × w)·v, equal for all legs
+  }
+  h.det_sign = std::copysign(1.0, rows[0].dot(rows[1].cross(rows[2])));
+  return h;
+}
+
+// The singularity policy of math.md §3.6 at the orientation R: the cheap indices of the leg
+// solution, then the conditioning of J = B⁻¹A built from it (the rows of CalcJacobian, without
+// trigonometry).
+bool MeetsPolicy(const WristModel& m, const Mat3& R) {
+  LegIk leg;
+  wrist_internal::SolveLegs(m, R, leg);
+  if (!wrist_internal::PolicyOk(leg)) return false;
+  Mat3 J;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 w(m.sin_a1() * leg.cos_theta[i], m.sin_a1() * leg.sin_theta[i], m.cos_a1());
+    const Vec3& v = leg.v[static_cast<std::size_t>(i)];
+    J.row(i) = w.cross(v).transpose() / (w.x() * v.y() - w.y() * v.x());
+  }
+  return wrist_internal::InverseCondition(J) >= kWristMinInvCond;
+}
+
+// "z1, z2 >= 0.2, 1/kappa >= 0.15" from the policy's constants.
+std::string PolicyText() {
+  return "z1, z2 >= " + FormatNumber(kWristMinIndex) + ", 1/kappa >= " + FormatNumber(kWristMinInvCond);
+}
+
+// The active tilt limit must lie in the usable workspace: one violation on the limit's key.
+void CheckTiltLimit(const WristModel& m, const std::string& prefix, std::vector<Violation>& bad) {
+  const WristParams& p = m.params();
+  if (!(m.tilt_limit() > m.tilt_usable())) return;
+  const std::string why = " deg: the full-torsion workspace of alpha1 = " + Deg(p.alpha1) + " deg, alpha2 = " +
+                          Deg(p.alpha2) + " deg ends at " + Deg(m.tilt_workspace()) +
+                          " deg and the singularity policy of math.md §3.6 (" + PolicyText() +
+                          ") holds at every torsion only up to " + Deg(m.tilt_usable()) + " deg";
+  if (p.limit == TiltLimitKind::kCone) {
+    bad.push_back({prefix + ".tilt_max_deg", Deg(p.tilt_max), "must be <= " + Deg(m.tilt_usable()) + why});
+  } else {
+    bad.push_back({prefix + ".delta_d_max_deg", Deg(p.delta_d_max),
+                   "with delta_r_max_deg = " + Deg(p.delta_r_max) + " the box corner tilts " + Deg(m.tilt_limit()) +
+                       " deg; the corner tilt must be <= " + Deg(m.tilt_usable()) + why});
+  }
+}
+
+}  // namespace
+
+WristModel WristModel::Build(const WristParams& p, std::vector<Violation>& problems, const char* key_prefix) {
+  const std::string prefix = key_prefix ? key_prefix : "wrist";
+  const std::size_t before = problems.size();
+  CheckWristParams(p, prefix, problems);
   WristModel m;
+  if (problems.size() != before) return m;
   m.p_ = p;
   m.sin_a1_ = std::sin(p.alpha1);
   m.cos_a1_ = std::cos(p.alpha1);
@@ -178,88 +235,52 @@ WristModel WristModel::Build(const WristParams& p, const char* key_prefix) {
   // Home pose R = I: ρ_i = sin α1, C_i = −cos α2, so every leg closes iff |cos α2| ≤ sin α1, and
   // strictly (not on the serial boundary) iff 90° − α1 < α2 < 90° + α1 (math.md §3.3).
   if (!(std::fabs(m.cos_a2_) < m.sin_a1_)) {
-    bad.push_back({key("alpha2_deg"), Deg(p.alpha2),
-                   "legs cannot reach the home pose: need |cos alpha2| < sin alpha1, i.e. alpha2 in (" +
-                       Deg(kPi / 2 - p.alpha1) + ", " + Deg(kPi / 2 + p.alpha1) + ") deg for alpha1_deg = " +
-                       Deg(p.alpha1)});
-    throw ConfigError("", bad);
+    problems.push_back({prefix + ".alpha2_deg", Deg(p.alpha2),
+                        "legs cannot reach the home pose: need |cos alpha2| < sin alpha1, i.e. alpha2 in (" +
+                            Deg(kPi / 2 - p.alpha1) + ", " + Deg(kPi / 2 + p.alpha1) + ") deg for alpha1_deg = " +
+                            Deg(p.alpha1)});
+    return m;
   }
-
-  const double s = static_cast<double>(p.branch);
-  const double gamma_home = std::acos(m.cos_a2_ / m.sin_a1_);
-  for (int i = 0; i < 3; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
-    m.eta_[ui] = p.eta0 + 2.0 * kPi * i / 3.0;
-    m.v0_[ui] = Vec3(std::cos(m.eta_[ui]), std::sin(m.eta_[ui]), 0.0);
-    m.theta_home_[i] = m.eta_[ui] + s * gamma_home;
-  }
-  {
-    Vec3 rows[3];
-    double b_sign = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 w = ProximalAxis(m, m.theta_home_[i]);
-      const Vec3& v = m.v0_[static_cast<std::size_t>(i)];
-      rows[i] = w.cross(v);
-      b_sign = std::copysign(1.0, w.x() * v.y() - w.y() * v.x());  // (u × w)·v, equal for all legs
-    }
-    m.home_b_sign_ = b_sign;
-    m.home_det_sign_ = std::copysign(1.0, rows[0].dot(rows[1].cross(rows[2])));
-  }
-
-  m.tilt_limit_ = p.limit == TiltLimitKind::kCone
-                      ? p.tilt_max
-                      : std::acos(std::cos(p.delta_d_max) * std::cos(p.delta_r_max));
+  const HomeGeometry home = CalcHomeGeometry(m, p);
+  m.eta_ = home.eta;
+  m.v0_ = home.v0;
+  m.theta_home_ = home.theta_home;
+  m.home_b_sign_ = home.b_sign;
+  m.home_det_sign_ = home.det_sign;
+  m.tilt_limit_ = p.limit == TiltLimitKind::kCone ? p.tilt_max
+                                                  : std::acos(std::cos(p.delta_d_max) * std::cos(p.delta_r_max));
 
   // Full-torsion workspace: the smallest boundary tilt over all relative azimuths; also the
   // largest tilt reachable at some torsion (FK acceptance bound).
-  const double eps_hi = kPi / 2;
   auto reachable = [&m](const Mat3& R) { return wrist_internal::ReachMargin(m, R) >= 0.0; };
-  const ScanResult reach = ScanBoundary(p.eta0, eps_hi, reachable, true, 120, DegToRad(1.0));
+  const ScanResult reach = ScanBoundary(p.eta0, kPi / 2, reachable, true, 120, DegToRad(1.0));
   m.tilt_workspace_ = reach.min_tilt;
   m.tilt_reach_max_ = reach.max_tilt;
   m.fk_min_cos_tilt_ = std::cos(m.tilt_reach_max_ + DegToRad(1.0));
 
   // Usable tilt: the singularity policy of math.md §3.6 holds at every torsion.
-  auto policy = [&m](const Mat3& R) {
-    LegIk leg;
-    wrist_internal::SolveLegs(m, R, leg);
-    if (!wrist_internal::PolicyOk(leg)) return false;
-    // J = B⁻¹A straight from the leg solution (same rows as CalcJacobian, no trigonometry).
-    Mat3 J;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 w(m.sin_a1() * leg.cos_theta[i], m.sin_a1() * leg.sin_theta[i], m.cos_a1());
-      const Vec3& v = leg.v[static_cast<std::size_t>(i)];
-      J.row(i) = w.cross(v).transpose() / (w.x() * v.y() - w.y() * v.x());
-    }
-    return wrist_internal::InverseCondition(J) >= kWristMinInvCond;
-  };
+  auto policy = [&m](const Mat3& R) { return MeetsPolicy(m, R); };
   if (!policy(Mat3::Identity())) {
     const SingularityMeasures h = CalcSingularity(m, m.theta_home_, Mat3::Identity());
-    bad.push_back({key("alpha2_deg"), Deg(p.alpha2),
-                   "with alpha1_deg = " + Deg(p.alpha1) + " the home pose breaks the singularity policy of math.md "
-                   "§3.6 (z1 = " + FormatNumber(h.serial) + ", z2 = " + FormatNumber(h.parallel) + ", 1/kappa = " + FormatNumber(h.inv_cond) +
-                   "; need z1, z2 >= 0.2 and 1/kappa >= 0.15)"});
-    throw ConfigError("", bad);
+    problems.push_back({prefix + ".alpha2_deg", Deg(p.alpha2),
+                        "with alpha1_deg = " + Deg(p.alpha1) + " the home pose breaks the singularity policy of math.md "
+                        "§3.6 (z1 = " + FormatNumber(h.serial) + ", z2 = " + FormatNumber(h.parallel) + ", 1/kappa = " +
+                        FormatNumber(h.inv_cond) + "; need z1, z2 >= " + FormatNumber(kWristMinIndex) +
+                        " and 1/kappa >= " + FormatNumber(kWristMinInvCond) + ")"});
+    return m;
   }
   // The indices are smooth in (b, ε): a 2° × 2° coarse grid plus bisection resolves the policy
   // boundary to a few hundredths of a degree at a fraction of the cost.
   m.tilt_usable_ = std::min(ScanBoundary(p.eta0, m.tilt_workspace_, policy, false, 60, DegToRad(2.0)).min_tilt,
                             m.tilt_workspace_);
+  CheckTiltLimit(m, prefix, problems);
+  return m;
+}
 
-  if (m.tilt_limit_ > m.tilt_usable_) {
-    const std::string why = " deg: the full-torsion workspace of alpha1 = " + Deg(p.alpha1) + " deg, alpha2 = " +
-                            Deg(p.alpha2) + " deg ends at " + Deg(m.tilt_workspace_) +
-                            " deg and the singularity policy of math.md §3.6 (z1, z2 >= 0.2, 1/kappa >= 0.15) "
-                            "holds at every torsion only up to " + Deg(m.tilt_usable_) + " deg";
-    if (p.limit == TiltLimitKind::kCone) {
-      bad.push_back({key("tilt_max_deg"), Deg(p.tilt_max), "must be <= " + Deg(m.tilt_usable_) + why});
-    } else {
-      bad.push_back({key("delta_d_max_deg"), Deg(p.delta_d_max),
-                     "with delta_r_max_deg = " + Deg(p.delta_r_max) + " the box corner tilts " + Deg(m.tilt_limit_) +
-                         " deg; the corner tilt must be <= " + Deg(m.tilt_usable_) + why});
-    }
-    throw ConfigError("", bad);
-  }
+WristModel WristModel::Build(const WristParams& p, const char* key_prefix) {
+  std::vector<Violation> problems;
+  WristModel m = Build(p, problems, key_prefix);
+  if (!problems.empty()) throw ConfigError("", std::move(problems));
   return m;
 }
 

@@ -122,7 +122,7 @@ IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, 
     if (carry) carry->valid = false;
     return out;
   }
-  const bool carried = carry && carry->valid && carry->age < ThrustIkCarry::kRefresh &&
+  const bool carried = carry && carry->CanCarry() &&
                        std::abs(duct_angle - carry->duct_angle) <= kSmallAngle;
   const double c_a = axis.c_a, s_a = axis.s_a, c_e = axis.c_e, s_e = axis.s_e, tilt = axis.tilt;
   // math.md §3.4 (D2): orientation term at the relative azimuth b = a_L − σ, then + σ − ϑ.
@@ -178,8 +178,7 @@ IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, 
     carry->duct_angle = duct_angle;
     carry->cos_duct = c_s;
     carry->sin_duct = s_s;
-    carry->age = carry_legs ? carry->age + 1 : 0;
-    carry->valid = out.status == IkStatus::kOk;
+    carry->Close(carry_legs, out.status == IkStatus::kOk);
   }
   return out;
 }

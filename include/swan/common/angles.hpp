@@ -52,6 +52,25 @@ inline void AddSmallAngle(double d, double& c, double& s) {
 /// increments: it bounds the random walk of the rounding (a few ulps in the tests).
 inline constexpr int kCarryRefresh = 1024;
 
+/// The protocol every fixed-rate loop follows that carries angles, or their cosines and sines,
+/// from one call to the next by small increments instead of evaluating them again (the attitude
+/// angles, the thrust IK's orientation terms, the plant's joint trigonometry). A call carries when
+/// CanCarry() and its increments are small; otherwise it evaluates directly. Either way it ends
+/// with Close(), which counts the carried calls since the last direct evaluation, so that after
+/// `refresh` of them the next call evaluates directly and the rounding cannot walk far.
+struct CarriedAngle {
+  bool valid{false};  ///< what the last call stored may be carried from
+  int age{0};         ///< carried calls since the last direct evaluation
+
+  bool CanCarry(int refresh = kCarryRefresh) const { return valid && age < refresh; }
+  /// Ends a call that carried (age + 1) or evaluated directly (age 0); `valid_next` says whether
+  /// the next call may carry from what this one stored.
+  void Close(bool carried, bool valid_next) {
+    age = carried ? age + 1 : 0;
+    valid = valid_next;
+  }
+};
+
 /// atan u of |u| ≤ kSmallAngle by its series u − u³/3 + u⁵/5 − … (terms to u¹³).
 inline double AtanSmall(double u) {
   const double u2 = u * u;

@@ -31,12 +31,10 @@ EulerAngles EulerFromRotation(const Mat3& R_0b);
 /// What a fixed-rate caller of EulerFromRotation may keep from one call to the next: the angles
 /// and the (cos, sin) pairs they came from, unnormalised. With it, each angle moves by the small
 /// angle between its previous and current pair (AtanSmall) instead of an atan2 or asin; the direct
-/// extraction runs again after kRefresh carried calls, after an increment above kSmallAngle, and
-/// within 0.1 rad of gimbal lock. The angles agree with EulerFromRotation to a few ulps.
-struct EulerCarry {
-  static constexpr int kRefresh = kCarryRefresh;
-  bool valid{false};
-  int age{0};
+/// extraction runs again after kCarryRefresh carried calls, after an increment above kSmallAngle,
+/// and within 0.1 rad of gimbal lock (CarriedAngle). The angles agree with EulerFromRotation to a
+/// few ulps.
+struct EulerCarry : CarriedAngle {
   EulerAngles e{};
   double heading_x{1.0}, heading_y{0.0}, pitch_x{1.0}, pitch_y{0.0}, roll_x{1.0}, roll_y{0.0};
 };

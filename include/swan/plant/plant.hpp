@@ -5,51 +5,36 @@
 /// the live thrust axis. math.md §1, §2, §4, §5; full description in docs/plant.md.
 ///
 /// Frames: world {0} Y up; body {b} at G, x forward, y up, z starboard; wrist {s} with z_s = x_b.
-/// Usage: model = PlantModel::Build(...); s = MakeInitialState(model, ic);
-///        loop { status = StepPlant(model, cmd, s, &out); sensors = Measure(model, s, t); }
+/// As in MuJoCo's split of qpos/qvel from the rest of mjData, what the step integrates
+/// (PlantState) is kept apart from what it only carries from one step to the next (PlantScratch).
+/// Usage: model = PlantModel::Build(...); s = MakeInitialState(model, ic); w = MakeScratch(model, s);
+///        loop { status = StepPlant(model, cmd, s, w, &out); sensors = Measure(model, s, w, t); }
 #include <array>
 #include <cstdint>
-#include <limits>
 #include <span>
+#include <vector>
 
+#include "swan/common/error.hpp"
 #include "swan/common/rotation.hpp"
 #include "swan/common/signals.hpp"
 #include "swan/common/types.hpp"
+#include "swan/plant/drive.hpp"
 #include "swan/plant/plant_params.hpp"
 #include "swan/wrist/wrist.hpp"
 
 namespace swan {
 
-/// Stick–slip switches inside a drive sub-step are located to h / 2^kDriveEventLevels.
-inline constexpr int kDriveEventLevels = 20;
-
-/// One drive's linear map over a piece of the sub-step, of length h / 2^j, with the motor
-/// integrator in use: (i, ω_m, Δθ_m)⁺ = map · (i, ω_m, u, d)ᵀ while slipping, and
-/// i⁺ = stuck_a i + stuck_b u while stuck (ω_m ≡ 0).
-struct DrivePiece {
-  Eigen::Matrix<double, 3, 4> map{Eigen::Matrix<double, 3, 4>::Zero()};
-  double stuck_a{1.0};
-  double stuck_b{0.0};
-};
-
-/// Exact zero-order-hold discretisation of one drive's linear part over the motor sub-step h.
-/// State x = (i, ω_m, θ_m), inputs (u, d) with d = friction + load torque at the shaft:
-///   x⁺ = Φ x + Γ (u, d)ᵀ.  While stuck (ω_m ≡ 0): i⁺ = stuck_a i + stuck_b u.
-/// `piece[j]` is the map over h / 2^j of whichever integrator is in use (piece[0] = the full
-/// sub-step); the sub-steps with a stop, a reversal or a break-away are composed from them.
-struct DriveDiscretisation {
-  Eigen::Matrix3d phi{Eigen::Matrix3d::Identity()};
-  Eigen::Matrix<double, 3, 2> gamma{Eigen::Matrix<double, 3, 2>::Zero()};
-  double stuck_a{1.0};
-  double stuck_b{0.0};
-  std::array<DrivePiece, kDriveEventLevels + 1> piece{};
-};
-
-/// Validated, immutable plant. Build() throws ConfigError listing every inconsistency.
+/// Validated, immutable plant.
 class PlantModel {
  public:
-  /// Throws swan::ConfigError (keys `vehicle.*`, `propeller.*`, `duct.*`, `drives.*`,
-  /// `environment.*`, `simulation.*` for the numerics) when the parameters are out of bounds or inconsistent.
+  /// Appends a violation to `problems` (keys `vehicle.*`, `propeller.*`, `duct.*`, `drives.*`,
+  /// `environment.*`, `simulation.*` for the numerics) for every parameter out of bounds or
+  /// inconsistent; the model is meaningful only when none was appended.
+  static PlantModel Build(const HullParams& hull, const PropellerParams& propeller,
+                          const DuctParams& duct, const DriveParams& drives,
+                          const EnvironmentParams& environment, const PlantNumerics& numerics,
+                          const WristModel& wrist, std::vector<Violation>& problems);
+  /// The same for parameters expected to be valid: throws ConfigError listing the problems.
   static PlantModel Build(const HullParams& hull, const PropellerParams& propeller,
                           const DuctParams& duct, const DriveParams& drives,
                           const EnvironmentParams& environment, const PlantNumerics& numerics,
@@ -100,14 +85,8 @@ class PlantModel {
   bool current_varies_{false};
 };
 
-/// One drive's continuous state.
-struct MotorState {
-  double current{0.0};  ///< armature current i [A]
-  double speed{0.0};    ///< shaft speed ω_m [rad/s]
-  bool stuck{true};     ///< Karnopp stick phase (speed exactly 0)
-};
-
-/// Complete plant state: a plain value (no pointers), copyable, bitwise reproducible.
+/// What the step integrates: the physical state of hull, drives, joints, propeller and water.
+/// A plain value (no pointers), copyable, bitwise reproducible.
 struct PlantState {
   double t{0.0};                          ///< simulated time [s]
   Vec3 p_0G{Vec3::Zero()};                ///< position of G in {0} [m]
@@ -116,25 +95,40 @@ struct PlantState {
   Vec3 w_b{Vec3::Zero()};                 ///< body rates (p, q, r) [rad/s]
   std::array<MotorState, 3> motor{};      ///< the three drives
   Vec3 theta{Vec3::Zero()};               ///< joint angles θ_i, absolute multi-turn, output side [rad]
-  Vec3 theta_accel{Vec3::Zero()};         ///< last joint acceleration estimate θ̈ [rad/s²]
   double prop_speed{0.0};                 ///< n [rev/s]
-  // Cached wrist FK at `theta` (warm start of the next FK).
-  Mat3 R_sp{Mat3::Identity()};            ///< platform orientation in {s}
-  Quat q_sp{Quat::Identity()};            ///< R_sp as a unit quaternion (the FK warm start)
-  Mat3 J_inv{Mat3::Zero()};               ///< ω_s = J⁻¹ θ̇ at `theta` (zero when singular)
-  Vec3 fk_correction{Vec3::Zero()};       ///< last step's second-order FK predictor term [rad]
-  // cos θ_i, sin θ_i of the proximal axes, carried from step to step by the angle-addition formula
-  // (plant_step.cpp, JointTrig); valid for theta == trig_theta, recomputed otherwise.
-  Vec3 trig_theta{Vec3::Constant(std::numeric_limits<double>::quiet_NaN())};
+  Vec3 current_variation{Vec3::Zero()};   ///< Gauss–Markov variation δv_c of the current, in {0} [m/s]
+};
+
+/// cos θ_i, sin θ_i of the proximal joint axes, carried from step to step by angle addition over
+/// the joint increments (CarriedAngle); they belong to the joint angles `theta`.
+struct JointTrig : CarriedAngle {
+  Vec3 theta{Vec3::Zero()};
   Vec3 cos_theta{Vec3::Ones()};
   Vec3 sin_theta{Vec3::Zero()};
-  int trig_age{0};                        ///< steps since cos/sin θ were computed directly
+};
+
+/// The state of the Gauss–Markov current's random numbers: splitmix64 uniforms turned into normal
+/// pairs by Marsaglia's polar method, the second of a pair kept for the next draw.
+struct GaussianStream {
+  std::uint64_t state{0};  ///< splitmix64 state
+  double spare{0.0};       ///< the second normal of the last pair
+  bool has_spare{false};
+};
+
+/// What the step carries from one call to the next besides the state: the wrist pose solved at
+/// PlantState::theta (and the warm start of the next FK), the last joint accelerations, carried
+/// trigonometry and the random-number state. MakeScratch(model, state) builds it for a state; it
+/// must then follow that state through StepPlant.
+struct PlantScratch {
+  Mat3 R_sp{Mat3::Identity()};            ///< platform orientation in {s} at `theta` (FK)
+  Quat q_sp{Quat::Identity()};            ///< R_sp as a unit quaternion (the FK warm start)
+  Mat3 J_inv{Mat3::Zero()};               ///< ω_s = J⁻¹ θ̇ at `theta` (zero when singular)
   bool wrist_singular{false};             ///< J could not be inverted at `theta`
-  // Gauss–Markov current variation (world axes) and its random-number state.
-  Vec3 current_variation{Vec3::Zero()};   ///< δv_c in {0} [m/s]
-  std::uint64_t rng_state{0};             ///< splitmix64 state
-  double rng_spare{0.0};                  ///< cached second Box–Muller normal
-  bool rng_has_spare{false};
+  Vec3 fk_correction{Vec3::Zero()};       ///< last step's second-order FK predictor term [rad]
+  Vec3 theta_accel{Vec3::Zero()};         ///< last drive sub-step's joint accelerations θ̈ [rad/s²]
+  JointTrig joint_trig{};                 ///< cos θ_i, sin θ_i for the next FK
+  GaussianStream random{};                ///< the current variation's random numbers
+  EulerCarry attitude{};                  ///< heading, pitch, roll of q_0b, carried (Measure reads them)
 };
 
 enum class StepStatus {
@@ -162,24 +156,27 @@ struct PlantOutputs {
   Vec3 moment_b{Vec3::Zero()};     ///< total external moment about G at the step start, {b} [N·m]
 };
 
-/// Builds the initial state: attitude from (heading, pitch, roll), surge speed, joint angles
-/// θ_home + q, propeller speed, FK cache. Throws std::invalid_argument when FK of the initial
-/// joint angles fails.
+/// The initial state: attitude from (heading, pitch, roll), surge speed, joint angles θ_home + q,
+/// propeller speed; drives stuck when there is dry friction.
 PlantState MakeInitialState(const PlantModel& m, const InitialConditions& ic);
+
+/// The scratch of state s: wrist FK at s.theta, attitude angles of s.q_0b, the random numbers
+/// seeded from environment.seed (they start over). Throws std::invalid_argument when FK of the
+/// joint angles fails.
+PlantScratch MakeScratch(const PlantModel& m, const PlantState& s);
 
 /// Advances the plant by numerics.dt. Never throws, never allocates.
 [[nodiscard]] StepStatus StepPlant(const PlantModel& m, const ActuatorCommand& cmd, PlantState& s,
-                                   PlantOutputs* out = nullptr);
+                                   PlantScratch& w, PlantOutputs* out = nullptr);
 
-/// The live thrust-axis deflections (δd, δr) of the wrist pose in s [rad].
-Deflection ThrustDeflection(const PlantState& s);
+/// The live thrust-axis deflections (δd, δr) of the wrist pose in w [rad].
+Deflection ThrustDeflection(const PlantScratch& w);
 
-/// The live multi-turn duct angle σ of the wrist pose in s [rad].
-double DuctAngle(const PlantModel& m, const PlantState& s);
+/// The live multi-turn duct angle σ of the wrist pose (s.theta, w.R_sp) [rad].
+double DuctAngle(const PlantModel& m, const PlantState& s, const PlantScratch& w);
 
-/// Ideal sensors at state s (time stamp t). A step loop may pass an EulerCarry so that the
-/// attitude angles are carried from its previous call (common/rotation.hpp).
-SensorData Measure(const PlantModel& m, const PlantState& s, double t, EulerCarry* euler = nullptr);
+/// Ideal sensors at state s (time stamp t), with the attitude angles w carries for s.
+SensorData Measure(const PlantModel& m, const PlantState& s, const PlantScratch& w, double t);
 
 // ---- building blocks (public for tests, benchmarks and diagnostics) --------------------------
 
@@ -220,14 +217,6 @@ struct WristLoads {
 /// m_s = I_s ω̇ + ω×(I_s ω) − Q_d t_s with ω = J⁻¹ θ̇, ω̇ ≈ J⁻¹ θ̈ (I_s axisymmetric about t_s).
 WristLoads CalcWristLoads(const PlantModel& m, const Mat3& R_sp, const Mat3& J_inv,
                           const Vec3& theta_rate, const Vec3& theta_accel);
-
-/// One drive sub-step of length m.motor_step() with voltage u (already saturated) and load torque
-/// at the shaft; dry friction with stiction (docs/plant.md "Friction"): a stop, a reversal or a
-/// break-away inside the sub-step is located to h / 2^kDriveEventLevels and the sub-step goes on
-/// in the new phase. Returns the shaft angle increment [rad]; writes the friction torque of the
-/// phase the sub-step ends in (while stuck: the torque the friction holds).
-double StepDrive(const PlantModel& m, double u, double load_shaft, MotorState& s,
-                 double* friction_out = nullptr);
 
 /// Propeller thrust T [N] and torque Q_T [N·m] at speed n and axial water speed V_a (before
 /// the wake fraction) along t. math.md §4.1.

@@ -137,6 +137,7 @@ class Simulation {
 
   const ScenarioModel& model() const;
   const PlantState& state() const;       ///< the true plant state
+  const PlantScratch& scratch() const;   ///< what the plant carries between steps (wrist pose, ...)
   const PlantOutputs& outputs() const;   ///< the plant's outputs of the last step (thrust, current, ...)
   const SensorData& truth() const;       ///< the true state as measured quantities (telemetry, metrics)
   /// What the controller sees: the drives' sensors (encoder noise and quantisation, at servo

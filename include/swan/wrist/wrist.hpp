@@ -8,8 +8,10 @@
 #include <array>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "swan/common/angles.hpp"
+#include "swan/common/error.hpp"
 #include "swan/common/params.hpp"
 #include "swan/common/types.hpp"
 
@@ -44,11 +46,15 @@ struct WristParams {
   }
 };
 
-/// Validated, immutable wrist model. Build() throws ConfigError (keys under `key_prefix`) when the
-/// geometry is unusable: legs that cannot reach the home pose, tilt limits beyond the full-torsion
-/// workspace, a branch other than ±1.
+/// Validated, immutable wrist model. Build() finds the geometries that are unusable: parameters
+/// outside their Visit bounds, a branch of 0, legs that cannot reach the home pose, a home pose or
+/// tilt limit where the singularity policy fails (keys under `key_prefix`).
 class WristModel {
  public:
+  /// Appends a violation to `problems` for every problem found; the model is meaningful only when
+  /// none was appended (the checks stop at the first stage that fails).
+  static WristModel Build(const WristParams& p, std::vector<Violation>& problems, const char* key_prefix = "wrist");
+  /// The same for parameters expected to be valid: throws ConfigError listing the problems.
   static WristModel Build(const WristParams& p, const char* key_prefix = "wrist");
   const WristParams& params() const { return p_; }
   double sin_a1() const { return sin_a1_; }
@@ -171,14 +177,11 @@ ThrustAxisTrig PrepareThrustAxis(const Deflection& d);
 /// What a fixed-rate caller of SolvePreparedThrustIk may keep from one call to the next: the duct
 /// angle σ and the legs' orientation terms with their cosines and sines. With it, the next call
 /// moves them by exact small-angle increments (SinCosSmall, AtanSmall, common/angles.hpp) instead
-/// of one sincos and three atan2. They are computed directly again after kRefresh carried calls,
-/// after an increment above kSmallAngle, and after a scaled-back or unreachable call; the joint
-/// angles agree with those of a call without carry to a few ulps (1.1e-13 rad over 40 000 calls
-/// and ten duct turns in the test).
-struct ThrustIkCarry {
-  static constexpr int kRefresh = kCarryRefresh;
-  bool valid{false};
-  int age{0};  ///< carried calls since the last direct evaluation
+/// of one sincos and three atan2. They are computed directly again after kCarryRefresh carried
+/// calls, after an increment above kSmallAngle, and after a scaled-back or unreachable call
+/// (CarriedAngle); the joint angles agree with those of a call without carry to a few ulps
+/// (1.1e-13 rad over 40 000 calls and ten duct turns in the test).
+struct ThrustIkCarry : CarriedAngle {
   double duct_angle{0.0}, cos_duct{1.0}, sin_duct{0.0};
   Vec3 orient{Vec3::Zero()};  ///< orientation terms θ_i − (σ − ϑ), each within π of θ_i^home [rad]
   Vec3 cos_orient{Vec3::Ones()}, sin_orient{Vec3::Zero()};

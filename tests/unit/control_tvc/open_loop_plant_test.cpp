@@ -28,9 +28,10 @@ PlantRun RunOpenLoop(const OpenLoopParams& op, const TvcParams& tvc, double seco
   InitialConditions ic;
   ic.prop_speed = op.n0;
   PlantState x = MakeInitialState(pm, ic);
+  PlantScratch xw = MakeScratch(pm, x);
   OpenLoopController c(wrist, tvc, op);
   const double dt = pm.numerics().dt;  // servo at the plant rate, vehicle loops every 10 steps
-  SensorData s = Measure(pm, x, 0.0);
+  SensorData s = Measure(pm, x, xw, 0.0);
   c.Start(s);
   ActuatorCommand cmd;
   PlantOutputs out;
@@ -40,8 +41,8 @@ PlantRun RunOpenLoop(const OpenLoopParams& op, const TvcParams& tvc, double seco
   for (int k = 0; k < steps; ++k) {
     if (k % 10 == 0) c.TickVehicle(s);
     c.TickServo(s, cmd);
-    EXPECT_EQ(StepPlant(pm, cmd, x, &out), StepStatus::kOk);
-    s = Measure(pm, x, (k + 1) * dt);
+    EXPECT_EQ(StepPlant(pm, cmd, x, xw, &out), StepStatus::kOk);
+    s = Measure(pm, x, xw, (k + 1) * dt);
     if (s.t >= t_eval) {
       // Request in the roll-free frame vs the FK axis rotated by the measured roll.
       const Deflection want = ScheduledDeflection(op, s.t - dt);

@@ -73,10 +73,11 @@ TEST(CurrentProfile, AnUnpoweredVehicleDriftsToTheProfileCurrentOfItsDepth) {
     InitialConditions ic;
     ic.p_0G = Vec3(0.0, k.y, 0.0);
     PlantState s = MakeInitialState(m, ic);
+    PlantScratch w = MakeScratch(m, s);
     PlantOutputs out;
-    ASSERT_EQ(RunSteps(m, {}, s, 1, &out), StepStatus::kOk);
+    ASSERT_EQ(RunSteps(m, {}, s, w, 1, &out), StepStatus::kOk);
     EXPECT_LT((out.current_0 - k.water).norm(), 1e-15);
-    ASSERT_EQ(RunSteps(m, {}, s, 299999, &out), StepStatus::kOk);  // 300 s
+    ASSERT_EQ(RunSteps(m, {}, s, w, 299999, &out), StepStatus::kOk);  // 300 s
     const double t = s.t;
     const Vec3 v_0 = s.q_0b * s.v_b;  // over ground, world axes
     const Vec3 d2(c.hull.d2x, c.hull.d2y, c.hull.d2z);
@@ -100,12 +101,13 @@ TEST(CurrentProfile, TheStepUsesTheProfileAtTheCurrentHeightOfASinkingVehicle) {
   InitialConditions ic;
   ic.p_0G = Vec3(0.0, -1.0, 0.0);
   PlantState s = MakeInitialState(m, ic);
+  PlantScratch w = MakeScratch(m, s);
   PlantOutputs out;
   int checked = 0;
   for (int k = 0; k < 15000; ++k) {
     const double y = s.p_0G.y();
     ASSERT_GT(y, -10.0);  // stays inside the first two segments
-    ASSERT_EQ(StepPlant(m, {}, s, &out), StepStatus::kOk);
+    ASSERT_EQ(StepPlant(m, {}, s, w, &out), StepStatus::kOk);
     if (k % 1000 != 0) continue;
     // The row values bracketing y, interpolated by hand.
     const Vec4& a = y < -2.0 ? kRows[0] : kRows[1];

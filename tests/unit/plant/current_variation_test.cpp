@@ -25,6 +25,7 @@ Series Simulate(long steps, std::int64_t seed) {
   c.environment.seed = static_cast<int>(seed);
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   Series out;
   out.a = m.current_decay();
   out.g = m.current_gain();
@@ -32,7 +33,7 @@ Series Simulate(long steps, std::int64_t seed) {
   for (auto& v : out.x) v.reserve(static_cast<std::size_t>(steps) + 1);
   for (int i = 0; i < 3; ++i) out.x[i].push_back(s.current_variation[i]);
   for (long k = 0; k < steps; ++k) {
-    EXPECT_EQ(StepPlant(m, {}, s, nullptr), StepStatus::kOk);
+    EXPECT_EQ(StepPlant(m, {}, s, w, nullptr), StepStatus::kOk);
     for (int i = 0; i < 3; ++i) out.x[i].push_back(s.current_variation[i]);
   }
   return out;

@@ -288,11 +288,12 @@ double CoupledDriveError(int substeps, double platform_inertia, double u0) {
     c.duct.inertia_axial = c.duct.inertia_transverse = platform_inertia;
     const PlantModel m = c.Build();
     PlantState s = MakeInitialState(m, {});
+    PlantScratch w = MakeScratch(m, s);
     ActuatorCommand cmd;
     for (int k = 0; k < 300; ++k) {
       const double t = k * c.numerics.dt;
       for (int j = 0; j < 3; ++j) cmd.motor_voltage[j] = u0 + 3.0 * std::sin(kTwoPi * 4.0 * t + 2.1 * j);
-      EXPECT_EQ(StepPlant(m, cmd, s, nullptr), StepStatus::kOk);
+      EXPECT_EQ(StepPlant(m, cmd, s, w, nullptr), StepStatus::kOk);
     }
     return Vec3(s.theta);
   };
@@ -327,10 +328,11 @@ TEST(Drive, AVoltageBelowBreakAwayLeavesTheWristExactlyWhereItIsInTheFullPlant) 
   PlantConfig c;
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   const Vec3 theta0 = s.theta;
   ActuatorCommand cmd;
   cmd.motor_voltage = Vec3(0.15, -0.1, 0.12);
-  ASSERT_EQ(RunSteps(m, cmd, s, 2000), StepStatus::kOk);
+  ASSERT_EQ(RunSteps(m, cmd, s, w, 2000), StepStatus::kOk);
   EXPECT_EQ(s.theta, theta0);
   for (const MotorState& ms : s.motor) EXPECT_EQ(ms.speed, 0.0);
 }
@@ -369,10 +371,11 @@ TEST(Drive, EqualVoltagesSpinTheCentredDuctAndEveryMotorCarriesAThirdOfItsTorque
   PlantConfig c;
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   ActuatorCommand cmd;
   cmd.motor_voltage = Vec3::Constant(-12.0);
   PlantOutputs out;
-  ASSERT_EQ(RunSteps(m, cmd, s, 3000, &out), StepStatus::kOk);
+  ASSERT_EQ(RunSteps(m, cmd, s, w, 3000, &out), StepStatus::kOk);
   ASSERT_LT(out.duct_rate, -1.0);
   const double sigma_rate = s.motor[0].speed / c.drives.gear_ratio;  // centred: σ̇ = θ̇_i
   const double q = c.duct.k_d * sigma_rate * std::abs(sigma_rate);

@@ -22,11 +22,12 @@ std::vector<Vec3> JointHistory(const DriveParams& drives) {
   c.drives = drives;
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   ActuatorCommand cmd;
   cmd.motor_voltage = Vec3(6.0, 6.0, 6.0);
   std::vector<Vec3> theta;
   for (int k = 0; k < kSteps; ++k) {
-    EXPECT_EQ(StepPlant(m, cmd, s, nullptr), StepStatus::kOk) << k;
+    EXPECT_EQ(StepPlant(m, cmd, s, w, nullptr), StepStatus::kOk) << k;
     theta.push_back(s.theta);
   }
   return theta;

@@ -18,10 +18,11 @@ TEST(Hull, TerminalSurgeSpeedUnderConstantThrustIsSqrtOfThrustOverD2x) {
   PlantConfig c;  // wrist at home, motors unpowered (held by friction), duct not spinning
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   ActuatorCommand cmd;
   cmd.prop_speed = 10.0;
   PlantOutputs out;
-  ASSERT_EQ(RunSteps(m, cmd, s, 80000, &out), StepStatus::kOk);  // 80 s ≫ (m+X_u̇)/(d2x u) ≈ 3.4 s
+  ASSERT_EQ(RunSteps(m, cmd, s, w, 80000, &out), StepStatus::kOk);  // 80 s ≫ (m+X_u̇)/(d2x u) ≈ 3.4 s
   const double thrust = c.environment.water_density * std::pow(c.propeller.diameter, 4) * c.propeller.k_t * 100.0;
   EXPECT_NEAR(out.thrust, thrust, 1e-12 * thrust);
   const double u_terminal = std::sqrt(thrust / c.hull.d2x);
@@ -33,10 +34,11 @@ TEST(Hull, SteadyRollBalancesPropellerTorqueWithMetacentricRestoring) {
   PlantConfig c;
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   ActuatorCommand cmd;
   cmd.prop_speed = 15.0;
   PlantOutputs out;
-  ASSERT_EQ(RunSteps(m, cmd, s, 150000, &out), StepStatus::kOk);  // roll decay e^{-k1 t/2J} ≈ 2e-8
+  ASSERT_EQ(RunSteps(m, cmd, s, w, 150000, &out), StepStatus::kOk);  // roll decay e^{-k1 t/2J} ≈ 2e-8
   const double q_t = c.environment.water_density * std::pow(c.propeller.diameter, 5) * c.propeller.k_q * 225.0;
   const double w_yc = c.hull.mass * c.environment.gravity * c.hull.metacentric_height;
   const EulerAngles e = EulerFromRotation(s.q_0b.toRotationMatrix());
@@ -70,9 +72,10 @@ TEST(Hull, FreeRollAndPitchOscillateWithTheLinearisedMetacentricPeriod) {
     InitialConditions ic;
     (roll ? ic.roll : ic.pitch) = DegToRad(1.0);  // amplitude correction (1 + a²/16) ≈ 2e-5
     PlantState s = MakeInitialState(m, ic);
+    PlantScratch w = MakeScratch(m, s);
     std::vector<double> angle;
     for (int k = 0; k < 30000; ++k) {
-      ASSERT_EQ(StepPlant(m, {}, s, nullptr), StepStatus::kOk);
+      ASSERT_EQ(StepPlant(m, {}, s, w, nullptr), StepStatus::kOk);
       const EulerAngles e = EulerFromRotation(s.q_0b.toRotationMatrix());
       angle.push_back(roll ? e.roll : e.pitch);
     }
@@ -96,13 +99,14 @@ double FreeTumblingEnergyError(HullIntegrator integrator, double dt, bool munk, 
   c.numerics.dt = dt;
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   s.v_b = Vec3(0.8, -0.3, 0.4);
   s.w_b = Vec3(0.7, -0.5, 0.9);
   const double e0 = CalcHullKineticEnergy(m, s.v_b, s.w_b);
   double worst = 0.0;
   const long steps = std::lround(seconds / dt);
   for (long k = 0; k < steps; ++k) {
-    EXPECT_EQ(StepPlant(m, {}, s, nullptr), StepStatus::kOk);
+    EXPECT_EQ(StepPlant(m, {}, s, w, nullptr), StepStatus::kOk);
     worst = std::max(worst, std::abs(CalcHullKineticEnergy(m, s.v_b, s.w_b) - e0) / e0);
   }
   EXPECT_GT(s.w_b.cwiseAbs().minCoeff(), 0.0);  // it really tumbles
@@ -134,7 +138,8 @@ TEST(Hull, DriftsToTheCurrentAlongTheClosedFormOfQuadraticDrag) {
   c.environment.current = Vec3(0.3, -0.1, 0.2);
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
-  ASSERT_EQ(RunSteps(m, {}, s, 30000), StepStatus::kOk);
+  PlantScratch w = MakeScratch(m, s);
+  ASSERT_EQ(RunSteps(m, {}, s, w, 30000), StepStatus::kOk);
   const double t = s.t;
   const Vec3 v_0 = s.q_0b * s.v_b;  // over ground, world axes
   const Vec3 d2(c.hull.d2x, c.hull.d2y, c.hull.d2z);
@@ -146,7 +151,7 @@ TEST(Hull, DriftsToTheCurrentAlongTheClosedFormOfQuadraticDrag) {
   }
   EXPECT_LT(s.w_b.norm(), 1e-12);
   // and it gets there: after a long time the relative speed is small
-  ASSERT_EQ(RunSteps(m, {}, s, 400000), StepStatus::kOk);
+  ASSERT_EQ(RunSteps(m, {}, s, w, 400000), StepStatus::kOk);
   EXPECT_LT((s.q_0b * s.v_b - c.environment.current).norm(), 0.02);
 }
 

@@ -19,14 +19,15 @@ TEST(PlantAllocation, StepPlantNeverAllocates) {
   c.environment.current_sigma = Vec3(0.1, 0.1, 0.1);
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   ActuatorCommand cmd;
   cmd.prop_speed = 12.0;
   cmd.motor_voltage = Vec3(3.0, -2.0, 1.0);
   PlantOutputs out;
   const long before = AllocationCount();
   for (int k = 0; k < 2000; ++k) {
-    (void)StepPlant(m, cmd, s, &out);
-    (void)Measure(m, s, s.t);
+    (void)StepPlant(m, cmd, s, w, &out);
+    (void)Measure(m, s, w, s.t);
   }
   EXPECT_EQ(AllocationCount() - before, 0);
 }
@@ -37,11 +38,12 @@ TEST(PlantAllocation, StepPlantWithADepthProfileOfTheCurrentNeverAllocates) {
   c.environment.current_profile = {Vec4(-5.0, 0.2, 0.0, 0.1), Vec4(-1.0, 0.0, 0.05, 0.0), Vec4(2.0, -0.1, 0.0, 0.0)};
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   ActuatorCommand cmd;
   cmd.prop_speed = 12.0;
   PlantOutputs out;
   const long before = AllocationCount();
-  for (int k = 0; k < 2000; ++k) (void)StepPlant(m, cmd, s, &out);
+  for (int k = 0; k < 2000; ++k) (void)StepPlant(m, cmd, s, w, &out);
   EXPECT_EQ(AllocationCount() - before, 0);
   EXPECT_NE(out.current_0, Vec3::Zero());
 }

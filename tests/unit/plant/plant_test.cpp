@@ -27,6 +27,7 @@ struct TurningRun {
     c.numerics.motor_substeps = substeps;
     c.environment.current = Vec3(0.1, 0.0, -0.05);
   }
+  PlantScratch last_w;  // the scratch Run ended with
   PlantState Run(double t_end, bool vary_current = false) {
     if (vary_current) c.environment.current_sigma = Vec3(0.05, 0.01, 0.05);
     const PlantModel m = c.Build();
@@ -35,14 +36,16 @@ struct TurningRun {
     ic.motor_q = ik.theta - m.wrist().theta_home();
     ic.speed = 0.5;
     PlantState s = MakeInitialState(m, ic);
+    PlantScratch w = MakeScratch(m, s);
     ActuatorCommand cmd;
     cmd.prop_speed = 12.0;
     const int n = static_cast<int>(std::lround(t_end / c.numerics.dt));
     for (int k = 0; k < n; ++k) {
       cmd.motor_voltage = Vec3(0.0, 0.0, 0.25 * std::sin(0.7 * s.t));
-      EXPECT_EQ(StepPlant(m, cmd, s, nullptr), StepStatus::kOk);
+      EXPECT_EQ(StepPlant(m, cmd, s, w, nullptr), StepStatus::kOk);
       path_length += s.v_b.norm() * c.numerics.dt;
     }
+    last_w = w;
     return s;
   }
 };
@@ -51,8 +54,7 @@ bool BitwiseEqual(const PlantState& a, const PlantState& b) {
   auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof x) == 0; };
   bool eq = same(a.t, b.t) && same(a.p_0G, b.p_0G) && same(a.q_0b, b.q_0b) && same(a.v_b, b.v_b) &&
             same(a.w_b, b.w_b) && same(a.theta, b.theta) && same(a.prop_speed, b.prop_speed) &&
-            same(a.R_sp, b.R_sp) && same(a.current_variation, b.current_variation) &&
-            a.rng_state == b.rng_state;
+            same(a.current_variation, b.current_variation);
   for (std::size_t k = 0; k < 3; ++k) {
     eq = eq && same(a.motor[k].current, b.motor[k].current) && same(a.motor[k].speed, b.motor[k].speed);
   }
@@ -60,9 +62,12 @@ bool BitwiseEqual(const PlantState& a, const PlantState& b) {
 }
 
 TEST(Plant, TwoRunsOfTheSameScenarioAreBitwiseIdentical) {
-  const PlantState a = TurningRun(1e-3, 4).Run(5.0, true);
-  const PlantState b = TurningRun(1e-3, 4).Run(5.0, true);
+  TurningRun ra(1e-3, 4), rb(1e-3, 4);
+  const PlantState a = ra.Run(5.0, true);
+  const PlantState b = rb.Run(5.0, true);
   EXPECT_TRUE(BitwiseEqual(a, b));
+  EXPECT_EQ(std::memcmp(&ra.last_w.R_sp, &rb.last_w.R_sp, sizeof(Mat3)), 0);
+  EXPECT_EQ(ra.last_w.random.state, rb.last_w.random.state);
   EXPECT_NE(a.current_variation, Vec3::Zero());
 }
 
@@ -94,10 +99,11 @@ TEST(Plant, PositiveDeltaRTurnsLeftAndNegativeDeltaDPitchesNoseUp) {
     ic.motor_q = ik.theta - m.wrist().theta_home();
     ic.prop_speed = 12.0;
     PlantState s = MakeInitialState(m, ic);
+    PlantScratch w = MakeScratch(m, s);
     ActuatorCommand cmd;
     cmd.prop_speed = 12.0;
     PlantOutputs out;
-    ASSERT_EQ(RunSteps(m, cmd, s, 500, &out), StepStatus::kOk);
+    ASSERT_EQ(RunSteps(m, cmd, s, w, 500, &out), StepStatus::kOk);
     const Deflection used = DeflectionFromAxisBody(out.t_b);
     EXPECT_NEAR(used.delta_d, d.delta_d, 1e-9);
     EXPECT_NEAR(used.delta_r, d.delta_r, 1e-9);
@@ -116,32 +122,35 @@ TEST(Plant, NanVoltageIsReportedAsNonFiniteAndLeavesTheStateUntouched) {
   PlantConfig c;
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   const PlantState before = s;
   ActuatorCommand cmd;
   cmd.motor_voltage = Vec3(0.0, std::nan(""), 0.0);
-  EXPECT_EQ(StepPlant(m, cmd, s, nullptr), StepStatus::kNonFinite);
+  EXPECT_EQ(StepPlant(m, cmd, s, w, nullptr), StepStatus::kNonFinite);
   EXPECT_TRUE(BitwiseEqual(s, before));
   cmd.motor_voltage.setZero();
   cmd.prop_speed = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(StepPlant(m, cmd, s, nullptr), StepStatus::kNonFinite);
+  EXPECT_EQ(StepPlant(m, cmd, s, w, nullptr), StepStatus::kNonFinite);
 }
 
 TEST(Plant, AnExplodingStateIsReportedAsNonFinite) {
   PlantConfig c;
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   s.w_b = Vec3(1e300, 0.0, 0.0);
-  EXPECT_EQ(StepPlant(m, {}, s, nullptr), StepStatus::kNonFinite);
+  EXPECT_EQ(StepPlant(m, {}, s, w, nullptr), StepStatus::kNonFinite);
 }
 
 TEST(Plant, VoltageIsSaturatedAtTheLimit) {
   PlantConfig c;
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   ActuatorCommand cmd;
   cmd.motor_voltage = Vec3(100.0, -100.0, 3.0);
   PlantOutputs out;
-  ASSERT_EQ(StepPlant(m, cmd, s, &out), StepStatus::kOk);
+  ASSERT_EQ(StepPlant(m, cmd, s, w, &out), StepStatus::kOk);
   EXPECT_EQ(out.motor_voltage, Vec3(24.0, -24.0, 3.0));
 }
 
@@ -150,16 +159,18 @@ TEST(Plant, PropellerSpeedFollowsItsLagAndRateLimit) {
   c.propeller.rate_limit = 1e4;  // the top of its range, far above the lag's largest rate (100 rev/s^2)
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   ActuatorCommand cmd;
   cmd.prop_speed = 10.0;
-  ASSERT_EQ(RunSteps(m, cmd, s, 100), StepStatus::kOk);  // one time constant
+  ASSERT_EQ(RunSteps(m, cmd, s, w, 100), StepStatus::kOk);  // one time constant
   EXPECT_NEAR(s.prop_speed, 10.0 * (1.0 - std::exp(-1.0)), 1e-9);
   PlantConfig r;
   r.propeller.time_constant = 0.0;
   r.propeller.rate_limit = 50.0;
   const PlantModel mr = r.Build();
   PlantState sr = MakeInitialState(mr, {});
-  ASSERT_EQ(RunSteps(mr, cmd, sr, 100), StepStatus::kOk);  // 0.1 s at 50 rev/s²
+  PlantScratch srw = MakeScratch(mr, sr);
+  ASSERT_EQ(RunSteps(mr, cmd, sr, srw, 100), StepStatus::kOk);  // 0.1 s at 50 rev/s²
   EXPECT_NEAR(sr.prop_speed, 5.0, 1e-9);
 }
 
@@ -202,8 +213,9 @@ TEST(Plant, IdealSensorsReportTheState) {
   ic.speed = 1.2;
   ic.p_0G = Vec3(1.0, -2.0, 3.0);
   PlantState s = MakeInitialState(m, ic);
+  PlantScratch w = MakeScratch(m, s);
   s.motor[1].speed = 50.0;
-  const SensorData d = Measure(m, s, 2.5);
+  const SensorData d = Measure(m, s, w, 2.5);
   EXPECT_EQ(d.t, 2.5);
   EXPECT_NEAR(d.heading, 0.4, 1e-12);
   EXPECT_NEAR(d.pitch, -0.2, 1e-12);
@@ -240,17 +252,18 @@ TEST(Plant, TheCarriedJointTrigonometryStaysWithinRoundingOfCosAndSinOfTheJointA
   PlantConfig c;
   const PlantModel m = c.Build();
   PlantState s = MakeInitialState(m, {});
+  PlantScratch w = MakeScratch(m, s);
   ActuatorCommand cmd;
   double worst = 0.0;
   int carried = 0;
   for (int k = 0; k < 30000; ++k) {
     cmd.motor_voltage = Vec3(6.0, 6.0 + 0.5 * std::sin(0.9 * s.t), 6.0 - 0.5 * std::cos(1.3 * s.t));
-    ASSERT_EQ(StepPlant(m, cmd, s, nullptr), StepStatus::kOk);
+    ASSERT_EQ(StepPlant(m, cmd, s, w, nullptr), StepStatus::kOk);
     for (int i = 0; i < 3; ++i) {
-      worst = std::max({worst, std::abs(s.cos_theta[i] - std::cos(s.theta[i])),
-                        std::abs(s.sin_theta[i] - std::sin(s.theta[i]))});
+      worst = std::max({worst, std::abs(w.joint_trig.cos_theta[i] - std::cos(s.theta[i])),
+                        std::abs(w.joint_trig.sin_theta[i] - std::sin(s.theta[i]))});
     }
-    if (s.trig_age > 0) ++carried;
+    if (w.joint_trig.age > 0) ++carried;
   }
   EXPECT_GT((s.theta - m.wrist().theta_home()).cwiseAbs().minCoeff(), 4.0 * kPi);  // > 2 turns each
   EXPECT_GT(carried, 25000);  // the angle-addition path, not the direct one, did the work

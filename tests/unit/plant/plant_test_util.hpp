@@ -20,10 +20,10 @@ struct PlantConfig {
 };
 
 /// Runs n steps with a constant command; fails the test on a non-ok status.
-inline StepStatus RunSteps(const PlantModel& m, const ActuatorCommand& cmd, PlantState& s, int n,
+inline StepStatus RunSteps(const PlantModel& m, const ActuatorCommand& cmd, PlantState& s, PlantScratch& w, int n,
                            PlantOutputs* out = nullptr) {
   for (int k = 0; k < n; ++k) {
-    const StepStatus st = StepPlant(m, cmd, s, out);
+    const StepStatus st = StepPlant(m, cmd, s, w, out);
     if (st != StepStatus::kOk) return st;
   }
   return StepStatus::kOk;

@@ -122,7 +122,7 @@ TEST(ExternalControl, EqualDriveVoltagesSpinTheWristAboutItsAxisWithTheThrustAxi
   EXPECT_GT(moved.minCoeff(), 0.5);  // rad: the drives turned
   EXPECT_LT(moved.maxCoeff() - moved.minCoeff(), 1e-3 * moved.maxCoeff());
   EXPECT_LT(std::abs(s.outputs().duct_rate), 1e3);
-  const Deflection d = ThrustDeflection(s.state());
+  const Deflection d = ThrustDeflection(s.scratch());
   EXPECT_LT(std::hypot(d.delta_d, d.delta_r), DegToRad(0.05));
   // The voltages applied are the ones commanded (the amplifier passes them through in range).
   EXPECT_EQ(s.outputs().motor_voltage, c.motor_voltage);
