@@ -4,7 +4,9 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "swan/common/bounds_check.hpp"
@@ -14,10 +16,34 @@
 namespace swan {
 namespace {
 
-/// environment.current_profile: heights strictly increasing, currents as bounded as `current`.
-/// Non-finite entries are left to the BoundsChecker (one message each).
-void CheckCurrentProfile(const std::vector<Vec4>& rows, std::vector<Violation>& out) {
-  constexpr double kMaxCurrent = 10.0;  // [m/s], the bound of environment.current
+/// The bounds a params struct's Visit() declares for one of its fields (none when it has no such
+/// field), so that a check of a related value can reuse them instead of restating them.
+class DeclaredBounds {
+ public:
+  explicit DeclaredBounds(std::string_view name) : name_(name) {}
+  template <class T>
+  void Field(std::string_view name, T&, const FieldInfo& info) { Take(name, info); }
+  void Angle(std::string_view name, double&, const FieldInfo& info) { Take(name, info); }
+  template <class E>
+  void Enum(std::string_view, E&, std::span<const EnumName<E>>, const FieldInfo&) {}
+  template <class Sub>
+  void Group(std::string_view, Sub&) {}
+  const Bounds& bounds() const { return bounds_; }
+
+ private:
+  void Take(std::string_view name, const FieldInfo& info) {
+    if (name == name_) bounds_ = info.bounds;
+  }
+  std::string_view name_;
+  Bounds bounds_{};
+};
+
+/// environment.current_profile: heights strictly increasing, currents within the bounds of
+/// environment.current. Non-finite entries are left to the BoundsChecker (one message each).
+void CheckCurrentProfile(EnvironmentParams environment, std::vector<Violation>& out) {
+  DeclaredBounds current("current");
+  environment.Visit(current);
+  const std::vector<Vec4>& rows = environment.current_profile;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::string row = "environment.current_profile[" + std::to_string(i) + "]";
     if (i > 0 && std::isfinite(rows[i][0]) && std::isfinite(rows[i - 1][0]) && !(rows[i][0] > rows[i - 1][0])) {
@@ -26,9 +52,9 @@ void CheckCurrentProfile(const std::vector<Vec4>& rows, std::vector<Violation>& 
                          " m): rows must be strictly increasing in y"});
     }
     for (int k = 1; k < 4; ++k) {
-      if (std::isfinite(rows[i][k]) && !(std::abs(rows[i][k]) <= kMaxCurrent)) {
+      if (std::isfinite(rows[i][k]) && !current.bounds().Contains(rows[i][k])) {
         out.push_back({row + "[" + std::to_string(k) + "]", FormatNumber(rows[i][k]),
-                       "must be in [-10, 10] m/s"});
+                       "must be " + BoundsText(current.bounds(), "m/s")});
       }
     }
   }
@@ -77,7 +103,7 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
   CheckBounds("drives", drives, v);
   CheckBounds("environment", environment, v);
   CheckBounds("simulation", numerics, v);
-  CheckCurrentProfile(environment.current_profile, v);
+  CheckCurrentProfile(environment, v);
   if (propeller.spin_direction != 1 && propeller.spin_direction != -1) {
     v.push_back({"propeller.spin_direction", std::to_string(propeller.spin_direction), "must be +1 or -1"});
   }
