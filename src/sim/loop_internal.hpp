@@ -52,7 +52,7 @@ class MetricsAccumulator {
 };
 
 /// The telemetry row of time t (docs/telemetry.md).
-void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOutputs& out, const SensorData& meas,
+void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantScratch& w, const PlantOutputs& out, const SensorData& meas,
              const NavigationState& nav, const ControlTelemetry& c, const ActuatorCommand& cmd,
              double axis_error, TelemetryRow& row);
 

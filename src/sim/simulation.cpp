@@ -117,9 +117,9 @@ struct Simulation::Impl {
     const ScenarioParams& p = m.params;
     MakeControllerForLevel();
     s = MakeInitialState(m.plant, p.initial);
+    w = MakeScratch(m.plant, s);
     out = PlantOutputs{};
-    euler = EulerCarry{};
-    meas = Measure(m.plant, s, 0.0, &euler);  // the truth (telemetry, metrics)
+    meas = Measure(m.plant, s, w, 0.0);  // the truth (telemetry, metrics)
     // What the controller sees: the drives' sensors at every servo sample and, from the navigation
     // filter at every vehicle tick, the navigation solution (the truth with the ideal profile).
     SensorParams sp = p.sensors;
@@ -184,14 +184,14 @@ struct Simulation::Impl {
 
   double AxisErrorNow() {
     const Vec3 t_ref = ReferenceAxisBody(ctrl->telemetry().thrust_axis_ref, s.q_0b);
-    return std::acos(std::clamp(t_ref.dot(FkThrustAxisBody(s.R_sp)), -1.0, 1.0));
+    return std::acos(std::clamp(t_ref.dot(FkThrustAxisBody(w.R_sp)), -1.0, 1.0));
   }
 
   /// Writes the telemetry row of time t. A row with a non-finite value is not written: false,
   /// and the caller ends the run as diverged (no output may hold nan or inf).
   [[nodiscard]] bool Record(double t) {
     if (sink == nullptr) return true;
-    sim_internal::FillRow(m.plant, t, s, out, meas, onboard->seen(), ctrl->telemetry(), cmd, AxisErrorNow(), row);
+    sim_internal::FillRow(m.plant, t, s, w, out, meas, onboard->seen(), ctrl->telemetry(), cmd, AxisErrorNow(), row);
     const auto bad = std::find_if(row.begin(), row.end(), [](double x) { return !std::isfinite(x); });
     if (bad != row.end()) {
       PrintfInto(r.message, "telemetry column %.0f became non-finite at t = %.6g s",
@@ -244,10 +244,10 @@ struct Simulation::Impl {
       next_servo += m.servo_every;
     }
     const bool servo_sample = j + 1 == next_servo;  // the controller samples next at step j + 1
-    const StepStatus st = StepPlant(m.plant, cmd, s, &out);
+    const StepStatus st = StepPlant(m.plant, cmd, s, w, &out);
     ++r.plant_steps;
     const double t = static_cast<double>(j + 1) * dt;
-    meas = Measure(m.plant, s, t, &euler);
+    meas = Measure(m.plant, s, w, t);
     if (servo_sample) SampleDrives();
     recorded_last = false;
 
@@ -371,8 +371,8 @@ struct Simulation::Impl {
   VehicleLevelController* vehicle_level{nullptr};
   DriveLevelController* drive_level{nullptr};
   PlantState s{};
+  PlantScratch w{};  // what the plant carries between steps (wrist pose, attitude angles, ...)
   PlantOutputs out{};
-  EulerCarry euler{};  // the attitude angles move by small increments from step to step
   SensorData meas{};
   SensorSuite sensors;
   bool truth_nav{true};
@@ -456,6 +456,7 @@ RunStatus Simulation::status() const { return impl_->status(); }
 const std::string& Simulation::message() const { return impl_->r.message; }
 const ScenarioModel& Simulation::model() const { return impl_->m; }
 const PlantState& Simulation::state() const { return impl_->s; }
+const PlantScratch& Simulation::scratch() const { return impl_->w; }
 const PlantOutputs& Simulation::outputs() const { return impl_->out; }
 const SensorData& Simulation::truth() const { return impl_->meas; }
 const SensorData& Simulation::sensors() const { return impl_->onboard->seen(); }

@@ -7,7 +7,7 @@
 
 namespace swan::sim_internal {
 
-void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOutputs& out, const SensorData& meas,
+void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantScratch& w, const PlantOutputs& out, const SensorData& meas,
              const NavigationState& nav, const ControlTelemetry& c, const ActuatorCommand& cmd,
              double axis_error, TelemetryRow& row) {
   auto set = [&row](Col col, double x) { row[static_cast<std::size_t>(col)] = x; };
@@ -26,12 +26,12 @@ void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantOut
   set(Col::kRoll, meas.roll);
   set(Col::kThrust, out.thrust);
   set(Col::kPropSpeed, s.prop_speed);
-  const Deflection live = ThrustDeflection(s);
+  const Deflection live = ThrustDeflection(w);
   set(Col::kDeltaD, live.delta_d);
   set(Col::kDeltaR, live.delta_r);
   set(Col::kDeltaDRef, c.delta_d_ref);
   set(Col::kDeltaRRef, c.delta_r_ref);
-  set(Col::kDuctAngle, DuctAngle(pm, s));
+  set(Col::kDuctAngle, DuctAngle(pm, s, w));
   set(Col::kTheta1, s.theta.x());
   set(Col::kTheta2, s.theta.y());
   set(Col::kTheta3, s.theta.z());
