@@ -88,16 +88,20 @@ def check(repo):
     return problems
 
 
-def main():
-    repo = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..")
-    problems = check(repo)
+def report(problems, fine, count_noun):
+    """Prints the problems (or `fine`), returns the exit code of a repository check."""
     for p in problems:
         print(p)
     if problems:
-        print(f"{len(problems)} citation problem(s)")
+        print(f"{len(problems)} {count_noun}")
         return 1
-    print("every citation names a section that exists")
+    print(fine)
     return 0
+
+
+def main():
+    repo = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..")
+    return report(check(repo), "every citation names a section that exists", "citation problem(s)")
 
 
 if __name__ == "__main__":

@@ -64,15 +64,12 @@ def check(repo):
 
 
 def main():
-    repo = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-    problems = check(repo)
-    for p in problems:
-        print(p)
-    if problems:
-        print(f"{len(problems)} include(s) cross a layer the wrong way")
-        return 1
-    print("no include crosses a layer the wrong way")
-    return 0
+    here = os.path.dirname(os.path.abspath(__file__))
+    sys.path.insert(0, here)
+    from check_citations import report  # the same output and exit code as the citation check
+    repo = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..")
+    return report(check(repo), "no include crosses a layer the wrong way",
+                  "include(s) cross a layer the wrong way")
 
 
 if __name__ == "__main__":
