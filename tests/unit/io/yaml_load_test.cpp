@@ -209,14 +209,10 @@ TEST(YamlLoad, OpenBoundsExcludeTheirEndAndClosedBoundsIncludeIt) {
 }
 
 TEST(YamlLoad, IntegersRejectFractionsAndRespectBounds) {
-  Violation v = OnlyViolation("seed: 2.5\n");
-  EXPECT_EQ(v.key, "seed");
-  EXPECT_EQ(v.allowed, "an integer in [0, 1000]");
+  ExpectOnlyViolation("seed: 2.5\n", {.key = "seed", .allowed = "an integer in [0, 1000]"});
   EXPECT_EQ(OnlyViolation("seed: 1e3\n").allowed, "an integer in [0, 1000]");
   EXPECT_EQ(OnlyViolation("seed: 99999999999\n").allowed, "an integer in [0, 1000]");
-  v = OnlyViolation("seed: 1001\n");
-  EXPECT_EQ(v.value, "1001");
-  EXPECT_EQ(v.allowed, "in [0, 1000]");
+  ExpectOnlyViolation("seed: 1001\n", {.value = "1001", .allowed = "in [0, 1000]"});
   EXPECT_EQ(OnlyViolation("motor: {poles: 1}\n").allowed, "in [2, 64]");
 }
 
@@ -233,34 +229,21 @@ TEST(YamlLoad, EnumOutsideItsNameTableIsAViolation) {
 }
 
 TEST(YamlLoad, NullValuesAreMissingValues) {
-  Violation v = OnlyViolation("seed: 3\ndt:\nverbose: false\n");
-  EXPECT_EQ(v.key, "dt");
-  EXPECT_EQ(v.value, "");
-  EXPECT_EQ(v.allowed, "missing value; expected a number in (0, 1] s");
-  EXPECT_EQ(v.line, 2);
-  EXPECT_EQ(v.column, 1);
+  ExpectOnlyViolation("seed: 3\ndt:\nverbose: false\n",
+                      {.key = "dt", .value = "", .allowed = "missing value; expected a number in (0, 1] s",
+                       .line = 2, .column = 1});
   EXPECT_EQ(OnlyViolation("name: ~\n").allowed, "missing value; expected a string (\"\" for empty)");
   EXPECT_EQ(OnlyViolation("shape: null\n").allowed, "missing value; expected one of: cone, box");
   EXPECT_EQ(OnlyViolation("vehicle:\n").allowed, "a mapping");
 }
 
 TEST(YamlLoad, VectorsCheckShapeAndEachComponent) {
-  Violation v = OnlyViolation("vehicle:\n  cg: [1, 2]\n");
-  EXPECT_EQ(v.key, "vehicle.cg");
-  EXPECT_EQ(v.allowed, "a sequence of 3 numbers");
-  v = OnlyViolation("vehicle:\n  cg: [0, 5, 0]\n");
-  EXPECT_EQ(v.key, "vehicle.cg[1]");
-  EXPECT_EQ(v.value, "5");
-  EXPECT_EQ(v.allowed, "in [-1, 1] m");
-  EXPECT_EQ(v.line, 2);
-  EXPECT_EQ(v.column, 11);
-  v = OnlyViolation("waypoints:\n  - [1, 2, 3]\n  - [4, 5]\n");
-  EXPECT_EQ(v.key, "waypoints[1]");
-  EXPECT_EQ(v.line, 3);
+  ExpectOnlyViolation("vehicle:\n  cg: [1, 2]\n", {.key = "vehicle.cg", .allowed = "a sequence of 3 numbers"});
+  ExpectOnlyViolation("vehicle:\n  cg: [0, 5, 0]\n",
+                      {.key = "vehicle.cg[1]", .value = "5", .allowed = "in [-1, 1] m", .line = 2, .column = 11});
+  ExpectOnlyViolation("waypoints:\n  - [1, 2, 3]\n  - [4, 5]\n", {.key = "waypoints[1]", .line = 3});
   EXPECT_EQ(OnlyViolation("waypoints: 3\n").allowed, "a sequence of [x, y, z] triples");
-  v = OnlyViolation("gains: [1, x]\n");
-  EXPECT_EQ(v.key, "gains[1]");
-  EXPECT_EQ(v.allowed, "a number >= 0");
+  ExpectOnlyViolation("gains: [1, x]\n", {.key = "gains[1]", .allowed = "a number >= 0"});
 }
 
 TEST(YamlLoad, GroupGivenAsScalarIsAViolation) {

@@ -369,13 +369,11 @@ TEST(Drive, WristLoadsObeyVirtualWorkAtATiltedPose) {
 
 TEST(Drive, EqualVoltagesSpinTheCentredDuctAndEveryMotorCarriesAThirdOfItsTorque) {
   PlantConfig c;
-  const PlantModel m = c.Build();
-  PlantState s = MakeInitialState(m, {});
-  PlantScratch w = MakeScratch(m, s);
-  ActuatorCommand cmd;
-  cmd.motor_voltage = Vec3::Constant(-12.0);
-  PlantOutputs out;
-  ASSERT_EQ(RunSteps(m, cmd, s, w, 3000, &out), StepStatus::kOk);
+  test::PlantRig r(c);
+  r.cmd.motor_voltage = Vec3::Constant(-12.0);
+  ASSERT_EQ(r.RunSteps(3000), StepStatus::kOk);
+  const PlantState& s = r.state;
+  const PlantOutputs& out = r.out;
   ASSERT_LT(out.duct_rate, -1.0);
   const double sigma_rate = s.motor[0].speed / c.drives.gear_ratio;  // centred: σ̇ = θ̇_i
   const double q = c.duct.k_d * sigma_rate * std::abs(sigma_rate);

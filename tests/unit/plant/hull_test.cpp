@@ -12,40 +12,33 @@ namespace swan {
 namespace {
 
 using test::PlantConfig;
+using test::PlantRig;
 using test::RunSteps;
 
 TEST(Hull, TerminalSurgeSpeedUnderConstantThrustIsSqrtOfThrustOverD2x) {
   PlantConfig c;  // wrist at home, motors unpowered (held by friction), duct not spinning
-  const PlantModel m = c.Build();
-  PlantState s = MakeInitialState(m, {});
-  PlantScratch w = MakeScratch(m, s);
-  ActuatorCommand cmd;
-  cmd.prop_speed = 10.0;
-  PlantOutputs out;
-  ASSERT_EQ(RunSteps(m, cmd, s, w, 80000, &out), StepStatus::kOk);  // 80 s ≫ (m+X_u̇)/(d2x u) ≈ 3.4 s
+  PlantRig r(c);
+  r.cmd.prop_speed = 10.0;
+  ASSERT_EQ(r.RunSteps(80000), StepStatus::kOk);  // 80 s ≫ (m+X_u̇)/(d2x u) ≈ 3.4 s
   const double thrust = c.environment.water_density * std::pow(c.propeller.diameter, 4) * c.propeller.k_t * 100.0;
-  EXPECT_NEAR(out.thrust, thrust, 1e-12 * thrust);
+  EXPECT_NEAR(r.out.thrust, thrust, 1e-12 * thrust);
   const double u_terminal = std::sqrt(thrust / c.hull.d2x);
-  EXPECT_NEAR(s.v_b.x(), u_terminal, 1e-4 * u_terminal);
-  EXPECT_NEAR(s.v_b.tail<2>().norm(), 0.0, 1e-6);
+  EXPECT_NEAR(r.state.v_b.x(), u_terminal, 1e-4 * u_terminal);
+  EXPECT_NEAR(r.state.v_b.tail<2>().norm(), 0.0, 1e-6);
 }
 
 TEST(Hull, SteadyRollBalancesPropellerTorqueWithMetacentricRestoring) {
   PlantConfig c;
-  const PlantModel m = c.Build();
-  PlantState s = MakeInitialState(m, {});
-  PlantScratch w = MakeScratch(m, s);
-  ActuatorCommand cmd;
-  cmd.prop_speed = 15.0;
-  PlantOutputs out;
-  ASSERT_EQ(RunSteps(m, cmd, s, w, 150000, &out), StepStatus::kOk);  // roll decay e^{-k1 t/2J} ≈ 2e-8
+  PlantRig r(c);
+  r.cmd.prop_speed = 15.0;
+  ASSERT_EQ(r.RunSteps(150000), StepStatus::kOk);  // roll decay e^{-k1 t/2J} ≈ 2e-8
   const double q_t = c.environment.water_density * std::pow(c.propeller.diameter, 5) * c.propeller.k_q * 225.0;
   const double w_yc = c.hull.mass * c.environment.gravity * c.hull.metacentric_height;
-  const EulerAngles e = EulerFromRotation(s.q_0b.toRotationMatrix());
+  const EulerAngles e = EulerFromRotation(r.state.q_0b.toRotationMatrix());
   // spin_direction = +1: the screw's reaction on the hull is −Q_T about x_b, so the hull rolls to
   // negative ϑ until −W Y_c sin ϑ = Q_T.
   EXPECT_NEAR(std::sin(e.roll), -q_t / w_yc, 1e-4 * q_t / w_yc);
-  EXPECT_NEAR(out.duct_rate, 0.0, 1e-15);
+  EXPECT_NEAR(r.out.duct_rate, 0.0, 1e-15);
 }
 
 /// Period from upward zero crossings (linear interpolation) of a sampled signal.

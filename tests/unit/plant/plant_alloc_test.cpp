@@ -36,16 +36,12 @@ TEST(PlantAllocation, StepPlantWithADepthProfileOfTheCurrentNeverAllocates) {
   test::PlantConfig c;
   c.hull.buoyancy_ratio = 0.98;  // sinks through the rows
   c.environment.current_profile = {Vec4(-5.0, 0.2, 0.0, 0.1), Vec4(-1.0, 0.0, 0.05, 0.0), Vec4(2.0, -0.1, 0.0, 0.0)};
-  const PlantModel m = c.Build();
-  PlantState s = MakeInitialState(m, {});
-  PlantScratch w = MakeScratch(m, s);
-  ActuatorCommand cmd;
-  cmd.prop_speed = 12.0;
-  PlantOutputs out;
+  test::PlantRig r(c);
+  r.cmd.prop_speed = 12.0;
   const long before = AllocationCount();
-  for (int k = 0; k < 2000; ++k) (void)StepPlant(m, cmd, s, w, &out);
+  for (int k = 0; k < 2000; ++k) (void)StepPlant(r.model, r.cmd, r.state, r.scratch, &r.out);
   EXPECT_EQ(AllocationCount() - before, 0);
-  EXPECT_NE(out.current_0, Vec3::Zero());
+  EXPECT_NE(r.out.current_0, Vec3::Zero());
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ namespace swan {
 namespace {
 
 using test::PlantConfig;
+using test::PlantRig;
 using test::RunSteps;
 
 /// A turning run: thrust axis held at δr = 10°, δd = −5° by the (stuck) drives, screw at 12 rev/s,
@@ -98,16 +99,14 @@ TEST(Plant, PositiveDeltaRTurnsLeftAndNegativeDeltaDPitchesNoseUp) {
     InitialConditions ic;
     ic.motor_q = ik.theta - m.wrist().theta_home();
     ic.prop_speed = 12.0;
-    PlantState s = MakeInitialState(m, ic);
-    PlantScratch w = MakeScratch(m, s);
-    ActuatorCommand cmd;
-    cmd.prop_speed = 12.0;
-    PlantOutputs out;
-    ASSERT_EQ(RunSteps(m, cmd, s, w, 500, &out), StepStatus::kOk);
+    PlantRig r(c, ic);
+    r.cmd.prop_speed = 12.0;
+    ASSERT_EQ(r.RunSteps(500), StepStatus::kOk);
+    const PlantOutputs& out = r.out;
     const Deflection used = DeflectionFromAxisBody(out.t_b);
     EXPECT_NEAR(used.delta_d, d.delta_d, 1e-9);
     EXPECT_NEAR(used.delta_r, d.delta_r, 1e-9);
-    const EulerAngles e = EulerFromRotation(s.q_0b.toRotationMatrix());
+    const EulerAngles e = EulerFromRotation(r.state.q_0b.toRotationMatrix());
     if (d.delta_r > 0.0) {
       EXPECT_GT(e.heading, 0.01);
       EXPECT_NEAR(out.moment_b.y(), c.hull.thrust_arm * out.thrust * std::sin(d.delta_r), 1e-9);
@@ -143,15 +142,10 @@ TEST(Plant, AnExplodingStateIsReportedAsNonFinite) {
 }
 
 TEST(Plant, VoltageIsSaturatedAtTheLimit) {
-  PlantConfig c;
-  const PlantModel m = c.Build();
-  PlantState s = MakeInitialState(m, {});
-  PlantScratch w = MakeScratch(m, s);
-  ActuatorCommand cmd;
-  cmd.motor_voltage = Vec3(100.0, -100.0, 3.0);
-  PlantOutputs out;
-  ASSERT_EQ(StepPlant(m, cmd, s, w, &out), StepStatus::kOk);
-  EXPECT_EQ(out.motor_voltage, Vec3(24.0, -24.0, 3.0));
+  PlantRig r(PlantConfig{});
+  r.cmd.motor_voltage = Vec3(100.0, -100.0, 3.0);
+  ASSERT_EQ(r.RunSteps(1), StepStatus::kOk);
+  EXPECT_EQ(r.out.motor_voltage, Vec3(24.0, -24.0, 3.0));
 }
 
 TEST(Plant, PropellerSpeedFollowsItsLagAndRateLimit) {
@@ -249,16 +243,15 @@ TEST(Plant, TheCarriedJointTrigonometryStaysWithinRoundingOfCosAndSinOfTheJointA
   // StepPlant carries cos θ_i, sin θ_i by the angle-addition formula (three sincos saved per
   // step). Spin the duct for several turns with unequal voltages, so each joint moves by its own
   // increments, and compare with std::cos / std::sin of the state's θ after every step.
-  PlantConfig c;
-  const PlantModel m = c.Build();
-  PlantState s = MakeInitialState(m, {});
-  PlantScratch w = MakeScratch(m, s);
-  ActuatorCommand cmd;
+  PlantRig r(PlantConfig{});
+  const PlantModel& m = r.model;
+  const PlantState& s = r.state;
+  const PlantScratch& w = r.scratch;
   double worst = 0.0;
   int carried = 0;
   for (int k = 0; k < 30000; ++k) {
-    cmd.motor_voltage = Vec3(6.0, 6.0 + 0.5 * std::sin(0.9 * s.t), 6.0 - 0.5 * std::cos(1.3 * s.t));
-    ASSERT_EQ(StepPlant(m, cmd, s, w, nullptr), StepStatus::kOk);
+    r.cmd.motor_voltage = Vec3(6.0, 6.0 + 0.5 * std::sin(0.9 * s.t), 6.0 - 0.5 * std::cos(1.3 * s.t));
+    ASSERT_EQ(StepPlant(m, r.cmd, r.state, r.scratch, nullptr), StepStatus::kOk);
     for (int i = 0; i < 3; ++i) {
       worst = std::max({worst, std::abs(w.joint_trig.cos_theta[i] - std::cos(s.theta[i])),
                         std::abs(w.joint_trig.sin_theta[i] - std::sin(s.theta[i]))});

@@ -29,4 +29,19 @@ inline StepStatus RunSteps(const PlantModel& m, const ActuatorCommand& cmd, Plan
   return StepStatus::kOk;
 }
 
+/// A built plant with its state, scratch, a command and the last outputs: the usual test set-up.
+struct PlantRig {
+  PlantModel model;
+  PlantState state;
+  PlantScratch scratch;
+  ActuatorCommand cmd{};
+  PlantOutputs out{};
+
+  explicit PlantRig(const PlantConfig& c, const InitialConditions& ic = {})
+      : model(c.Build()), state(MakeInitialState(model, ic)), scratch(MakeScratch(model, state)) {}
+
+  /// Runs n steps with the current command into `out`; fails on the first non-ok status.
+  StepStatus RunSteps(int n) { return test::RunSteps(model, cmd, state, scratch, n, &out); }
+};
+
 }  // namespace swan::test

@@ -13,6 +13,7 @@ namespace swan {
 namespace {
 
 using test::DefaultWrist;
+using test::RandomPose;
 using test::RotationDistance;
 using test::Sampler;
 
@@ -180,8 +181,7 @@ TEST(WristFk, FarOffGuessesStillEndInTheWorkingMode) {
   const WristModel m = DefaultWrist();
   Sampler s(31);
   for (int k = 0; k < 200; ++k) {
-    const Mat3 R = TiltTorsion(s.Uniform(-kPi, kPi), s.Uniform(0, m.tilt_limit()), s.Uniform(-kPi, kPi));
-    const Vec3 theta = SolveIk(m, R).theta;
+    const auto [R, theta] = RandomPose(m, s);
     const Mat3 guess = ExpSo3(Vec3(s.Uniform(-2, 2), s.Uniform(-2, 2), s.Uniform(-2, 2)));
     const FkResult fk = SolveFk(m, theta, &guess);
     ASSERT_NE(fk.status, FkStatus::kNotConverged);

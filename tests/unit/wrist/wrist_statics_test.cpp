@@ -13,6 +13,7 @@ namespace swan {
 namespace {
 
 using test::DefaultWrist;
+using test::RandomPose;
 using test::Sampler;
 
 WristModel Geometry(double a1_deg, double a2_deg, double tilt_max_deg = 35) {
@@ -80,8 +81,7 @@ TEST(WristJacobian, MatchesCentralFiniteDifferencesOfTheClosedFormIk) {
   const double h = 1e-6;
   double worst = 0.0;
   for (int k = 0; k < 300; ++k) {
-    const Mat3 R = TiltTorsion(s.Uniform(-kPi, kPi), s.Uniform(0, m.tilt_limit()), s.Uniform(-kPi, kPi));
-    const Vec3 theta = SolveIk(m, R).theta;
+    const auto [R, theta] = RandomPose(m, s);
     const Mat3 J = CalcJacobian(m, theta, R);
     for (int c = 0; c < 3; ++c) {
       const Vec3 e = Vec3::Unit(c);
@@ -98,8 +98,7 @@ TEST(WristJacobian, APureSpinAboutTheHullAxisDrivesAllMotorsAtTheSameRate) {
   const WristModel m = DefaultWrist();
   Sampler s(8);
   for (int k = 0; k < 100; ++k) {
-    const Mat3 R = TiltTorsion(s.Uniform(-kPi, kPi), s.Uniform(0, m.tilt_limit()), s.Uniform(-kPi, kPi));
-    const Vec3 theta = SolveIk(m, R).theta;
+    const auto [R, theta] = RandomPose(m, s);
     EXPECT_LT((CalcJacobian(m, theta, R) * Vec3::UnitZ() - Vec3::Ones()).cwiseAbs().maxCoeff(), 1e-12);
     // ... so a torsional load Q about z_s is shared: Σ τ_i = Q (Q/3 each at home).
     EXPECT_NEAR(CalcJointTorques(m, theta, R, Vec3(0, 0, 2.0)).sum(), 2.0, 1e-12);
@@ -113,8 +112,7 @@ TEST(WristStatics, JointTorquesSatisfyVirtualWork) {
   const WristModel m = DefaultWrist();
   Sampler s(99);
   for (int k = 0; k < 300; ++k) {
-    const Mat3 R = TiltTorsion(s.Uniform(-kPi, kPi), s.Uniform(0, m.tilt_limit()), s.Uniform(-kPi, kPi));
-    const Vec3 theta = SolveIk(m, R).theta;
+    const auto [R, theta] = RandomPose(m, s);
     const Vec3 moment(s.Uniform(-5, 5), s.Uniform(-5, 5), s.Uniform(-5, 5));
     const Vec3 omega(s.Uniform(-2, 2), s.Uniform(-2, 2), s.Uniform(-2, 2));
     const Vec3 tau = CalcJointTorques(m, theta, R, moment);

@@ -25,4 +25,14 @@ struct Sampler {
   double Uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 };
 
+/// A random orientation R within the tilt limit (any azimuth and torsion) and its IK joint angles.
+struct WristPose {
+  Mat3 R;
+  Vec3 theta;
+};
+inline WristPose RandomPose(const WristModel& m, Sampler& s) {
+  const Mat3 R = TiltTorsion(s.Uniform(-kPi, kPi), s.Uniform(0, m.tilt_limit()), s.Uniform(-kPi, kPi));
+  return {R, SolveIk(m, R).theta};
+}
+
 }  // namespace swan::test
