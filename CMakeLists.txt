@@ -19,8 +19,14 @@ option(SWAN_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(SwanWarnings)
+include(SwanLto)
 include(GNUInstallDirs)
 
+# One Python for the bindings, the Python tests and the repository checks: Debian's, where numpy,
+# matplotlib and pytest live (DESIGN.md "Dependencies"), unless the user names another.
+if(NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the bindings and the Python tests")
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -38,6 +44,7 @@ function(swan_add_library name)
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_features(swan_${name} PUBLIC cxx_std_20)
   target_link_libraries(swan_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} swan_warnings)
+  swan_lto_library(swan_${name})
   install(TARGETS swan_${name} EXPORT swanTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -4,6 +4,7 @@ add_executable(swan_cli ${SWAN_CLI_SOURCES})
 set_target_properties(swan_cli PROPERTIES OUTPUT_NAME swan)
 target_link_libraries(swan_cli PRIVATE swan::io swan::sim swan::wrist CLI11::CLI11 nlohmann_json::nlohmann_json swan_warnings)
 target_include_directories(swan_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+swan_lto_program(swan_cli)
 install(TARGETS swan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `swan reproduce` and `swan plot` find the Python package of this build tree.
 target_compile_definitions(swan_cli PRIVATE SWAN_VERSION="${PROJECT_VERSION}"
