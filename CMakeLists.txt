@@ -23,7 +23,7 @@ include(SwanLto)
 include(GNUInstallDirs)
 
 # One Python for the bindings, the Python tests and the repository checks: Debian's, where numpy,
-# matplotlib and pytest live (DESIGN.md "Dependencies"), unless the user names another.
+# matplotlib and pytest live (README.md, "Layout": Debian packages only), unless the user names another.
 if(NOT DEFINED Python3_EXECUTABLE)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the bindings and the Python tests")
 endif()

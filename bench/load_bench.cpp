@@ -46,10 +46,9 @@ std::string DeepNesting(std::size_t bytes) {
 std::string ValidMegabyte() {
   return Fill(1'000'000, "mission:\n  type: waypoints\n  waypoints:\n    points:\n", [](std::size_t i) {
     char line[200];
-    std::snprintf(line, sizeof line,
-                  "      - [%.15f, %.15f, %.15f]  # waypoint %zu of a long survey, written out in full\n",
-                  20.0 + 3.0 * static_cast<double>(i % 1000) + 0.123456789012345, 0.0, 1e-3 * static_cast<double>(i),
-                  i);
+    std::snprintf(
+        line, sizeof line, "      - [%.15f, %.15f, %.15f]  # waypoint %zu of a long survey, written out in full\n",
+        20.0 + 3.0 * static_cast<double>(i % 1000) + 0.123456789012345, 0.0, 1e-3 * static_cast<double>(i), i);
     return std::string(line);
   });
 }

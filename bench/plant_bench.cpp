@@ -56,8 +56,8 @@ void BM_StepPlant(benchmark::State& st, MotorIntegrator integrator, int substeps
     }
     benchmark::DoNotOptimize(s);
   }
-  st.counters["sim_s_per_cpu_s"] = benchmark::Counter(static_cast<double>(st.iterations()) * m.numerics().dt,
-                                                      benchmark::Counter::kIsRate);
+  st.counters["sim_s_per_cpu_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * m.numerics().dt, benchmark::Counter::kIsRate);
 }
 BENCHMARK_CAPTURE(BM_StepPlant, exact_1_substep_default, MotorIntegrator::kExact, 1);
 BENCHMARK_CAPTURE(BM_StepPlant, exact_2_substeps, MotorIntegrator::kExact, 2);

@@ -72,7 +72,8 @@ void BM_FkWarm(benchmark::State& state) {
   // Warm start from the pose of one servo tick earlier: 0.2° of motion.
   const Poses& p = Samples();
   std::array<Mat3, kPoses> guess;
-  for (std::size_t k = 0; k < kPoses; ++k) guess[k] = Eigen::AngleAxisd(DegToRad(0.2), Vec3(1, 2, 3).normalized()) * p.R[k];
+  for (std::size_t k = 0; k < kPoses; ++k)
+    guess[k] = Eigen::AngleAxisd(DegToRad(0.2), Vec3(1, 2, 3).normalized()) * p.R[k];
   OverPoses(state, [&](std::size_t i) { return SolveFk(Model(), p.theta[i], &guess[i]); });
 }
 BENCHMARK(BM_FkWarm);

@@ -4,7 +4,7 @@
 # so `PYTHONPATH=<build>/python /usr/bin/python3 -c "import swan"` works.
 # Install: the package goes to ${CMAKE_INSTALL_PREFIX}/${SWAN_PYTHON_INSTALL_DIR}/swan.
 if(NOT DEFINED Python3_EXECUTABLE)
-  # Debian's numpy, matplotlib and pytest live with /usr/bin/python3 (DESIGN.md "Dependencies").
+  # Debian's numpy, matplotlib and pytest live with /usr/bin/python3 (README.md, "Layout": Debian packages only).
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the extension is built for")
 endif()
 find_package(Python3 COMPONENTS Interpreter Development REQUIRED)

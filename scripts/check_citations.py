@@ -7,7 +7,8 @@ the repository points outside it.
 A citation is `NAME.md §N`, optionally followed by more sections (`§3.5, §3.6`, `§6.2–6.4`) and
 equation tags (`§3.4, D2`), anywhere in a file git tracks. `NAME.md` must be a file under docs/,
 every section number N must be the number of one of its headings (`### 3.4 ...`), and every tag
-must stand in it as `(D2)`. A reference to the material the project was built from (outside the
+must stand in it as `(D2)`. Any other document named (`NAME.md`, or a path to one) must be a file of
+the repository: under docs/, at the top (README.md), or at the path given. A reference to the material the project was built from (outside the
 repository) is reported too. Exit code 1 with one line per problem: file, line, what is wrong.
 """
 import os
@@ -20,6 +21,7 @@ CITATION = re.compile(r"([A-Za-z0-9_-]+)\.md\s*§\s*([0-9]+(?:\.[0-9]+)*)"
                       r"((?:\s*(?:[,–-]|and)\s*§?\s*(?:[0-9]+(?:\.[0-9]+)*|[A-Z][0-9]+)\b)*)")
 FOLLOWER = re.compile(r"§?\s*([0-9]+(?:\.[0-9]+)*|[A-Z][0-9]+)\b")
 HEADING = re.compile(r"^#+\s+([0-9]+(?:\.[0-9]+)*)\.?\s")
+MENTION = re.compile(r"(?<![A-Za-z0-9_./-])((?:[A-Za-z0-9_.-]+/)*[A-Za-z0-9_-]+)\.md\b")
 OUTSIDE = re.compile(r"\.\./shared|shared/(?:design|research|paper)|swan-paper\.txt")
 
 
@@ -69,6 +71,14 @@ def check(repo):
         for number, line in enumerate(lines, 1):
             if OUTSIDE.search(line):
                 problems.append(f"{rel}:{number}: points outside the repository: {line.strip()}")
+            for m in MENTION.finditer(line):
+                name = m.group(1) + ".md"
+                here = os.path.dirname(path)
+                places = [os.path.join(repo, name), os.path.join(here, name)]
+                if "/" not in name:
+                    places.append(os.path.join(docs, name))
+                if not any(os.path.isfile(p) for p in places):
+                    problems.append(f"{rel}:{number}: names {name}, which is not a file of the repository")
             for m in CITATION.finditer(line):
                 name = m.group(1) + ".md"
                 target = os.path.join(docs, name)

@@ -7,7 +7,9 @@ above 80 lines, outside tests (docs/conventions.md).
 Python functions are measured with the `ast` module (from `def` to the last line of the body,
 decorators excluded). C++ functions are measured by clang-tidy's readability-function-size check
 with the compile commands of --build (a configured build tree); without --build only the file
-sizes and the Python functions are checked. Exit code 1 with one line per file or function over
+sizes and the Python functions are checked. The parameter tables are not functions in this sense:
+a `Visit` of a parameter struct is one declaration per YAML key (name, unit, range, source), so its
+length is the number of keys and it is not measured (docs/code.md §6). Exit code 1 with one line per file or function over
 its limit.
 """
 import argparse
@@ -88,7 +90,7 @@ def long_cpp_functions(repo, files, build, jobs):
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
         for found in pool.map(lambda u: tidy_one(tidy, build, repo, u), units):
             for rel, line, name, lines in found:
-                if rel.startswith("tests/") or (rel, line) in seen:
+                if rel.startswith("tests/") or (rel, line) in seen or name == "Visit":
                     continue
                 seen.add((rel, line))
                 problems.append(f"{rel}:{line}: function {name} has {lines or 'more than %d' % FUNCTION_LIMIT} "

@@ -28,9 +28,9 @@ constexpr const char* kOpenLoopYaml =
     "name: open_loop_120s\nmission: {type: open_loop}\nsimulation: {duration: 120}\n"
     "controller: {open_loop: {prop_mode: thrust, thrust0: 50, thrust1: 50, delta_r_deg: 5}}\n";
 
-const std::vector<std::string> kDefaultMissions = {
-    kOpenLoopName,   "fig4_sine_comp",     "wobble_duct", "fig8_dock_free",
-    "fig8_dock_plus90", "fig8_dock_minus90", "fig11_path"};
+const std::vector<std::string> kDefaultMissions = {kOpenLoopName,    "fig4_sine_comp",   "wobble_duct",
+                                                   "fig8_dock_free", "fig8_dock_plus90", "fig8_dock_minus90",
+                                                   "fig11_path"};
 
 struct BenchOptions {
   std::vector<std::string> missions;
@@ -52,9 +52,7 @@ Stats Summarise(std::vector<double> x) {
   return {med, x.front(), x.back()};
 }
 
-nlohmann::ordered_json ToJson(const Stats& s) {
-  return {{"median", s.median}, {"min", s.min}, {"max", s.max}};
-}
+nlohmann::ordered_json ToJson(const Stats& s) { return {{"median", s.median}, {"min", s.min}, {"max", s.max}}; }
 
 /// A preset name, the built-in open-loop run, or a scenario file.
 ScenarioModel LoadMission(const std::string& name, const std::vector<std::string>& overrides) {
@@ -114,11 +112,15 @@ nlohmann::ordered_json AccuracyJson(const ScenarioModel& m, const RunResult& las
                             {"reference_status", std::string(ToString(rep.reference.status))},
                             {"metrics", nlohmann::ordered_json::array()}};
   for (const MetricAgreement& a : rep.metrics) {
-    ja["metrics"].push_back({{"name", a.name}, {"unit", a.unit}, {"value", a.value},
-                             {"reference", a.reference}, {"allowed", a.allowed}, {"ok", a.ok}});
+    ja["metrics"].push_back({{"name", a.name},
+                             {"unit", a.unit},
+                             {"value", a.value},
+                             {"reference", a.reference},
+                             {"allowed", a.allowed},
+                             {"ok", a.ok}});
     if (!a.ok) {
-      std::printf("    accuracy: %-26s %12.6g vs %12.6g at dt/%d (allowed +-%.3g %s)\n", a.name.c_str(),
-                  a.value, a.reference, o.factor, a.allowed, a.unit.c_str());
+      std::printf("    accuracy: %-26s %12.6g vs %12.6g at dt/%d (allowed +-%.3g %s)\n", a.name.c_str(), a.value,
+                  a.reference, o.factor, a.allowed, a.unit.c_str());
     }
   }
   std::printf("    accuracy vs dt/%d: %s (%zu metrics)\n", o.factor, rep.ok ? "all agree" : "DIFFERS",
@@ -127,8 +129,7 @@ nlohmann::ordered_json AccuracyJson(const ScenarioModel& m, const RunResult& las
 }
 
 /// o.repeat runs of one mission: its line of the table and its entry of the JSON.
-nlohmann::ordered_json BenchMission(const ScenarioModel& m, const std::string& name, const BenchOptions& o,
-                                    bool& ok) {
+nlohmann::ordered_json BenchMission(const ScenarioModel& m, const std::string& name, const BenchOptions& o, bool& ok) {
   std::vector<double> wall, rtf, steps, ticks;
   RunResult last;
   for (int r = 0; r < o.repeat; ++r) {
@@ -142,8 +143,8 @@ nlohmann::ordered_json BenchMission(const ScenarioModel& m, const std::string& n
   const Stats sw = Summarise(wall), sr = Summarise(rtf), sp = Summarise(steps), st = Summarise(ticks);
   const std::string status(ToString(last.status));
   std::printf("%-20s %9.2f %10s %8.1f (%5.1f-%6.1f) %8.0fx (%5.0f-%5.0f) %13.3gM %13.3gM\n", name.c_str(),
-              last.sim_time, status.c_str(), 1e3 * sw.median, 1e3 * sw.min, 1e3 * sw.max, sr.median, sr.min,
-              sr.max, sp.median / 1e6, st.median / 1e6);
+              last.sim_time, status.c_str(), 1e3 * sw.median, 1e3 * sw.min, 1e3 * sw.max, sr.median, sr.min, sr.max,
+              sp.median / 1e6, st.median / 1e6);
   nlohmann::ordered_json jm{{"name", name},
                             {"status", status},
                             {"sim_time_s", last.sim_time},
@@ -192,8 +193,8 @@ int RunBench(const BenchOptions& o) {
               "real-time factor", "plant steps/s", "ctrl ticks/s");
   bool all_ok = true;
   for (std::size_t i = 0; i < models.size(); ++i) j["missions"].push_back(BenchMission(models[i], names[i], o, all_ok));
-  std::printf("machine: %s, %u hardware threads, load average %.2f at start; one core per run\n",
-              CpuModel().c_str(), std::thread::hardware_concurrency(), LoadAverage());
+  std::printf("machine: %s, %u hardware threads, load average %.2f at start; one core per run\n", CpuModel().c_str(),
+              std::thread::hardware_concurrency(), LoadAverage());
 
   if (!o.json_path.empty() && !WriteJson(j, o.json_path)) return 2;
   return all_ok ? 0 : 1;
@@ -208,8 +209,7 @@ void AddBenchCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--mission", opt->missions,
                   "preset name, open_loop_120s or scenario file (repeatable; default: the paper missions)");
   cmd->add_option("--set", opt->overrides, "key.path=value override applied to every mission (repeatable)");
-  cmd->add_option("--repeat", opt->repeat, "runs per mission (median, min, max over them)")
-      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--repeat", opt->repeat, "runs per mission (median, min, max over them)")->check(CLI::Range(1, 1000));
   cmd->add_option("--json", opt->json_path, "also write the results as JSON to this file ('-' = stdout)");
   cmd->add_flag("--accuracy", opt->accuracy,
                 "also compare every metric with a run at --factor times smaller plant steps (exit 1 if any differs)");

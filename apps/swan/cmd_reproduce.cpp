@@ -37,12 +37,18 @@ struct Experiment {
 };
 
 constexpr Experiment kExperiments[] = {
-    {"fig4_sine_comp", "fig4"},       {"fig4_sine_nocomp", "fig4"},
-    {"fig4_lowgain_comp", "fig4"},    {"fig4_lowgain_nocomp", "fig4"},
-    {"fig4_sweep_5deg_1hz", "fig4"},  {"fig4_sweep_20deg_0p25hz", "fig4"},
-    {"wobble_duct", "wobble"},        {"wobble_noduct", "wobble"},
-    {"duct_spin_tilt", "wobble"},     {"fig8_dock_free", "fig8"},
-    {"fig8_dock_plus90", "fig8"},     {"fig8_dock_minus90", "fig8"},
+    {"fig4_sine_comp", "fig4"},
+    {"fig4_sine_nocomp", "fig4"},
+    {"fig4_lowgain_comp", "fig4"},
+    {"fig4_lowgain_nocomp", "fig4"},
+    {"fig4_sweep_5deg_1hz", "fig4"},
+    {"fig4_sweep_20deg_0p25hz", "fig4"},
+    {"wobble_duct", "wobble"},
+    {"wobble_noduct", "wobble"},
+    {"duct_spin_tilt", "wobble"},
+    {"fig8_dock_free", "fig8"},
+    {"fig8_dock_plus90", "fig8"},
+    {"fig8_dock_minus90", "fig8"},
     {"fig11_path", "fig11"},
     // Beyond the paper: Fig. 11's path flown through the navigation filter on navigation-grade
     // sensors instead of the true state (docs/navigation.md, docs/sensors.md).
@@ -96,8 +102,8 @@ struct ClaimList {
     Claim c{std::move(id), exp, std::move(text), std::move(unit), "<=", bound, std::move(reference)};
     if (const ExperimentRun* e = Run(exp)) {
       const RunStatus st = e->result.status;
-      const bool run_ok = needs_completion ? st == RunStatus::kCompleted
-                                           : (st == RunStatus::kCompleted || st == RunStatus::kTimeUp);
+      const bool run_ok =
+          needs_completion ? st == RunStatus::kCompleted : (st == RunStatus::kCompleted || st == RunStatus::kTimeUp);
       c.measured = std::abs(MetricOf(*e, metric));
       c.pass = c.measured <= bound && run_ok;
       if (!run_ok) c.comparison = "<= (run " + std::string(ToString(st)) + ")";
@@ -112,15 +118,18 @@ void AddFig4Claims(ClaimList& l) {
            "(10 deg, 0.5 Hz sine)",
            "axis_error_max_deg", 0.5, "deg", kPaperFig4);
   l.AtMost("fig4_sweep_5deg_1hz", "fig4_sweep_5deg_1hz",
-           "Fig. 4 sweep point: 5 deg at 1 Hz, with compensation, error <= 0.5 deg",
-           "axis_error_max_deg", 0.5, "deg", "paper's Fig. 4 bound, at an amplitude and frequency the paper does not give");
+           "Fig. 4 sweep point: 5 deg at 1 Hz, with compensation, error <= 0.5 deg", "axis_error_max_deg", 0.5, "deg",
+           "paper's Fig. 4 bound, at an amplitude and frequency the paper does not give");
   l.AtMost("fig4_sweep_20deg_0p25hz", "fig4_sweep_20deg_0p25hz",
-           "Fig. 4 sweep point: 20 deg at 0.25 Hz, with compensation, error <= 0.5 deg",
-           "axis_error_max_deg", 0.5, "deg", "paper's Fig. 4 bound, at an amplitude and frequency the paper does not give");
-  Claim c{"fig4_compensation_reduces_error", "fig4_lowgain_nocomp",
+           "Fig. 4 sweep point: 20 deg at 0.25 Hz, with compensation, error <= 0.5 deg", "axis_error_max_deg", 0.5,
+           "deg", "paper's Fig. 4 bound, at an amplitude and frequency the paper does not give");
+  Claim c{"fig4_compensation_reduces_error",
+          "fig4_lowgain_nocomp",
           "Fig. 4 curve 1 above curve 2: without compensation the error is clearly larger "
           "(shown at amplifier gain K_y = 50 V/rad); measured = error ratio without/with",
-          "-", ">", 1.5,
+          "-",
+          ">",
+          1.5,
           "SWAN's threshold for \"clearly\": the paper draws curve 1 above curve 2, prints no ratio"};
   const ExperimentRun* a = l.Run("fig4_lowgain_nocomp");
   const ExperimentRun* b = l.Run("fig4_lowgain_comp");
@@ -135,9 +144,13 @@ void AddRollClaims(ClaimList& l) {
   l.AtMost("wobble_free_roll", "wobble_duct",
            "Wobble-free: with the finned duct loop the steady |roll| at full thrust stays <= 0.5 deg",
            "roll_steady_max_abs_deg", 0.5, "deg", "SWAN's bound: the paper says \"wobble-free\", prints no number");
-  Claim c{"wobble_without_duct", "wobble_noduct",
+  Claim c{"wobble_without_duct",
+          "wobble_noduct",
           "Without duct rotation the hull rolls until W*Y_c*sin(roll) = Q_T (closed form; within 5 %)",
-          "deg", "~", 0.0, "closed form asin(Q_T / (W Y_c)) from the scenario: the paper prints no number"};
+          "deg",
+          "~",
+          0.0,
+          "closed form asin(Q_T / (W Y_c)) from the scenario: the paper prints no number"};
   if (const ExperimentRun* e = l.Run("wobble_noduct")) {
     const ScenarioParams& p = e->model.params;
     const double thrust = p.controller.open_loop.thrust1;
@@ -176,14 +189,18 @@ void AddDockingClaims(ClaimList& l) {
 
 void AddPathClaims(ClaimList& l) {
   l.AtMost("fig11_path_deviation", "fig11_path",
-           "Fig. 11: along the 3-D path at 1 m/s (X0 component) the deviation never exceeds 0.8 m",
-           "cross_track_max_m", 0.8, "m", kPaperFig11, true);
+           "Fig. 11: along the 3-D path at 1 m/s (X0 component) the deviation never exceeds 0.8 m", "cross_track_max_m",
+           0.8, "m", kPaperFig11, true);
   // The true deviation is at most the deviation the controller saw plus its largest position
   // error, so the bound is checked on that sum.
-  Claim c{"fig11_path_deviation_mems_nav", "fig11_path_mems_nav",
+  Claim c{"fig11_path_deviation_mems_nav",
+          "fig11_path_mems_nav",
           "Beyond the paper: Fig. 11's path flown on navigation-grade sensors through the navigation "
           "filter stays within 0.8 m (measured = estimated deviation + largest position error)",
-          "m", "<=", 0.8, "paper's Fig. 11 bound, on sensors the paper does not fly"};
+          "m",
+          "<=",
+          0.8,
+          "paper's Fig. 11 bound, on sensors the paper does not fly"};
   if (const ExperimentRun* e = l.Run("fig11_path_mems_nav")) {
     c.measured = MetricOf(*e, "cross_track_max_m") + MetricOf(*e, "nav_position_error_max_m");
     c.pass = c.measured <= 0.8 && e->result.status == RunStatus::kCompleted;
@@ -318,8 +335,14 @@ nlohmann::ordered_json ReproductionJson(const std::vector<Claim>& claims, const 
   for (const Claim& c : claims) {
     if (runs.find(c.experiment) == runs.end()) continue;  // not selected with --only
     all_pass = all_pass && c.pass;
-    nlohmann::ordered_json jc{{"id", c.id}, {"experiment", c.experiment}, {"claim", c.text},
-                              {"paper", c.paper}, {"reference", c.reference}, {"unit", c.unit}, {"comparison", c.comparison}, {"pass", c.pass}};
+    nlohmann::ordered_json jc{{"id", c.id},
+                              {"experiment", c.experiment},
+                              {"claim", c.text},
+                              {"paper", c.paper},
+                              {"reference", c.reference},
+                              {"unit", c.unit},
+                              {"comparison", c.comparison},
+                              {"pass", c.pass}};
     if (std::isfinite(c.measured)) jc["measured"] = c.measured;  // absent when not measured: never null
     j["claims"].push_back(jc);
   }
@@ -415,7 +438,8 @@ void Reproduce(const ReproduceOptions& o, int& exit_code) {
 
 void AddReproduceCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ReproduceOptions>();
-  CLI::App* cmd = app.add_subcommand("reproduce", "Run every experiment of the paper from built-in presets and compare with its claims");
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce", "Run every experiment of the paper from built-in presets and compare with its claims");
   cmd->add_option("--out", o->out_dir, "output directory")->capture_default_str();
   cmd->add_option("--only", o->only, "run only these experiments (repeatable)");
   cmd->add_flag("!--no-report", o->report, "skip the Python plots and HTML report");
@@ -423,7 +447,9 @@ void AddReproduceCommand(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code]() { Reproduce(*o, exit_code); });
 
   auto run_dir = std::make_shared<std::string>();
-  CLI::App* plot = app.add_subcommand("plot", "Standard panel of one run, and its navigation figure when it flew on the filter (python3 -m swan.plot RUN_DIR)");
+  CLI::App* plot = app.add_subcommand(
+      "plot",
+      "Standard panel of one run, and its navigation figure when it flew on the filter (python3 -m swan.plot RUN_DIR)");
   plot->add_option("run_dir", *run_dir, "output directory of swan run")->required()->check(CLI::ExistingDirectory);
   plot->callback([run_dir, &exit_code]() { exit_code = RunPython("swan.plot", *run_dir) == 0 ? 0 : 1; });
 }

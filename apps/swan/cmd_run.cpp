@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "swan/sim/scenario.hpp"
-#include "swan/sim/simulation.hpp"
 #include "swan/common/error.hpp"
 #include "swan/io/output.hpp"
 #include "swan/io/presets.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/io/scenario_io.hpp"
+#include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
 
 namespace swan::cli {
 namespace {
@@ -70,8 +70,8 @@ void PrintResult(const RunResult& r, const std::string& out_dir) {
     std::printf("  %-26s %14.6g %s\n", std::string(m.name).c_str(), m.value, std::string(m.unit).c_str());
   }
   for (const std::string& c : r.failed_criteria) std::printf("criterion not met: %s\n", c.c_str());
-  std::printf("simulated %.3f s in %.3f s wall (%.0fx real time); outputs in %s\n", r.sim_time,
-              r.wall_time, r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0, out_dir.c_str());
+  std::printf("simulated %.3f s in %.3f s wall (%.0fx real time); outputs in %s\n", r.sim_time, r.wall_time,
+              r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0, out_dir.c_str());
 }
 
 }  // namespace
@@ -90,8 +90,7 @@ void CatchStopSignals() {
 }
 
 /// Loads and validates a scenario; prints every violation and returns false on bad input.
-bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overrides,
-                  ScenarioModel& model) {
+bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overrides, ScenarioModel& model) {
   try {
     if (path.starts_with(kPresetPrefix)) {
       const std::string name = path.substr(kPresetPrefix.size());
@@ -109,8 +108,7 @@ bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overr
     return true;
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
-    std::cerr << "swan: " << e.violations().size() << " problem(s) in " << path
-              << "; nothing was run or written\n";
+    std::cerr << "swan: " << e.violations().size() << " problem(s) in " << path << "; nothing was run or written\n";
     return false;
   }
 }
@@ -138,7 +136,8 @@ bool LoadForCommand(const RunOptions& opts, ScenarioModel& model, int& exit_code
 
 void AddRunCommands(CLI::App& app, int& exit_code) {
   auto opts = std::make_shared<RunOptions>();
-  CLI::App* run = app.add_subcommand("run", "Run a scenario and write telemetry.csv, summary.json, scenario.resolved.yaml");
+  CLI::App* run =
+      app.add_subcommand("run", "Run a scenario and write telemetry.csv, summary.json, scenario.resolved.yaml");
   AddScenarioArguments(run, *opts, "scenario YAML file, or preset:NAME for a built-in preset",
                        "override a key: --set vehicle.mass=85 (repeatable)", [&] {
                          run->add_option("--out", opts->out_dir,
@@ -172,7 +171,8 @@ void AddRunCommands(CLI::App& app, int& exit_code) {
     }
   });
 
-  CLI::App* keys = app.add_subcommand("scenario-keys", "Print the reference of every scenario key (Markdown table, as in docs/scenario.md)");
+  CLI::App* keys = app.add_subcommand(
+      "scenario-keys", "Print the reference of every scenario key (Markdown table, as in docs/scenario.md)");
   auto shared_ranges = std::make_shared<bool>(false);
   keys->add_flag("--ranges", *shared_ranges, "print the table of the shared physical ranges instead");
   keys->callback([&exit_code, shared_ranges]() {

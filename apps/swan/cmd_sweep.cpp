@@ -136,7 +136,8 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--resume", o->resume, "continue the sweep in --out; finished rows are not run again");
   cmd->add_flag("--overwrite", o->overwrite, "replace a sweep already in --out");
   cmd->add_option("--n", o->n, "samples per grid point (replaces the spec's n)")->check(CLI::Range(1, 100000000));
-  cmd->add_option("--seed", o->seed, "random seed (replaces the spec's seed)")->check(CLI::Range(0LL, 9223372036854775807LL));
+  cmd->add_option("--seed", o->seed, "random seed (replaces the spec's seed)")
+      ->check(CLI::Range(0LL, 9223372036854775807LL));
   cmd->add_option("--batch-size", o->batch_size, "rows per Dask task (default 1)")->check(CLI::Range(1, 1000000));
   cmd->callback([o, &exit_code]() { RunSweep(*o, exit_code); });
 }

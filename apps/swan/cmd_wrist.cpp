@@ -112,7 +112,9 @@ void AddMeasures(json& j, const SingularityMeasures& s) {
 }
 
 void AddGeometryOptions(CLI::App* sub, GeometryFlags& g) {
-  sub->add_option("--alpha1", g.alpha1, "proximal arc alpha1 [deg]")->capture_default_str()->check(DegreesIn(0.0, 90.0));
+  sub->add_option("--alpha1", g.alpha1, "proximal arc alpha1 [deg]")
+      ->capture_default_str()
+      ->check(DegreesIn(0.0, 90.0));
   sub->add_option("--alpha2", g.alpha2, "distal arc alpha2 [deg]")->capture_default_str()->check(DegreesIn(0.0, 180.0));
   sub->add_option("--branch", g.branch, "IK branch, +1 or -1")->capture_default_str()->check(CLI::IsMember({-1, 1}));
   sub->add_option("--tilt-max", g.tilt_max, "cone tilt limit [deg], must lie in the usable workspace")
@@ -133,8 +135,10 @@ int RunIk(const IkFlags& t) {
   const Mat3 R_sp = ThrustIkOrientation(d, ik.tilt, duct, roll);
   json j;
   j["command"] = "wrist ik";
-  j["request"] = {{"delta_d_deg", RadToDeg(req.delta_d)}, {"delta_r_deg", RadToDeg(req.delta_r)},
-                  {"duct_deg", RadToDeg(duct)}, {"roll_deg", RadToDeg(roll)}};
+  j["request"] = {{"delta_d_deg", RadToDeg(req.delta_d)},
+                  {"delta_r_deg", RadToDeg(req.delta_r)},
+                  {"duct_deg", RadToDeg(duct)},
+                  {"roll_deg", RadToDeg(roll)}};
   j["theta_deg"] = Degrees(ik.theta);
   j["q_deg"] = Degrees(MotorCoordinates(m, ik.theta));
   j["theta_home_deg"] = Degrees(m.theta_home());
@@ -224,8 +228,8 @@ int RunMap(const MapFlags& t) {
     std::fprintf(stderr, "min %-8s = %.4f at tilt %.2f deg, azimuth %.2f deg, duct %.2f deg\n", name, mn.value,
                  RadToDeg(mn.tilt), RadToDeg(mn.azimuth), RadToDeg(mn.duct));
   };
-  std::fprintf(stderr, "swan wrist map: %d x %d x %d poses, tilt 0..%.2f deg (usable %.2f, workspace %.2f deg)\n",
-               n, n, n, RadToDeg(tilt_max), RadToDeg(m.tilt_usable()), RadToDeg(m.tilt_workspace()));
+  std::fprintf(stderr, "swan wrist map: %d x %d x %d poses, tilt 0..%.2f deg (usable %.2f, workspace %.2f deg)\n", n, n,
+               n, RadToDeg(tilt_max), RadToDeg(m.tilt_usable()), RadToDeg(m.tilt_workspace()));
   report("serial", min_serial);
   report("parallel", min_parallel);
   report("inv_cond", min_inv);
@@ -246,25 +250,33 @@ void Guarded(const char* name, int& exit_code, F&& body) {
 }  // namespace
 
 void AddWristCommand(CLI::App& app, int& exit_code) {
-  CLI::App* wrist = app.add_subcommand(
-      "wrist", "Spherical-wrist kinematics: ik, fk, map (angles in degrees; negative values as --flag=-10 "
-               "or after --)");
+  CLI::App* wrist =
+      app.add_subcommand("wrist",
+                         "Spherical-wrist kinematics: ik, fk, map (angles in degrees; negative values as --flag=-10 "
+                         "or after --)");
   wrist->require_subcommand(1);
 
   auto ik = std::make_shared<IkFlags>();
   CLI::App* ik_cmd = wrist->add_subcommand("ik", "Joint angles for a thrust direction, duct angle and roll (JSON)");
-  ik_cmd->add_option("--delta-d", ik->delta_d, "vertical deflection delta_d [deg]")->required()->check(DegreesIn(-90.0, 90.0));
-  ik_cmd->add_option("--delta-r", ik->delta_r, "horizontal deflection delta_r [deg]")->required()->check(DegreesIn(-180.0, 180.0));
+  ik_cmd->add_option("--delta-d", ik->delta_d, "vertical deflection delta_d [deg]")
+      ->required()
+      ->check(DegreesIn(-90.0, 90.0));
+  ik_cmd->add_option("--delta-r", ik->delta_r, "horizontal deflection delta_r [deg]")
+      ->required()
+      ->check(DegreesIn(-180.0, 180.0));
   ik_cmd->add_option("--duct", ik->duct, "duct angle sigma [deg], multi-turn")
       ->capture_default_str()
       ->check(DegreesIn(-kMaxMultiTurnDeg, kMaxMultiTurnDeg));
-  ik_cmd->add_option("--roll", ik->roll, "body roll to compensate [deg]")->capture_default_str()->check(DegreesIn(-180.0, 180.0));
+  ik_cmd->add_option("--roll", ik->roll, "body roll to compensate [deg]")
+      ->capture_default_str()
+      ->check(DegreesIn(-180.0, 180.0));
   ik_cmd->add_flag("--apply-limit", ik->apply_limit, "clamp the request to the cone --tilt-max first");
   AddGeometryOptions(ik_cmd, ik->geom);
   ik_cmd->callback([ik, &exit_code] { Guarded("wrist ik", exit_code, [&] { return RunIk(*ik); }); });
 
   auto fk = std::make_shared<FkFlags>();
-  CLI::App* fk_cmd = wrist->add_subcommand("fk", "Thrust direction and duct angle from three absolute joint angles (JSON)");
+  CLI::App* fk_cmd =
+      wrist->add_subcommand("fk", "Thrust direction and duct angle from three absolute joint angles (JSON)");
   fk_cmd->add_option("theta", fk->theta, "THETA1 THETA2 THETA3: absolute joint angles [deg], multi-turn")
       ->expected(3)
       ->required()

@@ -12,11 +12,11 @@ struct ScenarioModel;
 
 namespace swan::cli {
 
-void AddWristCommand(CLI::App& app, int& exit_code);  // cmd_wrist.cpp
-void AddRunCommands(CLI::App& app, int& exit_code);   // cmd_run.cpp: run, validate
+void AddWristCommand(CLI::App& app, int& exit_code);      // cmd_wrist.cpp
+void AddRunCommands(CLI::App& app, int& exit_code);       // cmd_run.cpp: run, validate
 void AddReproduceCommand(CLI::App& app, int& exit_code);  // cmd_reproduce.cpp: reproduce, plot
 void AddBenchCommand(CLI::App& app, int& exit_code);      // cmd_bench.cpp
-void AddSweepCommand(CLI::App& app, int& exit_code);  // cmd_sweep.cpp: sweep (python3 -m swan.sweeps)
+void AddSweepCommand(CLI::App& app, int& exit_code);      // cmd_sweep.cpp: sweep (python3 -m swan.sweeps)
 
 /// The signal that asked the command to stop (0: none). Set by the handler CatchStopSignals
 /// installs; `run` and `reproduce` pass it to RunToDirectory (RunOutputOptions::interrupt).
@@ -30,7 +30,6 @@ void CatchStopSignals();
 
 /// Loads and validates a scenario file with overrides; prints every violation to stderr and
 /// returns false on bad input.
-bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overrides,
-                  ScenarioModel& model);
+bool LoadAndBuild(const std::string& path, const std::vector<std::string>& overrides, ScenarioModel& model);
 
 }  // namespace swan::cli

@@ -52,14 +52,14 @@ struct Options {
   std::vector<std::string> overrides;
   Control control{Control::kVehicle};
   bool lockstep{true};
-  double timeout{5.0};          ///< lockstep: wall seconds to wait for the answer to one period
-  double start_timeout{30.0};   ///< wall seconds to wait for the client (or the goal) before t = 0
-  double real_time_factor{0.0}; ///< pacing when not in lockstep; 0 = as fast as possible
-  std::string out;              ///< output directory ("" = none)
-  std::string bag;              ///< bag file to record into ("" = none)
+  double timeout{5.0};           ///< lockstep: wall seconds to wait for the answer to one period
+  double start_timeout{30.0};    ///< wall seconds to wait for the client (or the goal) before t = 0
+  double real_time_factor{0.0};  ///< pacing when not in lockstep; 0 = as fast as possible
+  std::string out;               ///< output directory ("" = none)
+  std::string bag;               ///< bag file to record into ("" = none)
   std::string world_frame{"map"};
   std::string base_frame{"base_link"};
-  double linger{0.5};           ///< wall seconds the latched summary stays up before exiting
+  double linger{0.5};  ///< wall seconds the latched summary stays up before exiting
 };
 
 /// Bad parameters: reported, and the node exits with 2 as `swan run` does for bad input.
@@ -161,7 +161,7 @@ class SwanNode {
   ros::Publisher clock_pub_, imu_pub_, truth_pub_, estimate_pub_, joint_pub_, wrench_pub_, summary_pub_;
   ros::Subscriber command_sub_, goal_sub_;
   bool ended_{false};  // End() has begun: the bag is closed, the run finished
-  long answers_{0};  // commands received since the t = 0 publication
+  long answers_{0};    // commands received since the t = 0 publication
   long steps_{0};
   long accepted_{0}, rejected_{0};
   std::string last_rejection_;
@@ -291,8 +291,7 @@ void SwanNode::Publish() {
   imu_pub_.publish(imu);
   Record(imu_pub_.getTopic(), imu);
 
-  const nav_msgs::Odometry truth =
-      Odometry(stamp, p.truth_position, p.truth_attitude, p.truth_velocity, p.truth_rate);
+  const nav_msgs::Odometry truth = Odometry(stamp, p.truth_position, p.truth_attitude, p.truth_velocity, p.truth_rate);
   truth_pub_.publish(truth);
   Record(truth_pub_.getTopic(), truth);
 
@@ -341,7 +340,8 @@ int SwanNode::End(const std::string& end_reason) {
   const std::string summary = bridge_.End(report, run_ok, status);
   if (bag_) bag_->close();
   char line[512];
-  std::snprintf(line, sizeof line, "run ended (%s): status %s at t = %.3f s after %ld periods; %ld commands accepted, %ld refused%s%s",
+  std::snprintf(line, sizeof line,
+                "run ended (%s): status %s at t = %.3f s after %ld periods; %ld commands accepted, %ld refused%s%s",
                 end_reason.c_str(), status.c_str(), bridge_.time(), steps_, accepted_, rejected_,
                 o_.out.empty() ? "" : "; outputs in ", o_.out.c_str());
   const int exit_code = end_reason == "finished" && run_ok ? 0 : 1;
@@ -379,7 +379,8 @@ int SwanNode::Run() {
   goal_sub_ = nh_.subscribe("dock_goal", 10, &SwanNode::OnGoal, this);
 
   if (o_.control != Control::kGoal) bridge_.Start(o_.control == Control::kVehicle);
-  ROS_INFO("swan_ros: scenario %s, control %s%s", o_.scenario.c_str(), Name(o_.control), lockstep() ? ", lockstep" : "");
+  ROS_INFO("swan_ros: scenario %s, control %s%s", o_.scenario.c_str(), Name(o_.control),
+           lockstep() ? ", lockstep" : "");
   if (!WaitForStart()) return End(ros::ok() ? "start_timeout" : "shutdown");
 
   answers_ = 0;

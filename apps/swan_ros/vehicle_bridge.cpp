@@ -5,7 +5,6 @@
 #include <string_view>
 
 #include "ros_frames.hpp"
-#include "vehicle_command.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/common/error.hpp"
 #include "swan/io/output.hpp"
@@ -13,6 +12,7 @@
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/step.hpp"
 #include "swan/wrist/thrust.hpp"
+#include "vehicle_command.hpp"
 
 namespace swan::rosbridge {
 namespace {
@@ -68,8 +68,8 @@ VehicleBridge::VehicleBridge(const std::string& scenario_file, const std::vector
     impl_->base = LoadAndBuildScenario(scenario_file, overrides).params;
     if (!out_dir.empty()) impl_->out_dir = std::make_unique<OutputDir>(out_dir);
   } catch (const ConfigError& e) {
-    throw BridgeInputError(std::string(e.what()) + "\n" + std::to_string(e.violations().size()) +
-                           " problem(s) in " + scenario_file + "; nothing was run");
+    throw BridgeInputError(std::string(e.what()) + "\n" + std::to_string(e.violations().size()) + " problem(s) in " +
+                           scenario_file + "; nothing was run");
   } catch (const IoError& e) {
     throw BridgeInputError(e.what());
   }

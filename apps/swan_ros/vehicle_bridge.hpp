@@ -23,29 +23,29 @@ class BridgeInputError : public std::runtime_error {
 /// Everything the node publishes for one vehicle period. World quantities in ENU, body ones in
 /// base_link FLU, quaternions (w, x, y, z) of base_link in ENU.
 struct PeriodOutput {
-  double t{0.0};                              ///< simulated time [s]
-  std::array<double, 3> truth_position{};     ///< [m]
-  std::array<double, 4> truth_attitude{};     ///< unit quaternion (w, x, y, z)
-  std::array<double, 3> truth_velocity{};     ///< over ground, base_link [m/s]
-  std::array<double, 3> truth_rate{};         ///< body rates, base_link [rad/s]
+  double t{0.0};                           ///< simulated time [s]
+  std::array<double, 3> truth_position{};  ///< [m]
+  std::array<double, 4> truth_attitude{};  ///< unit quaternion (w, x, y, z)
+  std::array<double, 3> truth_velocity{};  ///< over ground, base_link [m/s]
+  std::array<double, 3> truth_rate{};      ///< body rates, base_link [rad/s]
   std::array<double, 3> estimate_position{};
   std::array<double, 4> estimate_attitude{};
   std::array<double, 3> estimate_velocity{};
   std::array<double, 3> estimate_rate{};
-  std::array<double, 3> sigma_position{};     ///< 1-sigma of the ENU coordinates [m]
-  std::array<double, 3> sigma_velocity{};     ///< 1-sigma of the base_link components [m/s]
-  std::array<double, 3> sigma_rpy{};          ///< 1-sigma about base_link x, y, z (roll, pitch, yaw) [rad]
-  std::array<double, 3> joint_angle{};        ///< θ_1..θ_3, absolute multi-turn [rad]
-  std::array<double, 3> joint_rate{};         ///< [rad/s]
-  std::array<double, 3> motor_current{};      ///< armature currents [A]
-  std::array<double, 3> thrust_force{};       ///< propeller thrust on the hull, base_link [N]
-  std::array<double, 3> thrust_moment{};      ///< its moment about G, base_link [N·m]
+  std::array<double, 3> sigma_position{};  ///< 1-sigma of the ENU coordinates [m]
+  std::array<double, 3> sigma_velocity{};  ///< 1-sigma of the base_link components [m/s]
+  std::array<double, 3> sigma_rpy{};       ///< 1-sigma about base_link x, y, z (roll, pitch, yaw) [rad]
+  std::array<double, 3> joint_angle{};     ///< θ_1..θ_3, absolute multi-turn [rad]
+  std::array<double, 3> joint_rate{};      ///< [rad/s]
+  std::array<double, 3> motor_current{};   ///< armature currents [A]
+  std::array<double, 3> thrust_force{};    ///< propeller thrust on the hull, base_link [N]
+  std::array<double, 3> thrust_moment{};   ///< its moment about G, base_link [N·m]
 };
 
 /// What the node adds to summary.json (block "ros").
 struct RosReport {
-  std::string end_reason;      ///< finished, command_timeout, start_timeout, shutdown
-  std::string control;         ///< vehicle, scenario, goal
+  std::string end_reason;  ///< finished, command_timeout, start_timeout, shutdown
+  std::string control;     ///< vehicle, scenario, goal
   bool lockstep{false};
   long periods{0};
   long commands_accepted{0};
@@ -58,7 +58,8 @@ class VehicleBridge {
   /// Loads and checks the scenario (throws BridgeInputError with every violation) and, when
   /// `out_dir` is not empty, prepares that output directory (telemetry.csv, summary.json and
   /// scenario.resolved.yaml appear there at End, atomically, as `swan run` writes them).
-  VehicleBridge(const std::string& scenario_file, const std::vector<std::string>& overrides, const std::string& out_dir);
+  VehicleBridge(const std::string& scenario_file, const std::vector<std::string>& overrides,
+                const std::string& out_dir);
   ~VehicleBridge();
   VehicleBridge(const VehicleBridge&) = delete;
   VehicleBridge& operator=(const VehicleBridge&) = delete;

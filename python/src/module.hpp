@@ -25,8 +25,8 @@ inline constexpr std::size_t kCols = static_cast<std::size_t>(Col::kCount);
 struct Scenario {
   std::shared_ptr<const ScenarioModel> model;
   std::string text;
-  std::string source;       ///< file path, or a name such as "<dict>" for messages
-  std::string file;         ///< file path for summary.json ("" when not loaded from a file)
+  std::string source;  ///< file path, or a name such as "<dict>" for messages
+  std::string file;    ///< file path for summary.json ("" when not loaded from a file)
   std::vector<std::string> overrides;
 };
 

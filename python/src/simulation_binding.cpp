@@ -54,8 +54,7 @@ void PutNavigation(const NavigationState& n, py::dict& d) {
 /// pointer of the Scenario it was made from; the telemetry buffer lives as long as it does.
 class PySimulation {
  public:
-  PySimulation(const Scenario& s, const std::string& control, bool telemetry)
-      : model_(s.model), file_(s.file) {
+  PySimulation(const Scenario& s, const std::string& control, bool telemetry) : model_(s.model), file_(s.file) {
     if (telemetry && model_->params.outputs.telemetry) sink_ = std::make_unique<BufferSink>(MaxRows(*model_));
     sim_ = std::make_unique<Simulation>(*model_, sink_.get(), LevelFromName(control));
   }
@@ -121,7 +120,8 @@ class PySimulation {
     py::dict d;
     d["t"] = sim_->time();
     d["position"] = Array3(s.p_0G);
-    d["quaternion"] = py::array_t<double>(4, std::array<double, 4>{s.q_0b.w(), s.q_0b.x(), s.q_0b.y(), s.q_0b.z()}.data());
+    d["quaternion"] =
+        py::array_t<double>(4, std::array<double, 4>{s.q_0b.w(), s.q_0b.x(), s.q_0b.y(), s.q_0b.z()}.data());
     d["velocity_body"] = Array3(s.v_b);
     d["rates_body"] = Array3(s.w_b);
     PutEuler(truth, d);
@@ -158,11 +158,15 @@ class PySimulation {
   py::dict Control() const {
     const ControlTelemetry& c = sim_->control();
     using Ref = double ControlTelemetry::*;
-    static constexpr std::array<std::pair<const char*, Ref>, 8> kRefs{{
-        {"heading_ref", &ControlTelemetry::heading_ref}, {"pitch_ref", &ControlTelemetry::pitch_ref},
-        {"speed_ref", &ControlTelemetry::speed_ref}, {"thrust_ref", &ControlTelemetry::thrust_ref},
-        {"delta_d_ref", &ControlTelemetry::delta_d_ref}, {"delta_r_ref", &ControlTelemetry::delta_r_ref},
-        {"duct_angle_ref", &ControlTelemetry::duct_angle_ref}, {"duct_rate_ref", &ControlTelemetry::duct_rate_ref}}};
+    static constexpr std::array<std::pair<const char*, Ref>, 8> kRefs{
+        {{"heading_ref", &ControlTelemetry::heading_ref},
+         {"pitch_ref", &ControlTelemetry::pitch_ref},
+         {"speed_ref", &ControlTelemetry::speed_ref},
+         {"thrust_ref", &ControlTelemetry::thrust_ref},
+         {"delta_d_ref", &ControlTelemetry::delta_d_ref},
+         {"delta_r_ref", &ControlTelemetry::delta_r_ref},
+         {"duct_angle_ref", &ControlTelemetry::duct_angle_ref},
+         {"duct_rate_ref", &ControlTelemetry::duct_rate_ref}}};
     py::dict d;
     for (const auto& [name, ref] : kRefs) d[name] = c.*ref;
     d["theta_ref"] = Array3(c.theta_ref);
@@ -210,8 +214,8 @@ void BindSimulation(py::module_& mod) {
   py::class_<PySimulation>(mod, "Simulation",
                            "The closed loop of one scenario, stepped one vehicle-controller period at a time "
                            "(swan::Simulation). Advancing calls release the GIL.")
-      .def(py::init<const Scenario&, const std::string&, bool>(), py::arg("scenario"),
-           py::arg("control") = "scenario", py::arg("telemetry") = true,
+      .def(py::init<const Scenario&, const std::string&, bool>(), py::arg("scenario"), py::arg("control") = "scenario",
+           py::arg("telemetry") = true,
            "control: 'scenario' (the scenario's controller), 'vehicle' (set_vehicle_command) or "
            "'drive' (set_drive_command). telemetry=False keeps no rows.")
       .def("step", &PySimulation::Step, "One vehicle period; returns True once the run has ended.")
@@ -230,11 +234,13 @@ void BindSimulation(py::module_& mod) {
       .def("set_drive_command", &PySimulation::SetDriveCommand, py::arg("voltages"), py::arg("prop_speed"),
            "control='drive': the three motor voltages [V] and the propeller speed [rev/s] from the next "
            "servo tick on. ValueError with the reason when out of range.")
-      .def_property_readonly("time", [](const PySimulation& p) { return p.sim().time(); }, "simulated time [s]")
+      .def_property_readonly(
+          "time", [](const PySimulation& p) { return p.sim().time(); }, "simulated time [s]")
       .def_property_readonly("done", [](const PySimulation& p) { return p.sim().done(); })
       .def_property_readonly("status", [](const PySimulation& p) { return std::string(ToString(p.sim().status())); })
       .def_property_readonly("message", [](const PySimulation& p) { return p.sim().message(); })
-      .def_property_readonly("control_level", [](const PySimulation& p) { return std::string(ToString(p.sim().control_level())); })
+      .def_property_readonly("control_level",
+                             [](const PySimulation& p) { return std::string(ToString(p.sim().control_level())); })
       .def_property_readonly("vehicle_period", &PySimulation::vehicle_period, "[s]")
       .def_property_readonly("vehicle_ticks", [](const PySimulation& p) { return p.sim().vehicle_ticks(); })
       .def_property_readonly("plant_steps", [](const PySimulation& p) { return p.sim().plant_steps(); })

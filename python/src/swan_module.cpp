@@ -16,18 +16,18 @@
 #include <utility>
 #include <vector>
 
+#include "module.hpp"
 #include "swan/common/error.hpp"
 #include "swan/control/docking.hpp"
 #include "swan/control/path.hpp"
-#include "swan/io/presets.hpp"
 #include "swan/io/output.hpp"
+#include "swan/io/presets.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
 #include "swan/sim/simulation.hpp"
 #include "swan/sim/telemetry.hpp"
 #include "swan/wrist/wrist.hpp"
-#include "module.hpp"
 
 namespace py = pybind11;
 
@@ -107,7 +107,6 @@ Scenario WithOverrides(const Scenario& s, const std::vector<std::string>& more) 
   return MakeScenario(std::move(m), s.text, s.source, s.file, std::move(all));
 }
 
-
 /// Wraps an optional Python progress callable for the C++ loop. The GIL is taken only inside the
 /// call; a Python exception stops further calls and is raised after the run.
 struct ProgressBridge {
@@ -134,7 +133,6 @@ struct ProgressBridge {
     }
   }
 };
-
 
 /// A run that keeps no telemetry: RunScenario with a null sink, so nothing is buffered or copied
 /// (what a sweep needs: status, metrics, criteria). The GIL is released while it runs.
@@ -195,7 +193,6 @@ py::dict RunToDir(const Scenario& s, const std::string& out_dir, const py::objec
   bridge.RethrowIfFailed();
   return ResultDict(m, r, s.file);
 }
-
 
 // ---- mission plans (for plots) ----------------------------------------------------------------
 
@@ -282,24 +279,40 @@ const char* MissionTypeName(MissionType t) {
 
 void BindScenario(py::module_& mod) {
   py::class_<Scenario>(mod, "Scenario", "A validated scenario (ScenarioParams built into a ScenarioModel).")
-      .def_property_readonly("name", [](const Scenario& s) { return s.model->params.name; }, "scenario name")
+      .def_property_readonly(
+          "name", [](const Scenario& s) { return s.model->params.name; }, "scenario name")
       .def_property_readonly("description", [](const Scenario& s) { return s.model->params.description; })
-      .def_property_readonly("source", [](const Scenario& s) { return s.source; }, "file path or name used in messages")
-      .def_property_readonly("file", [](const Scenario& s) { return s.file; }, "file path ('' when not loaded from a file)")
-      .def_property_readonly("text", [](const Scenario& s) { return s.text; }, "the YAML text it was loaded from")
-      .def_property_readonly("overrides", [](const Scenario& s) { return s.overrides; }, "applied 'key.path=value' overrides")
-      .def_property_readonly("duration", [](const Scenario& s) { return s.model->params.simulation.scheduler.duration; }, "simulation.duration [s]")
-      .def_property_readonly("record_rate", [](const Scenario& s) { return s.model->params.simulation.scheduler.record_rate; }, "simulation.record_rate [Hz]")
-      .def_property_readonly("dt", [](const Scenario& s) { return s.model->params.simulation.numerics.dt; }, "plant step [s]")
-      .def_property_readonly("total_steps", [](const Scenario& s) { return s.model->total_steps; }, "plant steps in the full duration")
-      .def_property_readonly("record_every", [](const Scenario& s) { return s.model->record_every; }, "plant steps per telemetry row")
-      .def_property_readonly("wrist", [](const Scenario& s) { return s.model->wrist; }, "the scenario's WristModel")
-      .def_property_readonly("mission_type", [](const Scenario& s) { return std::string(MissionTypeName(s.model->params.mission.type)); },
-                             "mission.type: open_loop, waypoints, dock or path")
-      .def_property_readonly("initial_position", [](const Scenario& s) { return Tuple3(s.model->params.initial.p_0G); },
-                             "initial.position (x, y, z) in {0} [m]")
-      .def("resolved_yaml", [](const Scenario& s) { return WriteResolvedYaml(s.model->params); },
-           "scenario.resolved.yaml text: every key with the value used (angles in degrees)")
+      .def_property_readonly(
+          "source", [](const Scenario& s) { return s.source; }, "file path or name used in messages")
+      .def_property_readonly(
+          "file", [](const Scenario& s) { return s.file; }, "file path ('' when not loaded from a file)")
+      .def_property_readonly(
+          "text", [](const Scenario& s) { return s.text; }, "the YAML text it was loaded from")
+      .def_property_readonly(
+          "overrides", [](const Scenario& s) { return s.overrides; }, "applied 'key.path=value' overrides")
+      .def_property_readonly(
+          "duration", [](const Scenario& s) { return s.model->params.simulation.scheduler.duration; },
+          "simulation.duration [s]")
+      .def_property_readonly(
+          "record_rate", [](const Scenario& s) { return s.model->params.simulation.scheduler.record_rate; },
+          "simulation.record_rate [Hz]")
+      .def_property_readonly(
+          "dt", [](const Scenario& s) { return s.model->params.simulation.numerics.dt; }, "plant step [s]")
+      .def_property_readonly(
+          "total_steps", [](const Scenario& s) { return s.model->total_steps; }, "plant steps in the full duration")
+      .def_property_readonly(
+          "record_every", [](const Scenario& s) { return s.model->record_every; }, "plant steps per telemetry row")
+      .def_property_readonly(
+          "wrist", [](const Scenario& s) { return s.model->wrist; }, "the scenario's WristModel")
+      .def_property_readonly(
+          "mission_type", [](const Scenario& s) { return std::string(MissionTypeName(s.model->params.mission.type)); },
+          "mission.type: open_loop, waypoints, dock or path")
+      .def_property_readonly(
+          "initial_position", [](const Scenario& s) { return Tuple3(s.model->params.initial.p_0G); },
+          "initial.position (x, y, z) in {0} [m]")
+      .def(
+          "resolved_yaml", [](const Scenario& s) { return WriteResolvedYaml(s.model->params); },
+          "scenario.resolved.yaml text: every key with the value used (angles in degrees)")
       .def("with_overrides", &WithOverrides, py::arg("overrides"),
            "Loads the same text again with more 'key.path=value' overrides (after the existing ones). "
            "Raises ValueError (ConfigError text) on bad input.");
@@ -354,18 +367,24 @@ PYBIND11_MODULE(_swan, mod) {
           "Runs the scenario and writes telemetry.csv, summary.json and scenario.resolved.yaml into "
           "out_dir atomically (RunToDirectory), GIL released. Raises OSError when out_dir cannot be written.");
 
-  mod.def("preset_names", []() {
-    std::vector<std::string> names;
-    for (const Preset& p : PaperPresets()) names.emplace_back(p.name);
-    return names;
-  }, "Names of the built-in presets (scenarios/paper/*.yaml compiled into the library).");
-  mod.def("load_preset", [](const std::string& name, const std::vector<std::string>& overrides) {
-    const Preset* p = FindPreset(name);
-    if (p == nullptr) throw std::invalid_argument("unknown preset '" + name + "'");
-    // The same name for messages as `swan reproduce` uses.
-    return LoadText(std::string(p->yaml), "preset " + name, overrides);
-  }, py::arg("name"), py::arg("overrides") = std::vector<std::string>{},
-     "Loads a built-in preset strictly (ValueError for an unknown name or bad overrides).");
+  mod.def(
+      "preset_names",
+      []() {
+        std::vector<std::string> names;
+        for (const Preset& p : PaperPresets()) names.emplace_back(p.name);
+        return names;
+      },
+      "Names of the built-in presets (scenarios/paper/*.yaml compiled into the library).");
+  mod.def(
+      "load_preset",
+      [](const std::string& name, const std::vector<std::string>& overrides) {
+        const Preset* p = FindPreset(name);
+        if (p == nullptr) throw std::invalid_argument("unknown preset '" + name + "'");
+        // The same name for messages as `swan reproduce` uses.
+        return LoadText(std::string(p->yaml), "preset " + name, overrides);
+      },
+      py::arg("name"), py::arg("overrides") = std::vector<std::string>{},
+      "Loads a built-in preset strictly (ValueError for an unknown name or bad overrides).");
   mod.def("plan_docking", &PlanDock, py::arg("scenario"), py::arg("start") = py::none(),
           "PlanDocking for the scenario's mission.dock from `start` (x, y, z) [m] (default "
           "initial.position). Plane points are (xi, zeta) = (X0, -Z0) [m].");

@@ -18,12 +18,14 @@ namespace {
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 const double* Data1(const Array& a, py::ssize_t n, const char* what) {
-  if (a.ndim() != 1 || a.shape(0) != n) throw std::invalid_argument(std::string(what) + ": expected a 1-D array of the common length");
+  if (a.ndim() != 1 || a.shape(0) != n)
+    throw std::invalid_argument(std::string(what) + ": expected a 1-D array of the common length");
   return a.data();
 }
 
 const double* DataN3(const Array& a, py::ssize_t* n, const char* what) {
-  if (a.ndim() != 2 || a.shape(1) != 3) throw std::invalid_argument(std::string(what) + ": expected an array of shape (N, 3)");
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw std::invalid_argument(std::string(what) + ": expected an array of shape (N, 3)");
   *n = a.shape(0);
   return a.data();
 }
@@ -49,8 +51,8 @@ void WriteMat(const Mat3& R, double* p) {
   }
 }
 
-py::dict ThrustIk(const WristModel& m, const Array& delta_d, const Array& delta_r, const Array& duct,
-                  const Array& roll, bool apply_limit) {
+py::dict ThrustIk(const WristModel& m, const Array& delta_d, const Array& delta_r, const Array& duct, const Array& roll,
+                  bool apply_limit) {
   const py::ssize_t n = delta_d.ndim() == 1 ? delta_d.shape(0) : -1;
   const double* dd = Data1(delta_d, n, "delta_d");
   const double* dr = Data1(delta_r, n, "delta_r");
@@ -244,28 +246,42 @@ void BindWrist(py::module_& mod) {
   py::class_<WristModel>(mod, "WristModel",
                          "Validated, immutable wrist model (swan::WristModel). Obtain it from a "
                          "Scenario (`scenario.wrist`) or `default_wrist()`.")
-      .def_property_readonly("theta_home", [](const WristModel& m) {
-        return py::make_tuple(m.theta_home()(0), m.theta_home()(1), m.theta_home()(2));
-      }, "joint angles at the home pose theta_i^home [rad]")
-      .def_property_readonly("tilt_workspace", &WristModel::tilt_workspace, "largest tilt reachable at all torsions [rad]")
-      .def_property_readonly("tilt_usable", &WristModel::tilt_usable, "largest tilt meeting the singularity policy at every torsion [rad]")
-      .def_property_readonly("tilt_reach_max", &WristModel::tilt_reach_max, "largest tilt reachable at some torsion [rad]")
+      .def_property_readonly(
+          "theta_home",
+          [](const WristModel& m) { return py::make_tuple(m.theta_home()(0), m.theta_home()(1), m.theta_home()(2)); },
+          "joint angles at the home pose theta_i^home [rad]")
+      .def_property_readonly("tilt_workspace", &WristModel::tilt_workspace,
+                             "largest tilt reachable at all torsions [rad]")
+      .def_property_readonly("tilt_usable", &WristModel::tilt_usable,
+                             "largest tilt meeting the singularity policy at every torsion [rad]")
+      .def_property_readonly("tilt_reach_max", &WristModel::tilt_reach_max,
+                             "largest tilt reachable at some torsion [rad]")
       .def_property_readonly("tilt_limit", &WristModel::tilt_limit, "largest tilt the active user limit allows [rad]")
-      .def_property_readonly("alpha1", [](const WristModel& m) { return m.params().alpha1; }, "proximal arc [rad]")
-      .def_property_readonly("alpha2", [](const WristModel& m) { return m.params().alpha2; }, "distal arc [rad]")
-      .def_property_readonly("eta0", [](const WristModel& m) { return m.params().eta0; }, "azimuth of leg 1 [rad]")
-      .def_property_readonly("branch", [](const WristModel& m) { return m.params().branch; }, "IK branch (+1 or -1)")
-      .def_property_readonly("limit", [](const WristModel& m) {
-        return m.params().limit == TiltLimitKind::kCone ? std::string("cone") : std::string("box");
-      }, "active tilt limit kind: 'cone' or 'box'")
-      .def_property_readonly("tilt_max", [](const WristModel& m) { return m.params().tilt_max; }, "cone limit [rad]")
-      .def_property_readonly("delta_d_max", [](const WristModel& m) { return m.params().delta_d_max; }, "box limit on delta_d [rad]")
-      .def_property_readonly("delta_r_max", [](const WristModel& m) { return m.params().delta_r_max; }, "box limit on delta_r [rad]");
+      .def_property_readonly(
+          "alpha1", [](const WristModel& m) { return m.params().alpha1; }, "proximal arc [rad]")
+      .def_property_readonly(
+          "alpha2", [](const WristModel& m) { return m.params().alpha2; }, "distal arc [rad]")
+      .def_property_readonly(
+          "eta0", [](const WristModel& m) { return m.params().eta0; }, "azimuth of leg 1 [rad]")
+      .def_property_readonly(
+          "branch", [](const WristModel& m) { return m.params().branch; }, "IK branch (+1 or -1)")
+      .def_property_readonly(
+          "limit",
+          [](const WristModel& m) {
+            return m.params().limit == TiltLimitKind::kCone ? std::string("cone") : std::string("box");
+          },
+          "active tilt limit kind: 'cone' or 'box'")
+      .def_property_readonly(
+          "tilt_max", [](const WristModel& m) { return m.params().tilt_max; }, "cone limit [rad]")
+      .def_property_readonly(
+          "delta_d_max", [](const WristModel& m) { return m.params().delta_d_max; }, "box limit on delta_d [rad]")
+      .def_property_readonly(
+          "delta_r_max", [](const WristModel& m) { return m.params().delta_r_max; }, "box limit on delta_r [rad]");
 
-  mod.def("default_wrist", []() { return WristModel::Build(WristParams{}); },
-          "The paper's wrist (WristParams defaults).");
-  mod.def("wrist_thrust_ik", &ThrustIk, py::arg("model"), py::arg("delta_d"), py::arg("delta_r"),
-          py::arg("duct"), py::arg("roll"), py::arg("apply_limit"),
+  mod.def(
+      "default_wrist", []() { return WristModel::Build(WristParams{}); }, "The paper's wrist (WristParams defaults).");
+  mod.def("wrist_thrust_ik", &ThrustIk, py::arg("model"), py::arg("delta_d"), py::arg("delta_r"), py::arg("duct"),
+          py::arg("roll"), py::arg("apply_limit"),
           "Vectorised SolveThrustIk over 1-D arrays [rad] (optionally after ApplyTiltLimit). Returns "
           "theta (N,3), tilt, delta_d, delta_r (used), status (IkStatus ints), clamped.");
   mod.def("wrist_map", &OrientationMap, py::arg("model"), py::arg("tilt"), py::arg("azimuth"), py::arg("torsion"),
@@ -283,19 +299,27 @@ void BindWrist(py::module_& mod) {
           "Vectorised CalcSingularity: (N,3) columns serial z1, parallel z2, inv_cond 1/kappa.");
   mod.def("wrist_reachable", &Reachable, py::arg("model"), py::arg("R_sp"),
           "Vectorised IsReachable over R_sp (N,3,3).");
-  mod.def("wrist_thrust_orientation", &ThrustOrientation, py::arg("delta_d"), py::arg("delta_r"),
-          py::arg("tilt_used"), py::arg("duct"), py::arg("roll"),
+  mod.def("wrist_thrust_orientation", &ThrustOrientation, py::arg("delta_d"), py::arg("delta_r"), py::arg("tilt_used"),
+          py::arg("duct"), py::arg("roll"),
           "Vectorised ThrustIkOrientation: the platform orientation R_sp a thrust IK commands.");
-  mod.def("to_tilt_azimuth", [](double delta_d, double delta_r) {
-    const TiltAzimuth ta = ToTiltAzimuth(Deflection{delta_d, delta_r});
-    return py::make_tuple(ta.tilt, ta.azimuth);
-  }, py::arg("delta_d"), py::arg("delta_r"), "(tilt, azimuth) of deflections (delta_d, delta_r) [rad].");
-  mod.def("to_deflection", [](double tilt, double azimuth) {
-    const Deflection d = ToDeflection(TiltAzimuth{tilt, azimuth});
-    return py::make_tuple(d.delta_d, d.delta_r);
-  }, py::arg("tilt"), py::arg("azimuth"), "(delta_d, delta_r) of a tilt and azimuth [rad].");
-  mod.def("ik_status_name", [](int s) { return std::string(ToString(static_cast<IkStatus>(s))); }, py::arg("status"));
-  mod.def("fk_status_name", [](int s) { return std::string(ToString(static_cast<FkStatus>(s))); }, py::arg("status"));
+  mod.def(
+      "to_tilt_azimuth",
+      [](double delta_d, double delta_r) {
+        const TiltAzimuth ta = ToTiltAzimuth(Deflection{delta_d, delta_r});
+        return py::make_tuple(ta.tilt, ta.azimuth);
+      },
+      py::arg("delta_d"), py::arg("delta_r"), "(tilt, azimuth) of deflections (delta_d, delta_r) [rad].");
+  mod.def(
+      "to_deflection",
+      [](double tilt, double azimuth) {
+        const Deflection d = ToDeflection(TiltAzimuth{tilt, azimuth});
+        return py::make_tuple(d.delta_d, d.delta_r);
+      },
+      py::arg("tilt"), py::arg("azimuth"), "(delta_d, delta_r) of a tilt and azimuth [rad].");
+  mod.def(
+      "ik_status_name", [](int s) { return std::string(ToString(static_cast<IkStatus>(s))); }, py::arg("status"));
+  mod.def(
+      "fk_status_name", [](int s) { return std::string(ToString(static_cast<FkStatus>(s))); }, py::arg("status"));
 }
 
 }  // namespace swan::python

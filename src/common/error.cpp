@@ -37,8 +37,6 @@ std::string FormatViolation(const std::string& file, const Violation& v) {
 }
 
 ConfigError::ConfigError(std::string file, std::vector<Violation> violations)
-    : std::runtime_error(JoinReport(file, violations)),
-      file_(std::move(file)),
-      violations_(std::move(violations)) {}
+    : std::runtime_error(JoinReport(file, violations)), file_(std::move(file)), violations_(std::move(violations)) {}
 
 }  // namespace swan

@@ -76,8 +76,7 @@ EulerAngles EulerFromRotation(const Mat3& R, EulerCarry& carry) {
   const double hx = R(0, 0), hy = -R(2, 0), rx = R(1, 1), ry = -R(1, 2);
   const double py = R(1, 0), px = std::sqrt(hx * hx + hy * hy);
   double dh = 0.0, dp = 0.0, dr = 0.0;
-  const bool carried = carry.CanCarry() && px > 0.1 &&
-                       SmallTurn(carry.heading_x, carry.heading_y, hx, hy, &dh) &&
+  const bool carried = carry.CanCarry() && px > 0.1 && SmallTurn(carry.heading_x, carry.heading_y, hx, hy, &dh) &&
                        SmallTurn(carry.pitch_x, carry.pitch_y, px, py, &dp) &&
                        SmallTurn(carry.roll_x, carry.roll_y, rx, ry, &dr);
   if (carried) {

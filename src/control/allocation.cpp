@@ -5,8 +5,7 @@
 
 namespace swan {
 
-ThrustAllocator::ThrustAllocator(const WristModel& wrist, const AllocationParams& p)
-    : wrist_(wrist), p_(p) {
+ThrustAllocator::ThrustAllocator(const WristModel& wrist, const AllocationParams& p) : wrist_(wrist), p_(p) {
   Reset(wrist_.theta_home());
 }
 
@@ -18,11 +17,10 @@ void ThrustAllocator::Reset(const Vec3& theta_measured) {
   counters_ = AllocationCounters{};
 }
 
-const AllocationOutput& ThrustAllocator::Update(const Deflection& request, double duct_angle,
-                                                double roll, double dt) {
+const AllocationOutput& ThrustAllocator::Update(const Deflection& request, double duct_angle, double roll, double dt) {
   ++counters_.steps;
-  const bool same = cache_valid_ && request.delta_d == cached_request_.delta_d &&
-                    request.delta_r == cached_request_.delta_r;
+  const bool same =
+      cache_valid_ && request.delta_d == cached_request_.delta_d && request.delta_r == cached_request_.delta_r;
   if (!same) {
     cached_request_ = request;
     out_.limited = ApplyTiltLimit(wrist_, request, &cached_limit_);

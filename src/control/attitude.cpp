@@ -110,21 +110,20 @@ Deflection AttitudeController::Update(double e_heading, double e_pitch, double t
                                       const AttitudeRates* rates) {
   const bool freeze = UpdateThrustSign(thrust);
   const double k = ScheduleFactor(thrust);
-  const double c_heading = std::clamp(k * StepHeading(e_heading, dt, freeze, rates),
-                                      -p_.heading.output_max, p_.heading.output_max);
-  const double c_pitch = std::clamp(k * StepPitch(e_pitch, dt, freeze, rates), -p_.pitch.output_max,
-                                    p_.pitch.output_max);
+  const double c_heading =
+      std::clamp(k * StepHeading(e_heading, dt, freeze, rates), -p_.heading.output_max, p_.heading.output_max);
+  const double c_pitch =
+      std::clamp(k * StepPitch(e_pitch, dt, freeze, rates), -p_.pitch.output_max, p_.pitch.output_max);
   return {.delta_d = -thrust_sign_ * c_pitch, .delta_r = thrust_sign_ * c_heading};
 }
 
-Deflection AttitudeController::UpdateSaturatedTurn(int turn_sign, double e_heading, double e_pitch,
-                                                   double thrust, double dt, const AttitudeRates* rates) {
+Deflection AttitudeController::UpdateSaturatedTurn(int turn_sign, double e_heading, double e_pitch, double thrust,
+                                                   double dt, const AttitudeRates* rates) {
   const bool freeze = UpdateThrustSign(thrust);
   static_cast<void>(StepHeading(e_heading, dt, true, rates));
   const double c_pitch = StepPitch(e_pitch, dt, freeze, rates);
   const double sign = turn_sign >= 0 ? 1.0 : -1.0;
-  return {.delta_d = -thrust_sign_ * c_pitch,
-          .delta_r = thrust_sign_ * sign * p_.heading.output_max};
+  return {.delta_d = -thrust_sign_ * c_pitch, .delta_r = thrust_sign_ * sign * p_.heading.output_max};
 }
 
 }  // namespace swan

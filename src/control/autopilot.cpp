@@ -8,9 +8,8 @@
 
 namespace swan {
 
-Autopilot::Autopilot(const AttitudeParams& attitude, const SpeedParams& speed,
-                     const GuidanceParams& guidance, const MissionParams& mission,
-                     const VehicleModelParams& vehicle)
+Autopilot::Autopilot(const AttitudeParams& attitude, const SpeedParams& speed, const GuidanceParams& guidance,
+                     const MissionParams& mission, const VehicleModelParams& vehicle)
     : attitude_p_(attitude),
       speed_p_(speed),
       guidance_p_(guidance),
@@ -28,12 +27,12 @@ double Autopilot::PitchLimit(double speed) const {
 // Level legs (docs/guidance.md §4.1): near ψ = 0 a nose-up pitch is held by tilting the thrust
 // down, which pushes the vehicle down more than the hull's cross-flow lifts it, so the static
 // gain from pitch to climb rate is reversed below the level high branch, |ψ| ≲ m g Y_c/(|PG| d2y u²)
-// (math.md §7.1, eq. 7.1c: 0.21 rad at 1 m/s). Small depth errors are therefore corrected on the nose-level branch: nose slightly down, thrust
-// tilted up. The set-point is small and limited.
+// (math.md §7.1, eq. 7.1c: 0.21 rad at 1 m/s). Small depth errors are therefore corrected on the nose-level branch:
+// nose slightly down, thrust tilted up. The set-point is small and limited.
 double Autopilot::LevelPitch(double height_error, double heave_speed) const {
   const double k = guidance_p_.level_pitch_gain;
-  return std::clamp(-k * height_error + guidance_p_.level_heave_gain * heave_speed,
-                    -guidance_p_.level_pitch_max, guidance_p_.level_pitch_max);
+  return std::clamp(-k * height_error + guidance_p_.level_heave_gain * heave_speed, -guidance_p_.level_pitch_max,
+                    guidance_p_.level_pitch_max);
 }
 
 // Straight legs (docs/guidance.md §4.2, math.md §7.1): steady flight at slope γ has a low branch
@@ -43,8 +42,7 @@ double Autopilot::LevelPitch(double height_error, double heave_speed) const {
 double Autopilot::StraightLegPitch(double slope, double height_error, double heave_speed, double speed,
                                    bool& low) const {
   const double alpha = LowBranchAngleOfAttack(vehicle_, slope, speed);
-  low = std::abs(slope) <= LowBranchMaxClimb(vehicle_, speed) &&
-        std::abs(alpha) <= guidance_p_.low_branch_alpha_max;
+  low = std::abs(slope) <= LowBranchMaxClimb(vehicle_, speed) && std::abs(alpha) <= guidance_p_.low_branch_alpha_max;
   if (!low) return slope;
   const double heave_steady = -speed * std::sin(alpha);  // (u, v) = V (cos α, −sin α)
   return slope + alpha + LevelPitch(height_error, heave_speed - heave_steady);
@@ -140,14 +138,14 @@ void Autopilot::UpdatePath(const SensorData& s, AutopilotOutput& out) {
   }
   const LosSetpoint los =
       guidance_p_.path_tangent_los
-          ? PathTangentLos(guide_, s.p_0G, steer, lookahead, guidance_p_.depth_lookahead,
-                           guidance_p_.path_tangent_lead)
+          ? PathTangentLos(guide_, s.p_0G, steer, lookahead, guidance_p_.depth_lookahead, guidance_p_.path_tangent_lead)
           : PathLos(guide_, s.p_0G, steer, lookahead);
   out.heading_ref = los.heading;
   out.speed_ref = PathSpeedRef(pp, guide_.SegmentTangent(steer.segment));
   // Straight legs the low branch can fly (docs/guidance.md §4.2); the rest keep the vertical LOS
   // with the measured angle of attack (the nose-up branch).
-  const Vec3 t = guide_.TangentAt(std::min(steer.along + std::max(guidance_p_.path_tangent_lead, 0.0), guide_.length()));
+  const Vec3 t =
+      guide_.TangentAt(std::min(steer.along + std::max(guidance_p_.path_tangent_lead, 0.0), guide_.length()));
   bool low = false;
   const double slope = std::asin(std::clamp(t.y(), -1.0, 1.0));
   const double level_pitch = StraightLegPitch(slope, steer.closest.y() - s.p_0G.y(), s.v_b.y(), out.speed_ref, low);
@@ -246,7 +244,8 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   } else if (out.target_behind) {
     // math.md §6.1: target behind: manoeuvring thrust, δr saturated towards sgn(e_φ).
     sp = speed_.Fixed(guidance_p_.behind_thrust);
-    out.deflection_ref = attitude_.UpdateSaturatedTurn(e_heading > 0.0 ? 1 : -1, e_heading, e_pitch, sp.thrust, dt, &rates);
+    out.deflection_ref =
+        attitude_.UpdateSaturatedTurn(e_heading > 0.0 ? 1 : -1, e_heading, e_pitch, sp.thrust, dt, &rates);
   } else {
     sp = speed_.Update(out.speed_ref, u, dt);
     out.deflection_ref = attitude_.Update(e_heading, e_pitch, sp.thrust, dt, &rates);
@@ -259,9 +258,8 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   return out;
 }
 
-PlanReport CheckMission(const AttitudeParams& attitude, const SpeedParams& speed,
-                        const GuidanceParams& guidance, const MissionParams& mission,
-                        const VehicleModelParams& vehicle, const Vec3& start) {
+PlanReport CheckMission(const AttitudeParams& attitude, const SpeedParams& speed, const GuidanceParams& guidance,
+                        const MissionParams& mission, const VehicleModelParams& vehicle, const Vec3& start) {
   Autopilot a(attitude, speed, guidance, mission, vehicle);
   SensorData s;
   s.p_0G = start;

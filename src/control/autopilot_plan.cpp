@@ -29,25 +29,23 @@ PlanReport Autopilot::CheckPitch(const Vec3& from, const Vec3& to, double speed,
   r.message += Printf(
       " climbs or dives at %.1f deg, but at %.2f m/s the vehicle can climb or dive at most %.1f deg "
       "(pitch limit %.1f deg less the angle of attack %.1f deg",
-      RadToDeg(climb), speed, RadToDeg(MaxClimbAngle(vehicle_, speed, margin_dd)),
-      RadToDeg(PitchLimit(speed)), RadToDeg(SteadyAngleOfAttack(vehicle_, margin_dd)));
-  r.message += Printf(" at delta_d = %.1f deg, min_speed_margin %.2f); it needs at least %.2f m/s",
-                      RadToDeg(margin_dd), guidance_p_.min_speed_margin, v_needed);
+      RadToDeg(climb), speed, RadToDeg(MaxClimbAngle(vehicle_, speed, margin_dd)), RadToDeg(PitchLimit(speed)),
+      RadToDeg(SteadyAngleOfAttack(vehicle_, margin_dd)));
+  r.message += Printf(" at delta_d = %.1f deg, min_speed_margin %.2f); it needs at least %.2f m/s", RadToDeg(margin_dd),
+                      guidance_p_.min_speed_margin, v_needed);
   return r;
 }
 
 PlanReport Autopilot::TooFast(double v, const char* key, double v_top) const {
   PlanReport r{PlanStatus::kSpeedBeyondLimit, key, key};
-  r.message += Printf(" = %.2f m/s exceeds the top speed %.2f m/s at thrust_max %.0f N", v, v_top,
-                      speed_p_.thrust_max);
+  r.message += Printf(" = %.2f m/s exceeds the top speed %.2f m/s at thrust_max %.0f N", v, v_top, speed_p_.thrust_max);
   return r;
 }
 
 PlanReport Autopilot::Plan(const Vec3& start) {
   const double v_top = MaxSpeedAtThrust(vehicle_, speed_p_.thrust_max, 0.0);
   switch (mission_.type) {
-    case MissionType::kOpenLoop:
-      return {PlanStatus::kOk, "open-loop mission: the autopilot gives no set-points"};
+    case MissionType::kOpenLoop: return {PlanStatus::kOk, "open-loop mission: the autopilot gives no set-points"};
     case MissionType::kDock: return PlanDock(start, v_top);
     case MissionType::kWaypoints: return PlanWaypoints(start, v_top);
     case MissionType::kPath: return PlanPath(v_top);
@@ -63,16 +61,19 @@ PlanReport Autopilot::PlanDock(const Vec3& start, double v_top) {
     PlanReport r{dock_.status, "mission.dock: ", "mission.dock.target"};
     switch (dock_.status) {
       case PlanStatus::kStartInsideTurningCircle:
-        r.message += Printf("the start point lies inside the turning circle (R_c = %.2f m) of the requested turn and allow_staging is false", d.circle_radius);
+        r.message += Printf(
+            "the start point lies inside the turning circle (R_c = %.2f m) of the requested turn and allow_staging is "
+            "false",
+            d.circle_radius);
         break;
       case PlanStatus::kNoTermination:
-        r.message += Printf("the broken line from the target does not reach the start point (start within about %.1f m of the target) and allow_staging is false", 2.0 * PolygonRadius(d.segment_length, d.turn_angle));
+        r.message += Printf(
+            "the broken line from the target does not reach the start point (start within about %.1f m of the target) "
+            "and allow_staging is false",
+            2.0 * PolygonRadius(d.segment_length, d.turn_angle));
         break;
-      case PlanStatus::kStartAtTarget:
-        r.message += "the start point coincides with the target; nothing to fly";
-        break;
-      default:
-        r.message += PlanStatusName(dock_.status);
+      case PlanStatus::kStartAtTarget: r.message += "the start point coincides with the target; nothing to fly"; break;
+      default: r.message += PlanStatusName(dock_.status);
     }
     return r;
   }
@@ -115,7 +116,8 @@ PlanReport Autopilot::PlanPath(double v_top) {
   if (const double n = Path3::SampleCount(pp); !(n <= kMaxPathSamples)) {
     return {PlanStatus::kInvalidRequest,
             Printf("mission.path: sampled every sample_spacing = %g m it has %.3g points, more than the limit "
-                   "of %.0f (a longer sample_spacing or a shorter path)", pp.sample_spacing, n, kMaxPathSamples),
+                   "of %.0f (a longer sample_spacing or a shorter path)",
+                   pp.sample_spacing, n, kMaxPathSamples),
             "mission.path.sample_spacing"};
   }
   const PlanStatus st = Path3::Build(pp, path_);
@@ -158,18 +160,15 @@ PlanReport Autopilot::PlanCorners(const PathParams& pp) {
   return Ok();
 }
 
-PlanReport Autopilot::CornerTooSharp(const PathParams& pp, const PathCorner& c, double v_corner,
-                                     double r_turn) const {
+PlanReport Autopilot::CornerTooSharp(const PathParams& pp, const PathCorner& c, double v_corner, double r_turn) const {
   PlanReport r{PlanStatus::kCornerTooSharp, "", "mission.path.points[" + std::to_string(c.vertex) + "]"};
   const bool by_segments = c.radius_by_segments < c.radius_by_deviation;
-  r.message = Printf(
-      "mission.path: the corner at point %.0f (%.1f, %.1f, %.1f) turns by %.1f deg", static_cast<double>(c.vertex),
-      c.point.x(), c.point.y(), c.point.z(), RadToDeg(c.turn));
+  r.message = Printf("mission.path: the corner at point %.0f (%.1f, %.1f, %.1f) turns by %.1f deg",
+                     static_cast<double>(c.vertex), c.point.x(), c.point.y(), c.point.z(), RadToDeg(c.turn));
   r.message += Printf(
       "; it needs a turn radius of at least %.2f m (the vehicle's smallest at %.2f m/s within "
       "thrust_max %.0f N and %.1f deg of deflection), but ",
-      r_turn, v_corner, speed_p_.thrust_max,
-      RadToDeg(guidance_p_.min_speed_margin * vehicle_.delta_d_max));
+      r_turn, v_corner, speed_p_.thrust_max, RadToDeg(guidance_p_.min_speed_margin * vehicle_.delta_d_max));
   if (by_segments) {
     r.message += Printf(
         "its segments leave room for %.2f m only (an arc of radius R starts R tan(theta/2) before the "
@@ -209,8 +208,8 @@ PlanReport Autopilot::CheckPathSpeeds(const PathParams& pp, const std::string& s
       r.message = Printf(
           "mission.path: at s = %.1f m the path climbs or dives at %.1f deg, but at %.2f m/s the "
           "vehicle can climb or dive at most %.1f deg; it needs at least %.2f m/s",
-          path_.arc()[static_cast<std::size_t>(i)], RadToDeg(climb), v,
-          RadToDeg(MaxClimbAngle(vehicle_, v, margin_dd)), v_needed);
+          path_.arc()[static_cast<std::size_t>(i)], RadToDeg(climb), v, RadToDeg(MaxClimbAngle(vehicle_, v, margin_dd)),
+          v_needed);
       return r;
     }
   }

@@ -28,8 +28,7 @@ double PolygonRadius(double segment_length, double turn_angle) {
 }
 
 // math.md §6.2, with the wrapped termination test.
-BrokenLine BuildBrokenLine(const Vec2& a, const Vec2& p0, double phi0, double segment_length,
-                           double turn_step) {
+BrokenLine BuildBrokenLine(const Vec2& a, const Vec2& p0, double phi0, double segment_length, double turn_step) {
   BrokenLine out;
   if (!(segment_length > 0.0) || !(std::abs(turn_step) > 1e-6)) {
     out.status = PlanStatus::kInvalidRequest;
@@ -63,8 +62,8 @@ BrokenLine BuildBrokenLine(const Vec2& a, const Vec2& p0, double phi0, double se
 }
 
 // math.md §6.3 (corrected: A offset and atan2).
-CircleApproach BuildCircleApproach(const Vec2& a, const Vec2& p0, double phi0,
-                                   double braking_length, double radius, int turn) {
+CircleApproach BuildCircleApproach(const Vec2& a, const Vec2& p0, double phi0, double braking_length, double radius,
+                                   int turn) {
   CircleApproach c;
   c.turn = turn >= 0 ? +1 : -1;
   c.radius = radius;
@@ -98,8 +97,8 @@ Leg MakeLine(LegKind kind, const Vec2& from, const Vec2& to) {
 // Legs of a broken line entered from `entry` (the start or the staging point).
 void AppendBrokenLineLegs(const BrokenLine& b, std::vector<Leg>& legs) {
   for (int i = b.n; i >= 2; --i) {
-    legs.push_back(MakeLine(LegKind::kLine, b.vertices[static_cast<std::size_t>(i)],
-                            b.vertices[static_cast<std::size_t>(i - 1)]));
+    legs.push_back(
+        MakeLine(LegKind::kLine, b.vertices[static_cast<std::size_t>(i)], b.vertices[static_cast<std::size_t>(i - 1)]));
   }
   legs.push_back(MakeLine(LegKind::kBraking, b.vertices[1], b.vertices[0]));
 }
@@ -129,8 +128,14 @@ CircleApproach BestCircle(const Vec2& a, const DockParams& p) {
 
 void AppendCircleLegs(const CircleApproach& c, const Vec2& p0, std::vector<Leg>& legs) {
   if (c.sweep > 0.0) {
-    legs.push_back({.kind = LegKind::kArc, .from = c.tangent, .to = c.p1, .centre = c.centre, .radius = c.radius,
-                    .turn = c.turn, .sweep = c.sweep, .length = c.radius * c.sweep});
+    legs.push_back({.kind = LegKind::kArc,
+                    .from = c.tangent,
+                    .to = c.p1,
+                    .centre = c.centre,
+                    .radius = c.radius,
+                    .turn = c.turn,
+                    .sweep = c.sweep,
+                    .length = c.radius * c.sweep});
   }
   legs.push_back(MakeLine(LegKind::kBraking, c.p1, p0));
 }
@@ -180,8 +185,8 @@ bool PlanBrokenLineApproach(const DockParams& p, const Vec2& a, const Vec2& p0, 
   // Forward-time turn at the vertices: heading[i] − heading[i+1] (n ≥ 2), else none.
   plan.turn = b.n >= 2 ? (WrapPi(b.headings[1] - b.headings[2]) > 0.0 ? +1 : -1) : 0;
   if (plan.staged) plan.legs.push_back(MakeLine(LegKind::kTransit, a, entry));
-  plan.legs.push_back(MakeLine(plan.staged ? LegKind::kLine : LegKind::kTransit, entry,
-                               b.vertices[static_cast<std::size_t>(b.n)]));
+  plan.legs.push_back(
+      MakeLine(plan.staged ? LegKind::kLine : LegKind::kTransit, entry, b.vertices[static_cast<std::size_t>(b.n)]));
   if (plan.legs.back().length < 1e-9) plan.legs.pop_back();
   AppendBrokenLineLegs(b, plan.legs);
   plan.broken_line = std::move(b);
@@ -231,7 +236,7 @@ DockingPlan PlanDockingCore(const DockParams& p, const Vec3& start) {
     plan.status = PlanStatus::kInvalidRequest;
     return plan;
   }
-  const bool planned = !p.constrained                       ? PlanLineOfSight(p, a, p0, plan)
+  const bool planned = !p.constrained                        ? PlanLineOfSight(p, a, p0, plan)
                        : p.method == DockMethod::kBrokenLine ? PlanBrokenLineApproach(p, a, p0, plan)
                                                              : PlanCircleApproach(p, a, p0, plan);
   if (!planned) return plan;

@@ -12,8 +12,8 @@ namespace swan {
 
 namespace {
 
-constexpr double kHoldGain = 0.5;  // [1/s] speed set-point per metre of along-track error when holding
-constexpr int kMaxDockRetries = 3;  // back-off-and-retry attempts before the docking is declared failed
+constexpr double kHoldGain = 0.5;           // [1/s] speed set-point per metre of along-track error when holding
+constexpr int kMaxDockRetries = 3;          // back-off-and-retry attempts before the docking is declared failed
 constexpr double kBackOffSpeedRatio = 0.5;  // reverse speed while backing off, times cruise speed
 // Cross-axis drift monitor while stopping at P0 (docs/guidance.md §5, "Current"): the drift over
 // ground is low-pass filtered with this time constant, and a drift above the speed tolerance that
@@ -31,12 +31,11 @@ constexpr double kHoldOffsetShare = 0.5;            // share of the heading tole
 constexpr double kPaceDeadForce = 0.005;            // [N] sideways force below which the hold does not pace
 constexpr double kPaceMin = 0.1;                    // [N] smallest pacing thrust
 constexpr double kPaceMax = 0.4;                    // [N] largest pacing thrust
-constexpr double kPaceAlign = 0.01;                // [rad] heading within this of the stroke's offset: push
+constexpr double kPaceAlign = 0.01;                 // [rad] heading within this of the stroke's offset: push
 constexpr double kPaceAlignRate = 0.005;            // [rad/s] ... and turning slower than this
 constexpr double kPaceBand = 0.05;                  // [m] hysteresis of the pacing relay on the axial error
-constexpr double kPaceTurnTime = 1.5;               // [s] the switching curve allows this long for the turn to the next offset
-constexpr double kHoldPropSignSpeed = 0.3;          // [rev/s] below this the propeller's sign is taken as the latched one
-
+constexpr double kPaceTurnTime = 1.5;       // [s] the switching curve allows this long for the turn to the next offset
+constexpr double kHoldPropSignSpeed = 0.3;  // [rev/s] below this the propeller's sign is taken as the latched one
 
 }  // namespace
 
@@ -91,8 +90,10 @@ HoldForce DockingSupervisor::StationKeeping(const SensorData& s, double budget) 
   const Vec3 w = v - r_free.transpose() * s.current_0;  // velocity through the water
   const double om = d_.hold_bandwidth;
   const double drag_x = vehicle_.d2x * w.x() * std::abs(w.x());
-  const double fy = vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
-  const double f_side = vehicle_.lateral_mass * (om * om * e.z() - 2.0 * om * v.z()) + vehicle_.d2y * w.z() * std::abs(w.z());
+  const double fy =
+      vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
+  const double f_side =
+      vehicle_.lateral_mass * (om * om * e.z() - 2.0 * om * v.z()) + vehicle_.d2y * w.z() * std::abs(w.z());
 
   // Axial channel: the PD, or pacing while a sideways force is wanted. Pacing turns the hull to
   // the offset of the coming stroke first and pushes only once it is there, so that the stroke's
@@ -181,8 +182,8 @@ DockingTick DockingSupervisor::Update(const SensorData& s, double dt, const Dock
   // compensation (the nose-up branch, as on a path; docs/guidance.md §11), or the small
   // nose-down law of docs/guidance.md §4.1.
   const bool level_los = g_.level_depth_los;
-  const double depth_pitch = level_los ? std::atan2(y_d - s.p_0G.y(), g_.depth_lookahead)
-                                       : ap.LevelPitch(y_d - s.p_0G.y(), s.v_b.y());
+  const double depth_pitch =
+      level_los ? std::atan2(y_d - s.p_0G.y(), g_.depth_lookahead) : ap.LevelPitch(y_d - s.p_0G.y(), s.v_b.y());
   const LegTick t{s, plan, ap, plan.legs[static_cast<std::size_t>(leg_)], ToPlane(s.p_0G), y_d, depth_pitch, dt};
   tick.climbing = level_los;
   const bool last = leg_ + 1 == static_cast<int>(plan.legs.size());
@@ -218,8 +219,7 @@ bool DockingSupervisor::FlyTransit(const LegTick& t, AutopilotOutput& out, Docki
   const double frac = std::clamp(tr.along / climb_length, 0.0, 1.0);
   const double y_line = y_from + (t.y_d - y_from) * frac;
   const double gamma_line = frac < 1.0 ? std::atan2(t.y_d - y_from, climb_length) : 0.0;
-  out.pitch_ref = frac < 1.0 ? gamma_line + std::atan2(y_line - s.p_0G.y(), g_.depth_lookahead)
-                             : t.depth_pitch;
+  out.pitch_ref = frac < 1.0 ? gamma_line + std::atan2(y_line - s.p_0G.y(), g_.depth_lookahead) : t.depth_pitch;
   out.speed_ref = leg_ == 0 && frac < 1.0 ? transit_speed_ : d_.cruise_speed;
   tick.climbing = g_.level_depth_los || std::abs(gamma_line) > 1e-6;
   out.cross_track = tr.cross_track;
@@ -289,17 +289,16 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
   const double v_brake = d.approach_length > 0.0 ? d.approach_speed : d.cruise_speed;
   // math.md §6.4: v_ref = v0 sqrt(s_rem/R_b) down to the creep speed, then a gentle hold.
   const double stop_zone = 0.5 * d.position_tolerance;
-  const double creep_hold = std::abs(s_rem) < stop_zone
-                          ? 0.0
-                          : std::clamp(kHoldGain * s_rem, -d.creep_speed, d.creep_speed);
-  out.speed_ref = s_rem > stop_zone
-                      ? std::max(d.creep_speed, v_brake * std::sqrt(std::min(1.0, s_rem / tr.length)))
-                      : creep_hold;
+  const double creep_hold =
+      std::abs(s_rem) < stop_zone ? 0.0 : std::clamp(kHoldGain * s_rem, -d.creep_speed, d.creep_speed);
+  out.speed_ref =
+      s_rem > stop_zone ? std::max(d.creep_speed, v_brake * std::sqrt(std::min(1.0, s_rem / tr.length))) : creep_hold;
   // Creeping backwards to P0 (after an overshoot, or pushed past it by a current) the
   // cross-track law flips sign, as when backing off.
   // The same while the propeller brakes (reversed thrust): a hull turned towards the axis
   // would then be pushed away from it.
-  if (out.speed_ref < 0.0 || s.prop_speed < 0.0) out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
+  if (out.speed_ref < 0.0 || s.prop_speed < 0.0)
+    out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
   out.phase = AutopilotPhase::kBraking;
   // Drift across the axis while stopping: at rest the only lateral force, the deflected
   // thrust, also turns the vehicle, so a current across the axis carries it off sideways
@@ -386,7 +385,8 @@ void DockingSupervisor::WriteDriftReason(const SensorData& s, const DockingPlan&
   } else if (cc.present) {
     std::snprintf(rest, room,
                   ": the estimated water current across the axis is %.3f m/s, more than the vehicle holds while "
-                  "it turns into it", cc.across);
+                  "it turns into it",
+                  cc.across);
   } else {
     std::snprintf(rest, room,
                   ": no water current is estimated across the axis (%.3f +- %.3f m/s), so the drift is the "
@@ -400,8 +400,8 @@ void DockingSupervisor::WriteStoppedOutsideReason(const SensorData& s, const Doc
   const DockParams& d = d_;
   const CrossCurrent cc = EstimatedCrossCurrent(s, course);
   int n = std::snprintf(failure_, sizeof failure_,
-                        "docking: %d approaches stopped at P0 outside the tolerances (position error %.2f m",
-                        retries_, position_error);
+                        "docking: %d approaches stopped at P0 outside the tolerances (position error %.2f m", retries_,
+                        position_error);
   if (n < 0 || n >= static_cast<int>(sizeof failure_)) return;
   if (d.constrained) {
     const int m = std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n), ", heading error %.1f deg",

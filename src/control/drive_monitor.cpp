@@ -63,7 +63,8 @@ const DriveDiagnosis& DriveMonitor::Update(const SensorData& s, const Vec3& u_pr
     i_f_[k] += a * (i - i_f_[k]);
     w_f_[k] += a * (w_m - w_f_[k]);
     fr_f_[k] += a * (m_.viscous_friction * w_m + std::copysign(friction_, w_m) - fr_f_[k]);
-    const bool slipping = std::abs(rate) > p_.weak_min_rate && (slip_for_[k] == 0.0 || (rate > 0.0) == (last_rate_[k] > 0.0));
+    const bool slipping =
+        std::abs(rate) > p_.weak_min_rate && (slip_for_[k] == 0.0 || (rate > 0.0) == (last_rate_[k] > 0.0));
     slip_for_[k] = slipping ? slip_for_[k] + dt : 0.0;
     bool weak = false;
     if (watch_weak && slip_for_[k] > 3.0 * p_.weak_filter_time && std::abs(i_f_[k]) > weak_current_) {
@@ -79,10 +80,10 @@ const DriveDiagnosis& DriveMonitor::Update(const SensorData& s, const Vec3& u_pr
     peaks_.runaway_time = std::max(peaks_.runaway_time, Ratio(runaway_for_[k], p_.persistence));
     peaks_.stuck_time = std::max(peaks_.stuck_time, Ratio(stuck_for_[k], p_.persistence));
     // The runaway test first: a runaway drive blocked by the mechanism also looks stuck.
-    const DriveFaultClass kind = runaway_for_[k] >= p_.persistence ? DriveFaultClass::kRunaway
-                                 : stuck_for_[k] >= p_.persistence ? DriveFaultClass::kStuck
+    const DriveFaultClass kind = runaway_for_[k] >= p_.persistence     ? DriveFaultClass::kRunaway
+                                 : stuck_for_[k] >= p_.persistence     ? DriveFaultClass::kStuck
                                  : weak_for_[k] >= p_.weak_persistence ? DriveFaultClass::kWeak
-                                                                      : DriveFaultClass::kNone;
+                                                                       : DriveFaultClass::kNone;
     if (kind != DriveFaultClass::kNone && !(kind == DriveFaultClass::kWeak && !watch_weak)) {
       d_.kind = kind;
       d_.drive = k;

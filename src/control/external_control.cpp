@@ -12,8 +12,8 @@ namespace {
 /// One sentence: "<field> = <value> <unit> is outside [lo, hi] <unit>".
 std::string OutOfRange(const char* field, double value, double lo, double hi, const char* unit) {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%s = %.6g %s is outside the allowed range [%.6g, %.6g] %s", field, value, unit,
-                lo, hi, unit);
+  std::snprintf(buf, sizeof buf, "%s = %.6g %s is outside the allowed range [%.6g, %.6g] %s", field, value, unit, lo,
+                hi, unit);
   return buf;
 }
 

@@ -7,8 +7,7 @@ namespace swan {
 // math.md §6.1 (corrected: atan2 for φ*, horizontal range for ψ*).
 LosSetpoint LosToPoint(const Vec3& p_0, const Vec3& target_0) {
   const Vec2 d = ToPlane(target_0) - ToPlane(p_0);
-  return {.heading = std::atan2(d.y(), d.x()),
-          .pitch = std::atan2(target_0.y() - p_0.y(), d.norm())};
+  return {.heading = std::atan2(d.y(), d.x()), .pitch = std::atan2(target_0.y() - p_0.y(), d.norm())};
 }
 
 SegmentTrack TrackSegment(const Vec2& p, const Vec2& a, const Vec2& b, double lookahead) {

@@ -9,8 +9,8 @@ std::unique_ptr<Controller> MakeMissionController(const WristModel& wrist, const
   if (mission.type == MissionType::kOpenLoop) {
     return std::make_unique<OpenLoopController>(wrist, c.tvc, c.open_loop);
   }
-  return std::make_unique<VehicleController>(wrist, c.tvc, c.attitude, c.speed, c.guidance, mission,
-                                             c.vehicle_model, c.fault_detection);
+  return std::make_unique<VehicleController>(wrist, c.tvc, c.attitude, c.speed, c.guidance, mission, c.vehicle_model,
+                                             c.fault_detection);
 }
 
 }  // namespace swan

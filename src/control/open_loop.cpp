@@ -36,16 +36,14 @@ Deflection ScheduledDeflection(const OpenLoopParams& p, double t) {
   return ToDeflection(TiltAzimuth{std::hypot(x, y), std::atan2(y, x)});
 }
 
-OpenLoopController::OpenLoopController(const WristModel& wrist, const TvcParams& tvc,
-                                       const OpenLoopParams& p)
+OpenLoopController::OpenLoopController(const WristModel& wrist, const TvcParams& tvc, const OpenLoopParams& p)
     : p_(p), tvc_(wrist, tvc) {}
 
 void OpenLoopController::UpdateDemand(double t) {
   const double n = ScheduledPropSpeed(p_, tvc_.params().model, t);
   tvc_.SetDemand(ScheduledDeflection(p_, t), n);
-  telemetry_.thrust_ref = p_.prop_mode == PropScheduleMode::kThrust
-                              ? (t >= p_.t_step ? p_.thrust1 : p_.thrust0)
-                              : CalcThrustEstimate(tvc_.params().model, n);
+  telemetry_.thrust_ref = p_.prop_mode == PropScheduleMode::kThrust ? (t >= p_.t_step ? p_.thrust1 : p_.thrust0)
+                                                                    : CalcThrustEstimate(tvc_.params().model, n);
 }
 
 void OpenLoopController::Start(const SensorData& s) {

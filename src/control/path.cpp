@@ -6,8 +6,7 @@
 
 namespace swan {
 
-PlanStatus Path3::Assemble(const std::vector<Vec3>& points, const std::vector<int>& source,
-                           Path3& out) {
+PlanStatus Path3::Assemble(const std::vector<Vec3>& points, const std::vector<int>& source, Path3& out) {
   out = Path3{};
   out.points_.reserve(points.size());
   out.arc_.reserve(points.size());
@@ -80,8 +79,7 @@ PlanStatus Path3::Build(const PathParams& p, Path3& out) {
     const double c = h.radius * std::cos(th);
     const double s = h.radius * std::sin(th);
     const double climb = h.climb_per_turn * u / kTwoPi;
-    dense.push_back(h.axis == HelixAxis::kVertical ? h.centre + Vec3(c, climb, -s)
-                                                   : h.centre + Vec3(climb, c, -s));
+    dense.push_back(h.axis == HelixAxis::kVertical ? h.centre + Vec3(c, climb, -s) : h.centre + Vec3(climb, c, -s));
   }
   std::vector<int> source(dense.size(), 0);
   for (int k = 0; k <= pieces; ++k) {
@@ -206,8 +204,8 @@ LosSetpoint PathLos(const Path3& path, const Vec3& p_0, const PathProjection& pr
   return LosToPoint(p_0, path.PointAt(proj.along + lookahead));
 }
 
-LosSetpoint PathTangentLos(const Path3& path, const Vec3& p_0, const PathProjection& proj,
-                           double lookahead, double vertical_lookahead, double lead) {
+LosSetpoint PathTangentLos(const Path3& path, const Vec3& p_0, const PathProjection& proj, double lookahead,
+                           double vertical_lookahead, double lead) {
   const Vec3 t = path.TangentAt(std::min(proj.along + std::max(lead, 0.0), path.length()));
   const double horizontal = std::hypot(t.x(), t.z());
   const Vec2 d = ToPlane(p_0) - ToPlane(proj.closest);

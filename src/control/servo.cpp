@@ -5,8 +5,7 @@
 
 namespace swan {
 
-double CalcServoFeedforward(const ServoParams& p, const ControllerModelParams& m,
-                            double theta_ref_rate) {
+double CalcServoFeedforward(const ServoParams& p, const ControllerModelParams& m, double theta_ref_rate) {
   // math.md §5: feed-forward from the reference motor speed, never the measured one, so that a
   // motor holding still sees no dither from encoder noise or a stick-slip limit cycle.
   const double w_ref = m.gear_ratio * theta_ref_rate;
@@ -20,8 +19,8 @@ double CalcServoFeedforward(const ServoParams& p, const ControllerModelParams& m
   return u_ff;
 }
 
-ServoOutput StepServo(const ServoParams& p, const ControllerModelParams& m, double theta_ref,
-                      double theta_ref_rate, double theta, double dt, ServoState& state) {
+ServoOutput StepServo(const ServoParams& p, const ControllerModelParams& m, double theta_ref, double theta_ref_rate,
+                      double theta, double dt, ServoState& state) {
   ServoOutput out;
   const double e = theta_ref - theta;
   out.error = e;

@@ -98,9 +98,8 @@ void ThrustVectorControl::TickServo(const SensorData& s, double dt, ActuatorComm
 
   bool any_saturated = false;
   for (int i = 0; i < 3; ++i) {
-    servo_out_[static_cast<std::size_t>(i)] =
-        StepServo(p_.servo, p_.model, a.theta_ref(i), a.theta_ref_rate(i), s.theta(i), dt,
-                  servo_state_[static_cast<std::size_t>(i)]);
+    servo_out_[static_cast<std::size_t>(i)] = StepServo(p_.servo, p_.model, a.theta_ref(i), a.theta_ref_rate(i),
+                                                        s.theta(i), dt, servo_state_[static_cast<std::size_t>(i)]);
     out.motor_voltage(i) = servo_out_[static_cast<std::size_t>(i)].voltage;
     out.drive_enabled[static_cast<std::size_t>(i)] = i != held_leg_;
     if (i == held_leg_) out.motor_voltage(i) = 0.0;

@@ -29,8 +29,8 @@ void TorqueBalance::Reset() {
   out_ = TorqueBalanceOutput{};
 }
 
-const TorqueBalanceOutput& TorqueBalance::Update(double prop_speed, double roll,
-                                                 double roll_rate, double tilt, double dt) {
+const TorqueBalanceOutput& TorqueBalance::Update(double prop_speed, double roll, double roll_rate, double tilt,
+                                                 double dt) {
   const double lim = p_.duct_rate_max;
   out_ = TorqueBalanceOutput{};
   if (p_.mode == TorqueBalanceMode::kOff) return out_;

@@ -9,10 +9,10 @@
 
 namespace swan {
 
-VehicleController::VehicleController(const WristModel& wrist, const TvcParams& tvc,
-                                     const AttitudeParams& attitude, const SpeedParams& speed,
-                                     const GuidanceParams& guidance, const MissionParams& mission,
-                                     const VehicleModelParams& vehicle, const DriveMonitorParams& fault_detection)
+VehicleController::VehicleController(const WristModel& wrist, const TvcParams& tvc, const AttitudeParams& attitude,
+                                     const SpeedParams& speed, const GuidanceParams& guidance,
+                                     const MissionParams& mission, const VehicleModelParams& vehicle,
+                                     const DriveMonitorParams& fault_detection)
     : autopilot_(attitude, speed, guidance, mission, vehicle),
       tvc_(wrist, tvc),
       monitor_(fault_detection, tvc.model, tvc.servo),
@@ -23,7 +23,8 @@ VehicleController::VehicleController(const WristModel& wrist, const TvcParams& t
   const double q_max = RestoringMomentScale(vehicle) * std::sin(0.5 * fault_detection.roll_max);
   const double d = tvc.model.prop_diameter;
   n_degraded_ = std::sqrt(q_max / (tvc.model.water_density * d * d * d * d * d * tvc.model.k_q));
-  const double thrust = vehicle.water_density * std::pow(vehicle.prop_diameter, 4) * vehicle.prop_kt * n_degraded_ * n_degraded_;
+  const double thrust =
+      vehicle.water_density * std::pow(vehicle.prop_diameter, 4) * vehicle.prop_kt * n_degraded_ * n_degraded_;
   u_degraded_ = MaxSpeedAtThrust(vehicle, thrust, 0.0);
 }
 
@@ -81,7 +82,8 @@ void VehicleController::TickServo(const SensorData& s, ActuatorCommand& out) {
         std::snprintf(unreachable_, sizeof unreachable_,
                       "drive %d %s at t = %.6g s; the roll bound limits the thrust to a top speed of %.3g m/s, "
                       "below degraded_min_speed = %.3g m/s",
-                      d.drive + 1, d.kind == DriveFaultClass::kStuck ? "stuck" : "ran away", d.time, u_degraded_, min_speed_);
+                      d.drive + 1, d.kind == DriveFaultClass::kStuck ? "stuck" : "ran away", d.time, u_degraded_,
+                      min_speed_);
       }
     }
   }

@@ -234,8 +234,7 @@ namespace {
 constexpr std::size_t kCsvBufferBytes = std::size_t{1} << 16;
 }
 
-CsvWriter::CsvWriter(const fs::path& path, std::vector<std::string> header)
-    : path_(path), header_(std::move(header)) {
+CsvWriter::CsvWriter(const fs::path& path, std::vector<std::string> header) : path_(path), header_(std::move(header)) {
   if (header_.empty()) throw std::invalid_argument("CsvWriter: the header has no columns");
   for (const auto& name : header_) {
     if (name.empty() || name.find_first_of(",\"\r\n") != std::string::npos) {

@@ -65,8 +65,9 @@ std::string SummaryJson(const ScenarioModel& m, const RunResult& r, const std::s
                         {"roll_max_abs_deg", f.roll_max_abs_deg}};
     }
     if (f.monitored) {
-      fb["peaks"] = {{"runaway", f.peak_runaway}, {"stuck", f.peak_stuck}, {"weak", f.peak_weak},
-                     {"runaway_time", f.peak_runaway_time}, {"stuck_time", f.peak_stuck_time}, {"weak_time", f.peak_weak_time}};
+      fb["peaks"] = {
+          {"runaway", f.peak_runaway},           {"stuck", f.peak_stuck},           {"weak", f.peak_weak},
+          {"runaway_time", f.peak_runaway_time}, {"stuck_time", f.peak_stuck_time}, {"weak_time", f.peak_weak_time}};
     }
     j["fault"] = fb;
   }
@@ -80,8 +81,7 @@ std::string SummaryJson(const ScenarioModel& m, const RunResult& r, const std::s
   return j.dump(2) + "\n";
 }
 
-RunResult RunToDirectory(const ScenarioModel& m, const std::filesystem::path& dir,
-                         const RunOutputOptions& options) {
+RunResult RunToDirectory(const ScenarioModel& m, const std::filesystem::path& dir, const RunOutputOptions& options) {
   const volatile std::sig_atomic_t* interrupt = options.interrupt;
   auto stop_if_interrupted = [interrupt](bool committed) {
     if (interrupt != nullptr && *interrupt != 0) throw RunInterrupted(*interrupt, committed);

@@ -28,8 +28,8 @@ bool IsPlain(const YAML::Node& n) { return n.Tag() == "?"; }
 
 /// YAML 1.2 spellings of infinity and not-a-number.
 bool IsYamlNonFinite(std::string_view s) {
-  static constexpr std::string_view kSpellings[] = {
-      ".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf", "-.INF", ".nan", ".NaN", ".NAN"};
+  static constexpr std::string_view kSpellings[] = {".inf",  ".Inf",  ".INF",  "+.inf", "+.Inf", "+.INF",
+                                                    "-.inf", "-.Inf", "-.INF", ".nan",  ".NaN",  ".NAN"};
   return std::find(std::begin(kSpellings), std::end(kSpellings), s) != std::end(kSpellings);
 }
 
@@ -75,8 +75,7 @@ bool IsKeyPath(std::string_view key) {
   if (key.empty() || key.front() == '.' || key.back() == '.') return false;
   char prev = 0;
   for (char c : key) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '.';
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.';
     if (!ok || (c == '.' && prev == '.')) return false;
     prev = c;
   }
@@ -139,8 +138,8 @@ const OverrideValue* LoadContext::FindOverride(const std::string& path) const {
 
 void LoadContext::ThrowIfAny(const std::string& file_name) const {
   if (violations_.empty()) return;
-  const bool all_override = std::all_of(violations_.begin(), violations_.end(),
-                                        [](const Entry& e) { return e.from_override; });
+  const bool all_override =
+      std::all_of(violations_.begin(), violations_.end(), [](const Entry& e) { return e.from_override; });
   std::vector<Entry> sorted = violations_;
   // File violations in reading order, override violations after them in command-line order.
   std::stable_sort(sorted.begin(), sorted.end(), [](const Entry& a, const Entry& b) {
@@ -167,8 +166,7 @@ void LoadContext::ThrowIfAny(const std::string& file_name) const {
 
 // ---- overrides (the document and the file: yaml_document.cpp) --------------------------------
 
-void ParseOverrides(const std::vector<std::string>& overrides, const std::vector<KeyEntry>& keys,
-                    LoadContext& ctx) {
+void ParseOverrides(const std::vector<std::string>& overrides, const std::vector<KeyEntry>& keys, LoadContext& ctx) {
   std::vector<std::string> paths;
   paths.reserve(keys.size());
   for (const auto& k : keys) paths.push_back(k.path);
@@ -187,8 +185,8 @@ void ParseOverrides(const std::vector<std::string>& overrides, const std::vector
     }
     if (std::find(paths.begin(), paths.end(), key) == paths.end()) {
       const std::string hint = Suggest(key, paths);
-      ctx.Add(key, value, hint.empty() ? std::string("unknown key") : "unknown key; did you mean '" + hint + "'?",
-              none, true);
+      ctx.Add(key, value, hint.empty() ? std::string("unknown key") : "unknown key; did you mean '" + hint + "'?", none,
+              true);
       continue;
     }
     try {
@@ -204,13 +202,9 @@ std::string RenderNode(const YAML::Node& node) {
   std::string out;
   switch (node.Type()) {
     case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined:
-      return "";
-    case YAML::NodeType::Scalar:
-      out = IsPlain(node) ? node.Scalar() : QuoteYamlString(node.Scalar());
-      break;
-    case YAML::NodeType::Map:
-      return "{...}";
+    case YAML::NodeType::Undefined: return "";
+    case YAML::NodeType::Scalar: out = IsPlain(node) ? node.Scalar() : QuoteYamlString(node.Scalar()); break;
+    case YAML::NodeType::Map: return "{...}";
     case YAML::NodeType::Sequence: {
       out = "[";
       bool first = true;
@@ -231,8 +225,7 @@ std::string RenderNode(const YAML::Node& node) {
 
 // ---- YamlLoadVisitor -------------------------------------------------------------------------
 
-YamlLoadVisitor::YamlLoadVisitor(LoadContext& ctx, std::string prefix, const YAML::Node* map,
-                                 bool from_override)
+YamlLoadVisitor::YamlLoadVisitor(LoadContext& ctx, std::string prefix, const YAML::Node* map, bool from_override)
     : ctx_(ctx), prefix_(std::move(prefix)), from_override_(from_override) {
   if (map == nullptr) return;
   for (auto it = map->begin(); it != map->end(); ++it) {
@@ -274,16 +267,14 @@ YamlLoadVisitor::Slot YamlLoadVisitor::Take(std::string_view name) {
     s.node = e->value;
     s.from_override = from_override_;
     // A null value has no useful mark of its own (yaml-cpp points past the line): use the key.
-    s.mark = (s.from_override || e->value.IsNull() || e->value.Mark().is_null()) ? e->key_mark
-                                                                                 : e->value.Mark();
+    s.mark = (s.from_override || e->value.IsNull() || e->value.Mark().is_null()) ? e->key_mark : e->value.Mark();
   }
   if (s.present) ctx_.given.insert(s.path);
   if (s.present && !s.from_override) ctx_.NotePosition(s.path, s.mark, s.node);
   return s;
 }
 
-YamlLoadVisitor::Slot YamlLoadVisitor::Element(const Slot& parent, const YAML::Node& elem,
-                                               std::size_t index) const {
+YamlLoadVisitor::Slot YamlLoadVisitor::Element(const Slot& parent, const YAML::Node& elem, std::size_t index) const {
   Slot s;
   s.present = true;
   s.node = elem;
@@ -315,8 +306,7 @@ bool YamlLoadVisitor::ReadNumber(const Slot& s, const FieldInfo& info, double& o
     case NumberParse::kNotFinite:
       Report(s, RenderNode(s.node), WithBounds("a finite number", info.bounds, info.unit));
       return false;
-    case NumberParse::kOk:
-      break;
+    case NumberParse::kOk: break;
   }
   if (!info.bounds.Contains(x)) {
     std::string allowed = DescribeBounds(info.bounds, info.unit);
@@ -364,8 +354,7 @@ void YamlLoadVisitor::ReadFixedList(const Slot& s, const FieldInfo& info, const 
   if (ok) out = std::move(v);
 }
 
-bool YamlLoadVisitor::ReadEnumIndex(const Slot& s, const std::vector<std::string_view>& names,
-                                    std::size_t& index) {
+bool YamlLoadVisitor::ReadEnumIndex(const Slot& s, const std::vector<std::string_view>& names, std::size_t& index) {
   std::string allowed = "one of: ";
   for (std::size_t k = 0; k < names.size(); ++k) {
     if (k > 0) allowed += ", ";

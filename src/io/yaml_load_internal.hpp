@@ -8,7 +8,7 @@
 /// `ApplyOverrides(overrides, p)` on the preset's params. The text checks before any key is read
 /// (size, encoding, documents, limits) are in yaml_document.cpp, the visitor in yaml_load.cpp.
 ///
-/// Rules (DESIGN.md "Bad input"): a missing key keeps the struct's value (the default); unknown
+/// Rules (docs/reliability.md): a missing key keeps the struct's value (the default); unknown
 /// keys, wrong types, null values, NaN/inf, out-of-range values, integers written with a fraction,
 /// bools other than true/false, duplicate keys and syntax errors are violations; every violation
 /// is collected and one swan::ConfigError lists them all. Angles are degrees in the file (bounds
@@ -42,13 +42,16 @@ struct KeyEntry {
 /// Visitor that lists every key path of a struct (groups included, in declaration order).
 class KeyCollector {
  public:
-  explicit KeyCollector(std::vector<KeyEntry>& out, std::string prefix = {})
-      : out_(out), prefix_(std::move(prefix)) {}
+  explicit KeyCollector(std::vector<KeyEntry>& out, std::string prefix = {}) : out_(out), prefix_(std::move(prefix)) {}
   template <class X>
-  void Field(std::string_view name, X&, const FieldInfo&) { Add(name, false); }
+  void Field(std::string_view name, X&, const FieldInfo&) {
+    Add(name, false);
+  }
   void Angle(std::string_view name, double&, const FieldInfo&) { Add(name, false); }
   template <class E>
-  void Enum(std::string_view name, E&, std::span<const EnumName<E>>, const FieldInfo&) { Add(name, false); }
+  void Enum(std::string_view name, E&, std::span<const EnumName<E>>, const FieldInfo&) {
+    Add(name, false);
+  }
   template <class Sub>
   void Group(std::string_view name, Sub& sub) {
     Add(name, true);
@@ -94,8 +97,7 @@ struct OverrideValue {
 class LoadContext {
  public:
   /// Records a violation; marks from yaml-cpp are 0-based, Violation wants 1-based (0 unknown).
-  void Add(std::string key, std::string value, std::string allowed, const YAML::Mark& mark,
-           bool from_override);
+  void Add(std::string key, std::string value, std::string allowed, const YAML::Mark& mark, bool from_override);
   bool empty() const { return violations_.empty(); }
   std::size_t size() const { return violations_.size(); }
   /// Throws ConfigError when any violation was recorded. The file is `file_name`, or "<--set>"
@@ -123,8 +125,7 @@ class LoadContext {
 
 /// Parses `key.path=value` strings against the schema; unknown keys and unparsable values are
 /// violations (from_override). Later duplicates replace earlier ones.
-void ParseOverrides(const std::vector<std::string>& overrides, const std::vector<KeyEntry>& keys,
-                    LoadContext& ctx);
+void ParseOverrides(const std::vector<std::string>& overrides, const std::vector<KeyEntry>& keys, LoadContext& ctx);
 
 /// Parses a whole document. Returns false (with violations recorded) when there is nothing to
 /// visit: syntax error, binary data, empty file, several documents, top level not a mapping.
@@ -214,9 +215,9 @@ class YamlLoadVisitor {
   LoadContext& ctx_;
   std::string prefix_;
   bool from_override_;
-  std::vector<MapEntry> entries_;                         ///< in file order, for messages
+  std::vector<MapEntry> entries_;                       ///< in file order, for messages
   std::unordered_map<std::string, std::size_t> index_;  ///< key -> entries_ index: linear loading
-  std::vector<std::string> known_;  ///< names the struct asked for, for "did you mean"
+  std::vector<std::string> known_;                      ///< names the struct asked for, for "did you mean"
 };
 
 // ---- entry points ----------------------------------------------------------------------------
@@ -261,8 +262,8 @@ void ApplyOverrides(const std::vector<std::string>& overrides, T& params, LoadRe
 
 /// T{} (the defaults) with the YAML text and the overrides applied.
 template <class T>
-T LoadYamlText(std::string_view text, const std::string& name_for_messages,
-               const std::vector<std::string>& overrides, LoadReport* report = nullptr) {
+T LoadYamlText(std::string_view text, const std::string& name_for_messages, const std::vector<std::string>& overrides,
+               LoadReport* report = nullptr) {
   T params{};
   LoadYamlInto(text, name_for_messages, overrides, params, report);
   return params;
@@ -270,8 +271,7 @@ T LoadYamlText(std::string_view text, const std::string& name_for_messages,
 
 /// Reads `path` and loads it; messages name the path. Throws ConfigError.
 template <class T>
-T LoadYamlFile(const std::string& path, const std::vector<std::string>& overrides,
-               LoadReport* report = nullptr) {
+T LoadYamlFile(const std::string& path, const std::vector<std::string>& overrides, LoadReport* report = nullptr) {
   return LoadYamlText<T>(ReadTextFile(path), path, overrides, report);
 }
 

@@ -76,7 +76,9 @@ class YamlWriteVisitor {
   YamlWriteVisitor(std::string& out, int depth) : out_(out), depth_(depth) {}
 
   template <class X>
-  void Field(std::string_view name, X& x, const FieldInfo& info) { Line(name, ValueText(x), info.unit); }
+  void Field(std::string_view name, X& x, const FieldInfo& info) {
+    Line(name, ValueText(x), info.unit);
+  }
   template <int N>
   void Field(std::string_view name, std::vector<Eigen::Matrix<double, N, 1>>& x, const FieldInfo& info) {
     if (x.empty()) {
@@ -208,9 +210,10 @@ class KeyReferenceVisitor {
     return std::string(info.range_source);
   }
   void Row(std::string_view name, const FieldInfo& info, const std::string& def, const std::string& allowed) {
-    out_ += Cat({"| `", EscapeMarkdownCell(JoinKey(prefix_, name)), "` | ", EscapeMarkdownCell(info.unit), " | `",
-                 EscapeMarkdownCell(def), "` | ", EscapeMarkdownCell(allowed), " | ", EscapeMarkdownCell(RangeFrom(info)),
-                 " | ", EscapeMarkdownCell(info.source), " | ", EscapeMarkdownCell(info.doc), " |\n"});
+    out_ +=
+        Cat({"| `", EscapeMarkdownCell(JoinKey(prefix_, name)), "` | ", EscapeMarkdownCell(info.unit), " | `",
+             EscapeMarkdownCell(def), "` | ", EscapeMarkdownCell(allowed), " | ", EscapeMarkdownCell(RangeFrom(info)),
+             " | ", EscapeMarkdownCell(info.source), " | ", EscapeMarkdownCell(info.doc), " |\n"});
   }
   std::string& out_;
   std::string prefix_;

@@ -38,8 +38,8 @@ NavigationFilter::GateOutcome NavigationFilter::GateOrForce(Fuse&& update, int& 
 }
 
 void NavigationFilter::ProcessDvl(const DvlSample& d, Step& rec) {
-  const GateOutcome g = GateOrForce(
-      [&](Gate gate, double* nis) { return UpdateDvl(xt_, Pt_, R_, d.v_b, gate, nis); }, dvl_reject_run_);
+  const GateOutcome g =
+      GateOrForce([&](Gate gate, double* nis) { return UpdateDvl(xt_, Pt_, R_, d.v_b, gate, nis); }, dvl_reject_run_);
   nis_.dvl = g.nis;
   ++nis_.dvl_count;
   dvl_rejected_ = !g.ok;
@@ -51,8 +51,8 @@ void NavigationFilter::ProcessDvl(const DvlSample& d, Step& rec) {
 }
 
 void NavigationFilter::ProcessDepth(const DepthSample& d, Step& rec) {
-  const GateOutcome g = GateOrForce(
-      [&](Gate gate, double* nis) { return UpdateDepth(xt_, Pt_, d.depth, gate, nis); }, depth_reject_run_);
+  const GateOutcome g =
+      GateOrForce([&](Gate gate, double* nis) { return UpdateDepth(xt_, Pt_, d.depth, gate, nis); }, depth_reject_run_);
   nis_.depth = g.nis;
   ++nis_.depth_count;
   if (!Tally(g, counters_.depth_accepted, counters_.depth_forced, counters_.depth_rejected)) return;
@@ -95,8 +95,8 @@ void NavigationFilter::ProcessFix(const FixSample& f, double now) {
     x = s.x;
     P = s.P;
   }
-  const GateOutcome g = GateOrForce(
-      [&](Gate gate, double* nis) { return UpdateFix(x, P, f.p_0G, gate, nis); }, fix_reject_run_);
+  const GateOutcome g =
+      GateOrForce([&](Gate gate, double* nis) { return UpdateFix(x, P, f.p_0G, gate, nis); }, fix_reject_run_);
   nis_.fix = g.nis;
   ++nis_.fix_count;
   fix_rejected_ = !g.ok;

@@ -16,16 +16,21 @@ bool NonNegativeFinite(double x) { return std::isfinite(x) && x >= 0.0; }
 
 void ValidateSpec(const NavSensorSpec& s) {
   const bool ok = PositiveFinite(s.heading_sigma) && PositiveFinite(s.pitch_sigma) && PositiveFinite(s.roll_sigma) &&
-                  NonNegativeFinite(s.gyro_sigma) && NonNegativeFinite(s.gyro_bias_walk) && PositiveFinite(s.ahrs_rate) &&
-                  PositiveFinite(s.dvl_sigma) && PositiveFinite(s.depth_sigma) && PositiveFinite(s.fix_sigma) &&
-                  NonNegativeFinite(s.fix_latency_max) && s.fix_latency_max <= 60.0 && s.ahrs_rate <= 10000.0;
-  if (!ok) throw std::invalid_argument("NavSensorSpec: sigmas must be finite and > 0 (gyro terms >= 0), 0 < ahrs_rate <= 10 kHz, 0 <= fix_latency_max <= 60 s");
+                  NonNegativeFinite(s.gyro_sigma) && NonNegativeFinite(s.gyro_bias_walk) &&
+                  PositiveFinite(s.ahrs_rate) && PositiveFinite(s.dvl_sigma) && PositiveFinite(s.depth_sigma) &&
+                  PositiveFinite(s.fix_sigma) && NonNegativeFinite(s.fix_latency_max) && s.fix_latency_max <= 60.0 &&
+                  s.ahrs_rate <= 10000.0;
+  if (!ok)
+    throw std::invalid_argument(
+        "NavSensorSpec: sigmas must be finite and > 0 (gyro terms >= 0), 0 < ahrs_rate <= 10 kHz, 0 <= fix_latency_max "
+        "<= 60 s");
 }
 
 void ValidateModel(const NavVehicleModel& m) {
   bool ok = PositiveFinite(m.mass);
   for (int i = 0; i < 3; ++i) ok = ok && NonNegativeFinite(m.added_mass[i]) && NonNegativeFinite(m.drag[i]);
-  if (!ok) throw std::invalid_argument("NavVehicleModel: mass must be finite and > 0, added mass and drag finite and >= 0");
+  if (!ok)
+    throw std::invalid_argument("NavVehicleModel: mass must be finite and > 0, added mass and drag finite and >= 0");
 }
 
 void SymmetrizeInPlace(NavMat9& P) {
@@ -93,7 +98,7 @@ void NavigationFilter::CacheAttitude() {
   cr_ = std::cos(xa_[2]);
   // R_0b = Ry(heading) Rz(pitch) Rx(roll), docs/conventions.md.
   R_ << ch_ * cp_, -ch_ * sp_ * cr_ + sh_ * sr_, ch_ * sp_ * sr_ + sh_ * cr_,  //
-      sp_, cp_ * cr_, -cp_ * sr_,                                               //
+      sp_, cp_ * cr_, -cp_ * sr_,                                              //
       -sh_ * cp_, sh_ * sp_ * cr_ + ch_ * sr_, -sh_ * sp_ * sr_ + ch_ * cr_;
 }
 
@@ -113,7 +118,7 @@ void NavigationFilter::PredictAttitude(double dt, const Vec3& w) {
   const double c = std::max(cp_, 1e-3);  // keeps T finite at gimbal lock (never reached in service)
   const double ic = 1.0 / c, tp = sp_ * ic;
   const double a = w.y() * cr_ - w.z() * sr_, b = w.y() * sr_ + w.z() * cr_;
-  Mat3 T;  // ∂ė/∂w
+  Mat3 T;                         // ∂ė/∂w
   T << 0.0, cr_ * ic, -sr_ * ic,  //
       0.0, sr_, cr_,              //
       1.0, -tp * cr_, tp * sr_;
@@ -131,7 +136,8 @@ void NavigationFilter::PredictAttitude(double dt, const Vec3& w) {
   const Mat3 Pee = Pa_.topLeftCorner<3, 3>(), Peb = Pa_.topRightCorner<3, 3>(), Pbb = Pa_.bottomRightCorner<3, 3>();
   const Mat3 X = Fee * Pee + Feb * Peb.transpose();
   const Mat3 Y = Fee * Peb + Feb * Pbb;
-  const Mat3 new_ee = Symmetric(X * Fee.transpose() + Y * Feb.transpose() + (gyro_var_ * dt * dt) * (T * T.transpose()));
+  const Mat3 new_ee =
+      Symmetric(X * Fee.transpose() + Y * Feb.transpose() + (gyro_var_ * dt * dt) * (T * T.transpose()));
   Pa_.topLeftCorner<3, 3>() = new_ee;
   Pa_.topRightCorner<3, 3>() = Y;
   Pa_.bottomLeftCorner<3, 3>() = Y.transpose();

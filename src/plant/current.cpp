@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdint>
 
+#include "plant_internal.hpp"
 #include "swan/common/random.hpp"
 #include "swan/plant/plant.hpp"
-#include "plant_internal.hpp"
 
 namespace swan {
 namespace {
@@ -24,8 +24,8 @@ Vec3 CalcCurrentProfile(std::span<const Vec4> rows, double y) {
   if (!(y > rows.front()[0])) return rows.front().tail<3>();
   if (!(y < rows.back()[0])) return rows.back().tail<3>();
   // First row above y (exists and is not the first, by the two tests above).
-  const auto hi = std::upper_bound(rows.begin(), rows.end(), y,
-                                   [](double value, const Vec4& row) { return value < row[0]; });
+  const auto hi =
+      std::upper_bound(rows.begin(), rows.end(), y, [](double value, const Vec4& row) { return value < row[0]; });
   const Vec4& b = *hi;
   const Vec4& a = *(hi - 1);
   const double f = (y - a[0]) / (b[0] - a[0]);

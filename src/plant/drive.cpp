@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <string>
 
-#include "swan/plant/plant.hpp"
 #include "plant_internal.hpp"
+#include "swan/plant/plant.hpp"
 
 namespace swan {
 namespace {
@@ -22,8 +22,8 @@ struct DriveIncrement {
 /// One explicit step of length tau of L i' = u − R i − K_ω ω, J ω' = K_m i − b ω − d with constant
 /// (u, d): rk4, or semi-implicit Euler (current first, then speed with the new current). The exact
 /// integrator does not come here: it uses the matrices of its zero-order-hold discretisation.
-DriveIncrement ExplicitDriveStep(const DriveParams& p, MotorIntegrator integrator, double tau, double i,
-                                 double w, double u, double d) {
+DriveIncrement ExplicitDriveStep(const DriveParams& p, MotorIntegrator integrator, double tau, double i, double w,
+                                 double u, double d) {
   if (integrator == MotorIntegrator::kSemiImplicitEuler) {
     const double i1 = i + tau * (u - p.resistance * i - p.k_omega * w) / p.inductance;
     const double w1 = w + tau * (p.k_m * i1 - p.viscous_friction * w - d) / p.rotor_inertia;
@@ -42,8 +42,7 @@ DriveIncrement ExplicitDriveStep(const DriveParams& p, MotorIntegrator integrato
   const Rate k4 = ode(i + tau * k3.di, w + tau * k3.dw);
   const double w2 = w + 0.5 * tau * k1.dw, w3 = w + 0.5 * tau * k2.dw, w4 = w + tau * k3.dw;
   return {i + (tau / 6.0) * (k1.di + 2.0 * k2.di + 2.0 * k3.di + k4.di),
-          w + (tau / 6.0) * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw),
-          (tau / 6.0) * (w + 2.0 * w2 + 2.0 * w3 + w4)};
+          w + (tau / 6.0) * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw), (tau / 6.0) * (w + 2.0 * w2 + 2.0 * w3 + w4)};
 }
 
 /// The electrical part alone while the shaft is stuck (ω ≡ 0), one explicit step of length tau.
@@ -125,8 +124,8 @@ void IntegrateStuckCurrent(const PlantModel& m, double u, MotorState& s) {
 /// located to one unit, where the next phase starts. Phases: stuck (ω ≡ 0 while
 /// |K_m i − τ_load| ≤ M_s), or slipping in direction `dir` against M_c until ω changes sign.
 /// Starts from the state at the sub-step start.
-double StepDriveWithSwitches(const PlantModel& m, double u, double load, bool stuck, double dir,
-                             MotorState& s, double* friction_out) {
+double StepDriveWithSwitches(const PlantModel& m, double u, double load, bool stuck, double dir, MotorState& s,
+                             double* friction_out) {
   constexpr std::uint32_t kUnits = 1u << kDriveEventLevels;
   constexpr int kMaxPhases = 4;  // after three switches the 4th phase runs to the end unchecked
   const DriveParams& p = m.drives();
@@ -222,10 +221,12 @@ void CheckDriveStep(const DriveParams& p, const PlantNumerics& numerics, std::ve
   if (numerics.motor_integrator == MotorIntegrator::kExact) {
     // Exact for the linear part; friction and load are held over h, so keep h below L/(2R).
     if (h > 0.5 * tau_e) {
-      out.push_back({key, value, step + "L/(2R) = " + FormatNumber(0.5 * tau_e) + " s with the exact motor integrator"});
+      out.push_back(
+          {key, value, step + "L/(2R) = " + FormatNumber(0.5 * tau_e) + " s with the exact motor integrator"});
     }
   } else if (h > tau_e / 20.0) {
-    out.push_back({key, value, step + "L/(20 R) = " + FormatNumber(tau_e / 20.0) + " s with an explicit motor integrator"});
+    out.push_back(
+        {key, value, step + "L/(20 R) = " + FormatNumber(tau_e / 20.0) + " s with an explicit motor integrator"});
   }
 }
 
@@ -277,7 +278,7 @@ Vec3 DriveVoltages(const DriveParams& p, const ActuatorCommand& cmd, int fault) 
   for (int k = 0; k < 3; ++k) {
     u[k] = std::clamp(cmd.motor_voltage[k], -p.voltage_limit, p.voltage_limit);
     if (k == fault && p.fault_kind == DriveFault::kRunaway) u[k] = p.voltage_limit;  // the amplifier ran away
-    if (!cmd.drive_enabled[static_cast<std::size_t>(k)]) u[k] = 0.0;                // power cut: winding shorted
+    if (!cmd.drive_enabled[static_cast<std::size_t>(k)]) u[k] = 0.0;                 // power cut: winding shorted
   }
   return u;
 }

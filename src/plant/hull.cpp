@@ -2,8 +2,8 @@
 // metacentric restoring (math.md §2), and its three integrators.
 #include <cmath>
 
-#include "swan/plant/plant.hpp"
 #include "plant_internal.hpp"
+#include "swan/plant/plant.hpp"
 
 namespace swan {
 namespace {
@@ -20,8 +20,7 @@ inline Quat ToQuat(const Eigen::Vector4d& q) { return Quat(q[0], q[1], q[2], q[3
 // The hull's right-hand side (math.md §2); the one implementation behind CalcHullDerivative and
 // both integrators. `current` says whether current_0 is non-zero: without a current the relative
 // velocity is the velocity and the M_A ν̇_c term vanishes, which saves a third of the work.
-HullVec HullRate(const PlantModel& m, const HullVec& x, const Vec6& tau_ext, const Vec3& current_0,
-                 bool current) {
+HullVec HullRate(const PlantModel& m, const HullVec& x, const Vec6& tau_ext, const Vec3& current_0, bool current) {
   const HullParams& h = m.hull();
   const Mat3 R_0b = ToQuat(x.q).toRotationMatrix();
   const Vec3& v = x.v;
@@ -59,10 +58,8 @@ HullVec HullRate(const PlantModel& m, const HullVec& x, const Vec6& tau_ext, con
   d.w = m_inv.tail<3>().cwiseProduct(moment);
   d.p = R_0b * v;
   const Eigen::Vector4d& q = x.q;  // q̇ = ½ q ⊗ (0, ω)
-  d.q << -0.5 * (q[1] * w.x() + q[2] * w.y() + q[3] * w.z()),
-      0.5 * (q[0] * w.x() + q[2] * w.z() - q[3] * w.y()),
-      0.5 * (q[0] * w.y() + q[3] * w.x() - q[1] * w.z()),
-      0.5 * (q[0] * w.z() + q[1] * w.y() - q[2] * w.x());
+  d.q << -0.5 * (q[1] * w.x() + q[2] * w.y() + q[3] * w.z()), 0.5 * (q[0] * w.x() + q[2] * w.z() - q[3] * w.y()),
+      0.5 * (q[0] * w.y() + q[3] * w.x() - q[1] * w.z()), 0.5 * (q[0] * w.z() + q[1] * w.y() - q[2] * w.x());
   return d;
 }
 
@@ -76,8 +73,7 @@ inline HullVec ToHullVec(const Vec3& p, const Quat& q, const Vec3& v, const Vec3
 
 }  // namespace
 
-HullDerivative CalcHullDerivative(const PlantModel& m, const HullState& x, const Vec6& tau_ext,
-                                  const Vec3& current_0) {
+HullDerivative CalcHullDerivative(const PlantModel& m, const HullState& x, const Vec6& tau_ext, const Vec3& current_0) {
   const HullVec d = HullRate(m, ToHullVec(x.p_0G, x.q_0b, x.v_b, x.w_b), tau_ext, current_0, !current_0.isZero(0.0));
   HullDerivative out;
   out.p_dot = d.p;

@@ -51,8 +51,7 @@ struct WristPoseAt {
 };
 /// Mean moment the legs deliver to the moving frame over a step, in {s}: the change of its angular
 /// momentum from `start` to `end` over dt, less the mean water torque on the duct about t.
-Vec3 MeanWristReaction(const PlantModel& m, const WristPoseAt& start, const WristPoseAt& end,
-                       double duct_torque_mean);
+Vec3 MeanWristReaction(const PlantModel& m, const WristPoseAt& start, const WristPoseAt& end, double duct_torque_mean);
 
 // ---- hull (hull.cpp) ---------------------------------------------------------------------------
 

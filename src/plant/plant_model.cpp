@@ -22,7 +22,9 @@ class DeclaredBounds {
  public:
   explicit DeclaredBounds(std::string_view name) : name_(name) {}
   template <class T>
-  void Field(std::string_view name, T&, const FieldInfo& info) { Take(name, info); }
+  void Field(std::string_view name, T&, const FieldInfo& info) {
+    Take(name, info);
+  }
   void Angle(std::string_view name, double&, const FieldInfo& info) { Take(name, info); }
   template <class E>
   void Enum(std::string_view, E&, std::span<const EnumName<E>>, const FieldInfo&) {}
@@ -65,8 +67,8 @@ void CheckHullStep(const HullParams& hull, double buoyancy, double dt, std::vect
   const double roll_inertia = hull.inertia.x() + hull.added_inertia.x();
   const double pitch_inertia =
       std::min(hull.inertia.y() + hull.added_inertia.y(), hull.inertia.z() + hull.added_inertia.z());
-  const double w_restore = std::sqrt(std::abs(buoyancy * hull.metacentric_height) /
-                                     std::max(1e-12, std::min(roll_inertia, pitch_inertia)));
+  const double w_restore =
+      std::sqrt(std::abs(buoyancy * hull.metacentric_height) / std::max(1e-12, std::min(roll_inertia, pitch_inertia)));
   if (dt * w_restore > 0.2) {
     out.push_back({"simulation.dt", FormatNumber(dt),
                    "must be <= 0.2 / omega_restoring = " + FormatNumber(0.2 / w_restore) + " s"});
@@ -94,8 +96,7 @@ void CheckPlatformCoupling(const DuctParams& duct, const DriveParams& drives, co
 
 PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& propeller, const DuctParams& duct,
                              const DriveParams& drives, const EnvironmentParams& environment,
-                             const PlantNumerics& numerics, const WristModel& wrist,
-                             std::vector<Violation>& problems) {
+                             const PlantNumerics& numerics, const WristModel& wrist, std::vector<Violation>& problems) {
   std::vector<Violation>& v = problems;
   CheckBounds("vehicle", hull, v);
   CheckBounds("propeller", propeller, v);
@@ -122,8 +123,7 @@ PlantModel PlantModel::Build(const HullParams& hull, const PropellerParams& prop
   diag << Vec3::Constant(hull.mass) + hull.added_mass, hull.inertia + hull.added_inertia;
   m.mass_ = diag.asDiagonal();
   Eigen::LDLT<Mat6> ldlt(m.mass_);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().minCoeff() > 0.0) ||
-      !diag.allFinite()) {
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().minCoeff() > 0.0) || !diag.allFinite()) {
     v.push_back({"vehicle.added_mass", "", "the mass matrix M_RB + M_A must be positive definite"});
   } else {
     m.mass_inv_ = ldlt.solve(Mat6::Identity());

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "plant_internal.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/plant/plant.hpp"
 #include "swan/wrist/thrust.hpp"
-#include "plant_internal.hpp"
 
 namespace swan {
 namespace {
@@ -68,15 +68,18 @@ FkStatus UpdateWristPose(const PlantModel& m, const Vec3& theta_start, const Vec
   const Vec3 rot = w.J_inv * (theta - theta_start) + w.fk_correction;
   const Quat dq(1.0, 0.5 * rot.x(), 0.5 * rot.y(), 0.5 * rot.z());
   UpdateJointTrig(theta, w.joint_trig);
-  const FkResult fk = SolveFkPose(m.wrist(), theta, w.joint_trig.cos_theta, w.joint_trig.sin_theta,
-                                  Quat((dq * w.q_sp).normalized()));
+  const FkResult fk =
+      SolveFkPose(m.wrist(), theta, w.joint_trig.cos_theta, w.joint_trig.sin_theta, Quat((dq * w.q_sp).normalized()));
   if (fk.status == FkStatus::kNotConverged) {
     w.fk_correction.setZero();
     return fk.status;
   }
   KeepWristPose(fk, w);
   // A recovered FK did not start from the guess: its steps say nothing about the next one.
-  if (fk.status == FkStatus::kOk) w.fk_correction += fk.correction; else w.fk_correction.setZero();
+  if (fk.status == FkStatus::kOk)
+    w.fk_correction += fk.correction;
+  else
+    w.fk_correction.setZero();
   return fk.status;
 }
 
@@ -106,7 +109,8 @@ DriveTotals StepDrives(const PlantModel& m, const ActuatorCommand& cmd, const Ma
     for (int k = 0; k < 3; ++k) {
       MotorState& ms = s.motor[static_cast<std::size_t>(k)];
       const double w_old = ms.speed;
-      const plant_internal::DriveSubStep d = plant_internal::StepPlantDrive(m, u[k], r.loads.shaft_torque[k], k == fault, ms);
+      const plant_internal::DriveSubStep d =
+          plant_internal::StepPlantDrive(m, u[k], r.loads.shaft_torque[k], k == fault, ms);
       r.voltage[k] = d.voltage;
       r.friction[k] = d.friction;
       s.theta[k] += d.shaft_angle / gear;
@@ -128,10 +132,10 @@ Vec6 HullWrench(const PlantModel& m, const PropellerForces& prop, const Vec3& t_
 
 // A non-finite or exploding state.
 bool Diverged(const PlantState& s) {
-  const bool finite = s.p_0G.allFinite() && s.v_b.allFinite() && s.w_b.allFinite() &&
-                      s.q_0b.coeffs().allFinite() && s.theta.allFinite() && std::isfinite(s.prop_speed) &&
-                      std::isfinite(s.motor[0].current + s.motor[1].current + s.motor[2].current +
-                                    s.motor[0].speed + s.motor[1].speed + s.motor[2].speed);
+  const bool finite = s.p_0G.allFinite() && s.v_b.allFinite() && s.w_b.allFinite() && s.q_0b.coeffs().allFinite() &&
+                      s.theta.allFinite() && std::isfinite(s.prop_speed) &&
+                      std::isfinite(s.motor[0].current + s.motor[1].current + s.motor[2].current + s.motor[0].speed +
+                                    s.motor[1].speed + s.motor[2].speed);
   return !finite || s.v_b.norm() > 1e3 || s.w_b.norm() > 1e4 ||
          std::abs(s.motor[0].speed) + std::abs(s.motor[1].speed) + std::abs(s.motor[2].speed) > 1e7;
 }

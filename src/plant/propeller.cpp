@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plant_internal.hpp"
 #include "swan/plant/plant.hpp"
 #include "swan/wrist/thrust.hpp"
-#include "plant_internal.hpp"
 
 namespace swan {
 

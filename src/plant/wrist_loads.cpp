@@ -2,8 +2,8 @@
 // the hull: the loads at the joints and the mean reaction over a step (math.md §3.5, §4.2).
 #include <cmath>
 
-#include "swan/plant/plant.hpp"
 #include "plant_internal.hpp"
+#include "swan/plant/plant.hpp"
 
 namespace swan {
 namespace {
@@ -39,15 +39,15 @@ WristLoads CalcWristLoads(const PlantModel& m, const Mat3& R_sp, const Mat3& J_i
 
 namespace plant_internal {
 
-Vec3 MeanWristReaction(const PlantModel& m, const WristPoseAt& start, const WristPoseAt& end,
-                       double duct_torque_mean) {
+Vec3 MeanWristReaction(const PlantModel& m, const WristPoseAt& start, const WristPoseAt& end, double duct_torque_mean) {
   // The water torque on the duct (mean of the sub-steps) and the rate of change of the moving
   // frame's angular momentum H = I_s J⁻¹ θ̇ between the poses at the step's start and end. The
   // momentum balance carries the inertial and gyroscopic terms and the change of J⁻¹ along the
   // step, which a sum of I_s J⁻¹ θ̈ misses.
   const DuctParams& d = m.duct();
   return (FrameMomentum(d, end.J_inv, end.t_s, end.theta_rate) -
-          FrameMomentum(d, start.J_inv, start.t_s, start.theta_rate)) / m.numerics().dt -
+          FrameMomentum(d, start.J_inv, start.t_s, start.theta_rate)) /
+             m.numerics().dt -
          duct_torque_mean * start.t_s;
 }
 

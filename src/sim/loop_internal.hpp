@@ -18,9 +18,8 @@ class MetricsAccumulator {
   MetricsAccumulator(const ScenarioParams& p, double duration, bool estimated)
       : p_(&p), steady_start_(duration - p.metrics.roll_steady_window), estimated_(estimated) {}
 
-  void Update(double t, double dt, const PlantState& s, const PlantOutputs& out,
-              const SensorData& meas, const NavigationState& nav, const ControlTelemetry& c,
-              double axis_error);
+  void Update(double t, double dt, const PlantState& s, const PlantOutputs& out, const SensorData& meas,
+              const NavigationState& nav, const ControlTelemetry& c, double axis_error);
   double roll_degraded_max_abs() const { return roll_degraded_.max_abs; }
 
   /// Appends the metrics of the run to r.metrics.
@@ -52,8 +51,8 @@ class MetricsAccumulator {
 };
 
 /// The telemetry row of time t (docs/telemetry.md).
-void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantScratch& w, const PlantOutputs& out, const SensorData& meas,
-             const NavigationState& nav, const ControlTelemetry& c, const ActuatorCommand& cmd,
+void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantScratch& w, const PlantOutputs& out,
+             const SensorData& meas, const NavigationState& nav, const ControlTelemetry& c, const ActuatorCommand& cmd,
              double axis_error, TelemetryRow& row);
 
 /// Drops every metric that is not finite and names it in r.message; such a run is diverged
@@ -66,7 +65,6 @@ void CheckCriteria(const CriteriaParams& criteria, RunResult& r);
 
 /// The fault block of the summary, and the false-alarm statistics as metrics (sweeps read them).
 /// `law`: the controller of the run; `roll_degraded_max_abs`: MetricsAccumulator's [deg].
-void FillFaultSummary(const DriveParams& drives, const Controller* law, double roll_degraded_max_abs,
-                      RunResult& r);
+void FillFaultSummary(const DriveParams& drives, const Controller* law, double roll_degraded_max_abs, RunResult& r);
 
 }  // namespace swan::sim_internal

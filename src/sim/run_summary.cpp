@@ -54,7 +54,8 @@ void FillFaultSummary(const DriveParams& drives, const Controller* law, double r
   f = FaultSummary{};
   if (drives.fault_motor > 0) {
     f.injected_drive = drives.fault_motor;
-    for (const auto& e : kDriveFaultNames) if (e.value == drives.fault_kind) f.injected_kind = std::string(e.name);
+    for (const auto& e : kDriveFaultNames)
+      if (e.value == drives.fault_kind) f.injected_kind = std::string(e.name);
     f.injected_time = drives.fault_time;
     f.injected_torque_scale = drives.fault_kind == DriveFault::kSlowed ? drives.fault_torque_scale : 0.0;
   }
@@ -65,7 +66,8 @@ void FillFaultSummary(const DriveParams& drives, const Controller* law, double r
   const DriveDiagnosis& d = mon.diagnosis();
   if (d.kind != DriveFaultClass::kNone) {
     f.drive = d.drive + 1;
-    for (const auto& e : kDriveFaultClassNames) if (e.value == d.kind) f.kind = std::string(e.name);
+    for (const auto& e : kDriveFaultClassNames)
+      if (e.value == d.kind) f.kind = std::string(e.name);
     f.time = d.time;
     f.torque_ratio = d.kind == DriveFaultClass::kWeak ? d.torque_ratio : 1.0;
   }

@@ -19,8 +19,8 @@ long StepsPerPeriod(double rate, double dt, const char* key, std::vector<Violati
   const long n = std::lround(ratio);
   if (n < 1 || std::abs(ratio - static_cast<double>(n)) > 1e-9 * ratio) {
     out.push_back({key, FormatNumber(rate),
-                   "1/(rate * simulation.dt) must be a whole number >= 1 (dt = " + FormatNumber(dt) +
-                       " s gives " + FormatNumber(ratio) + ")"});
+                   "1/(rate * simulation.dt) must be a whole number >= 1 (dt = " + FormatNumber(dt) + " s gives " +
+                       FormatNumber(ratio) + ")"});
     return 1;
   }
   return n;
@@ -35,8 +35,8 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
 
   m.wrist = WristModel::Build(p.wrist, violations, "wrist");
   if (violations.empty()) {  // the plant is built on a valid wrist only
-    m.plant = PlantModel::Build(p.vehicle, p.propeller, p.duct, p.drives, p.environment,
-                                p.simulation.numerics, m.wrist, violations);
+    m.plant = PlantModel::Build(p.vehicle, p.propeller, p.duct, p.drives, p.environment, p.simulation.numerics, m.wrist,
+                                violations);
   }
 
   CheckSensorParams(p.sensors, p.simulation.scheduler.vehicle_rate, violations);
@@ -53,7 +53,8 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
   }
   m.total_steps = std::lround(sc.duration / dt);
   if (m.total_steps < 1) {
-    violations.push_back({"simulation.duration", FormatNumber(sc.duration), "must be at least one plant step (simulation.dt)"});
+    violations.push_back(
+        {"simulation.duration", FormatNumber(sc.duration), "must be at least one plant step (simulation.dt)"});
   }
   if (p.metrics.roll_peak_end < p.metrics.roll_peak_start) {
     violations.push_back({"metrics.roll_peak_end", FormatNumber(p.metrics.roll_peak_end),
@@ -63,8 +64,7 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
     // Planning-time check of the mission from the actual start point (infeasible docking plans,
     // climbs steeper than the speed allows).
     const ControlParams& c = p.controller;
-    const PlanReport plan = CheckMission(c.attitude, c.speed, c.guidance, p.mission, c.vehicle_model,
-                                         p.initial.p_0G);
+    const PlanReport plan = CheckMission(c.attitude, c.speed, c.guidance, p.mission, c.vehicle_model, p.initial.p_0G);
     if (!plan.message.empty() && plan.status != PlanStatus::kOk) {
       violations.push_back({plan.key, "", plan.message});
     }

@@ -31,7 +31,9 @@ bool FoldPitch(double& pitch) {
 class FlattenVisitor {
  public:
   std::vector<std::pair<std::string, Vec3>> values;
-  void Field(std::string_view name, double& x, const FieldInfo&) { values.emplace_back(std::string(name), Vec3(x, 0.0, 0.0)); }
+  void Field(std::string_view name, double& x, const FieldInfo&) {
+    values.emplace_back(std::string(name), Vec3(x, 0.0, 0.0));
+  }
   void Angle(std::string_view name, double& x, const FieldInfo& info) { Field(name, x, info); }
   void Field(std::string_view name, Vec3& x, const FieldInfo&) { values.emplace_back(std::string(name), x); }
 };
@@ -53,11 +55,13 @@ void CheckTiming(const std::string& key, double rate, double latency, double veh
   if (!(rate > 0.0) || !(vehicle_rate > 0.0)) return;  // the bounds report it
   const double ratio = vehicle_rate / rate;
   if (rate > vehicle_rate * (1.0 + 1e-9)) {
-    out.push_back({key + ".rate", FormatNumber(rate),
-                   "at most simulation.vehicle_rate = " + FormatNumber(vehicle_rate) + " Hz (the loop that samples it)"});
+    out.push_back(
+        {key + ".rate", FormatNumber(rate),
+         "at most simulation.vehicle_rate = " + FormatNumber(vehicle_rate) + " Hz (the loop that samples it)"});
   } else if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
     out.push_back({key + ".rate", FormatNumber(rate),
-                   "a whole fraction of simulation.vehicle_rate = " + FormatNumber(vehicle_rate) + " Hz (vehicle_rate / rate must be an integer)"});
+                   "a whole fraction of simulation.vehicle_rate = " + FormatNumber(vehicle_rate) +
+                       " Hz (vehicle_rate / rate must be an integer)"});
   }
   const double ticks = latency * vehicle_rate;
   if (std::abs(ticks - std::round(ticks)) > 1e-9 * std::max(1.0, ticks)) {
@@ -137,8 +141,9 @@ void CheckSensorParams(const SensorParams& p, double vehicle_rate, std::vector<V
   DifferingKeys("sensors.depth", p.depth, DepthParams{}, keys);
   DifferingKeys("sensors.fix", p.fix, FixParams{}, keys);
   for (const std::string& k : keys) {
-    out.push_back({k, "(set)", "not used with sensors.profile = ideal, which gives the controller the true state; "
-                               "choose profile exact or mems_nav to model the navigation sensors"});
+    out.push_back({k, "(set)",
+                   "not used with sensors.profile = ideal, which gives the controller the true state; "
+                   "choose profile exact or mems_nav to model the navigation sensors"});
   }
 }
 
@@ -152,7 +157,9 @@ double GaussianSource::NextSymmetricUniform() {
   return (2.0 * k + 1.0 - kTwo53) / kTwo53;
 }
 
-double GaussianSource::Next() { return normal_.Next([this] { return NextSymmetricUniform(); }); }
+double GaussianSource::Next() {
+  return normal_.Next([this] { return NextSymmetricUniform(); });
+}
 
 // ---- the suite ------------------------------------------------------------------------------
 
@@ -305,7 +312,8 @@ DepthSample SensorSuite::MeasureDepth(double t, const SensorData& truth) {
   const double period = static_cast<double>(t_depth_.every) * vehicle_period_;
   auto s = FreshSample<DepthSample>(t);
   double z = Corrupt(-truth.p_0G.y(), depth_bias_, d.bias_walk_m * std::sqrt(period), d.noise_m, g_depth_);
-  if (d.outlier > 0.0 && odd_[1].NextUniform() < d.outlier) z += (odd_[1].NextSymmetricUniform() < 0.0 ? -1.0 : 1.0) * d.outlier_m;
+  if (d.outlier > 0.0 && odd_[1].NextUniform() < d.outlier)
+    z += (odd_[1].NextSymmetricUniform() < 0.0 ? -1.0 : 1.0) * d.outlier_m;
   s.depth = Quantise(z, d.resolution_m);
   return s;
 }

@@ -1,4 +1,4 @@
-// The closed loop (DESIGN.md "Data flow of one mission"): sensors -> controller (two rates) ->
+// The closed loop (docs/code.md §1): sensors -> controller (two rates) ->
 // plant step -> metrics -> telemetry, in fixed plant steps with integer rate ratios.
 #include "swan/sim/simulation.hpp"
 
@@ -16,9 +16,9 @@
 #include "swan/common/format.hpp"
 #include "swan/control/onboard.hpp"
 #include "swan/nav/navigation_filter.hpp"
-#include "swan/wrist/thrust.hpp"
 #include "swan/sim/scenario.hpp"
 #include "swan/sim/step.hpp"
+#include "swan/wrist/thrust.hpp"
 
 namespace swan {
 
@@ -47,13 +47,13 @@ std::string_view ToString(ControlLevel level) {
 
 namespace {
 
-constexpr double kExplodingSpeed = 1e3;  // [m/s] or [rad/s]: far beyond anything physical here
+constexpr double kExplodingSpeed = 1e3;     // [m/s] or [rad/s]: far beyond anything physical here
 constexpr double kExplodingDistance = 1e6;  // [m]: ten times the workspace of swan/common/ranges.hpp
 
 /// The thrust axis the controller asked for, in body axes: the roll-free axis t_free it publishes
-/// (ControlTelemetry::thrust_axis_ref, math.md §3.4, D2) turned by the hull's true roll ϑ, Rx(−ϑ)·t_free. cos ϑ and sin ϑ come from the attitude
-/// itself (ϑ = atan2(−R₁₂, R₁₁), the Euler convention of EulerFromRotation), which spares a sincos
-/// per servo tick.
+/// (ControlTelemetry::thrust_axis_ref, math.md §3.4, D2) turned by the hull's true roll ϑ, Rx(−ϑ)·t_free. cos ϑ and sin
+/// ϑ come from the attitude itself (ϑ = atan2(−R₁₂, R₁₁), the Euler convention of EulerFromRotation), which spares a
+/// sincos per servo tick.
 Vec3 ReferenceAxisBody(const Vec3& t_free, const Quat& q_0b) {
   const double r11 = 1.0 - 2.0 * (q_0b.x() * q_0b.x() + q_0b.z() * q_0b.z());
   const double r12 = 2.0 * (q_0b.y() * q_0b.z() - q_0b.w() * q_0b.x());
@@ -133,7 +133,8 @@ struct Simulation::Impl {
     if (!truth_nav) {
       // The filter starts from the launch state known at t = 0 with the navigation block's initial
       // sigmas (and its initial errors), then runs on the sensor samples alone.
-      filter = std::make_unique<NavigationFilter>(p.navigation, NavSpecFromSensors(p.sensors), NavModelFromHull(p.vehicle));
+      filter =
+          std::make_unique<NavigationFilter>(p.navigation, NavSpecFromSensors(p.sensors), NavModelFromHull(p.vehicle));
       static_cast<NavigationState&>(first) = InitialGuess(p.navigation, meas);
     }
     onboard = std::make_unique<OnboardController>(*ctrl, std::move(filter), thrust_gain);
@@ -195,7 +196,7 @@ struct Simulation::Impl {
     const auto bad = std::find_if(row.begin(), row.end(), [](double x) { return !std::isfinite(x); });
     if (bad != row.end()) {
       PrintfInto(r.message, "telemetry column %.0f became non-finite at t = %.6g s",
-              static_cast<double>(bad - row.begin()), t);
+                 static_cast<double>(bad - row.begin()), t);
       r.message += " (";
       r.message += kColumnNames[static_cast<std::size_t>(bad - row.begin())];
       r.message += ")";
@@ -285,13 +286,13 @@ struct Simulation::Impl {
   bool PlantFailed(StepStatus st, long j, double t) {
     if (st == StepStatus::kNonFinite || Exploding(s)) {
       PrintfInto(r.message, "plant state became non-finite or exploded at t = %.6g s (plant step %.0f)", t,
-              static_cast<double>(j + 1));
+                 static_cast<double>(j + 1));
       End(RunStatus::kDiverged, j);
       return true;
     }
     if (st == StepStatus::kFkFailed) {
       PrintfInto(r.message, "wrist forward kinematics lost the working mode at t = %.6g s (step %.0f)", t,
-              static_cast<double>(j + 1));
+                 static_cast<double>(j + 1));
       End(RunStatus::kFkFailed, j);
       return true;
     }
@@ -377,7 +378,7 @@ struct Simulation::Impl {
   SensorSuite sensors;
   bool truth_nav{true};
   std::unique_ptr<OnboardController> onboard;  // the vehicle side: filter and controller
-  SensorData drive_in{};                        // scratch: what the controller samples next
+  SensorData drive_in{};                       // scratch: what the controller samples next
   NavSamples samples{};
   ActuatorCommand cmd{};
   sim_internal::MetricsAccumulator metrics;
@@ -396,7 +397,8 @@ struct Simulation::Impl {
 
 Simulation::Simulation(const ScenarioModel& m, TelemetrySink* sink, ControlLevel level) {
   if (level == ControlLevel::kCustom) {
-    throw std::invalid_argument("Simulation: ControlLevel::kCustom needs the caller's Controller (the other constructor)");
+    throw std::invalid_argument(
+        "Simulation: ControlLevel::kCustom needs the caller's Controller (the other constructor)");
   }
   impl_ = std::make_unique<Impl>(m, sink, level, nullptr);
   impl_->Start(m.params.sensors.seed);
@@ -426,8 +428,8 @@ void Simulation::SetVehicleCommand(const VehicleCommand& c) {
 }
 void Simulation::SetDriveCommand(const ActuatorCommand& c) {
   if (impl_->drive_level == nullptr) {
-    throw std::logic_error("Simulation::SetDriveCommand: the control level is '" +
-                           std::string(ToString(impl_->level)) + "', not 'drive'");
+    throw std::logic_error("Simulation::SetDriveCommand: the control level is '" + std::string(ToString(impl_->level)) +
+                           "', not 'drive'");
   }
   if (std::string why = impl_->drive_level->Set(c); !why.empty()) {
     throw std::invalid_argument("drive command refused: " + why);

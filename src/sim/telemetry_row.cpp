@@ -7,8 +7,8 @@
 
 namespace swan::sim_internal {
 
-void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantScratch& w, const PlantOutputs& out, const SensorData& meas,
-             const NavigationState& nav, const ControlTelemetry& c, const ActuatorCommand& cmd,
+void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantScratch& w, const PlantOutputs& out,
+             const SensorData& meas, const NavigationState& nav, const ControlTelemetry& c, const ActuatorCommand& cmd,
              double axis_error, TelemetryRow& row) {
   auto set = [&row](Col col, double x) { row[static_cast<std::size_t>(col)] = x; };
   set(Col::kT, t);
@@ -62,12 +62,12 @@ void FillRow(const PlantModel& pm, double t, const PlantState& s, const PlantScr
   set(Col::kCurrentY, out.current_0.y());
   set(Col::kCurrentZ, out.current_0.z());
   // The estimate and its error, estimate − truth (angles wrapped into (−π, π]).
-  const std::array<double, 12> est{nav.p_0G.x(), nav.p_0G.y(), nav.p_0G.z(), nav.v_b.x(), nav.v_b.y(), nav.v_b.z(),
-                                   nav.heading, nav.pitch, nav.roll,
-                                   nav.current_0.x(), nav.current_0.y(), nav.current_0.z()};
-  const std::array<double, 12> truth{s.p_0G.x(), s.p_0G.y(), s.p_0G.z(), s.v_b.x(), s.v_b.y(), s.v_b.z(),
-                                     meas.heading, meas.pitch, meas.roll,
-                                     out.current_0.x(), out.current_0.y(), out.current_0.z()};
+  const std::array<double, 12> est{nav.p_0G.x(), nav.p_0G.y(),      nav.p_0G.z(),      nav.v_b.x(),
+                                   nav.v_b.y(),  nav.v_b.z(),       nav.heading,       nav.pitch,
+                                   nav.roll,     nav.current_0.x(), nav.current_0.y(), nav.current_0.z()};
+  const std::array<double, 12> truth{s.p_0G.x(), s.p_0G.y(),        s.p_0G.z(),        s.v_b.x(),
+                                     s.v_b.y(),  s.v_b.z(),         meas.heading,      meas.pitch,
+                                     meas.roll,  out.current_0.x(), out.current_0.y(), out.current_0.z()};
   const auto est0 = static_cast<std::size_t>(Col::kXEst), err0 = static_cast<std::size_t>(Col::kXErr);
   for (std::size_t i = 0; i < est.size(); ++i) {
     row[est0 + i] = est[i];

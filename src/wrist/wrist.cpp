@@ -59,8 +59,10 @@ double BoundaryTilt(double c_b, double s_b, const TiltGrid& g, Ok&& ok, int* fai
   if (!bisect) return hi;
   for (int it = 0; it < 36; ++it) {  // bracket ≤ 2° → 5e-13 rad
     const double mid = 0.5 * (lo + hi);
-    if (ok(TiltMatrix(c_b, s_b, std::cos(mid), std::sin(mid)))) lo = mid;
-    else hi = mid;
+    if (ok(TiltMatrix(c_b, s_b, std::cos(mid), std::sin(mid))))
+      lo = mid;
+    else
+      hi = mid;
   }
   return lo;
 }
@@ -113,9 +115,17 @@ ScanResult ScanBoundary(double eta0, double eps_hi, Ok&& ok, bool refine, int n_
     double f1 = f(x1), f2 = f(x2);
     for (int it = 0; it < 24; ++it) {
       if (f1 < f2) {
-        hi = x2; x2 = x1; f2 = f1; x1 = hi - gr * (hi - lo); f1 = f(x1);
+        hi = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = hi - gr * (hi - lo);
+        f1 = f(x1);
       } else {
-        lo = x1; x1 = x2; f1 = f2; x2 = lo + gr * (hi - lo); f2 = f(x2);
+        lo = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = lo + gr * (hi - lo);
+        f2 = f(x2);
       }
     }
     r.min_tilt = std::min({r.min_tilt, f1, f2});
@@ -206,8 +216,8 @@ std::string PolicyText() {
 void CheckTiltLimit(const WristModel& m, const std::string& prefix, std::vector<Violation>& bad) {
   const WristParams& p = m.params();
   if (!(m.tilt_limit() > m.tilt_usable())) return;
-  const std::string why = " deg: the full-torsion workspace of alpha1 = " + Deg(p.alpha1) + " deg, alpha2 = " +
-                          Deg(p.alpha2) + " deg ends at " + Deg(m.tilt_workspace()) +
+  const std::string why = " deg: the full-torsion workspace of alpha1 = " + Deg(p.alpha1) +
+                          " deg, alpha2 = " + Deg(p.alpha2) + " deg ends at " + Deg(m.tilt_workspace()) +
                           " deg and the singularity policy of math.md §3.6 (" + PolicyText() +
                           ") holds at every torsion only up to " + Deg(m.tilt_usable()) + " deg";
   if (p.limit == TiltLimitKind::kCone) {
@@ -237,8 +247,8 @@ WristModel WristModel::Build(const WristParams& p, std::vector<Violation>& probl
   if (!(std::fabs(m.cos_a2_) < m.sin_a1_)) {
     problems.push_back({prefix + ".alpha2_deg", Deg(p.alpha2),
                         "legs cannot reach the home pose: need |cos alpha2| < sin alpha1, i.e. alpha2 in (" +
-                            Deg(kPi / 2 - p.alpha1) + ", " + Deg(kPi / 2 + p.alpha1) + ") deg for alpha1_deg = " +
-                            Deg(p.alpha1)});
+                            Deg(kPi / 2 - p.alpha1) + ", " + Deg(kPi / 2 + p.alpha1) +
+                            ") deg for alpha1_deg = " + Deg(p.alpha1)});
     return m;
   }
   const HomeGeometry home = CalcHomeGeometry(m, p);
@@ -247,8 +257,8 @@ WristModel WristModel::Build(const WristParams& p, std::vector<Violation>& probl
   m.theta_home_ = home.theta_home;
   m.home_b_sign_ = home.b_sign;
   m.home_det_sign_ = home.det_sign;
-  m.tilt_limit_ = p.limit == TiltLimitKind::kCone ? p.tilt_max
-                                                  : std::acos(std::cos(p.delta_d_max) * std::cos(p.delta_r_max));
+  m.tilt_limit_ =
+      p.limit == TiltLimitKind::kCone ? p.tilt_max : std::acos(std::cos(p.delta_d_max) * std::cos(p.delta_r_max));
 
   // Full-torsion workspace: the smallest boundary tilt over all relative azimuths; also the
   // largest tilt reachable at some torsion (FK acceptance bound).
@@ -263,16 +273,18 @@ WristModel WristModel::Build(const WristParams& p, std::vector<Violation>& probl
   if (!policy(Mat3::Identity())) {
     const SingularityMeasures h = CalcSingularity(m, m.theta_home_, Mat3::Identity());
     problems.push_back({prefix + ".alpha2_deg", Deg(p.alpha2),
-                        "with alpha1_deg = " + Deg(p.alpha1) + " the home pose breaks the singularity policy of math.md "
-                        "§3.6 (z1 = " + FormatNumber(h.serial) + ", z2 = " + FormatNumber(h.parallel) + ", 1/kappa = " +
-                        FormatNumber(h.inv_cond) + "; need z1, z2 >= " + FormatNumber(kWristMinIndex) +
-                        " and 1/kappa >= " + FormatNumber(kWristMinInvCond) + ")"});
+                        "with alpha1_deg = " + Deg(p.alpha1) +
+                            " the home pose breaks the singularity policy of math.md "
+                            "§3.6 (z1 = " +
+                            FormatNumber(h.serial) + ", z2 = " + FormatNumber(h.parallel) + ", 1/kappa = " +
+                            FormatNumber(h.inv_cond) + "; need z1, z2 >= " + FormatNumber(kWristMinIndex) +
+                            " and 1/kappa >= " + FormatNumber(kWristMinInvCond) + ")"});
     return m;
   }
   // The indices are smooth in (b, ε): a 2° × 2° coarse grid plus bisection resolves the policy
   // boundary to a few hundredths of a degree at a fraction of the cost.
-  m.tilt_usable_ = std::min(ScanBoundary(p.eta0, m.tilt_workspace_, policy, false, 60, DegToRad(2.0)).min_tilt,
-                            m.tilt_workspace_);
+  m.tilt_usable_ =
+      std::min(ScanBoundary(p.eta0, m.tilt_workspace_, policy, false, 60, DegToRad(2.0)).min_tilt, m.tilt_workspace_);
   CheckTiltLimit(m, prefix, problems);
   return m;
 }

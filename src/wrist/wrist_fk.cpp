@@ -120,8 +120,7 @@ void FillJacobian(const LegEval& e, FkResult& out) {
 }
 
 // Newton from the guess (if any), then the cold start, then continuation; the pose part of SolveFk.
-FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess,
-                     const Legs* axes = nullptr) {
+FkResult SolveFkFrom(const WristModel& m, const Vec3& theta, const Quat* q_guess, const Legs* axes = nullptr) {
   FkResult out;
   if (!theta.allFinite()) {
     out.status = FkStatus::kNotConverged;
@@ -196,8 +195,8 @@ FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Quat& q_guess
   return SolveFkFrom(m, theta, &q_guess);
 }
 
-FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Vec3& cos_theta,
-                     const Vec3& sin_theta, const Quat& q_guess) {
+FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Vec3& cos_theta, const Vec3& sin_theta,
+                     const Quat& q_guess) {
   Legs w;
   for (int i = 0; i < 3; ++i) {
     w[static_cast<std::size_t>(i)] = Vec3(m.sin_a1() * cos_theta[i], m.sin_a1() * sin_theta[i], m.cos_a1());
@@ -219,7 +218,6 @@ double FkDuctAngle(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
   const double sigma_R = std::atan2(R_sp(1, 0) - R_sp(0, 1), R_sp(0, 0) + R_sp(1, 1));
   return UnwrapNear(sigma_R, CommonMode(m, theta));
 }
-
 
 bool IsWorkingMode(const WristModel& m, const Vec3& theta, const Mat3& R_sp) {
   return ModeOk(m, ProximalAxes(m, theta), R_sp);

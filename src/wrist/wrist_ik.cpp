@@ -19,9 +19,7 @@ constexpr int kBisectionSteps = 40;  // tilt resolution 2^-40 of the request, �
 
 // The policy plus the connected workspace: beyond tilt_reach_max() the legs can close again only
 // on a disconnected, flipped patch (near ε = 180°), which is never a valid command.
-bool Accept(const WristModel& m, const LegIk& leg, double tilt) {
-  return PolicyOk(leg) && tilt <= m.tilt_reach_max();
-}
+bool Accept(const WristModel& m, const LegIk& leg, double tilt) { return PolicyOk(leg) && tilt <= m.tilt_reach_max(); }
 
 // Orientation Tilt(a, ε)·Rz(σ) with (cos a, sin a) and the Rz(σ) factor fixed; only ε varies.
 struct TiltRay {
@@ -113,8 +111,8 @@ IkResult SolveThrustIk(const WristModel& m, const Deflection& d, double duct_ang
   return SolvePreparedThrustIk(m, PrepareThrustAxis(d), duct_angle, roll, prev_theta);
 }
 
-IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, double duct_angle,
-                               double roll, const Vec3* prev_theta, ThrustIkCarry* carry) {
+IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, double duct_angle, double roll,
+                               const Vec3* prev_theta, ThrustIkCarry* carry) {
   IkResult out;
   if (!axis.finite || !std::isfinite(duct_angle) || !std::isfinite(roll)) {
     out.theta = prev_theta ? *prev_theta : m.theta_home();
@@ -122,8 +120,7 @@ IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, 
     if (carry) carry->valid = false;
     return out;
   }
-  const bool carried = carry && carry->CanCarry() &&
-                       std::abs(duct_angle - carry->duct_angle) <= kSmallAngle;
+  const bool carried = carry && carry->CanCarry() && std::abs(duct_angle - carry->duct_angle) <= kSmallAngle;
   const double c_a = axis.c_a, s_a = axis.s_a, c_e = axis.c_e, s_e = axis.s_e, tilt = axis.tilt;
   // math.md §3.4 (D2): orientation term at the relative azimuth b = a_L − σ, then + σ − ϑ.
   double c_s, s_s;
@@ -192,8 +189,8 @@ Mat3 ThrustIkOrientation(const Deflection& d, double tilt_used, double duct_angl
 
 namespace swan {
 
-HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, double roll, int leg,
-                                    double theta_fixed, double sigma_guess) {
+HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, double roll, int leg, double theta_fixed,
+                                    double sigma_guess) {
   HeldJointDuct out;
   if (leg < 0 || leg > 2 || !std::isfinite(theta_fixed) || !std::isfinite(sigma_guess) || !std::isfinite(roll)) {
     return out;
@@ -215,7 +212,10 @@ HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, do
   double x1 = x0 - g0;  // dθ_leg/dσ ≈ 1
   constexpr double kTol = 1e-12;
   for (out.iterations = 1; out.iterations <= 60; ++out.iterations) {
-    if (g0 < 0.0) lo = x0; else hi = x0;
+    if (g0 < 0.0)
+      lo = x0;
+    else
+      hi = x0;
     if (std::abs(g0) <= kTol) break;
     if (!(x1 > lo && x1 < hi)) x1 = 0.5 * (lo + hi);  // keep the secant inside the bracket
     const double g1 = g(x1, &ik);

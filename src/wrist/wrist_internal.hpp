@@ -70,9 +70,7 @@ inline void SolveLegs(const WristModel& m, const Mat3& R, LegIk& out) {
 }
 
 /// The IK acceptance of the singularity policy: reachable and both cheap indices above the floor.
-inline bool PolicyOk(const LegIk& leg) {
-  return leg.reachable && leg.z1 >= kWristMinIndex && leg.z2 >= kWristMinIndex;
-}
+inline bool PolicyOk(const LegIk& leg) { return leg.reachable && leg.z1 >= kWristMinIndex && leg.z2 >= kWristMinIndex; }
 
 /// Only the reachability margin min_i (ρ_i² − C_i²) (negative: some leg cannot close).
 inline double ReachMargin(const WristModel& m, const Mat3& R) {

@@ -20,8 +20,9 @@ fs::path TempJson(const char* name) {
 
 TEST(BenchCli, ReportsEveryRunAndWritesTheSameAsJson) {
   const fs::path json = TempJson("two");
-  const auto r = RunSwan("bench --repeat 3 --mission fig4_sine_comp --mission open_loop_120s --set simulation.duration=4 --json " +
-                         json.string());
+  const auto r =
+      RunSwan("bench --repeat 3 --mission fig4_sine_comp --mission open_loop_120s --set simulation.duration=4 --json " +
+              json.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("fig4_sine_comp"), std::string::npos);
   EXPECT_NE(r.out.find("open_loop_120s"), std::string::npos);

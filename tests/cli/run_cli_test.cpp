@@ -23,8 +23,8 @@ fs::path FreshDir(const std::string& name) { return swan::testing::FreshTempPath
 
 TEST(RunCli, WritesTheThreeOutputsWithTheRequiredColumns) {
   const fs::path out = FreshDir("outputs");
-  const auto r = RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() +
-                         " --out " + out.string() + " --set simulation.duration=3");
+  const auto r = RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() + " --out " + out.string() +
+                         " --set simulation.duration=3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(fs::exists(out / "telemetry.csv"));
   ASSERT_TRUE(fs::exists(out / "summary.json"));
@@ -32,9 +32,10 @@ TEST(RunCli, WritesTheThreeOutputsWithTheRequiredColumns) {
   std::ifstream csv(out / "telemetry.csv");
   std::string header;
   std::getline(csv, header);
-  for (const char* col : {"t", "x", "y", "z", "u", "v", "w", "p", "q", "r", "heading", "pitch", "roll",
-                          "thrust", "prop_speed", "delta_d", "delta_r", "delta_d_ref", "delta_r_ref",
-                          "duct_angle", "theta1", "theta2", "theta3", "theta1_ref", "theta2_ref", "theta3_ref"}) {
+  for (const char* col : {"t",          "x",       "y",          "z",           "u",           "v",          "w",
+                          "p",          "q",       "r",          "heading",     "pitch",       "roll",       "thrust",
+                          "prop_speed", "delta_d", "delta_r",    "delta_d_ref", "delta_r_ref", "duct_angle", "theta1",
+                          "theta2",     "theta3",  "theta1_ref", "theta2_ref",  "theta3_ref"}) {
     const std::string padded = std::string(",").append(header).append(",");
     const std::string wanted = std::string(",").append(col).append(",");
     EXPECT_NE(padded.find(wanted), std::string::npos) << col;
@@ -51,7 +52,9 @@ TEST(RunCli, WritesTheThreeOutputsWithTheRequiredColumns) {
 TEST(RunCli, TheResolvedScenarioReproducesTheTelemetryBitForBit) {
   const fs::path a = FreshDir("first"), b = FreshDir("second");
   ASSERT_EQ(RunSwan("run " + Source("scenarios/paper/wobble_duct.yaml").string() + " --out " + a.string() +
-                    " --set simulation.duration=4 --set controller.servo.k_y=350").exit_code, 0);
+                    " --set simulation.duration=4 --set controller.servo.k_y=350")
+                .exit_code,
+            0);
   ASSERT_EQ(RunSwan("run " + (a / "scenario.resolved.yaml").string() + " --out " + b.string()).exit_code, 0);
   const std::string ta = ReadFile(a / "telemetry.csv"), tb = ReadFile(b / "telemetry.csv");
   EXPECT_GT(ta.size(), 1000u);
@@ -62,8 +65,8 @@ TEST(RunCli, TheResolvedScenarioReproducesTheTelemetryBitForBit) {
 
 TEST(RunCli, AFailedCriterionExitsOneAndStillWritesTheOutputs) {
   const fs::path out = FreshDir("criterion");
-  const auto r = RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() + " --out " +
-                         out.string() + " --set simulation.duration=3 --set criteria.axis_error_max_deg=0.001");
+  const auto r = RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() + " --out " + out.string() +
+                         " --set simulation.duration=3 --set criteria.axis_error_max_deg=0.001");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("criterion not met: axis_error_max_deg"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(out / "summary.json"));
@@ -72,8 +75,8 @@ TEST(RunCli, AFailedCriterionExitsOneAndStillWritesTheOutputs) {
 
 TEST(RunCli, AnUnknownOverrideIsRefusedWithExitTwoAndNothingWritten) {
   const fs::path out = FreshDir("override");
-  const auto r = RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() + " --out " +
-                         out.string() + " --set vehicle.mas=85");
+  const auto r = RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() + " --out " + out.string() +
+                         " --set vehicle.mas=85");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("vehicle.mas"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("did you mean 'vehicle.mass'"), std::string::npos) << r.err;
@@ -99,7 +102,8 @@ const std::map<std::string, std::string> kExpected = {
     {"binary_garbage", "not a text file"},
     {"bool_misspelled", "simulation.stop_when_complete = yes please: true or false"},
     {"branch_zero", "wrist.branch = 0"},
-    {"current_profile_not_increasing", ":5:8: environment.current_profile[1][0] = -12: must be > the height of the row before"},
+    {"current_profile_not_increasing",
+     ":5:8: environment.current_profile[1][0] = -12: must be > the height of the row before"},
     {"dock_unreachable_climb", "mission.path"},
     {"dt_negative", "simulation.dt = -0.001"},
     {"dt_zero", ":2:7: simulation.dt = 0"},
@@ -147,7 +151,8 @@ const std::map<std::string, std::string> kExpected = {
     // issue 18
     {"target_beyond_workspace", ":4:14: mission.dock.target[0] = 200000: in [-1e+05, 1e+05] m (range: workspace"},
     {"initial_position_far", ":2:17: initial.position[1] = -300000: in [-1e+05, 1e+05] m"},
-    {"path_point_beyond_workspace", ":4:32: mission.path.points[1][2] = -150000: in [-1e+05, 1e+05] m (range: workspace"},
+    {"path_point_beyond_workspace",
+     ":4:32: mission.path.points[1][2] = -150000: in [-1e+05, 1e+05] m (range: workspace"},
     {"helix_centre_far", ":6:16: mission.path.helix.centre[0] = 1000000"},
     {"helix_climb_huge", ":6:23: mission.path.helix.climb_per_turn = 1e7: in [-1e+05, 1e+05] m"},
     {"waypoint_far", ":6:10: mission.waypoints.points[1][0] = -250000"},
@@ -170,11 +175,16 @@ const std::map<std::string, std::string> kExpected = {
     {"nesting_block_deep", ":17:33: nesting deeper than 16 levels of lists and mappings"},
     {"list_too_long", ":2:30013: a list longer than 10000 elements"},
     {"path_points_identical", ":4:13: mission.path.points = [[5, 0, 0], [5, 0, 0]]"},
-    {"dock_target_at_start", ":7:13: mission.dock.target = [50, 20, -50]: mission.dock: the start point coincides with the target"},
-    {"waypoint_climb_too_steep", ":6:9: mission.waypoints.points[1] = [22, 40, 0]: mission.waypoints: the leg to point 1 climbs"},
-    {"path_backwards_along_x0", ":4:13: mission.path.points = [[0, 0, 0], [-50, 0, 0]]: mission.path: at s = 0.0 m the path's direction has an X0 component of -1,"},
+    {"dock_target_at_start",
+     ":7:13: mission.dock.target = [50, 20, -50]: mission.dock: the start point coincides with the target"},
+    {"waypoint_climb_too_steep",
+     ":6:9: mission.waypoints.points[1] = [22, 40, 0]: mission.waypoints: the leg to point 1 climbs"},
+    {"path_backwards_along_x0",
+     ":4:13: mission.path.points = [[0, 0, 0], [-50, 0, 0]]: mission.path: at s = 0.0 m the path's direction has an X0 "
+     "component of -1,"},
     {"path_speed_too_fast", ":5:12: mission.path.speed = 10: mission.path.speed = 10.00 m/s exceeds the top speed"},
-    {"dock_cruise_too_fast", ":4:19: mission.dock.cruise_speed = 8: mission.dock.cruise_speed = 8.00 m/s exceeds the top speed"},
+    {"dock_cruise_too_fast",
+     ":4:19: mission.dock.cruise_speed = 8: mission.dock.cruise_speed = 8.00 m/s exceeds the top speed"},
     {"key_not_plain", ":1:3: (top level) = [a, b]: keys must be plain names"},
     {"duplicate_nested_key", ":4:3: drives.resistance = 0.5: duplicate key (first given at line 2)"},
     {"two_documents", ":3:1: only one YAML document is allowed"},
@@ -187,8 +197,12 @@ const std::map<std::string, std::string> kExpected = {
     {"duct_drag_tiny", ":3:16: controller.model.duct_drag = 5e-324: in [1e-05, 1e+06]"},
     {"prop_kt_tiny", ":3:14: controller.vehicle_model.prop_kt = 1e-9: in [0.01, 10]"},
     {"surge_drag_model_tiny", ":3:10: controller.vehicle_model.d2x = 0.001: in [0.01, 1e+05] kg/m"},
-    {"helix_too_many_samples", ":5:21: mission.path.sample_spacing = 0.01: mission.path: sampled every sample_spacing = 0.01 m it has 6.28e+09 points, more than the limit of 1000000"},
-    {"path_too_many_samples", ":4:21: mission.path.sample_spacing = 0.01: mission.path: sampled every sample_spacing = 0.01 m it has 2e+07 points, more than the limit of 1000000"},
+    {"helix_too_many_samples",
+     ":5:21: mission.path.sample_spacing = 0.01: mission.path: sampled every sample_spacing = 0.01 m it has 6.28e+09 "
+     "points, more than the limit of 1000000"},
+    {"path_too_many_samples",
+     ":4:21: mission.path.sample_spacing = 0.01: mission.path: sampled every sample_spacing = 0.01 m it has 2e+07 "
+     "points, more than the limit of 1000000"},
 };
 
 TEST(ConfigCorpus, EveryBadFileIsRefusedWithExitTwoAClearMessageAndNoOutput) {
@@ -238,8 +252,7 @@ TEST(ScenarioDocs, DocsScenarioMdListsEveryKeyExactlyAsTheCodeDeclaresIt) {
   ASSERT_EQ(r.exit_code, 0);
   ASSERT_GT(r.out.size(), 2000u);
   const std::string doc = ReadFile(Source("docs/scenario.md"));
-  EXPECT_NE(doc.find(r.out), std::string::npos)
-      << "docs/scenario.md is out of date: run scripts/gen_scenario_doc.sh";
+  EXPECT_NE(doc.find(r.out), std::string::npos) << "docs/scenario.md is out of date: run scripts/gen_scenario_doc.sh";
   const auto ranges = RunSwan("scenario-keys --ranges");
   ASSERT_EQ(ranges.exit_code, 0);
   EXPECT_NE(ranges.out.find("| workspace |"), std::string::npos) << ranges.out;
@@ -259,7 +272,9 @@ TEST(RunCli, APresetRunsLikeItsFileAndAnUnknownOneListsTheNames) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("status: finished"), std::string::npos) << r.out;
   ASSERT_EQ(RunSwan("run " + Source("scenarios/paper/fig4_sine_comp.yaml").string() + " --out " + b.string() +
-                    " --set simulation.duration=2").exit_code, 0);
+                    " --set simulation.duration=2")
+                .exit_code,
+            0);
   EXPECT_EQ(ReadFile(a / "telemetry.csv"), ReadFile(b / "telemetry.csv"));
   const fs::path c = FreshDir("preset_unknown");
   const auto bad = RunSwan("run preset:fig4_nope --out " + c.string());

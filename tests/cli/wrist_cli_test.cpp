@@ -31,7 +31,8 @@ TEST(WristCli, IkPrintsOneJsonObjectThatAgreesWithTheLibrary) {
   const auto r = RunSwan("wrist ik --delta-d 10 --delta-r 5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = ParseOut(r);
-  for (const char* key : {"theta_deg", "q_deg", "tilt_deg", "azimuth_deg", "serial", "parallel", "inv_cond", "status"}) {
+  for (const char* key :
+       {"theta_deg", "q_deg", "tilt_deg", "azimuth_deg", "serial", "parallel", "inv_cond", "status"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["status"], "ok");
@@ -40,8 +41,7 @@ TEST(WristCli, IkPrintsOneJsonObjectThatAgreesWithTheLibrary) {
   const IkResult ik = SolveThrustIk(m, d, 0.0, 0.0);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(j["theta_deg"][static_cast<std::size_t>(i)].get<double>(), RadToDeg(ik.theta[i]), 1e-9);
-    EXPECT_NEAR(j["q_deg"][static_cast<std::size_t>(i)].get<double>(),
-                RadToDeg(ik.theta[i] - m.theta_home()[i]), 1e-9);
+    EXPECT_NEAR(j["q_deg"][static_cast<std::size_t>(i)].get<double>(), RadToDeg(ik.theta[i] - m.theta_home()[i]), 1e-9);
   }
   const TiltAzimuth ta = ToTiltAzimuth(d);
   EXPECT_NEAR(j["tilt_deg"].get<double>(), RadToDeg(ta.tilt), 1e-9);
@@ -108,10 +108,8 @@ TEST(WristCli, BadArgumentsExitTwoWithAMessageNamingTheFlag) {
                            BadCase{"wrist ik --delta-d 10 --delta-r 5 --tilt-max 45", "--tilt-max = 45"},
                            BadCase{"wrist ik --delta-d 10 --delta-r 5 --alpha2 30", "--alpha2 = 30"},
                            BadCase{"wrist ik --delta-d 10 --delta-r 5 --branch 0", "--branch"},
-                           BadCase{"wrist fk 1 2 x", "theta: 'x'"},
-                           BadCase{"wrist fk 1 2 1e9", "theta: '1e9'"},
-                           BadCase{"wrist map --steps 1", "--steps"},
-                           BadCase{"wrist map --alpha1 0", "--alpha1"}}) {
+                           BadCase{"wrist fk 1 2 x", "theta: 'x'"}, BadCase{"wrist fk 1 2 1e9", "theta: '1e9'"},
+                           BadCase{"wrist map --steps 1", "--steps"}, BadCase{"wrist map --alpha1 0", "--alpha1"}}) {
     const auto r = RunSwan(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.args;
     EXPECT_NE(r.err.find(c.must_mention), std::string::npos) << c.args << "\n" << r.err;
@@ -168,7 +166,7 @@ TEST(WristCli, MapWritesTheConditioningGridAsCsv) {
   }
   EXPECT_EQ(rows, 6 * 6 * 6);
   EXPECT_NEAR(max_tilt, 35.0, 1e-9);
-  EXPECT_GT(min_inv, 0.47);   // math.md §3.6: min 1/κ = 0.478 over ε ≤ 35°
+  EXPECT_GT(min_inv, 0.47);  // math.md §3.6: min 1/κ = 0.478 over ε ≤ 35°
   EXPECT_LT(min_inv, 0.55);
   EXPECT_NE(r.err.find("min inv_cond"), std::string::npos);
   // Without --out the CSV goes to stdout.

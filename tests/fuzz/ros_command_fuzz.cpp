@@ -8,6 +8,7 @@
 // command refused with a reason (a non-empty string), or accepted. A finding is any exception,
 // crash or sanitizer report, an output of a period (PeriodOutput) that is not finite, or a
 // summary.json with null, NaN or Infinity in it.
+#include <unistd.h>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -17,7 +18,6 @@
 #include <cstring>
 #include <limits>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -27,10 +27,34 @@
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kHostile[] = {0.0,   -0.0,  1.0,    -1.0,    0.3,     -0.3,   0.5,      1.5707963267948966,
-                               3.2,   10.0,  25.0,   -25.0,   40.0,    100.0,  1e3,      1e5,
-                               -1e5,  1e6,   1e9,    1e30,    1e300,   1e308,  -1e308,   5e-324,
-                               kInf,  -kInf, std::numeric_limits<double>::quiet_NaN(), 2.2250738585072014e-308};
+constexpr double kHostile[] = {0.0,
+                               -0.0,
+                               1.0,
+                               -1.0,
+                               0.3,
+                               -0.3,
+                               0.5,
+                               1.5707963267948966,
+                               3.2,
+                               10.0,
+                               25.0,
+                               -25.0,
+                               40.0,
+                               100.0,
+                               1e3,
+                               1e5,
+                               -1e5,
+                               1e6,
+                               1e9,
+                               1e30,
+                               1e300,
+                               1e308,
+                               -1e308,
+                               5e-324,
+                               kInf,
+                               -kInf,
+                               std::numeric_limits<double>::quiet_NaN(),
+                               2.2250738585072014e-308};
 
 class Reader {
  public:

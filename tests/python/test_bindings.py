@@ -173,7 +173,7 @@ def test_telemetry_columns_are_the_documented_ones(open_loop_yaml):
     assert list(res.telemetry) == list(swan.COLUMNS)
     doc = documented_columns()
     assert sorted(doc) == sorted(swan.COLUMNS)
-    # DESIGN.md's required columns come first, in its order.
+    # The required columns of docs/telemetry.md come first, in its order.
     assert list(swan.COLUMNS[:len(REQUIRED_BY_DESIGN)]) == REQUIRED_BY_DESIGN
     n = res.rows
     assert all(a.shape == (n,) and a.dtype == np.float64 for a in res.telemetry.values())

@@ -65,8 +65,8 @@ TEST(RosFrames, NoseUpIsNegativeRosPitch) {
 TEST(RosFrames, StarboardDownIsPositiveRosRoll) {
   const double roll = DegToRad(15.0);
   const Quat q = EnuAttitudeFromEuler(0.0, 0.0, roll);
-  EXPECT_LT((q * -Vec3::UnitY()).z(), 0.0);   // the starboard (right) side goes down
-  EXPECT_GT((q * Vec3::UnitY()).z(), 0.0);    // the port (left) side comes up
+  EXPECT_LT((q * -Vec3::UnitY()).z(), 0.0);  // the starboard (right) side goes down
+  EXPECT_GT((q * Vec3::UnitY()).z(), 0.0);   // the port (left) side comes up
   EXPECT_NEAR(RosRollPitchYaw(q).x(), roll, 1e-12);
 }
 
@@ -149,8 +149,8 @@ TEST(RosBridge, HostileCommandArraysAreRefusedWithAReasonAndTheOutputsStayFinite
   VehicleBridge bridge(kDockScenario, {}, "");
   bridge.Start(true);
   const double nan = std::nan(""), inf = HUGE_VAL;
-  const std::vector<std::vector<double>> bad = {{nan, 0, 10}, {0, inf, 10}, {0, 0, 1e308}, {0, 0, 10, -inf},
-                                                {1e300, 0, 10}, {0, 0}, {0, 0, 10, 1, 2}};
+  const std::vector<std::vector<double>> bad = {{nan, 0, 10},   {0, inf, 10}, {0, 0, 1e308},   {0, 0, 10, -inf},
+                                                {1e300, 0, 10}, {0, 0},       {0, 0, 10, 1, 2}};
   for (const std::vector<double>& c : bad) EXPECT_NE(bridge.SetCommand(c), "") << c.size();
   EXPECT_EQ(bridge.SetCommand({0.1, 0.0, 10.0}), "");
   for (int k = 0; k < 20; ++k) bridge.Step();

@@ -8,9 +8,7 @@
 namespace swan::testing {
 
 /// True under CTest's suite-wide output directory.
-inline bool KeepTestOutputs() {
-  return std::filesystem::temp_directory_path().filename() == "swan-test-outputs";
-}
+inline bool KeepTestOutputs() { return std::filesystem::temp_directory_path().filename() == "swan-test-outputs"; }
 
 /// Removes `path` unless the outputs are kept for the whole-suite check.
 inline void RemoveUnlessKept(const std::filesystem::path& path) {

@@ -11,7 +11,7 @@ constexpr double RadToDeg(double rad) { return rad * (180.0 / kPi); }
 
 /// Wraps an angle into (−π, π].
 inline double WrapPi(double a) {
-  if (a > -kPi && a <= kPi) return a;    // the common case, and the same bits remainder() gives
+  if (a > -kPi && a <= kPi) return a;  // the common case, and the same bits remainder() gives
   // One turn out: a ∓ 2π is exact for π ≤ |a| ≤ 4π (Sterbenz), so again the bits of remainder().
   if (a > kPi && a <= 3.0 * kPi) return a - kTwoPi;
   if (a <= -kPi && a > -3.0 * kPi) return a + kTwoPi;
@@ -74,7 +74,8 @@ struct CarriedAngle {
 /// atan u of |u| ≤ kSmallAngle by its series u − u³/3 + u⁵/5 − … (terms to u¹³).
 inline double AtanSmall(double u) {
   const double u2 = u * u;
-  return u * (1.0 - u2 * (1.0 / 3.0 - u2 * (1.0 / 5.0 - u2 * (1.0 / 7.0 - u2 * (1.0 / 9.0 - u2 * (1.0 / 11.0 - u2 / 13.0))))));
+  return u * (1.0 - u2 * (1.0 / 3.0 -
+                          u2 * (1.0 / 5.0 - u2 * (1.0 / 7.0 - u2 * (1.0 / 9.0 - u2 * (1.0 / 11.0 - u2 / 13.0))))));
 }
 
 /// The angle from the direction (xp, yp) to the direction (x, y), neither need be unit, when it is

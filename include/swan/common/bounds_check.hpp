@@ -39,8 +39,8 @@ class BoundsChecker {
   void Field(std::string_view name, std::vector<Vec4>& rows, const FieldInfo& info) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       for (int k = 0; k < 4; ++k) {
-        Check(std::string(name) + "[" + std::to_string(i) + "][" + std::to_string(k) + "]", rows[i][k],
-              info.bounds, "");
+        Check(std::string(name) + "[" + std::to_string(i) + "][" + std::to_string(k) + "]", rows[i][k], info.bounds,
+              "");
       }
     }
   }

@@ -43,5 +43,4 @@ std::string FormatViolation(const std::string& file, const Violation& v);
 
 }  // namespace swan
 
-#define SWAN_DEMAND(cond) \
-  ((cond) ? static_cast<void>(0) : ::swan::DemandFailed(#cond, __FILE__, __LINE__))
+#define SWAN_DEMAND(cond) ((cond) ? static_cast<void>(0) : ::swan::DemandFailed(#cond, __FILE__, __LINE__))

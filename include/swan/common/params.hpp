@@ -42,9 +42,7 @@ struct Bounds {
   static constexpr Bounds Positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
   static constexpr Bounds NonNegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   static constexpr Bounds Any() { return {}; }
-  constexpr bool Contains(double x) const {
-    return (min_open ? x > min : x >= min) && (max_open ? x < max : x <= max);
-  }
+  constexpr bool Contains(double x) const { return (min_open ? x > min : x >= min) && (max_open ? x < max : x <= max); }
 };
 
 /// Metadata of one scenario key, used for validation messages and the generated key reference.

@@ -9,25 +9,25 @@
 
 namespace swan::ranges {
 
-inline constexpr double kWorkspace = 1e5;     ///< [m] every point lies within ±kWorkspace on each axis
-inline constexpr double kMaxSpeed = 50.0;     ///< [m/s] any speed of the vehicle or the water
-inline constexpr double kMaxTime = 1e9;       ///< [s] any time, time constant or window (1e9 = never)
-inline constexpr double kMaxMass = 1e6;       ///< [kg] masses and added masses
-inline constexpr double kMaxInertia = 1e6;    ///< [kg·m²] moments of inertia
-inline constexpr double kMaxDrag = 1e5;       ///< [kg/m] quadratic drag ½ ρ C_d A
-inline constexpr double kMaxDamping = 1e6;    ///< [N·m·s, N·m·s²] rotational damping
-inline constexpr double kMaxSize = 10.0;      ///< [m] a part of the vehicle
+inline constexpr double kWorkspace = 1e5;             ///< [m] every point lies within ±kWorkspace on each axis
+inline constexpr double kMaxSpeed = 50.0;             ///< [m/s] any speed of the vehicle or the water
+inline constexpr double kMaxTime = 1e9;               ///< [s] any time, time constant or window (1e9 = never)
+inline constexpr double kMaxMass = 1e6;               ///< [kg] masses and added masses
+inline constexpr double kMaxInertia = 1e6;            ///< [kg·m²] moments of inertia
+inline constexpr double kMaxDrag = 1e5;               ///< [kg/m] quadratic drag ½ ρ C_d A
+inline constexpr double kMaxDamping = 1e6;            ///< [N·m·s, N·m·s²] rotational damping
+inline constexpr double kMaxSize = 10.0;              ///< [m] a part of the vehicle
 inline constexpr double kMaxScrewCoefficient = 10.0;  ///< K_T, K_Q and their slopes
-inline constexpr double kMaxForce = 1e4;      ///< [N] thrust and force limits
-inline constexpr double kMaxTorque = 1e3;     ///< [N·m] drive and friction torques
-inline constexpr double kMaxGain = 1e6;       ///< controller gains, any unit
-inline constexpr double kMaxDensity = 2000.0;  ///< [kg/m³] water density
-inline constexpr double kMaxGravity = 100.0;  ///< [m/s²]
-inline constexpr double kMaxElectric = 1e3;   ///< [V, A, Ω] drive voltages, currents, resistances
-inline constexpr double kMaxMotorConstant = 10.0;  ///< [N·m/A, V·s/rad, H]
-inline constexpr double kMaxShaftRate = 1e4;  ///< [rad/s, rev/s, rev/s²] shaft and joint rates
+inline constexpr double kMaxForce = 1e4;              ///< [N] thrust and force limits
+inline constexpr double kMaxTorque = 1e3;             ///< [N·m] drive and friction torques
+inline constexpr double kMaxGain = 1e6;               ///< controller gains, any unit
+inline constexpr double kMaxDensity = 2000.0;         ///< [kg/m³] water density
+inline constexpr double kMaxGravity = 100.0;          ///< [m/s²]
+inline constexpr double kMaxElectric = 1e3;           ///< [V, A, Ω] drive voltages, currents, resistances
+inline constexpr double kMaxMotorConstant = 10.0;     ///< [N·m/A, V·s/rad, H]
+inline constexpr double kMaxShaftRate = 1e4;          ///< [rad/s, rev/s, rev/s²] shaft and joint rates
 inline constexpr double kMaxGearRatio = 1e4;
-inline constexpr double kMaxShaftInertia = 1.0;  ///< [kg·m²] rotor and duct inertias
+inline constexpr double kMaxShaftInertia = 1.0;      ///< [kg·m²] rotor and duct inertias
 inline constexpr double kMaxCriterionAngle = 180.0;  ///< [deg] angle criteria
 
 /// One shared range: its name (Bounds::basis), its bounds in words and why they are what they are.
@@ -72,8 +72,7 @@ inline constexpr SharedRange kSharedRanges[] = {
     {"gain", "controller gains in [0, 1e6] (any unit), the two level-flight gains in [-1e6, 1e6]",
      "the tuned gains are at most 400 (`controller.servo.k_y`); a gain of 1e6 already saturates every "
      "actuator on the smallest error"},
-    {"density", "(0, 2000] kg/m³",
-     "sea water is 1020–1030 kg/m³, the densest natural brines about 1240 kg/m³"},
+    {"density", "(0, 2000] kg/m³", "sea water is 1020–1030 kg/m³, the densest natural brines about 1240 kg/m³"},
     {"gravity", "(0, 100] m/s²", "Earth's is 9.78–9.83 m/s², Jupiter's cloud tops 24.8 m/s²"},
     {"angle", "angle criteria in [0, 180] deg", "an angle error is at most a half turn"},
 };
@@ -113,14 +112,10 @@ constexpr Bounds SignedGain() { return {-kMaxGain, kMaxGain, false, false, "gain
 constexpr Bounds Density() { return UpTo(kMaxDensity, false, "density"); }
 constexpr Bounds Gravity() { return UpTo(kMaxGravity, false, "gravity"); }
 constexpr Bounds Electric(bool zero_allowed = false) { return UpTo(kMaxElectric, zero_allowed, "drive"); }
-constexpr Bounds MotorConstant(bool zero_allowed = false) {
-  return UpTo(kMaxMotorConstant, zero_allowed, "drive");
-}
+constexpr Bounds MotorConstant(bool zero_allowed = false) { return UpTo(kMaxMotorConstant, zero_allowed, "drive"); }
 constexpr Bounds ShaftRate(bool zero_allowed = false) { return UpTo(kMaxShaftRate, zero_allowed, "drive"); }
 constexpr Bounds GearRatio() { return UpTo(kMaxGearRatio, false, "drive"); }
-constexpr Bounds ShaftInertia(bool zero_allowed = false) {
-  return UpTo(kMaxShaftInertia, zero_allowed, "drive");
-}
+constexpr Bounds ShaftInertia(bool zero_allowed = false) { return UpTo(kMaxShaftInertia, zero_allowed, "drive"); }
 constexpr Bounds CriterionAngle() { return UpTo(kMaxCriterionAngle, true, "angle"); }
 
 }  // namespace swan::ranges

@@ -13,12 +13,12 @@ namespace swan {
 
 /// Result of one allocation step.
 struct AllocationOutput {
-  Deflection limited{};                 ///< request after the wrist's tilt limit [rad]
-  Vec3 theta_ref{Vec3::Zero()};         ///< θ_i* after unwrapping and rate limiting [rad]
-  Vec3 theta_ref_rate{Vec3::Zero()};    ///< θ̇_i* (filtered finite difference) [rad/s]
+  Deflection limited{};               ///< request after the wrist's tilt limit [rad]
+  Vec3 theta_ref{Vec3::Zero()};       ///< θ_i* after unwrapping and rate limiting [rad]
+  Vec3 theta_ref_rate{Vec3::Zero()};  ///< θ̇_i* (filtered finite difference) [rad/s]
   LimitStatus limit{LimitStatus::kInside};
   IkStatus ik{IkStatus::kOk};
-  bool rate_limited{false};             ///< the step was scaled to respect joint_rate_max
+  bool rate_limited{false};  ///< the step was scaled to respect joint_rate_max
 };
 
 /// How often each limit acted since Reset().
@@ -39,8 +39,7 @@ class ThrustAllocator {
   /// One servo-rate step. request: (δd*, δr*) in the roll-free frame [rad]; duct_angle σ
   /// [rad, multi-turn, roll-free frame]; roll ϑ [rad]; dt [s] (dt ≤ 0 holds the reference).
   /// Never allocates, never throws.
-  const AllocationOutput& Update(const Deflection& request, double duct_angle, double roll,
-                                 double dt);
+  const AllocationOutput& Update(const Deflection& request, double duct_angle, double roll, double dt);
 
   const AllocationOutput& output() const { return out_; }
   const AllocationCounters& counters() const { return counters_; }

@@ -29,29 +29,31 @@ enum class AutopilotPhase {
   kHolding,  ///< docked: holding P0 and φ0
   kDone,     ///< finished (end of path / last waypoint) or failed: thrust off
 };
-inline constexpr std::array<EnumName<AutopilotPhase>, 6> kAutopilotPhaseNames{{
-    {AutopilotPhase::kIdle, "idle"}, {AutopilotPhase::kTransit, "transit"},
-    {AutopilotPhase::kContour, "contour"}, {AutopilotPhase::kBraking, "braking"},
-    {AutopilotPhase::kHolding, "holding"}, {AutopilotPhase::kDone, "done"}}};
+inline constexpr std::array<EnumName<AutopilotPhase>, 6> kAutopilotPhaseNames{{{AutopilotPhase::kIdle, "idle"},
+                                                                               {AutopilotPhase::kTransit, "transit"},
+                                                                               {AutopilotPhase::kContour, "contour"},
+                                                                               {AutopilotPhase::kBraking, "braking"},
+                                                                               {AutopilotPhase::kHolding, "holding"},
+                                                                               {AutopilotPhase::kDone, "done"}}};
 
 struct AutopilotOutput {
-  double heading_ref{0.0};     ///< φ* [rad]
-  double pitch_ref{0.0};       ///< ψ* after the ψ_max clamp [rad]
-  double speed_ref{0.0};       ///< v* [m/s]
-  double thrust_ref{0.0};      ///< T* [N]
-  Deflection deflection_ref{}; ///< (δd*, δr*) [rad]
-  double prop_speed_ref{0.0};  ///< n* [rev/s]
-  int leg{0};                  ///< docking leg / waypoint / path segment (user's numbering)
-  int dock_retries{0};         ///< back-off-and-retry attempts on the braking leg so far
-  double cross_track{0.0};     ///< signed horizontal (docking) or 3-D (path) cross-track error [m]
-  double course_ref{0.0};      ///< χ*, course over ground the guidance law asks for [rad]
-  double flight_path_ref{0.0}; ///< γ*, flight-path angle the guidance law asks for [rad]
-  double sideslip{0.0};        ///< filtered β = φ − χ added to χ* to make φ* [rad]
-  double angle_of_attack{0.0}; ///< filtered α = ψ − γ added to γ* to make ψ* [rad]
+  double heading_ref{0.0};      ///< φ* [rad]
+  double pitch_ref{0.0};        ///< ψ* after the ψ_max clamp [rad]
+  double speed_ref{0.0};        ///< v* [m/s]
+  double thrust_ref{0.0};       ///< T* [N]
+  Deflection deflection_ref{};  ///< (δd*, δr*) [rad]
+  double prop_speed_ref{0.0};   ///< n* [rev/s]
+  int leg{0};                   ///< docking leg / waypoint / path segment (user's numbering)
+  int dock_retries{0};          ///< back-off-and-retry attempts on the braking leg so far
+  double cross_track{0.0};      ///< signed horizontal (docking) or 3-D (path) cross-track error [m]
+  double course_ref{0.0};       ///< χ*, course over ground the guidance law asks for [rad]
+  double flight_path_ref{0.0};  ///< γ*, flight-path angle the guidance law asks for [rad]
+  double sideslip{0.0};         ///< filtered β = φ − χ added to χ* to make φ* [rad]
+  double angle_of_attack{0.0};  ///< filtered α = ψ − γ added to γ* to make ψ* [rad]
   MissionState state{MissionState::kRunning};
   AutopilotPhase phase{AutopilotPhase::kIdle};
-  bool pitch_limited{false};   ///< ψ* was clamped to ψ_max(v)
-  bool target_behind{false};   ///< |e_φ| > 90°: manoeuvring thrust and saturated δr*
+  bool pitch_limited{false};  ///< ψ* was clamped to ψ_max(v)
+  bool target_behind{false};  ///< |e_φ| > 90°: manoeuvring thrust and saturated δr*
 };
 
 /// Result of planning a mission at its start point: a status and one human sentence the caller
@@ -133,29 +135,28 @@ class Autopilot {
   SpeedController speed_;
   TurnHysteresis hysteresis_;
   DockingSupervisor dock_supervisor_;
-  HoldForce hold_{};            ///< the supervisor's direct thrust-vector request while holding
+  HoldForce hold_{};  ///< the supervisor's direct thrust-vector request while holding
 
   PlanReport report_{};
   DockingPlan dock_{};
   Path3 path_{};
-  Path3 guide_{};              ///< path_ with its corners replaced by arcs (steering only)
-  double guide_s_{0.0};        ///< arc length on guide_ [m]
+  Path3 guide_{};                     ///< path_ with its corners replaced by arcs (steering only)
+  double guide_s_{0.0};               ///< arc length on guide_ [m]
   std::vector<Vec2> corner_zones_{};  ///< [from, to] arc lengths on guide_ flown with corner_lookahead [m]
   MissionState state_{MissionState::kRunning};
   AutopilotPhase phase_{AutopilotPhase::kIdle};
   int leg_{0};
   double path_s_{0.0};
-  double start_y_{0.0};        ///< height of the start point [m]
-  double transit_speed_{0.0};  ///< speed set-point of the first docking leg [m/s]
-  double sideslip_{0.0};       ///< filtered β [rad]
-  double angle_of_attack_{0.0};///< filtered α [rad]
-  bool climbing_{true};        ///< the current leg changes height (α compensation on)
+  double start_y_{0.0};          ///< height of the start point [m]
+  double transit_speed_{0.0};    ///< speed set-point of the first docking leg [m/s]
+  double sideslip_{0.0};         ///< filtered β [rad]
+  double angle_of_attack_{0.0};  ///< filtered α [rad]
+  bool climbing_{true};          ///< the current leg changes height (α compensation on)
   bool started_{false};
 };
 
 /// Plans a mission from `start` without running it (for validation before a run).
-PlanReport CheckMission(const AttitudeParams& attitude, const SpeedParams& speed,
-                        const GuidanceParams& guidance, const MissionParams& mission,
-                        const VehicleModelParams& vehicle, const Vec3& start);
+PlanReport CheckMission(const AttitudeParams& attitude, const SpeedParams& speed, const GuidanceParams& guidance,
+                        const MissionParams& mission, const VehicleModelParams& vehicle, const Vec3& start);
 
 }  // namespace swan

@@ -14,22 +14,22 @@ enum class MissionState { kRunning, kComplete, kFailed, kDegradedUnreachable };
 
 /// Internal references a controller exposes for telemetry (NaN-free; 0 when unused).
 struct ControlTelemetry {
-  double heading_ref{0.0};    ///< φ* [rad]
-  double pitch_ref{0.0};      ///< ψ* [rad]
-  double speed_ref{0.0};      ///< v* [m/s]
-  double thrust_ref{0.0};     ///< T* [N]
-  double delta_d_ref{0.0};    ///< δd* after limits [rad]
-  double delta_r_ref{0.0};    ///< δr* after limits [rad]
+  double heading_ref{0.0};              ///< φ* [rad]
+  double pitch_ref{0.0};                ///< ψ* [rad]
+  double speed_ref{0.0};                ///< v* [m/s]
+  double thrust_ref{0.0};               ///< T* [N]
+  double delta_d_ref{0.0};              ///< δd* after limits [rad]
+  double delta_r_ref{0.0};              ///< δr* after limits [rad]
   Vec3 thrust_axis_ref{Vec3::UnitX()};  ///< t(δd*, δr*): the thrust axis asked for, roll-free frame (math.md §3.4, D2)
-  double duct_angle_ref{0.0}; ///< σ* [rad]
-  double duct_rate_ref{0.0};  ///< σ̇* [rad/s]
-  Vec3 theta_ref{Vec3::Zero()};  ///< θ_i* [rad]
-  double cross_track{0.0};    ///< guidance cross-track error [m] (signed)
-  int leg{0};                 ///< index of the mission leg/segment being flown
-  bool holding{false};        ///< docking: arrived, keeping station at P0
-  int fault_drive{0};         ///< drive found faulty, 1..3 (0 = none)
-  int fault_class{0};         ///< DriveFaultClass of that drive (0 none, 1 stuck, 2 runaway, 3 weak)
-  double fault_time{0.0};     ///< when it was found [s] (0 while none)
+  double duct_angle_ref{0.0};           ///< σ* [rad]
+  double duct_rate_ref{0.0};            ///< σ̇* [rad/s]
+  Vec3 theta_ref{Vec3::Zero()};         ///< θ_i* [rad]
+  double cross_track{0.0};              ///< guidance cross-track error [m] (signed)
+  int leg{0};                           ///< index of the mission leg/segment being flown
+  bool holding{false};                  ///< docking: arrived, keeping station at P0
+  int fault_drive{0};                   ///< drive found faulty, 1..3 (0 = none)
+  int fault_class{0};                   ///< DriveFaultClass of that drive (0 none, 1 stuck, 2 runaway, 3 weak)
+  double fault_time{0.0};               ///< when it was found [s] (0 while none)
 };
 
 class Controller {

@@ -38,11 +38,10 @@ struct BrokenLine {
   std::vector<Vec2> vertices;    ///< P_0 … P_n
   std::vector<double> headings;  ///< headings[i] = heading flown on P_i → P_{i−1}, wrapped; [0] = φ0
   int n{0};
-  double entry_heading{0.0};     ///< φ_A, heading of the first leg A → P_n [rad]
-  double length{0.0};            ///< n·R_L + |P_n − A| [m]
+  double entry_heading{0.0};  ///< φ_A, heading of the first leg A → P_n [rad]
+  double length{0.0};         ///< n·R_L + |P_n − A| [m]
 };
-BrokenLine BuildBrokenLine(const Vec2& a, const Vec2& p0, double phi0, double segment_length,
-                           double turn_step);
+BrokenLine BuildBrokenLine(const Vec2& a, const Vec2& p0, double phi0, double segment_length, double turn_step);
 
 /// Circle–tangent construction (math.md §6.3); turn = +1 left/counter-clockwise arc, −1 right.
 struct CircleApproach {
@@ -57,8 +56,8 @@ struct CircleApproach {
   double tangent_length{0.0};  ///< L_t = |T − A| [m]
   double length{0.0};          ///< L_t + R_c·sweep + R_b [m]
 };
-CircleApproach BuildCircleApproach(const Vec2& a, const Vec2& p0, double phi0,
-                                   double braking_length, double radius, int turn);
+CircleApproach BuildCircleApproach(const Vec2& a, const Vec2& p0, double phi0, double braking_length, double radius,
+                                   int turn);
 
 enum class LegKind {
   kTransit,  ///< straight 3-D LOS to `to` (carries the depth change)
@@ -75,7 +74,7 @@ struct Leg {
   double radius{0.0};
   int turn{0};
   double sweep{0.0};
-  double length{0.0};  ///< horizontal length [m]
+  double length{0.0};    ///< horizontal length [m]
   bool approach{false};  ///< the straight final approach on the docking axis before the braking leg
 };
 
@@ -84,22 +83,23 @@ struct DockingPlan {
   PlanStatus status{PlanStatus::kNotPlanned};
   DockMethod method{DockMethod::kBrokenLine};
   bool constrained{true};
-  bool staged{false};            ///< a staging point was needed
-  int turn{0};                   ///< +1 left, −1 right, 0 straight (unconstrained)
-  Vec3 start{Vec3::Zero()};      ///< A [m]
-  Vec3 target{Vec3::Zero()};     ///< P0 [m]
-  double final_heading{0.0};     ///< φ0 actually used (unconstrained: bearing A → P0) [rad]
+  bool staged{false};         ///< a staging point was needed
+  int turn{0};                ///< +1 left, −1 right, 0 straight (unconstrained)
+  Vec3 start{Vec3::Zero()};   ///< A [m]
+  Vec3 target{Vec3::Zero()};  ///< P0 [m]
+  double final_heading{0.0};  ///< φ0 actually used (unconstrained: bearing A → P0) [rad]
   Vec2 staging_point{Vec2::Zero()};
-  BrokenLine broken_line{};      ///< broken-line method (from the start or the staging point)
-  CircleApproach circle{};       ///< circle method
-  std::vector<Leg> legs;         ///< what is flown, in order; the last leg is kBraking
-  double length{0.0};            ///< sum of the legs' horizontal lengths [m]
+  BrokenLine broken_line{};  ///< broken-line method (from the start or the staging point)
+  CircleApproach circle{};   ///< circle method
+  std::vector<Leg> legs;     ///< what is flown, in order; the last leg is kBraking
+  double length{0.0};        ///< sum of the legs' horizontal lengths [m]
 };
 
 /// Plans a docking from start A (world). With approach_length L_a > 0 the construction ends at
 /// P0 − L_a·h(φ0) and is followed by a straight final approach (Leg::approach) to
-/// P1 = P0 − R_b·h(φ0) and the braking leg P1 → P0, all on the docking axis (docs/guidance.md §11). Picks the shorter turn direction unless one is requested;
-/// falls back to a staging point on the approach axis when the start is too close (if allowed).
+/// P1 = P0 − R_b·h(φ0) and the braking leg P1 → P0, all on the docking axis (docs/guidance.md §11). Picks the shorter
+/// turn direction unless one is requested; falls back to a staging point on the approach axis when the start is too
+/// close (if allowed).
 DockingPlan PlanDocking(const DockParams& p, const Vec3& start);
 
 /// Circumradius of the broken-line polygon, R_L / (2 sin(|φ_Δ|/2)) [m].

@@ -17,9 +17,7 @@ namespace swan {
 class Autopilot;
 
 /// Measured velocity over ground in world axes.
-inline Vec3 GroundVelocityWorld(const SensorData& s) {
-  return RotationFromEuler({s.heading, s.pitch, s.roll}) * s.v_b;
-}
+inline Vec3 GroundVelocityWorld(const SensorData& s) { return RotationFromEuler({s.heading, s.pitch, s.roll}) * s.v_b; }
 
 struct AutopilotOutput;
 
@@ -28,13 +26,13 @@ struct AutopilotOutput;
 /// starboard). The force the supervisor wants is T·axis once the propeller has the sign of T.
 struct HoldForce {
   bool active{false};
-  double thrust{0.0};                  ///< T* [N]
-  Vec3 axis{Vec3::UnitX()};            ///< unit thrust axis, inside the tilt the hold may use
+  double thrust{0.0};        ///< T* [N]
+  Vec3 axis{Vec3::UnitX()};  ///< unit thrust axis, inside the tilt the hold may use
 };
 
 /// What one tick of the supervisor tells the autopilot besides the set-points.
 struct DockingTick {
-  bool climbing{false};           ///< the leg changes height: angle-of-attack compensation on
+  bool climbing{false};  ///< the leg changes height: angle-of-attack compensation on
   bool reset_speed_integral{false};
   HoldForce hold{};
 };
@@ -96,12 +94,12 @@ class DockingSupervisor {
   bool backing_off_{false};
   double drift_{0.0};
   double stop_time_{0.0};
-  bool holding_{false};        ///< arrived: station keeping at P0
-  double hold_time_{0.0};      ///< time held since the last arrival [s]
-  double outside_time_{0.0};   ///< time spent outside the tolerances while holding [s]
-  double hold_heading_{0.0};   ///< heading held at P0 [rad]
-  double hold_sign_{1.0};      ///< latched sign of the station-keeping thrust
-  double hold_offset_{0.0};    ///< heading offset steering sideways while holding [rad]
+  bool holding_{false};       ///< arrived: station keeping at P0
+  double hold_time_{0.0};     ///< time held since the last arrival [s]
+  double outside_time_{0.0};  ///< time spent outside the tolerances while holding [s]
+  double hold_heading_{0.0};  ///< heading held at P0 [rad]
+  double hold_sign_{1.0};     ///< latched sign of the station-keeping thrust
+  double hold_offset_{0.0};   ///< heading offset steering sideways while holding [rad]
   char failure_[640]{};
 };
 

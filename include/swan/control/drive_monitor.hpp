@@ -28,53 +28,141 @@
 namespace swan {
 
 enum class DriveFaultClass : std::uint8_t { kNone = 0, kStuck = 1, kRunaway = 2, kWeak = 3 };
-inline constexpr std::array<EnumName<DriveFaultClass>, 4> kDriveFaultClassNames{{
-    {DriveFaultClass::kNone, "none"}, {DriveFaultClass::kStuck, "stuck"}, {DriveFaultClass::kRunaway, "runaway"},
-    {DriveFaultClass::kWeak, "weak"}}};
+inline constexpr std::array<EnumName<DriveFaultClass>, 4> kDriveFaultClassNames{{{DriveFaultClass::kNone, "none"},
+                                                                                 {DriveFaultClass::kStuck, "stuck"},
+                                                                                 {DriveFaultClass::kRunaway, "runaway"},
+                                                                                 {DriveFaultClass::kWeak, "weak"}}};
 
 /// YAML block `controller.fault_detection`.
 struct DriveMonitorParams {
   bool enabled{true};
-  double persistence{0.04};         ///< a residual must stay over its threshold this long [s]
-  double stuck_rate{0.01};          ///< |θ̇| below this is "not moving" [rad/s, joint side]
-  double stuck_torque_ratio{3.0};   ///< K̂_m|i| above this many times M̂_r is "pushing hard" [-]
-  double voltage_residual{7.2};     ///< |r_u| above this is an amplifier fault [V] (0.3 u_max)
-  double motor_inductance{4e-3};    ///< L̂, the monitor's estimate of the armature inductance [H]
-  double rotor_inertia{1e-4};       ///< Ĵ, the monitor's estimate of the inertia at the motor shaft [kg·m²]
-  double weak_torque_ratio{0.75};   ///< ŝ below this is a weak drive [-]
-  double weak_filter_time{0.05};    ///< T_w, low-pass time constant of both sides of the shaft equation [s]
-  double weak_persistence{0.1};     ///< ŝ must stay below its threshold this long [s]
-  double weak_min_rate{0.1};        ///< the test runs only while |θ̇| exceeds this [rad/s, joint side]
-  double weak_min_torque{2.0};      ///< … and while |A| exceeds this many M̂_r [-]
-  double roll_max{DegToRad(8.0)};   ///< degraded mode: propeller speed limited so the static roll is half this [rad]
-  double degraded_min_speed{0.2};   ///< degraded mode: top speed under that limit below which the mission ends [m/s]
-  double degraded_thrust_ramp{4.0}; ///< degraded mode: the propeller-speed limit rises from 0 to its value over this time [s]
+  double persistence{0.04};        ///< a residual must stay over its threshold this long [s]
+  double stuck_rate{0.01};         ///< |θ̇| below this is "not moving" [rad/s, joint side]
+  double stuck_torque_ratio{3.0};  ///< K̂_m|i| above this many times M̂_r is "pushing hard" [-]
+  double voltage_residual{7.2};    ///< |r_u| above this is an amplifier fault [V] (0.3 u_max)
+  double motor_inductance{4e-3};   ///< L̂, the monitor's estimate of the armature inductance [H]
+  double rotor_inertia{1e-4};      ///< Ĵ, the monitor's estimate of the inertia at the motor shaft [kg·m²]
+  double weak_torque_ratio{0.75};  ///< ŝ below this is a weak drive [-]
+  double weak_filter_time{0.05};   ///< T_w, low-pass time constant of both sides of the shaft equation [s]
+  double weak_persistence{0.1};    ///< ŝ must stay below its threshold this long [s]
+  double weak_min_rate{0.1};       ///< the test runs only while |θ̇| exceeds this [rad/s, joint side]
+  double weak_min_torque{2.0};     ///< … and while |A| exceeds this many M̂_r [-]
+  double roll_max{DegToRad(8.0)};  ///< degraded mode: propeller speed limited so the static roll is half this [rad]
+  double degraded_min_speed{0.2};  ///< degraded mode: top speed under that limit below which the mission ends [m/s]
+  double degraded_thrust_ramp{
+      4.0};  ///< degraded mode: the propeller-speed limit rises from 0 to its value over this time [s]
 
   template <class V>
   void Visit(V& v) {
-    v.Field("enabled", enabled, {.doc = "watch the three drives for stuck, runaway and weak faults; a stuck or runaway drive switches to the degraded mode (one drive held)", .source = "docs/faults.md"});
-    v.Field("persistence", persistence, {.unit = "s", .bounds = {0.002, 0.4}, .doc = "time a residual must stay beyond its threshold before a fault is decided", .source = "docs/faults.md (false-alarm margin)", .range_source = "at least two servo periods at the default 1 kHz, so one noisy sample never decides; at most 0.4 s, within which a stuck drive must be found before the wrist leaves its working mode (docs/faults.md)"});
-    v.Field("stuck_rate", stuck_rate, {.unit = "rad/s", .bounds = ranges::ShaftRate(), .doc = "joint rate below which a drive counts as not moving", .source = "docs/faults.md"});
-    v.Field("stuck_torque_ratio", stuck_torque_ratio, {.unit = "", .bounds = {1.0, 100.0}, .doc = "motor torque K_m|i|, in units of the estimated dry friction M_r, above which a drive that does not move is stuck", .source = "docs/faults.md", .range_source = "a drive that does not move while pushing with at least its own dry friction (ratio 1) may be stuck; 100 times it is beyond any torque the amplifier can give"});
-    v.Field("voltage_residual", voltage_residual, {.unit = "V", .bounds = ranges::Electric(), .doc = "armature-equation residual u - R i - L di/dt - K_w w beyond which the amplifier is faulty (runaway)", .source = "docs/faults.md"});
-    v.Field("motor_inductance", motor_inductance, {.unit = "H", .bounds = ranges::MotorConstant(true), .doc = "the monitor's estimate of the armature inductance L", .source = "paper"});
-    v.Field("rotor_inertia", rotor_inertia, {.unit = "kg*m^2", .bounds = ranges::ShaftInertia(true), .doc = "the monitor's estimate of the inertia J at the motor shaft (weak-drive test)", .source = "paper"});
-    v.Field("weak_torque_ratio", weak_torque_ratio, {.unit = "", .bounds = {0.05, 0.99}, .doc = "ratio of the torque the shaft's motion took to the torque the current should give, below which a drive is weak", .source = "docs/faults.md (false-alarm margin)", .range_source = "a ratio of torques: below 1 (a healthy drive reads 1) and above 0.05, where a drive is as good as stuck and the stuck test applies"});
-    v.Field("weak_filter_time", weak_filter_time, {.unit = "s", .bounds = {0.002, 0.5}, .doc = "low-pass time constant applied to both sides of the shaft equation in the weak-drive test", .source = "math.md §5.1.1", .range_source = "at least two servo periods at 1 kHz; at most 0.5 s, beyond which the 0.5 s detection time cannot be met"});
-    v.Field("weak_persistence", weak_persistence, {.unit = "s", .bounds = {0.002, 0.4}, .doc = "time the torque ratio must stay below its threshold before a weak drive is decided", .source = "docs/faults.md", .range_source = "as persistence: two servo periods to 0.4 s"});
-    v.Field("weak_min_rate", weak_min_rate, {.unit = "rad/s", .bounds = ranges::ShaftRate(), .doc = "joint rate the drive must keep, one way, for the weak-drive test to run (dry friction is known only while slipping)", .source = "math.md §5.1.1"});
-    v.Field("weak_min_torque", weak_min_torque, {.unit = "", .bounds = {0.5, 100.0}, .doc = "filtered motor torque, in units of the estimated dry friction M_r, below which the weak-drive test does not run", .source = "math.md §5.1.1", .range_source = "in units of the estimated dry friction: from half of it (below, friction dominates the shaft equation) to 100 times, beyond any torque the amplifier gives"});
-    v.Angle("roll_max_deg", roll_max, {.unit = "deg", .bounds = {0.1, 45.0}, .doc = "degraded mode (one drive held): the propeller speed is limited so that the static roll m g Y_c sin(roll) = Q_T stays at half this bound; the peak roll, which the duct swinging with the steering adds to, was measured within the bound for bounds of 8 deg and above, not at 5 deg (docs/faults.md)", .source = "math.md §5.1.2", .range_source = "a hull roll bound between 0.1 deg and 45 deg; the metacentric restoring moment is sinusoidal and loses its stiffness towards 90 deg"});
-    v.Field("degraded_thrust_ramp", degraded_thrust_ramp, {.unit = "s", .bounds = {0.0, 60.0}, .doc = "degraded mode: the propeller-speed limit of the roll bound rises linearly from 0 to its value over this time after the hold, so the roll settles quasi-statically", .source = "math.md §5.1.2", .range_source = "0 (no ramp) to 60 s, longer than any roll transient of this hull (roll period about 3 s)"});
-    v.Field("degraded_min_speed", degraded_min_speed, {.unit = "m/s", .bounds = {0.0, 5.0}, .doc = "degraded mode: if the top speed the roll-bounded thrust allows is below this, the mission ends with status degraded_unreachable", .source = "math.md §5.1.2", .range_source = "a speed through the water between 0 and 5 m/s, the speed range of this vehicle class"});
+    v.Field("enabled", enabled,
+            {.doc = "watch the three drives for stuck, runaway and weak faults; a stuck or runaway drive switches to "
+                    "the degraded mode (one drive held)",
+             .source = "docs/faults.md"});
+    v.Field("persistence", persistence,
+            {.unit = "s",
+             .bounds = {0.002, 0.4},
+             .doc = "time a residual must stay beyond its threshold before a fault is decided",
+             .source = "docs/faults.md (false-alarm margin)",
+             .range_source =
+                 "at least two servo periods at the default 1 kHz, so one noisy sample never decides; at most 0.4 s, "
+                 "within which a stuck drive must be found before the wrist leaves its working mode (docs/faults.md)"});
+    v.Field("stuck_rate", stuck_rate,
+            {.unit = "rad/s",
+             .bounds = ranges::ShaftRate(),
+             .doc = "joint rate below which a drive counts as not moving",
+             .source = "docs/faults.md"});
+    v.Field("stuck_torque_ratio", stuck_torque_ratio,
+            {.unit = "",
+             .bounds = {1.0, 100.0},
+             .doc = "motor torque K_m|i|, in units of the estimated dry friction M_r, above which a drive that does "
+                    "not move is stuck",
+             .source = "docs/faults.md",
+             .range_source = "a drive that does not move while pushing with at least its own dry friction (ratio 1) "
+                             "may be stuck; 100 times it is beyond any torque the amplifier can give"});
+    v.Field(
+        "voltage_residual", voltage_residual,
+        {.unit = "V",
+         .bounds = ranges::Electric(),
+         .doc = "armature-equation residual u - R i - L di/dt - K_w w beyond which the amplifier is faulty (runaway)",
+         .source = "docs/faults.md"});
+    v.Field("motor_inductance", motor_inductance,
+            {.unit = "H",
+             .bounds = ranges::MotorConstant(true),
+             .doc = "the monitor's estimate of the armature inductance L",
+             .source = "paper"});
+    v.Field("rotor_inertia", rotor_inertia,
+            {.unit = "kg*m^2",
+             .bounds = ranges::ShaftInertia(true),
+             .doc = "the monitor's estimate of the inertia J at the motor shaft (weak-drive test)",
+             .source = "paper"});
+    v.Field("weak_torque_ratio", weak_torque_ratio,
+            {.unit = "",
+             .bounds = {0.05, 0.99},
+             .doc = "ratio of the torque the shaft's motion took to the torque the current should give, below which a "
+                    "drive is weak",
+             .source = "docs/faults.md (false-alarm margin)",
+             .range_source = "a ratio of torques: below 1 (a healthy drive reads 1) and above 0.05, where a drive is "
+                             "as good as stuck and the stuck test applies"});
+    v.Field("weak_filter_time", weak_filter_time,
+            {.unit = "s",
+             .bounds = {0.002, 0.5},
+             .doc = "low-pass time constant applied to both sides of the shaft equation in the weak-drive test",
+             .source = "math.md §5.1.1",
+             .range_source = "at least two servo periods at 1 kHz; at most 0.5 s, beyond which the 0.5 s detection "
+                             "time cannot be met"});
+    v.Field("weak_persistence", weak_persistence,
+            {.unit = "s",
+             .bounds = {0.002, 0.4},
+             .doc = "time the torque ratio must stay below its threshold before a weak drive is decided",
+             .source = "docs/faults.md",
+             .range_source = "as persistence: two servo periods to 0.4 s"});
+    v.Field("weak_min_rate", weak_min_rate,
+            {.unit = "rad/s",
+             .bounds = ranges::ShaftRate(),
+             .doc = "joint rate the drive must keep, one way, for the weak-drive test to run (dry friction is known "
+                    "only while slipping)",
+             .source = "math.md §5.1.1"});
+    v.Field("weak_min_torque", weak_min_torque,
+            {.unit = "",
+             .bounds = {0.5, 100.0},
+             .doc = "filtered motor torque, in units of the estimated dry friction M_r, below which the weak-drive "
+                    "test does not run",
+             .source = "math.md §5.1.1",
+             .range_source = "in units of the estimated dry friction: from half of it (below, friction dominates the "
+                             "shaft equation) to 100 times, beyond any torque the amplifier gives"});
+    v.Angle(
+        "roll_max_deg", roll_max,
+        {.unit = "deg",
+         .bounds = {0.1, 45.0},
+         .doc = "degraded mode (one drive held): the propeller speed is limited so that the static roll m g Y_c "
+                "sin(roll) = Q_T stays at half this bound; the peak roll, which the duct swinging with the steering "
+                "adds to, was measured within the bound for bounds of 8 deg and above, not at 5 deg (docs/faults.md)",
+         .source = "math.md §5.1.2",
+         .range_source = "a hull roll bound between 0.1 deg and 45 deg; the metacentric restoring moment is sinusoidal "
+                         "and loses its stiffness towards 90 deg"});
+    v.Field(
+        "degraded_thrust_ramp", degraded_thrust_ramp,
+        {.unit = "s",
+         .bounds = {0.0, 60.0},
+         .doc = "degraded mode: the propeller-speed limit of the roll bound rises linearly from 0 to its value over "
+                "this time after the hold, so the roll settles quasi-statically",
+         .source = "math.md §5.1.2",
+         .range_source = "0 (no ramp) to 60 s, longer than any roll transient of this hull (roll period about 3 s)"});
+    v.Field("degraded_min_speed", degraded_min_speed,
+            {.unit = "m/s",
+             .bounds = {0.0, 5.0},
+             .doc = "degraded mode: if the top speed the roll-bounded thrust allows is below this, the mission ends "
+                    "with status degraded_unreachable",
+             .source = "math.md §5.1.2",
+             .range_source = "a speed through the water between 0 and 5 m/s, the speed range of this vehicle class"});
   }
 };
 
 struct DriveDiagnosis {
   DriveFaultClass kind{DriveFaultClass::kNone};
-  int drive{-1};            ///< 0..2, −1 while none
-  double time{0.0};         ///< when the fault was decided [s]
-  double torque_ratio{1.0}; ///< ŝ of that drive when a weak fault was decided [-]
+  int drive{-1};                        ///< 0..2, −1 while none
+  double time{0.0};                     ///< when the fault was decided [s]
+  double torque_ratio{1.0};             ///< ŝ of that drive when a weak fault was decided [-]
   Vec3 voltage_residual{Vec3::Zero()};  ///< r_u of the last tick [V]
 };
 
@@ -111,7 +199,7 @@ class DriveMonitor {
   DriveDiagnosis d_{};
   DriveMonitorPeaks peaks_{};
   Vec3 stuck_for_{Vec3::Zero()}, runaway_for_{Vec3::Zero()}, weak_for_{Vec3::Zero()};  // time over each threshold [s]
-  Vec3 last_current_{Vec3::Zero()}, last_rate_{Vec3::Zero()};  // the samples at the last tick
+  Vec3 last_current_{Vec3::Zero()}, last_rate_{Vec3::Zero()};                          // the samples at the last tick
   // Weak-drive test (math.md §5.1.1), shaft side: F[i], F[ω_m], F[b̂ ω_m + M̂_r sgn ω_m], and how
   // long the shaft has turned one way above weak_min_rate.
   Vec3 i_f_{Vec3::Zero()}, w_f_{Vec3::Zero()}, fr_f_{Vec3::Zero()}, slip_for_{Vec3::Zero()};

@@ -30,7 +30,7 @@ struct VehicleCommand {
   Deflection deflection{};  ///< (δd*, δr*) in the roll-free frame [rad]
   double prop_speed{0.0};   ///< n* [rev/s]
   DuctCommandMode duct{DuctCommandMode::kBalance};
-  double duct_rate{0.0};    ///< σ̇* [rad/s], used with kFixedRate
+  double duct_rate{0.0};  ///< σ̇* [rad/s], used with kFixedRate
 };
 
 /// The ranges a command must lie in: the ones SWAN's own controller never leaves.

@@ -19,43 +19,129 @@ using Vec2 = Eigen::Vector2d;
 
 /// LOS and path-following settings (YAML `controller.guidance`).
 struct GuidanceParams {
-  double lookahead{5.0};                  ///< Δ [m]
-  double acceptance{1.0};                 ///< R_acc, switching radius [m]
-  double turn_hysteresis{DegToRad(10.0)}; ///< keep the turn direction while |e_φ| > π − this [rad]
-  double min_speed_margin{0.7};           ///< the min-speed bound uses margin·δd,max
-  double behind_thrust{15.0};             ///< thrust while the target is behind (|e_φ| > π/2) [N]
-  double depth_lookahead{5.0};            ///< horizontal lookahead of the depth-keeping pitch law [m]
-  double level_length{10.0};              ///< the first docking leg ends its height change this far before its end [m]
-  double level_pitch_gain{0.15};          ///< α = 0 branch: ψ* = −gain·(y_d − y) + … [rad/m]
-  double level_pitch_max{DegToRad(6.0)};  ///< level legs: |ψ*| limit [rad]
-  double level_heave_gain{1.5};           ///< level legs: ψ* += gain·v_b,y (heave damping) [rad/(m/s)]
-  bool level_depth_los{true};             ///< level docking legs: vertical LOS with α̂ (false: level_pitch law)
-  bool slip_compensation{true};           ///< steer course and flight-path angle, not heading and pitch
-  double slip_filter_time{2.0};           ///< time constant of the sideslip / angle-of-attack filter [s]
-  double slip_min_speed{0.2};             ///< below this speed the slip estimates decay to 0 [m/s]
-  bool path_tangent_los{true};            ///< paths: tangent-relative LOS (false: carrot point Δ ahead)
-  double path_tangent_lead{1.0};          ///< paths: the tangent is taken this far ahead of the projection [m]
+  double lookahead{5.0};                   ///< Δ [m]
+  double acceptance{1.0};                  ///< R_acc, switching radius [m]
+  double turn_hysteresis{DegToRad(10.0)};  ///< keep the turn direction while |e_φ| > π − this [rad]
+  double min_speed_margin{0.7};            ///< the min-speed bound uses margin·δd,max
+  double behind_thrust{15.0};              ///< thrust while the target is behind (|e_φ| > π/2) [N]
+  double depth_lookahead{5.0};             ///< horizontal lookahead of the depth-keeping pitch law [m]
+  double level_length{10.0};               ///< the first docking leg ends its height change this far before its end [m]
+  double level_pitch_gain{0.15};           ///< α = 0 branch: ψ* = −gain·(y_d − y) + … [rad/m]
+  double level_pitch_max{DegToRad(6.0)};   ///< level legs: |ψ*| limit [rad]
+  double level_heave_gain{1.5};            ///< level legs: ψ* += gain·v_b,y (heave damping) [rad/(m/s)]
+  bool level_depth_los{true};              ///< level docking legs: vertical LOS with α̂ (false: level_pitch law)
+  bool slip_compensation{true};            ///< steer course and flight-path angle, not heading and pitch
+  double slip_filter_time{2.0};            ///< time constant of the sideslip / angle-of-attack filter [s]
+  double slip_min_speed{0.2};              ///< below this speed the slip estimates decay to 0 [m/s]
+  bool path_tangent_los{true};             ///< paths: tangent-relative LOS (false: carrot point Δ ahead)
+  double path_tangent_lead{1.0};           ///< paths: the tangent is taken this far ahead of the projection [m]
   double low_branch_alpha_max{DegToRad(3.0)};  ///< straight legs fly the α ≈ 0 branch while its |α| is below this [rad]
 
   template <class V>
   void Visit(V& v) {
-    v.Field("lookahead", lookahead, {.unit = "m", .bounds = ranges::Length(false), .doc = "lookahead distance Delta of the segment/path-following LOS law", .source = "math.md §9"});
-    v.Field("acceptance", acceptance, {.unit = "m", .bounds = ranges::Length(false), .doc = "R_acc: switch to the next leg this far before its end", .source = "math.md §9"});
-    v.Angle("turn_hysteresis_deg", turn_hysteresis, {.unit = "deg", .bounds = {0, 90}, .doc = "keep the previous turn direction while the heading error is within this of +-180 deg", .source = "math.md §6.1", .range_source = "up to a quarter turn of hysteresis; more would keep a turn direction that points away from the target"});
-    v.Field("min_speed_margin", min_speed_margin, {.unit = "", .bounds = {0.0, 1.0, true, false}, .doc = "pitch set-points are clamped to psi_max(v) computed with this fraction of delta_d_max", .source = "math.md §7", .range_source = "a fraction of the bound psi_max(v); positive, since 0 would forbid every pitch"});
-    v.Field("behind_thrust", behind_thrust, {.unit = "N", .bounds = ranges::Force(true), .doc = "manoeuvring thrust while the target is behind (|heading error| > 90 deg); the heading deflection is then saturated", .source = "math.md §6.1"});
-    v.Field("depth_lookahead", depth_lookahead, {.unit = "m", .bounds = ranges::Length(false), .doc = "lookahead of the vertical LOS law gamma* = gamma_line - atan(e_y/depth_lookahead) on every leg", .source = "docs/guidance.md §4"});
-    v.Field("level_length", level_length, {.unit = "m", .bounds = ranges::Length(true), .doc = "the first docking leg completes its climb or dive this far (at most half the leg) before its end, and flies the rest level at the cruise speed, so the vehicle enters the next leg settled", .source = "docs/guidance.md §5"});
-    v.Field("level_pitch_gain", level_pitch_gain, {.unit = "rad/m", .bounds = ranges::SignedGain(), .doc = "depth keeping on the alpha = 0 branch (the final approach and braking legs; all level legs when level_depth_los is false): psi* = -gain*(y_d - y) + level_heave_gain*v_b,y (nose slightly down, thrust tilted up, to climb)", .source = "docs/guidance.md §4.1, §11"});
-    v.Field("level_heave_gain", level_heave_gain, {.unit = "rad/(m/s)", .bounds = ranges::SignedGain(), .doc = "heave damping on the level (alpha = 0 branch) legs: psi* += gain*v_b,y; a sinking hull (v_b,y < 0) is pitched nose down, which tilts the thrust up and stops the sink that quadratic drag alone removes only slowly", .source = "docs/guidance.md §11"});
-    v.Angle("level_pitch_max_deg", level_pitch_max, {.unit = "deg", .bounds = {0, 30}, .doc = "limit of the depth-keeping pitch of level_pitch_gain / level_heave_gain", .source = "docs/guidance.md §4.1, §11", .range_source = "depth keeping works at small pitch (docs/guidance.md §4.1); 30° is beyond it"});
-    v.Field("level_depth_los", level_depth_los, {.doc = "level docking legs: true keeps depth with the vertical LOS gamma* = atan((y_d - y)/depth_lookahead) plus the filtered angle of attack (the nose-up branch, as on a path); false uses the small nose-down law of level_pitch_gain / level_pitch_max", .source = "docs/guidance.md §11"});
-    v.Field("slip_compensation", slip_compensation, {.doc = "true: guidance laws give course and flight-path angles and the measured sideslip / angle of attack (low-pass filtered) is added to make the heading and pitch set-points; false: they are used as heading and pitch directly", .source = "docs/guidance.md §4.1"});
-    v.Field("slip_filter_time", slip_filter_time, {.unit = "s", .bounds = ranges::Time(false), .doc = "time constant of the low-pass filter on the measured sideslip and angle of attack (acts as integral action on the course and flight-path errors)", .source = "docs/guidance.md §4.1"});
-    v.Field("path_tangent_los", path_tangent_los, {.doc = "paths: true steers chi* = chi_path - atan(e/lookahead), gamma* = gamma_path - atan(e_y/depth_lookahead) relative to the path tangent (does not cut curves); false aims at the path point lookahead ahead", .source = "docs/guidance.md §11"});
-    v.Field("path_tangent_lead", path_tangent_lead, {.unit = "m", .bounds = ranges::Length(true), .doc = "paths: the path tangent used by the tangent LOS is taken this far ahead of the closest point (anticipates the turn for the attitude loop's lag)", .source = "docs/guidance.md §11"});
-    v.Angle("low_branch_alpha_max_deg", low_branch_alpha_max, {.unit = "deg", .bounds = {0, 10}, .doc = "straight path segments whose slope the low (alpha near 0) branch of steady flight can fly with |alpha| at most this are flown on it, with the level_pitch law about the model's pitch for the slope; steeper legs fly the nose-up branch with the measured angle of attack; 0: only level legs", .source = "docs/guidance.md §4.2, math.md §7.1", .range_source = "an angle of attack the hull flies with small-angle cross-flow drag: beyond 10 degrees the quadratic model of math.md §7.1 no longer holds"});
-    v.Field("slip_min_speed", slip_min_speed, {.unit = "m/s", .bounds = ranges::Speed(true), .doc = "below this speed over ground the slip estimates decay to zero (the angles are undefined at rest)", .source = "docs/guidance.md §4.1"});
+    v.Field("lookahead", lookahead,
+            {.unit = "m",
+             .bounds = ranges::Length(false),
+             .doc = "lookahead distance Delta of the segment/path-following LOS law",
+             .source = "math.md §9"});
+    v.Field("acceptance", acceptance,
+            {.unit = "m",
+             .bounds = ranges::Length(false),
+             .doc = "R_acc: switch to the next leg this far before its end",
+             .source = "math.md §9"});
+    v.Angle(
+        "turn_hysteresis_deg", turn_hysteresis,
+        {.unit = "deg",
+         .bounds = {0, 90},
+         .doc = "keep the previous turn direction while the heading error is within this of +-180 deg",
+         .source = "math.md §6.1",
+         .range_source =
+             "up to a quarter turn of hysteresis; more would keep a turn direction that points away from the target"});
+    v.Field("min_speed_margin", min_speed_margin,
+            {.unit = "",
+             .bounds = {0.0, 1.0, true, false},
+             .doc = "pitch set-points are clamped to psi_max(v) computed with this fraction of delta_d_max",
+             .source = "math.md §7",
+             .range_source = "a fraction of the bound psi_max(v); positive, since 0 would forbid every pitch"});
+    v.Field("behind_thrust", behind_thrust,
+            {.unit = "N",
+             .bounds = ranges::Force(true),
+             .doc = "manoeuvring thrust while the target is behind (|heading error| > 90 deg); the heading deflection "
+                    "is then saturated",
+             .source = "math.md §6.1"});
+    v.Field("depth_lookahead", depth_lookahead,
+            {.unit = "m",
+             .bounds = ranges::Length(false),
+             .doc = "lookahead of the vertical LOS law gamma* = gamma_line - atan(e_y/depth_lookahead) on every leg",
+             .source = "docs/guidance.md §4"});
+    v.Field("level_length", level_length,
+            {.unit = "m",
+             .bounds = ranges::Length(true),
+             .doc = "the first docking leg completes its climb or dive this far (at most half the leg) before its end, "
+                    "and flies the rest level at the cruise speed, so the vehicle enters the next leg settled",
+             .source = "docs/guidance.md §5"});
+    v.Field("level_pitch_gain", level_pitch_gain,
+            {.unit = "rad/m",
+             .bounds = ranges::SignedGain(),
+             .doc = "depth keeping on the alpha = 0 branch (the final approach and braking legs; all level legs when "
+                    "level_depth_los is false): psi* = -gain*(y_d - y) + level_heave_gain*v_b,y (nose slightly down, "
+                    "thrust tilted up, to climb)",
+             .source = "docs/guidance.md §4.1, §11"});
+    v.Field("level_heave_gain", level_heave_gain,
+            {.unit = "rad/(m/s)",
+             .bounds = ranges::SignedGain(),
+             .doc = "heave damping on the level (alpha = 0 branch) legs: psi* += gain*v_b,y; a sinking hull (v_b,y < "
+                    "0) is pitched nose down, which tilts the thrust up and stops the sink that quadratic drag alone "
+                    "removes only slowly",
+             .source = "docs/guidance.md §11"});
+    v.Angle("level_pitch_max_deg", level_pitch_max,
+            {.unit = "deg",
+             .bounds = {0, 30},
+             .doc = "limit of the depth-keeping pitch of level_pitch_gain / level_heave_gain",
+             .source = "docs/guidance.md §4.1, §11",
+             .range_source = "depth keeping works at small pitch (docs/guidance.md §4.1); 30° is beyond it"});
+    v.Field("level_depth_los", level_depth_los,
+            {.doc = "level docking legs: true keeps depth with the vertical LOS gamma* = atan((y_d - "
+                    "y)/depth_lookahead) plus the filtered angle of attack (the nose-up branch, as on a path); false "
+                    "uses the small nose-down law of level_pitch_gain / level_pitch_max",
+             .source = "docs/guidance.md §11"});
+    v.Field("slip_compensation", slip_compensation,
+            {.doc = "true: guidance laws give course and flight-path angles and the measured sideslip / angle of "
+                    "attack (low-pass filtered) is added to make the heading and pitch set-points; false: they are "
+                    "used as heading and pitch directly",
+             .source = "docs/guidance.md §4.1"});
+    v.Field("slip_filter_time", slip_filter_time,
+            {.unit = "s",
+             .bounds = ranges::Time(false),
+             .doc = "time constant of the low-pass filter on the measured sideslip and angle of attack (acts as "
+                    "integral action on the course and flight-path errors)",
+             .source = "docs/guidance.md §4.1"});
+    v.Field(
+        "path_tangent_los", path_tangent_los,
+        {.doc =
+             "paths: true steers chi* = chi_path - atan(e/lookahead), gamma* = gamma_path - atan(e_y/depth_lookahead) "
+             "relative to the path tangent (does not cut curves); false aims at the path point lookahead ahead",
+         .source = "docs/guidance.md §11"});
+    v.Field("path_tangent_lead", path_tangent_lead,
+            {.unit = "m",
+             .bounds = ranges::Length(true),
+             .doc = "paths: the path tangent used by the tangent LOS is taken this far ahead of the closest point "
+                    "(anticipates the turn for the attitude loop's lag)",
+             .source = "docs/guidance.md §11"});
+    v.Angle("low_branch_alpha_max_deg", low_branch_alpha_max,
+            {.unit = "deg",
+             .bounds = {0, 10},
+             .doc = "straight path segments whose slope the low (alpha near 0) branch of steady flight can fly with "
+                    "|alpha| at most this are flown on it, with the level_pitch law about the model's pitch for the "
+                    "slope; steeper legs fly the nose-up branch with the measured angle of attack; 0: only level legs",
+             .source = "docs/guidance.md §4.2, math.md §7.1",
+             .range_source = "an angle of attack the hull flies with small-angle cross-flow drag: beyond 10 degrees "
+                             "the quadratic model of math.md §7.1 no longer holds"});
+    v.Field("slip_min_speed", slip_min_speed,
+            {.unit = "m/s",
+             .bounds = ranges::Speed(true),
+             .doc = "below this speed over ground the slip estimates decay to zero (the angles are undefined at rest)",
+             .source = "docs/guidance.md §4.1"});
   }
 };
 

@@ -15,42 +15,104 @@ namespace swan {
 
 /// What the guidance and speed loops assume about the vehicle (YAML `controller.vehicle_model`).
 struct VehicleModelParams {
-  double mass{80.0};                     ///< m [kg]
-  double metacentric_height{0.02};       ///< Y_c, centre of buoyancy above G [m]
-  double thrust_arm{0.6};                ///< |PG|, thrust point aft of G [m]
-  double d2x{25.0};                      ///< quadratic surge drag, X = −d2x u|u| [kg/m]
-  double d2y{125.0};                     ///< quadratic cross-flow drag, Y = −d2y v|v| [kg/m]
-  double delta_d_max{DegToRad(25.0)};    ///< δd,max used by the min-speed bound [rad]
-  double water_density{1025.0};          ///< ρ [kg/m³]
-  double prop_diameter{0.2};             ///< D [m]
-  double prop_kt{0.15};                  ///< K_T, thrust coefficient (T = ρ D⁴ K_T n|n|)
-  double yaw_damping{8.6};               ///< k_r, quadratic yaw damping N = −k_r r|r| [N·m·s²]
-  double surge_mass{85.3};               ///< m − X_u̇, mass with surge added mass [kg]
-  double lateral_mass{150.7};            ///< m − Y_v̇ = m − Z_ẇ, mass with heave/sway added mass [kg]
-  double yaw_inertia{14.8};              ///< J_yy − M_q̇, yaw inertia with added inertia [kg·m²]
+  double mass{80.0};                   ///< m [kg]
+  double metacentric_height{0.02};     ///< Y_c, centre of buoyancy above G [m]
+  double thrust_arm{0.6};              ///< |PG|, thrust point aft of G [m]
+  double d2x{25.0};                    ///< quadratic surge drag, X = −d2x u|u| [kg/m]
+  double d2y{125.0};                   ///< quadratic cross-flow drag, Y = −d2y v|v| [kg/m]
+  double delta_d_max{DegToRad(25.0)};  ///< δd,max used by the min-speed bound [rad]
+  double water_density{1025.0};        ///< ρ [kg/m³]
+  double prop_diameter{0.2};           ///< D [m]
+  double prop_kt{0.15};                ///< K_T, thrust coefficient (T = ρ D⁴ K_T n|n|)
+  double yaw_damping{8.6};             ///< k_r, quadratic yaw damping N = −k_r r|r| [N·m·s²]
+  double surge_mass{85.3};             ///< m − X_u̇, mass with surge added mass [kg]
+  double lateral_mass{150.7};          ///< m − Y_v̇ = m − Z_ẇ, mass with heave/sway added mass [kg]
+  double yaw_inertia{14.8};            ///< J_yy − M_q̇, yaw inertia with added inertia [kg·m²]
 
   template <class V>
   void Visit(V& v) {
-    v.Field("mass", mass, {.unit = "kg", .bounds = ranges::Mass(false), .doc = "vehicle mass assumed by the controller", .source = "paper"});
-    v.Field("metacentric_height", metacentric_height, {.unit = "m", .bounds = Bounds{0.0, 1.0}, .doc = "Y_c, height of the centre of buoyancy above G assumed by the controller", .source = "paper", .range_source = "as vehicle.metacentric_height (1 m is beyond any AUV), but not negative: the min-speed bound assumes a restoring moment"});
-    v.Field("thrust_arm", thrust_arm, {.unit = "m", .bounds = ranges::Size(false), .doc = "|PG|, distance of the thrust point aft of G assumed by the controller", .source = "math.md §9"});
-    v.Field("d2x", d2x, {.unit = "kg/m", .bounds = {0.01, ranges::kMaxDrag}, .doc = "quadratic surge drag coefficient used by the speed feed-forward and the min-speed bound", .source = "paper", .range_source = "divided by in the speed feed-forward and the min-speed bound (math.md §7): at least 0.01 kg/m, ten times below half rho C_d A of a 5 cm micro-AUV (about 0.1 kg/m); at most the drag range (1e5 kg/m)"});
-    v.Field("d2y", d2y, {.unit = "kg/m", .bounds = ranges::Drag(false), .doc = "quadratic cross-flow (heave/sway) drag coefficient used to predict the angle of attack of a steady climb", .source = "paper"});
-    v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "largest vertical deflection the min-speed bound may count on (before the guidance margin)", .source = "paper", .range_source = "a deflection below a right angle, beyond which the thrust would point sideways"});
-    v.Field("water_density", water_density, {.unit = "kg/m^3", .bounds = ranges::Density(), .doc = "water density for the thrust-to-propeller-speed map", .source = "paper"});
-    v.Field("prop_diameter", prop_diameter, {.unit = "m", .bounds = ranges::Size(false), .doc = "propeller diameter D for the thrust-to-propeller-speed map", .source = "paper"});
-    v.Field("yaw_damping", yaw_damping, {.unit = "N*m*s^2", .bounds = ranges::Damping(false), .doc = "k_r, quadratic yaw damping N = -k_r r|r| assumed by the controller; sets the smallest turn radius used to plan path corners", .source = "math.md §6.5 (the plant's rotational_damping_quadratic)"});
-    v.Field("surge_mass", surge_mass, {.unit = "kg", .bounds = ranges::Mass(false), .doc = "mass plus surge added mass assumed by the station-keeping loop", .source = "paper mass + math.md §9 added mass"});
-    v.Field("lateral_mass", lateral_mass, {.unit = "kg", .bounds = ranges::Mass(false), .doc = "mass plus heave (and sway) added mass assumed by the station-keeping loop", .source = "paper mass + math.md §9 added mass"});
-    v.Field("yaw_inertia", yaw_inertia, {.unit = "kg*m^2", .bounds = ranges::Inertia(false), .doc = "yaw moment of inertia plus added inertia assumed by the station-keeping heading loop", .source = "paper inertia + math.md §9 added inertia"});
-    v.Field("prop_kt", prop_kt, {.unit = "", .bounds = {0.01, ranges::kMaxScrewCoefficient}, .doc = "propeller thrust coefficient K_T for the thrust-to-propeller-speed map", .source = "math.md §9", .range_source = "divided by in the thrust-to-speed map n = sqrt(T / (rho D^4 K_T)): at least 0.01, ten times below the open-water K_T0 of real screws (0.1 to 0.6); at most the screw-chart range (10)"});
+    v.Field("mass", mass,
+            {.unit = "kg",
+             .bounds = ranges::Mass(false),
+             .doc = "vehicle mass assumed by the controller",
+             .source = "paper"});
+    v.Field("metacentric_height", metacentric_height,
+            {.unit = "m",
+             .bounds = Bounds{0.0, 1.0},
+             .doc = "Y_c, height of the centre of buoyancy above G assumed by the controller",
+             .source = "paper",
+             .range_source = "as vehicle.metacentric_height (1 m is beyond any AUV), but not negative: the min-speed "
+                             "bound assumes a restoring moment"});
+    v.Field("thrust_arm", thrust_arm,
+            {.unit = "m",
+             .bounds = ranges::Size(false),
+             .doc = "|PG|, distance of the thrust point aft of G assumed by the controller",
+             .source = "math.md §9"});
+    v.Field("d2x", d2x,
+            {.unit = "kg/m",
+             .bounds = {0.01, ranges::kMaxDrag},
+             .doc = "quadratic surge drag coefficient used by the speed feed-forward and the min-speed bound",
+             .source = "paper",
+             .range_source =
+                 "divided by in the speed feed-forward and the min-speed bound (math.md §7): at least 0.01 kg/m, ten "
+                 "times below half rho C_d A of a 5 cm micro-AUV (about 0.1 kg/m); at most the drag range (1e5 kg/m)"});
+    v.Field(
+        "d2y", d2y,
+        {.unit = "kg/m",
+         .bounds = ranges::Drag(false),
+         .doc =
+             "quadratic cross-flow (heave/sway) drag coefficient used to predict the angle of attack of a steady climb",
+         .source = "paper"});
+    v.Angle("delta_d_max_deg", delta_d_max,
+            {.unit = "deg",
+             .bounds = {0, 90, true, true},
+             .doc = "largest vertical deflection the min-speed bound may count on (before the guidance margin)",
+             .source = "paper",
+             .range_source = "a deflection below a right angle, beyond which the thrust would point sideways"});
+    v.Field("water_density", water_density,
+            {.unit = "kg/m^3",
+             .bounds = ranges::Density(),
+             .doc = "water density for the thrust-to-propeller-speed map",
+             .source = "paper"});
+    v.Field("prop_diameter", prop_diameter,
+            {.unit = "m",
+             .bounds = ranges::Size(false),
+             .doc = "propeller diameter D for the thrust-to-propeller-speed map",
+             .source = "paper"});
+    v.Field("yaw_damping", yaw_damping,
+            {.unit = "N*m*s^2",
+             .bounds = ranges::Damping(false),
+             .doc = "k_r, quadratic yaw damping N = -k_r r|r| assumed by the controller; sets the smallest turn radius "
+                    "used to plan path corners",
+             .source = "math.md §6.5 (the plant's rotational_damping_quadratic)"});
+    v.Field("surge_mass", surge_mass,
+            {.unit = "kg",
+             .bounds = ranges::Mass(false),
+             .doc = "mass plus surge added mass assumed by the station-keeping loop",
+             .source = "paper mass + math.md §9 added mass"});
+    v.Field("lateral_mass", lateral_mass,
+            {.unit = "kg",
+             .bounds = ranges::Mass(false),
+             .doc = "mass plus heave (and sway) added mass assumed by the station-keeping loop",
+             .source = "paper mass + math.md §9 added mass"});
+    v.Field("yaw_inertia", yaw_inertia,
+            {.unit = "kg*m^2",
+             .bounds = ranges::Inertia(false),
+             .doc = "yaw moment of inertia plus added inertia assumed by the station-keeping heading loop",
+             .source = "paper inertia + math.md §9 added inertia"});
+    v.Field(
+        "prop_kt", prop_kt,
+        {.unit = "",
+         .bounds = {0.01, ranges::kMaxScrewCoefficient},
+         .doc = "propeller thrust coefficient K_T for the thrust-to-propeller-speed map",
+         .source = "math.md §9",
+         .range_source = "divided by in the thrust-to-speed map n = sqrt(T / (rho D^4 K_T)): at least 0.01, ten times "
+                         "below the open-water K_T0 of real screws (0.1 to 0.6); at most the screw-chart range (10)"});
   }
 };
 
 /// Restoring pitch moment per unit sin ψ, m g Y_c [N·m] (paper eq. 3).
-inline double RestoringMomentScale(const VehicleModelParams& m) {
-  return m.mass * kGravity * m.metacentric_height;
-}
+inline double RestoringMomentScale(const VehicleModelParams& m) { return m.mass * kGravity * m.metacentric_height; }
 
 /// Smallest forward speed at which the thrust's vertical component, limited by δd ≤ delta_d_max,
 /// can hold pitch ψ against the restoring moment (math.md §7):

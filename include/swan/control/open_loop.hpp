@@ -18,7 +18,8 @@ double CalcThrustEstimate(const ControllerModelParams& m, double prop_speed);
 /// Propeller speed set-point of the schedule at time t [rev/s].
 double ScheduledPropSpeed(const OpenLoopParams& p, const ControllerModelParams& m, double t);
 /// Thrust-direction request of the schedule at time t (roll-free frame) [rad]. The sine moves
-/// the thrust axis in tilt-azimuth tangent coordinates: ε (cos a, sin a) = offset + A sin(2πf(t−t0)) (cos a_p, sin a_p).
+/// the thrust axis in tilt-azimuth tangent coordinates: ε (cos a, sin a) = offset + A sin(2πf(t−t0)) (cos a_p, sin
+/// a_p).
 Deflection ScheduledDeflection(const OpenLoopParams& p, double t);
 
 class OpenLoopController final : public Controller {

@@ -13,10 +13,10 @@ namespace swan {
 
 /// Closest point of the path to a position.
 struct PathProjection {
-  int segment{0};           ///< index of the sampled segment [i, i+1]
-  double along{0.0};        ///< arc length s of the closest point [m]
+  int segment{0};     ///< index of the sampled segment [i, i+1]
+  double along{0.0};  ///< arc length s of the closest point [m]
   Vec3 closest{Vec3::Zero()};
-  double distance{0.0};     ///< 3-D cross-track error |p − closest| [m]
+  double distance{0.0};  ///< 3-D cross-track error |p − closest| [m]
 };
 
 /// Most points a sampled path may have (docs/reliability.md "Limits"): a million points hold
@@ -53,8 +53,7 @@ class Path3 {
   PathProjection ProjectNear(const Vec3& p, double s_hint, double window) const;
 
  private:
-  static PlanStatus Assemble(const std::vector<Vec3>& points, const std::vector<int>& source,
-                             Path3& out);
+  static PlanStatus Assemble(const std::vector<Vec3>& points, const std::vector<int>& source, Path3& out);
   int SegmentAt(double s) const;
   PathProjection ProjectRange(const Vec3& p, int first, int last) const;
   std::vector<Vec3> points_;
@@ -64,12 +63,12 @@ class Path3 {
 
 /// One interior vertex of a polyline and the circular arc that replaces it (math.md §6.5).
 struct PathCorner {
-  int vertex{-1};              ///< index into the user's points
-  Vec3 point{Vec3::Zero()};    ///< the vertex [m]
-  double turn{0.0};            ///< change of direction θ at the vertex [rad]
-  Vec3 in{Vec3::UnitX()};      ///< unit direction of the segment into the vertex
-  Vec3 out{Vec3::UnitX()};     ///< unit direction of the segment out of it
-  double radius{0.0};          ///< largest arc radius allowed by the deviation and the segments [m]
+  int vertex{-1};                   ///< index into the user's points
+  Vec3 point{Vec3::Zero()};         ///< the vertex [m]
+  double turn{0.0};                 ///< change of direction θ at the vertex [rad]
+  Vec3 in{Vec3::UnitX()};           ///< unit direction of the segment into the vertex
+  Vec3 out{Vec3::UnitX()};          ///< unit direction of the segment out of it
+  double radius{0.0};               ///< largest arc radius allowed by the deviation and the segments [m]
   double radius_by_deviation{0.0};  ///< deviation/(1 − cos(θ/2)) [m]
   double radius_by_segments{0.0};   ///< half the shorter adjacent segment / tan(θ/2) [m]
 };
@@ -95,8 +94,8 @@ LosSetpoint PathLos(const Path3& path, const Vec3& p_0, const PathProjection& pr
 /// above the closest path point,
 ///   χ* = χ_p − atan(e/Δ),   γ* = γ_p − atan(e_y/Δ_v).
 /// Unlike the carrot law it does not cut curves. Returns χ* in .heading and γ* in .pitch [rad].
-LosSetpoint PathTangentLos(const Path3& path, const Vec3& p_0, const PathProjection& proj,
-                           double lookahead, double vertical_lookahead, double lead);
+LosSetpoint PathTangentLos(const Path3& path, const Vec3& p_0, const PathProjection& proj, double lookahead,
+                           double vertical_lookahead, double lead);
 
 /// Along-path speed set-point: speed itself (along_path) or speed / t_x so that the X0 component
 /// of velocity equals speed (x0_component), capped at speed_max.

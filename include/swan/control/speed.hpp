@@ -13,19 +13,41 @@ namespace swan {
 
 /// Speed loop gains and thrust limits (YAML `controller.speed`).
 struct SpeedParams {
-  double kp{100.0};            ///< proportional gain [N/(m/s)]
-  double ki{60.0};             ///< integral gain [N/m]
-  double thrust_max{100.0};    ///< T_max [N]
-  double reverse_ratio{0.5};   ///< T_min = −reverse_ratio·T_max
-  double integral_max{30.0};   ///< clamp of the integral contribution |K_i ∫e| [N]
+  double kp{100.0};           ///< proportional gain [N/(m/s)]
+  double ki{60.0};            ///< integral gain [N/m]
+  double thrust_max{100.0};   ///< T_max [N]
+  double reverse_ratio{0.5};  ///< T_min = −reverse_ratio·T_max
+  double integral_max{30.0};  ///< clamp of the integral contribution |K_i ∫e| [N]
 
   template <class V>
   void Visit(V& v) {
-    v.Field("kp", kp, {.unit = "N/(m/s)", .bounds = ranges::Gain(true), .doc = "proportional gain on the surge-speed error", .source = "docs/guidance.md §3"});
-    v.Field("ki", ki, {.unit = "N/m", .bounds = ranges::Gain(true), .doc = "integral gain on the surge-speed error", .source = "docs/guidance.md §3"});
-    v.Field("thrust_max", thrust_max, {.unit = "N", .bounds = ranges::Force(false), .doc = "largest forward thrust the speed loop may command", .source = "paper"});
-    v.Field("reverse_ratio", reverse_ratio, {.unit = "", .bounds = {0.0, 1.0}, .doc = "largest reverse thrust as a fraction of thrust_max (braking); 0 disables reverse thrust", .source = "math.md §4.1 (K_T,rev ~ 0.5 K_T)", .range_source = "a fraction of the forward thrust: a screw gives less astern than ahead (K_T,rev about 0.5 K_T)"});
-    v.Field("integral_max", integral_max, {.unit = "N", .bounds = ranges::Force(true), .doc = "limit of the integral term's thrust contribution (anti-windup)", .source = "docs/guidance.md §3"});
+    v.Field("kp", kp,
+            {.unit = "N/(m/s)",
+             .bounds = ranges::Gain(true),
+             .doc = "proportional gain on the surge-speed error",
+             .source = "docs/guidance.md §3"});
+    v.Field("ki", ki,
+            {.unit = "N/m",
+             .bounds = ranges::Gain(true),
+             .doc = "integral gain on the surge-speed error",
+             .source = "docs/guidance.md §3"});
+    v.Field("thrust_max", thrust_max,
+            {.unit = "N",
+             .bounds = ranges::Force(false),
+             .doc = "largest forward thrust the speed loop may command",
+             .source = "paper"});
+    v.Field("reverse_ratio", reverse_ratio,
+            {.unit = "",
+             .bounds = {0.0, 1.0},
+             .doc = "largest reverse thrust as a fraction of thrust_max (braking); 0 disables reverse thrust",
+             .source = "math.md §4.1 (K_T,rev ~ 0.5 K_T)",
+             .range_source =
+                 "a fraction of the forward thrust: a screw gives less astern than ahead (K_T,rev about 0.5 K_T)"});
+    v.Field("integral_max", integral_max,
+            {.unit = "N",
+             .bounds = ranges::Force(true),
+             .doc = "limit of the integral term's thrust contribution (anti-windup)",
+             .source = "docs/guidance.md §3"});
   }
 };
 

@@ -66,9 +66,9 @@ class ThrustVectorControl {
   void FillTelemetry(ControlTelemetry& t) const;
 
   double duct_angle() const { return duct_angle_ff_ + duct_angle_roll_; }  ///< σ [rad]
-  double duct_angle_ff() const { return duct_angle_ff_; }       ///< σ_n [rad]
-  double duct_angle_roll() const { return duct_angle_roll_; }   ///< σ_ϑ [rad]
-  double duct_rate() const { return duct_rate_ff_ + duct_rate_roll_; }  ///< σ̇* [rad/s]
+  double duct_angle_ff() const { return duct_angle_ff_; }                  ///< σ_n [rad]
+  double duct_angle_roll() const { return duct_angle_roll_; }              ///< σ_ϑ [rad]
+  double duct_rate() const { return duct_rate_ff_ + duct_rate_roll_; }     ///< σ̇* [rad/s]
   const Deflection& demand() const { return demand_; }
   double prop_speed_ref() const { return prop_speed_ref_; }
   const AllocationOutput& allocation() const { return allocator_.output(); }

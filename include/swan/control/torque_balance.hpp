@@ -36,8 +36,7 @@ class TorqueBalance {
   void Reset();
   /// One vehicle-rate step. prop_speed n [rev/s] (measured), roll ϑ [rad], roll_rate p [rad/s],
   /// tilt ε of the thrust axis [rad], dt [s] (integral held when dt ≤ 0).
-  const TorqueBalanceOutput& Update(double prop_speed, double roll, double roll_rate,
-                                    double tilt, double dt);
+  const TorqueBalanceOutput& Update(double prop_speed, double roll, double roll_rate, double tilt, double dt);
 
   const TorqueBalanceOutput& output() const { return out_; }
   double k_sigma() const { return k_sigma_; }

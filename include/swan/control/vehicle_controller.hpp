@@ -1,5 +1,5 @@
 #pragma once
-/// The complete vehicle controller (DESIGN.md data flow): the autopilot (guidance, attitude and
+/// The complete vehicle controller (docs/code.md §1): the autopilot (guidance, attitude and
 /// speed loops) at the vehicle rate feeding the thrust-vector control (torque balance at the
 /// vehicle rate; allocation and servo loops at the servo rate). This is what runs on the vehicle.
 #include "swan/control/autopilot.hpp"
@@ -12,9 +12,8 @@ namespace swan {
 class VehicleController final : public Controller {
  public:
   VehicleController(const WristModel& wrist, const TvcParams& tvc, const AttitudeParams& attitude,
-                    const SpeedParams& speed, const GuidanceParams& guidance,
-                    const MissionParams& mission, const VehicleModelParams& vehicle,
-                    const DriveMonitorParams& fault_detection = {});
+                    const SpeedParams& speed, const GuidanceParams& guidance, const MissionParams& mission,
+                    const VehicleModelParams& vehicle, const DriveMonitorParams& fault_detection = {});
 
   void Start(const SensorData& s) override;
   void TickVehicle(const SensorData& s) override;
@@ -46,11 +45,11 @@ class VehicleController final : public Controller {
   ControlTelemetry telemetry_{};
   double t_vehicle_{0.0};
   double t_servo_{0.0};
-  double n_degraded_;  // |n*| limit once a drive is held [rev/s]
-  double u_degraded_;  // top speed at the thrust of that limit [m/s]
-  double min_speed_;   // degraded_min_speed [m/s]
-  double ramp_;        // degraded_thrust_ramp [s]
-  double t_hold_{0.0}; // when the drive was held [s]
+  double n_degraded_;   // |n*| limit once a drive is held [rev/s]
+  double u_degraded_;   // top speed at the thrust of that limit [m/s]
+  double min_speed_;    // degraded_min_speed [m/s]
+  double ramp_;         // degraded_thrust_ramp [s]
+  double t_hold_{0.0};  // when the drive was held [s]
   HeldReachableSet reach_{};
   double unreachable_since_{-1.0};  // first servo tick of the current run of unsolvable held-joint ticks
   char unreachable_[200]{};         // reason of kDegradedUnreachable, "" while reachable

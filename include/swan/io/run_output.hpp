@@ -1,6 +1,6 @@
 #pragma once
 /// Running a scenario into an output directory: telemetry.csv, summary.json and
-/// scenario.resolved.yaml (DESIGN.md "Outputs of a run"), written atomically.
+/// scenario.resolved.yaml (docs/telemetry.md), written atomically.
 #include <csignal>
 #include <filesystem>
 #include <stdexcept>
@@ -40,8 +40,7 @@ struct RunOutputOptions {
 class RunInterrupted : public std::runtime_error {
  public:
   RunInterrupted(int signal, bool committed)
-      : std::runtime_error("interrupted by signal " + std::to_string(signal)), signal_(signal),
-        committed_(committed) {}
+      : std::runtime_error("interrupted by signal " + std::to_string(signal)), signal_(signal), committed_(committed) {}
   int signal() const { return signal_; }
   bool committed() const { return committed_; }
 

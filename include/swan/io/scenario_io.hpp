@@ -14,10 +14,10 @@ struct ScenarioParams;
 /// text streams through the YAML event parser, before any node tree is built, so a refused file
 /// costs one linear pass and no more memory than its text.
 inline constexpr std::size_t kMaxScenarioBytes = std::size_t{4} << 20;  ///< file size: 4 MiB
-inline constexpr int kMaxScenarioNesting = 16;            ///< collections inside collections
-inline constexpr std::size_t kMaxScenarioListLength = 10'000;  ///< elements of one sequence
-inline constexpr std::size_t kMaxScenarioMappingKeys = 1'000;  ///< keys of one mapping
-inline constexpr std::size_t kMaxScenarioNodes = 100'000;      ///< scalars and collections in all
+inline constexpr int kMaxScenarioNesting = 16;                          ///< collections inside collections
+inline constexpr std::size_t kMaxScenarioListLength = 10'000;           ///< elements of one sequence
+inline constexpr std::size_t kMaxScenarioMappingKeys = 1'000;           ///< keys of one mapping
+inline constexpr std::size_t kMaxScenarioNodes = 100'000;               ///< scalars and collections in all
 
 /// Loads a scenario file strictly (unknown keys, wrong types, NaN/inf, out-of-range values are
 /// errors; missing keys keep the paper's defaults), then applies `overrides` ("key.path=value",

@@ -39,9 +39,9 @@ struct NavCounters {
   long dvl_accepted{0}, dvl_rejected{0}, dvl_forced{0};
   long depth_accepted{0}, depth_rejected{0}, depth_forced{0};
   long fix_accepted{0}, fix_rejected{0}, fix_forced{0};
-  long fix_dropped{0};     ///< fixes older than the replay buffer (or describing a time before the start)
-  long replays{0};         ///< fixes fused in the past (latency > 0)
-  long replay_steps{0};    ///< steps re-propagated by those replays
+  long fix_dropped{0};   ///< fixes older than the replay buffer (or describing a time before the start)
+  long replays{0};       ///< fixes fused in the past (latency > 0)
+  long replay_steps{0};  ///< steps re-propagated by those replays
 };
 
 class NavigationFilter {
@@ -86,11 +86,11 @@ class NavigationFilter {
  private:
   /// One step of the translational filter, kept for replay: what drove it and its posterior.
   struct Step {
-    double t{0.0};               // end of the step [s]
+    double t{0.0};  // end of the step [s]
     double dt{0.0};
     Mat3 R_post{Mat3::Identity()};  // R_0b estimate at t (after the AHRS update)
-    Vec3 w{Vec3::Zero()};        // body rate over the step (gyro − bias)
-    Vec3 force{Vec3::Zero()};    // thrust over the step
+    Vec3 w{Vec3::Zero()};           // body rate over the step (gyro − bias)
+    Vec3 force{Vec3::Zero()};       // thrust over the step
     bool dvl{false}, dvl_forced{false}, depth{false}, depth_forced{false}, fix{false}, fix_forced{false};
     Vec3 dvl_v{Vec3::Zero()};
     double depth_z{0.0};

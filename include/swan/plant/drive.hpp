@@ -58,7 +58,6 @@ void CheckDriveStep(const DriveParams& p, const PlantNumerics& numerics, std::ve
 /// break-away inside the sub-step is located to h / 2^kDriveEventLevels and the sub-step goes on
 /// in the new phase. Returns the shaft angle increment [rad]; writes the friction torque of the
 /// phase the sub-step ends in (while stuck: the torque the friction holds).
-double StepDrive(const PlantModel& m, double u, double load_shaft, MotorState& s,
-                 double* friction_out = nullptr);
+double StepDrive(const PlantModel& m, double u, double load_shaft, MotorState& s, double* friction_out = nullptr);
 
 }  // namespace swan

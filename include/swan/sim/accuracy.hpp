@@ -26,7 +26,7 @@ struct AccuracyReport {
   RunResult run;        ///< the scenario as given
   RunResult reference;  ///< the refined run
   std::vector<MetricAgreement> metrics;
-  bool ok{false};       ///< same status and every metric within its allowance
+  bool ok{false};  ///< same status and every metric within its allowance
 };
 
 /// Below this size a metric is a residual of a quantity that is zero in exact arithmetic (roll of a
@@ -43,7 +43,6 @@ ScenarioModel RefinedModel(const ScenarioModel& m, int factor);
 AccuracyReport CompareWithRefined(const ScenarioModel& m, int factor = 10, double rel_tol = 0.01);
 
 /// The same with `run` = RunScenario(m) already done (runs are deterministic, so it is not rerun).
-AccuracyReport CompareWithRefined(const ScenarioModel& m, const RunResult& run, int factor = 10,
-                                  double rel_tol = 0.01);
+AccuracyReport CompareWithRefined(const ScenarioModel& m, const RunResult& run, int factor = 10, double rel_tol = 0.01);
 
 }  // namespace swan

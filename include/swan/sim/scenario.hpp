@@ -13,12 +13,12 @@
 #include "swan/control/mission_params.hpp"
 #include "swan/control/speed.hpp"
 #include "swan/control/tvc_params.hpp"
+#include "swan/nav/nav_params.hpp"
 #include "swan/plant/plant.hpp"
 #include "swan/plant/plant_params.hpp"
 #include "swan/sim/metrics.hpp"
-#include "swan/nav/nav_params.hpp"
-#include "swan/sim/sensors.hpp"
 #include "swan/sim/scheduler_params.hpp"
+#include "swan/sim/sensors.hpp"
 #include "swan/wrist/wrist.hpp"
 
 namespace swan {
@@ -41,7 +41,8 @@ struct OutputParams {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("telemetry", telemetry, {.doc = "write telemetry.csv (summary.json and scenario.resolved.yaml are always written)"});
+    v.Field("telemetry", telemetry,
+            {.doc = "write telemetry.csv (summary.json and scenario.resolved.yaml are always written)"});
   }
 };
 
@@ -95,7 +96,7 @@ struct ScenarioModel {
   ScenarioParams params;
   WristModel wrist;
   PlantModel plant;
-  long servo_every{1};    ///< plant steps per servo tick
+  long servo_every{1};     ///< plant steps per servo tick
   long vehicle_every{10};  ///< plant steps per vehicle tick
   long record_every{20};   ///< plant steps per telemetry row
   long total_steps{0};     ///< plant steps in the full duration

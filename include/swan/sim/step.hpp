@@ -128,7 +128,7 @@ class Simulation {
   void set_sink(TelemetrySink* sink);
 
   bool done() const;
-  double time() const;           ///< simulated time [s], a whole number of plant steps
+  double time() const;  ///< simulated time [s], a whole number of plant steps
   /// kDiverged, kFkFailed, kMissionFailed or kWallTimeout once the run ended on one; otherwise
   /// the status Finish() would give now: kCompleted once the mission reported completion, else
   /// kTimeUp (also while the run is going on).
@@ -136,10 +136,10 @@ class Simulation {
   const std::string& message() const;  ///< detail of a terminal status; empty otherwise
 
   const ScenarioModel& model() const;
-  const PlantState& state() const;       ///< the true plant state
-  const PlantScratch& scratch() const;   ///< what the plant carries between steps (wrist pose, ...)
-  const PlantOutputs& outputs() const;   ///< the plant's outputs of the last step (thrust, current, ...)
-  const SensorData& truth() const;       ///< the true state as measured quantities (telemetry, metrics)
+  const PlantState& state() const;      ///< the true plant state
+  const PlantScratch& scratch() const;  ///< what the plant carries between steps (wrist pose, ...)
+  const PlantOutputs& outputs() const;  ///< the plant's outputs of the last step (thrust, current, ...)
+  const SensorData& truth() const;      ///< the true state as measured quantities (telemetry, metrics)
   /// What the controller sees: the drives' sensors (encoder noise and quantisation, at servo
   /// samples) and the navigation solution (the filter's, or the truth with the ideal profile).
   const SensorData& sensors() const;

@@ -8,10 +8,10 @@ namespace swan {
 
 /// Open-water propeller coefficients (math.md §4.1, §9). Plain values, no YAML block of its own.
 struct PropellerCoefficients {
-  double rho{1025.0};     ///< water density [kg/m³]
-  double diameter{0.2};   ///< propeller diameter D [m]
-  double k_t{0.15};       ///< thrust coefficient K_T [-]
-  double k_q{0.015};      ///< torque coefficient K_Q [-]
+  double rho{1025.0};    ///< water density [kg/m³]
+  double diameter{0.2};  ///< propeller diameter D [m]
+  double k_t{0.15};      ///< thrust coefficient K_T [-]
+  double k_q{0.015};     ///< torque coefficient K_Q [-]
 };
 
 /// Thrust force on the hull in body axes, F_b = T t_b (paper eq. 1) [N]. T > 0 pushes forward.

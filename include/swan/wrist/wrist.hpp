@@ -18,31 +18,73 @@
 namespace swan {
 
 enum class TiltLimitKind { kCone, kBox };
-inline constexpr std::array<EnumName<TiltLimitKind>, 2> kTiltLimitNames{{
-    {TiltLimitKind::kCone, "cone"}, {TiltLimitKind::kBox, "box"}}};
+inline constexpr std::array<EnumName<TiltLimitKind>, 2> kTiltLimitNames{
+    {{TiltLimitKind::kCone, "cone"}, {TiltLimitKind::kBox, "box"}}};
 
 /// User-facing wrist geometry and limits (YAML block `wrist`). Angles in radians.
 struct WristParams {
-  double alpha1{kPi / 4};     ///< proximal arc u→w_i [rad]
-  double alpha2{kPi / 2};     ///< distal arc w_i→v_i [rad]
-  double eta0{0.0};           ///< azimuth of leg 1 on the platform [rad]
-  int branch{+1};             ///< IK branch s ∈ {+1, −1}, the same for all legs
+  double alpha1{kPi / 4};  ///< proximal arc u→w_i [rad]
+  double alpha2{kPi / 2};  ///< distal arc w_i→v_i [rad]
+  double eta0{0.0};        ///< azimuth of leg 1 on the platform [rad]
+  int branch{+1};          ///< IK branch s ∈ {+1, −1}, the same for all legs
   TiltLimitKind limit{TiltLimitKind::kCone};
   double tilt_max{DegToRad(35.0)};     ///< cone limit ε_max [rad]
   double delta_d_max{DegToRad(25.0)};  ///< box limit on δd [rad]
   double delta_r_max{DegToRad(25.0)};  ///< box limit on δr [rad]
 
-
   template <class V>
   void Visit(V& v) {
-    v.Angle("alpha1_deg", alpha1, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "proximal link arc α1 (u to w_i)", .source = "math.md §9", .range_source = "an arc of a proximal link of the spherical wrist: at 0 the link has no length and at 90° the base joints' axes degenerate; the model check also demands that the tilt limit lies in the usable workspace (docs/wrist.md)"});
-    v.Angle("alpha2_deg", alpha2, {.unit = "deg", .bounds = {0, 180, true, true}, .doc = "distal link arc α2 (w_i to v_i)", .source = "math.md §9", .range_source = "an arc of a distal link: strictly between 0 and a half turn, where the link folds onto itself; the workspace check (docs/wrist.md) refuses unusable combinations"});
-    v.Angle("eta0_deg", eta0, {.unit = "deg", .bounds = {-180, 180}, .doc = "azimuth of leg 1 on the platform", .source = "math.md §9", .range_source = "an azimuth: half a turn either way covers every one"});
-    v.Field("branch", branch, {.bounds = {-1, 1}, .doc = "IK working-mode branch s, +1 or -1", .source = "math.md §3.3", .range_source = "the inverse kinematics' working mode is a sign, -1 or +1 (math.md §3.3; the model check refuses 0)"});
-    v.Enum("limit", limit, std::span<const EnumName<TiltLimitKind>>(kTiltLimitNames), {.doc = "which tilt limit applies: cone (|tilt| <= tilt_max) or box (|delta_d|, |delta_r| each limited)", .source = "math.md §1.4"});
-    v.Angle("tilt_max_deg", tilt_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "cone limit on the thrust-axis tilt", .source = "math.md §9", .range_source = "a tilt of the thrust axis below a right angle, beyond which the thrust would point sideways; the model check also demands that it lies in the wrist's usable workspace"});
-    v.Angle("delta_d_max_deg", delta_d_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "box limit on delta_d", .source = "paper", .range_source = "a deflection of the thrust axis in one plane, below a right angle, beyond which the thrust would point sideways"});
-    v.Angle("delta_r_max_deg", delta_r_max, {.unit = "deg", .bounds = {0, 90, true, true}, .doc = "box limit on delta_r", .source = "paper", .range_source = "a deflection of the thrust axis in one plane, below a right angle, beyond which the thrust would point sideways"});
+    v.Angle("alpha1_deg", alpha1,
+            {.unit = "deg",
+             .bounds = {0, 90, true, true},
+             .doc = "proximal link arc α1 (u to w_i)",
+             .source = "math.md §9",
+             .range_source = "an arc of a proximal link of the spherical wrist: at 0 the link has no length and at 90° "
+                             "the base joints' axes degenerate; the model check also demands that the tilt limit lies "
+                             "in the usable workspace (docs/wrist.md)"});
+    v.Angle("alpha2_deg", alpha2,
+            {.unit = "deg",
+             .bounds = {0, 180, true, true},
+             .doc = "distal link arc α2 (w_i to v_i)",
+             .source = "math.md §9",
+             .range_source = "an arc of a distal link: strictly between 0 and a half turn, where the link folds onto "
+                             "itself; the workspace check (docs/wrist.md) refuses unusable combinations"});
+    v.Angle("eta0_deg", eta0,
+            {.unit = "deg",
+             .bounds = {-180, 180},
+             .doc = "azimuth of leg 1 on the platform",
+             .source = "math.md §9",
+             .range_source = "an azimuth: half a turn either way covers every one"});
+    v.Field("branch", branch,
+            {.bounds = {-1, 1},
+             .doc = "IK working-mode branch s, +1 or -1",
+             .source = "math.md §3.3",
+             .range_source =
+                 "the inverse kinematics' working mode is a sign, -1 or +1 (math.md §3.3; the model check refuses 0)"});
+    v.Enum("limit", limit, std::span<const EnumName<TiltLimitKind>>(kTiltLimitNames),
+           {.doc = "which tilt limit applies: cone (|tilt| <= tilt_max) or box (|delta_d|, |delta_r| each limited)",
+            .source = "math.md §1.4"});
+    v.Angle("tilt_max_deg", tilt_max,
+            {.unit = "deg",
+             .bounds = {0, 90, true, true},
+             .doc = "cone limit on the thrust-axis tilt",
+             .source = "math.md §9",
+             .range_source = "a tilt of the thrust axis below a right angle, beyond which the thrust would point "
+                             "sideways; the model check also demands that it lies in the wrist's usable workspace"});
+    v.Angle("delta_d_max_deg", delta_d_max,
+            {.unit = "deg",
+             .bounds = {0, 90, true, true},
+             .doc = "box limit on delta_d",
+             .source = "paper",
+             .range_source = "a deflection of the thrust axis in one plane, below a right angle, beyond which the "
+                             "thrust would point sideways"});
+    v.Angle("delta_r_max_deg", delta_r_max,
+            {.unit = "deg",
+             .bounds = {0, 90, true, true},
+             .doc = "box limit on delta_r",
+             .source = "paper",
+             .range_source = "a deflection of the thrust axis in one plane, below a right angle, beyond which the "
+                             "thrust would point sideways"});
   }
 };
 
@@ -60,8 +102,8 @@ class WristModel {
   double sin_a1() const { return sin_a1_; }
   double cos_a1() const { return cos_a1_; }
   double cos_a2() const { return cos_a2_; }
-  const Vec3& theta_home() const { return theta_home_; }    ///< θ_i^home [rad]
-  const std::array<Vec3, 3>& v0() const { return v0_; }    ///< platform joint axes at home, in platform frame
+  const Vec3& theta_home() const { return theta_home_; }  ///< θ_i^home [rad]
+  const std::array<Vec3, 3>& v0() const { return v0_; }   ///< platform joint axes at home, in platform frame
   const std::array<double, 3>& eta() const { return eta_; }
   double tilt_workspace() const { return tilt_workspace_; }  ///< largest tilt reachable at all torsions [rad]
   /// Largest tilt at which every torsion meets the singularity policy (kWristMinIndex,
@@ -94,9 +136,9 @@ class WristModel {
 
 /// Singularity policy (math.md §3.6 [proposed]). SolveIk scales the tilt back when z1 or z2 drop
 /// below kWristMinIndex; Build refuses tilt limits where any index breaks the policy.
-inline constexpr double kWristMinIndex = 0.2;     ///< refuse below: min(z1, z2)
-inline constexpr double kWristMinInvCond = 0.15;  ///< refuse below: 1/κ
-inline constexpr double kWristWarnInvCond = 0.25; ///< warn below: 1/κ (for telemetry)
+inline constexpr double kWristMinIndex = 0.2;      ///< refuse below: min(z1, z2)
+inline constexpr double kWristMinInvCond = 0.15;   ///< refuse below: 1/κ
+inline constexpr double kWristWarnInvCond = 0.25;  ///< warn below: 1/κ (for telemetry)
 
 // ---- thrust-direction parametrisations (math.md §1.4, §3.2) ----------------------------------
 
@@ -144,7 +186,7 @@ enum class IkStatus {
 struct IkResult {
   Vec3 theta{Vec3::Zero()};  ///< absolute multi-turn joint angles [rad]
   IkStatus status{IkStatus::kOk};
-  double tilt{0.0};          ///< tilt actually used [rad] (differs from the request when scaled back)
+  double tilt{0.0};  ///< tilt actually used [rad] (differs from the request when scaled back)
 };
 
 /// Closed-form IK of one platform orientation R_sp. With prev_theta the result is unwrapped to the
@@ -189,9 +231,8 @@ struct ThrustIkCarry : CarriedAngle {
 
 /// SolveThrustIk with the direction prepared by PrepareThrustAxis (bit-identical results without
 /// a carry; with one, see ThrustIkCarry).
-IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, double duct_angle,
-                               double roll, const Vec3* prev_theta = nullptr,
-                               ThrustIkCarry* carry = nullptr);
+IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, double duct_angle, double roll,
+                               const Vec3* prev_theta = nullptr, ThrustIkCarry* carry = nullptr);
 
 /// One drive held (stuck, or unpowered after a fault): the duct angle σ at which the three-term
 /// command of `d` and roll ϑ puts leg `leg` (0..2) exactly at `theta_fixed`, so the two other
@@ -201,14 +242,14 @@ IkResult SolvePreparedThrustIk(const WristModel& m, const ThrustAxisTrig& axis, 
 /// σ where the periodic term is ignored. `ok` is false when no root was bracketed or the IK had to
 /// scale the tilt back there (the axis is outside the degraded reachable set).
 struct HeldJointDuct {
-  double duct_angle{0.0};  ///< σ [rad, multi-turn]
+  double duct_angle{0.0};    ///< σ [rad, multi-turn]
   Vec3 theta{Vec3::Zero()};  ///< the command's joint angles at that σ [rad]
-  double residual{0.0};    ///< θ_leg(σ) − theta_fixed [rad]
+  double residual{0.0};      ///< θ_leg(σ) − theta_fixed [rad]
   int iterations{0};
   bool ok{false};
 };
-HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, double roll, int leg,
-                                    double theta_fixed, double sigma_guess);
+HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, double roll, int leg, double theta_fixed,
+                                    double sigma_guess);
 
 /// The thrust axes reachable with joint `leg` held at theta_held and the hull at roll ϑ
 /// (math.md §3.4.1): along each of kAzimuths azimuths a_j = 2π j / kAzimuths, the largest tilt
@@ -216,13 +257,13 @@ HeldJointDuct SolveDuctForHeldJoint(const WristModel& m, const Deflection& d, do
 /// (bisection to 10⁻⁶ rad from ε = 0, which is always reachable). Never allocates.
 struct HeldReachableSet {
   static constexpr int kAzimuths = 24;
-  int leg{-1};                 ///< 0..2; −1 while not computed
-  double theta_held{0.0};      ///< [rad]
-  double roll{0.0};            ///< [rad]
-  double tilt_search{0.0};     ///< largest tilt tried [rad]
+  int leg{-1};                               ///< 0..2; −1 while not computed
+  double theta_held{0.0};                    ///< [rad]
+  double roll{0.0};                          ///< [rad]
+  double tilt_search{0.0};                   ///< largest tilt tried [rad]
   std::array<double, kAzimuths> tilt_max{};  ///< per azimuth [rad]
-  double tilt_min_over_azimuths{0.0};  ///< the smallest of tilt_max [rad]
-  double tilt_max_over_azimuths{0.0};  ///< the largest [rad]
+  double tilt_min_over_azimuths{0.0};        ///< the smallest of tilt_max [rad]
+  double tilt_max_over_azimuths{0.0};        ///< the largest [rad]
 };
 HeldReachableSet ComputeHeldReachableSet(const WristModel& m, int leg, double theta_held, double roll,
                                          double tilt_search);
@@ -238,18 +279,18 @@ std::string_view ToString(IkStatus s);  ///< "ok", "scaled_back", "unreachable"
 // ---- forward kinematics (math.md §3.7) -------------------------------------------------------
 
 enum class FkStatus {
-  kOk,              ///< converged in the working mode
-  kRecovered,       ///< the warm/cold Newton failed, the continuation fallback found the solution
-  kNotConverged,    ///< no solution in the working mode (fault)
+  kOk,            ///< converged in the working mode
+  kRecovered,     ///< the warm/cold Newton failed, the continuation fallback found the solution
+  kNotConverged,  ///< no solution in the working mode (fault)
 };
 
 struct FkResult {
-  Mat3 R_sp{Mat3::Identity()};  ///< platform orientation in {s}
-  Quat q_sp{Quat::Identity()};  ///< the same as a unit quaternion
-  Deflection deflection{};      ///< thrust-axis deflections (δd, δr) [rad]
-  double duct_angle{0.0};       ///< duct (torsion) angle σ [rad], multi-turn consistent with θ
-  double residual{0.0};         ///< max |g_i| at the solution
-  Mat3 jacobian{Mat3::Zero()};  ///< J = B⁻¹A at the solution (as CalcJacobian); zero if not converged
+  Mat3 R_sp{Mat3::Identity()};          ///< platform orientation in {s}
+  Quat q_sp{Quat::Identity()};          ///< the same as a unit quaternion
+  Deflection deflection{};              ///< thrust-axis deflections (δd, δr) [rad]
+  double duct_angle{0.0};               ///< duct (torsion) angle σ [rad], multi-turn consistent with θ
+  double residual{0.0};                 ///< max |g_i| at the solution
+  Mat3 jacobian{Mat3::Zero()};          ///< J = B⁻¹A at the solution (as CalcJacobian); zero if not converged
   Mat3 jacobian_inverse{Mat3::Zero()};  ///< J⁻¹ = A⁻¹B in closed form (non-finite at a singularity)
   double jacobian_det{0.0};             ///< det J = det A / Π B_ii; 0 if not converged
   /// Sum of the Newton steps δ (left rotation vectors, R ← exp([δ]×) R) taken from the warm start
@@ -276,8 +317,8 @@ FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Quat& q_guess
 /// The same with the proximal-axis trigonometry supplied: cos_theta[i], sin_theta[i] are cos θ_i,
 /// sin θ_i to rounding (a step loop that carries them saves three sincos per step). The cold-start
 /// and continuation fallbacks still work from theta.
-FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Vec3& cos_theta,
-                     const Vec3& sin_theta, const Quat& q_guess);
+FkResult SolveFkPose(const WristModel& m, const Vec3& theta, const Vec3& cos_theta, const Vec3& sin_theta,
+                     const Quat& q_guess);
 
 /// The thrust axis t_b (body axes) of a platform orientation R_sp.
 Vec3 FkThrustAxisBody(const Mat3& R_sp);
@@ -307,9 +348,9 @@ Mat3 CalcJacobian(const WristModel& m, const Vec3& theta, const Mat3& R_sp);
 Vec3 CalcJointTorques(const WristModel& m, const Vec3& theta, const Mat3& R_sp, const Vec3& m_s);
 
 struct SingularityMeasures {
-  double serial{0.0};     ///< z1 = min_i |B_ii| / sin α1 (0 at the workspace boundary)
-  double parallel{0.0};   ///< z2 = |det[â1 â2 â3]| (0 at a parallel singularity)
-  double inv_cond{0.0};   ///< 1/κ₂(J)
+  double serial{0.0};    ///< z1 = min_i |B_ii| / sin α1 (0 at the workspace boundary)
+  double parallel{0.0};  ///< z2 = |det[â1 â2 â3]| (0 at a parallel singularity)
+  double inv_cond{0.0};  ///< 1/κ₂(J)
 };
 SingularityMeasures CalcSingularity(const WristModel& m, const Vec3& theta, const Mat3& R_sp);
 
@@ -317,7 +358,7 @@ SingularityMeasures CalcSingularity(const WristModel& m, const Vec3& theta, cons
 bool IsReachable(const WristModel& m, const Mat3& R_sp);
 
 /// Leg vectors (math.md §3.1), exposed for tests and diagnostics.
-Vec3 ProximalAxis(const WristModel& m, double theta);  ///< w_i(θ) in {s}
+Vec3 ProximalAxis(const WristModel& m, double theta);             ///< w_i(θ) in {s}
 Vec3 DistalAxis(const WristModel& m, int leg, const Mat3& R_sp);  ///< v_i = R_sp v_i⁰ in {s}, leg 0..2
 
 }  // namespace swan

@@ -68,7 +68,7 @@ TEST(Random, PolarNormalHasStandardMomentsAndUsesTheSpare) {
   // Sampling errors: mean 1/sqrt(N) = 0.0022, variance sqrt(2/N) = 0.0032; bounds at 5 of them.
   EXPECT_NEAR(mean, 0.0, 0.011);
   EXPECT_NEAR(var, 1.0, 0.016);
-  EXPECT_NEAR(sum4 / kN, 3.0, 0.1);                           // kurtosis of a normal: 3 (s.e. 0.017)
+  EXPECT_NEAR(sum4 / kN, 3.0, 0.1);                                      // kurtosis of a normal: 3 (s.e. 0.017)
   EXPECT_NEAR(static_cast<double>(beyond_2sigma) / kN, 0.0455, 0.0025);  // P(|x| > 2) = 4.55 %
   // One pair of uniforms per accepted point, two normals per point: draws/N -> (4/π)·2/2 = 1.273.
   EXPECT_NEAR(static_cast<double>(draws) / kN, 4.0 / M_PI, 0.01);

@@ -46,10 +46,10 @@ TEST(Rotation, CarriedEulerAnglesAgreeWithTheDirectExtraction) {
     ASSERT_LE(b.heading, kPi);
     ASSERT_GT(b.heading, -kPi);
   }
-  EXPECT_GT(wraps, 5);                // 8 heading wraps through ±π
-  EXPECT_GT(maxp, DegToRad(89.0));    // reaches 89.7°: the gimbal guard is exercised
-  EXPECT_GT(carried, 90000);          // 98 989 of 100 000 calls carried
-  EXPECT_LT(worst, 1e-13);            // measured 9.8e-15
+  EXPECT_GT(wraps, 5);              // 8 heading wraps through ±π
+  EXPECT_GT(maxp, DegToRad(89.0));  // reaches 89.7°: the gimbal guard is exercised
+  EXPECT_GT(carried, 90000);        // 98 989 of 100 000 calls carried
+  EXPECT_LT(worst, 1e-13);          // measured 9.8e-15
 }
 
 TEST(Rotation, EulerRoundTripsOverRandomAttitudes) {

@@ -108,7 +108,7 @@ TEST(AttitudeController, WeakThrustFreezesIntegratorsAndZeroThrustKeepsTheLastSi
   ASSERT_NE(held_pitch, 0.0);  // the first tick integrated the pitch error too
   const Deflection at_zero = c.Update(0.01, 0.01, 0.0, 0.01);
   EXPECT_EQ(c.thrust_sign(), -1);
-  EXPECT_LT(at_zero.delta_r, 0.0);  // still the reverse-thrust sign
+  EXPECT_LT(at_zero.delta_r, 0.0);                          // still the reverse-thrust sign
   const Deflection weak = c.Update(0.01, 0.01, 0.5, 0.01);  // |T| < freeze_thrust
   EXPECT_EQ(c.heading_block().state().integral, held);
   EXPECT_EQ(c.pitch_block().state().integral, held_pitch);
@@ -183,8 +183,8 @@ TEST(AttitudeRateDerivative, AgreesWithTheErrorFormForPerfectSensing) {
   double worst = 0.0, scale = 0.0;
   for (int k = 0; k < 3000; ++k) {
     const double t = k * dt;
-    const double ref = 0.3 * std::sin(0.2 * t);          // set-point [rad]
-    const double angle = 0.25 * std::sin(w * t + 0.4);   // measured angle [rad]
+    const double ref = 0.3 * std::sin(0.2 * t);         // set-point [rad]
+    const double angle = 0.25 * std::sin(w * t + 0.4);  // measured angle [rad]
     const double rate = 0.25 * w * std::cos(w * t + 0.4);
     const double a = by_error.Update(ref - angle, dt, false);
     const double b = by_rate.UpdateWithRate(ref - angle, ref, rate, dt, false);
@@ -212,7 +212,7 @@ TEST(AttitudeRateDerivative, NoiseOnTheAngleIsNotDifferentiated) {
   }
   std::printf("[ measured ] D-term rms from 0.01 rad angle noise: error form %.4f, rate form %.4f\n",
               std::sqrt(se / steps), std::sqrt(sr / steps));
-  EXPECT_GT(std::sqrt(se / steps), 0.1);   // T1 = 4.2 s² times a differentiated 0.01 rad noise
+  EXPECT_GT(std::sqrt(se / steps), 0.1);    // T1 = 4.2 s² times a differentiated 0.01 rad noise
   EXPECT_LT(std::sqrt(sr / steps), 1e-12);  // nothing reaches the rate form's D term
 }
 

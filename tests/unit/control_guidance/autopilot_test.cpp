@@ -50,8 +50,8 @@ struct ToyVehicle {
 struct RunResult {
   MissionState state{MissionState::kRunning};
   bool docked_seen{false};
-  ToyVehicle at_completion;          // vehicle state on the step the mission completed
-  double max_hold_offset{0.0};       // largest |p − P0| while holding [m]
+  ToyVehicle at_completion;     // vehicle state on the step the mission completed
+  double max_hold_offset{0.0};  // largest |p − P0| while holding [m]
   double t_end{0.0};
   ToyVehicle v;
   double max_cross_track_late{0.0};
@@ -145,7 +145,7 @@ TEST(AutopilotToy, DocksWithoutAHeadingConstraintInThePapersMode1) {
 TEST(AutopilotToy, DocksFromAStartBehindAndCloseToTheTargetViaTheStagingPoint) {
   MissionParams m = Dock(DockMethod::kBrokenLine, 0.0);
   m.dock.target = Vec3(1.5, 0.0, 0.0);  // start 1.5 m behind P0 on its axis: no broken line closes
-  m.dock.approach_length = 0.0;  // the paper's geometry (docs/guidance.md §11)
+  m.dock.approach_length = 0.0;         // the paper's geometry (docs/guidance.md §11)
   ToyVehicle v;
   v.heading = kPi;  // facing away
   Autopilot probe(AttitudeParams{}, SpeedParams{}, GuidanceParams{}, m, VehicleModelParams{});
@@ -161,7 +161,7 @@ TEST(AutopilotToy, DocksFromAStartBehindAndCloseToTheTargetViaTheStagingPoint) {
 // that reason, its drift estimate matching the current's cross-axis component.
 TEST(AutopilotToy, ACurrentAcrossTheDockingAxisEndsTheDockingWithTheMeasuredDrift) {
   const MissionParams m = Dock(DockMethod::kBrokenLine, 90.0);
-  const double c = 0.1;                      // [m/s], along +X0, i.e. to the right of phi0 = 90 deg
+  const double c = 0.1;  // [m/s], along +X0, i.e. to the right of phi0 = 90 deg
   const Vec3 current(c, 0.0, 0.0);
   Autopilot ap(AttitudeParams{}, SpeedParams{}, ToyGuidance(), m, VehicleModelParams{});
   ToyVehicle v;
@@ -189,8 +189,7 @@ TEST(AutopilotToy, ACurrentAcrossTheDockingAxisEndsTheDockingWithTheMeasuredDrif
   // The estimate is the filtered velocity over ground across the axis (the left normal of
   // phi0 = 90 deg is -X0): compare with the toy's own at the end, and with the current, which
   // bounds it (the toy's thrust along its axis can only take some of the drift away).
-  const Vec3 dir(std::cos(v.heading) * std::cos(v.pitch), std::sin(v.pitch),
-                 -std::sin(v.heading) * std::cos(v.pitch));
+  const Vec3 dir(std::cos(v.heading) * std::cos(v.pitch), std::sin(v.pitch), -std::sin(v.heading) * std::cos(v.pitch));
   const double cross_now = -(v.u * dir + current).x();
   EXPECT_NEAR(ap.dock_drift(), cross_now, 0.01);
   EXPECT_LT(ap.dock_drift(), -m.dock.speed_tolerance);
@@ -204,8 +203,8 @@ TEST(AutopilotToy, FollowsAClimbingHelixWithinAMetre) {
   m.type = MissionType::kPath;
   m.path.kind = PathKind::kHelix;
   m.path.speed_mode = PathSpeedMode::kAlongPath;
-  m.path.helix.centre = Vec3(0, 0, -15);   // start point (0, 0, 0), axis vertical
-  m.path.helix.start_angle = -kPi / 2;     // start at ζ = −15 + ... below the centre in ζ
+  m.path.helix.centre = Vec3(0, 0, -15);  // start point (0, 0, 0), axis vertical
+  m.path.helix.start_angle = -kPi / 2;    // start at ζ = −15 + ... below the centre in ζ
   m.path.helix.radius = 15.0;
   m.path.helix.climb_per_turn = 15.0;
   m.path.helix.turns = 1.5;
@@ -218,7 +217,7 @@ TEST(AutopilotToy, FollowsAClimbingHelixWithinAMetre) {
 TEST(AutopilotToy, AnInfeasiblePlanFailsAtStartAndCommandsNoThrust) {
   MissionParams m = Dock(DockMethod::kCircle, 0.0);
   m.dock.target = Vec3(2.5, 0.0, 5.0);  // left circle centre 2.2 m from the start
-  m.dock.approach_length = 0.0;  // the paper's geometry (docs/guidance.md §11)
+  m.dock.approach_length = 0.0;         // the paper's geometry (docs/guidance.md §11)
   m.dock.allow_staging = false;
   m.dock.turn = TurnRequest::kLeft;
   Autopilot ap(AttitudeParams{}, SpeedParams{}, GuidanceParams{}, m, VehicleModelParams{});

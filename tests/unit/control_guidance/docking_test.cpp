@@ -13,7 +13,12 @@ const Vec2 kA(0.0, 0.0);
 const Vec2 kP0(50.0, 50.0);  // (ξ, ζ) of the paper's object O = (50, 20, −50)
 
 TEST(BrokenLine, ReproducesTheTableOfMath62) {
-  struct Row { double phi0_deg; double step_sign; int n; double length; };
+  struct Row {
+    double phi0_deg;
+    double step_sign;
+    int n;
+    double length;
+  };
   // step_sign = sign of the backward φ_Δ: −1 left turns, +1 right turns (math.md §6.2).
   const Row rows[] = {{90, -1, 3, 71.8}, {90, +1, 16, 115.5}, {-90, +1, 8, 86.0}, {-90, -1, 12, 106.8}};
   for (const Row& r : rows) {
@@ -25,7 +30,11 @@ TEST(BrokenLine, ReproducesTheTableOfMath62) {
 }
 
 TEST(CircleApproach, ReproducesTheTableOfMath63) {
-  struct Row { double phi0_deg; int turn; double length; };
+  struct Row {
+    double phi0_deg;
+    int turn;
+    double length;
+  };
   const Row rows[] = {{90, +1, 72.3}, {90, -1, 116.3}, {-90, +1, 109.9}, {-90, -1, 89.2}};
   for (const Row& r : rows) {
     const CircleApproach c = BuildCircleApproach(kA, kP0, DegToRad(r.phi0_deg), 3.0, 7.2, r.turn);
@@ -37,8 +46,8 @@ TEST(CircleApproach, ReproducesTheTableOfMath63) {
 TEST(BrokenLine, ThePapersSplitTerminationTestFailsForSmallOppositeAngles) {
   // Paper: |φA − φn| ≤ |φΔ| if φA φn > 0, ||φA − φn| − 2π| ≤ |φΔ| if φA φn < 0.
   const double phi_a = 0.1, phi_n = -0.1, step = DegToRad(20.0);
-  const bool paper = phi_a * phi_n > 0 ? std::abs(phi_a - phi_n) <= step
-                                       : std::abs(std::abs(phi_a - phi_n) - kTwoPi) <= step;
+  const bool paper =
+      phi_a * phi_n > 0 ? std::abs(phi_a - phi_n) <= step : std::abs(std::abs(phi_a - phi_n) - kTwoPi) <= step;
   EXPECT_FALSE(paper);                                   // wrongly keeps going
   EXPECT_TRUE(std::abs(WrapPi(phi_a - phi_n)) <= step);  // the wrapped test terminates
 }
@@ -244,7 +253,6 @@ TEST(PlanDocking, UnconstrainedModeIsTheStraightLineWithBrakingAtTheEnd) {
   EXPECT_NEAR(plan.final_heading, kPi / 4, 1e-12);
   EXPECT_EQ(PlanDocking(p, p.target + Vec3(0, 5, 0)).status, PlanStatus::kStartAtTarget);
 }
-
 
 // The final approach (docs/guidance.md §11) is the paper's plan to P0' = P0 − L_a·h(φ0) with its
 // last leg stretched along the docking axis to P0: same legs up to there, L_a longer, and the

@@ -1,12 +1,12 @@
 // 3-D paths: helix sampling, closest-point projection, speed set-points, planning checks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <vector>
-#include <algorithm>
-#include <cstdio>
 
 #include "swan/control/autopilot.hpp"
 #include "swan/control/path.hpp"
@@ -152,7 +152,8 @@ TEST(PathCorners, TheArcIsTangentToBothSegmentsAndStaysWithinTheDeviation) {
     // from the polyline is the requested deviation (or less, when the segments limit R), and the
     // arc leaves the first segment and joins the second one on them (tangent points).
     double worst = 0.0;
-    for (const Vec3& q : f) worst = std::max(worst, std::min(SegmentDistance(q, pts[0], pts[1]), SegmentDistance(q, pts[1], pts[2])));
+    for (const Vec3& q : f)
+      worst = std::max(worst, std::min(SegmentDistance(q, pts[0], pts[1]), SegmentDistance(q, pts[1], pts[2])));
     EXPECT_NEAR(worst, 0.5, 2e-3) << turn;  // 30 m segments never limit these
     for (std::size_t i = 2; i + 1 < f.size(); ++i) EXPECT_LE((f[i] - f[i - 1]).norm(), 0.001 + 1e-12);
     const Vec3 start = f[1];
@@ -203,7 +204,7 @@ TEST(LowBranch, TheAngleOfAttackSolvesTheSteadyBalanceAndVanishesOnALevelLine) {
       const double g = f * LowBranchMaxClimb(m, v);
       const double a = LowBranchAngleOfAttack(m, g, v);
       EXPECT_NEAR(k * a * std::abs(a), c * (g + a), 1e-9);
-      EXPECT_LT(a * g, 0.0);                       // a climb flies with the velocity above the nose
+      EXPECT_LT(a * g, 0.0);                        // a climb flies with the velocity above the nose
       EXPECT_LT(std::abs(a), c / (2 * k) + 1e-12);  // below the fold's |α|
     }
   }

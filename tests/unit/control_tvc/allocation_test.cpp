@@ -18,9 +18,7 @@ Vec3 RequestAxisS(const Deflection& d) {
   return Vec3(t_b.y(), t_b.z(), t_b.x());
 }
 
-double AngleBetween(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
+double AngleBetween(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
 // FK thrust axis of the hull's {s}, rotated back into the roll-free frame: t_L = Rz(ϑ) t_s.
 Vec3 FkAxisRollFree(const WristModel& m, const Vec3& theta, double roll) {

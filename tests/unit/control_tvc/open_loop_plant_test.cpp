@@ -13,18 +13,16 @@ namespace swan {
 namespace {
 
 struct PlantRun {
-  double max_axis_error{0.0};   ///< max angle between the FK thrust axis and the request [rad]
-  double max_abs_roll{0.0};     ///< over the evaluation window [rad]
+  double max_axis_error{0.0};  ///< max angle between the FK thrust axis and the request [rad]
+  double max_abs_roll{0.0};    ///< over the evaluation window [rad]
   double final_roll{0.0};
-  double mean_duct_rate{0.0};   ///< σ̇ from the plant, averaged over the window [rad/s]
+  double mean_duct_rate{0.0};  ///< σ̇ from the plant, averaged over the window [rad/s]
 };
 
-PlantRun RunOpenLoop(const OpenLoopParams& op, const TvcParams& tvc, double seconds,
-                     double t_eval) {
+PlantRun RunOpenLoop(const OpenLoopParams& op, const TvcParams& tvc, double seconds, double t_eval) {
   const WristModel wrist = WristModel::Build(WristParams{});
-  const PlantModel pm = PlantModel::Build(HullParams{}, PropellerParams{}, DuctParams{},
-                                          DriveParams{}, EnvironmentParams{}, PlantNumerics{},
-                                          wrist);
+  const PlantModel pm = PlantModel::Build(HullParams{}, PropellerParams{}, DuctParams{}, DriveParams{},
+                                          EnvironmentParams{}, PlantNumerics{}, wrist);
   InitialConditions ic;
   ic.prop_speed = op.n0;
   PlantState x = MakeInitialState(pm, ic);
@@ -49,8 +47,7 @@ PlantRun RunOpenLoop(const OpenLoopParams& op, const TvcParams& tvc, double seco
       const Vec3 tb_want = ThrustAxisBody(want);
       const Vec3 tb_have = out.t_b;
       const Vec3 tb_level = Eigen::AngleAxisd(s.roll, Vec3::UnitX()) * tb_have;
-      r.max_axis_error = std::max(r.max_axis_error,
-                                  std::atan2(tb_want.cross(tb_level).norm(), tb_want.dot(tb_level)));
+      r.max_axis_error = std::max(r.max_axis_error, std::atan2(tb_want.cross(tb_level).norm(), tb_want.dot(tb_level)));
       r.max_abs_roll = std::max(r.max_abs_roll, std::abs(s.roll));
       r.mean_duct_rate += out.duct_rate;
       ++window;
@@ -73,9 +70,10 @@ OpenLoopParams Fig4() {
 
 TEST(OpenLoopWithPlant, ThrustAxisFollowsTheSineWithinHalfADegreeWhileTheDuctSpins) {
   const PlantRun r = RunOpenLoop(Fig4(), TvcParams{}, 6.0, 3.0);
-  std::printf("Fig. 4 run (n = 10 rev/s, 10 deg 0.5 Hz): max thrust-axis error %.4f deg, "
-              "max |roll| %.4f deg, mean duct rate %.3f rad/s\n",
-              RadToDeg(r.max_axis_error), RadToDeg(r.max_abs_roll), r.mean_duct_rate);
+  std::printf(
+      "Fig. 4 run (n = 10 rev/s, 10 deg 0.5 Hz): max thrust-axis error %.4f deg, "
+      "max |roll| %.4f deg, mean duct rate %.3f rad/s\n",
+      RadToDeg(r.max_axis_error), RadToDeg(r.max_abs_roll), r.mean_duct_rate);
   EXPECT_LT(r.max_axis_error, DegToRad(0.5));
   // The plant's duct turns at the feed-forward rate −k_σ n (sign conventions agree).
   EXPECT_NEAR(r.mean_duct_rate, -CalcDuctSpeedRatio(ControllerModelParams{}) * 10.0, 0.1);
@@ -92,10 +90,10 @@ TEST(OpenLoopWithPlant, TorqueBalanceRemovesTheWobbleThatAHeldDuctLeaves) {
   const double q_t = 1025.0 * std::pow(0.2, 5) * 0.015 * 15.0 * 15.0;
   // (printed for the report; the held-duct roll still oscillates about the static value, the
   // plant's roll damping is light)
-  std::printf("wobble at n = 15 rev/s: duct held: roll %.3f deg (static estimate %.3f deg); "
-              "torque balance + roll loop: max |roll| %.4f deg\n",
-              RadToDeg(held.final_roll), RadToDeg(-std::asin(q_t / (80.0 * 9.81 * 0.02))),
-              RadToDeg(bal.max_abs_roll));
+  std::printf(
+      "wobble at n = 15 rev/s: duct held: roll %.3f deg (static estimate %.3f deg); "
+      "torque balance + roll loop: max |roll| %.4f deg\n",
+      RadToDeg(held.final_roll), RadToDeg(-std::asin(q_t / (80.0 * 9.81 * 0.02))), RadToDeg(bal.max_abs_roll));
   EXPECT_GT(std::abs(held.final_roll), DegToRad(2.0));
   EXPECT_LT(bal.max_abs_roll, 0.05 * std::abs(held.final_roll));
 }

@@ -20,15 +20,15 @@ PlantModel DriveModel() {
   PlantNumerics num;
   num.dt = kServoDt;
   num.motor_substeps = 4;
-  return PlantModel::Build(HullParams{}, PropellerParams{}, DuctParams{}, DriveParams{},
-                           EnvironmentParams{}, num, WristModel::Build(WristParams{}));
+  return PlantModel::Build(HullParams{}, PropellerParams{}, DuctParams{}, DriveParams{}, EnvironmentParams{}, num,
+                           WristModel::Build(WristParams{}));
 }
 
 struct LoopTrace {
-  double max_error_after{0.0};   ///< max |θ* − θ| over t ≥ t_eval [rad]
-  double final_error{0.0};       ///< θ* − θ at the end [rad]
-  double overshoot{0.0};         ///< max (θ − θ*_final) beyond the target, for steps [rad]
-  int sign_changes_after{0};     ///< voltage sign changes over t ≥ t_eval
+  double max_error_after{0.0};  ///< max |θ* − θ| over t ≥ t_eval [rad]
+  double final_error{0.0};      ///< θ* − θ at the end [rad]
+  double overshoot{0.0};        ///< max (θ − θ*_final) beyond the target, for steps [rad]
+  int sign_changes_after{0};    ///< voltage sign changes over t ≥ t_eval
 };
 
 // Runs the loop for `seconds`; the reference and its rate are functions of time.
@@ -76,8 +76,8 @@ double SineRate(double t) { return kAmp * kW * std::cos(kW * t); }
 
 TEST(ServoLoop, StepSettlesInsideTheFrictionDeadBand) {
   const double step = DegToRad(5.0);
-  const LoopTrace tr = RunLoop(ServoParams{}, [&](double) { return step; },
-                               [](double) { return 0.0; }, 1.0, 0.4);
+  const LoopTrace tr = RunLoop(
+      ServoParams{}, [&](double) { return step; }, [](double) { return 0.0; }, 1.0, 0.4);
   // A stuck motor needs more than M_s R / K_m = 0.2 V to break away, i.e. 0.2/k_y of error.
   const double dead_band = 0.01 * 0.4 / 0.02 / 400.0;
   std::printf("step 5 deg: overshoot %.4f deg, max |e| after 0.4 s %.5f deg (dead band %.5f deg)\n",
@@ -99,8 +99,7 @@ TEST(ServoLoop, CompensationMeasurablyReducesTheSineErrorUnderFriction) {
   const LoopTrace fric = RunLoop(Compensation(true, false), SineRef, SineRate, 4.0, 2.0);
   const LoopTrace both = RunLoop(Compensation(true, true), SineRef, SineRate, 4.0, 2.0);
   std::printf("sine max error: none %.4f deg, friction %.4f deg, friction + back-EMF %.4f deg\n",
-              RadToDeg(none.max_error_after), RadToDeg(fric.max_error_after),
-              RadToDeg(both.max_error_after));
+              RadToDeg(none.max_error_after), RadToDeg(fric.max_error_after), RadToDeg(both.max_error_after));
   EXPECT_LT(fric.max_error_after, 0.95 * none.max_error_after);
   EXPECT_LT(both.max_error_after, 0.5 * none.max_error_after);
 }
@@ -111,8 +110,8 @@ TEST(ServoLoop, LowGainMakesCompensationMatterMore) {
   off.k_y = on.k_y = 50.0;
   const LoopTrace a = RunLoop(off, SineRef, SineRate, 4.0, 2.0);
   const LoopTrace b = RunLoop(on, SineRef, SineRate, 4.0, 2.0);
-  std::printf("k_y = 50: none %.4f deg, friction + back-EMF %.4f deg\n",
-              RadToDeg(a.max_error_after), RadToDeg(b.max_error_after));
+  std::printf("k_y = 50: none %.4f deg, friction + back-EMF %.4f deg\n", RadToDeg(a.max_error_after),
+              RadToDeg(b.max_error_after));
   EXPECT_LT(b.max_error_after, 0.5 * a.max_error_after);
 }
 
@@ -124,10 +123,11 @@ TEST(ServoLoop, NoChatterAtStandstillWithFriction) {
     // 14 sign changes and a 4° swing, the loop's phase margin is gone.)
     p.t_i = 0.1;
     const double target = DegToRad(2.0);
-    const LoopTrace tr = RunLoop(p, [&](double t) { return t < 0.5 ? target * t / 0.5 : target; },
-                                 [&](double t) { return t < 0.5 ? target / 0.5 : 0.0; }, 2.0, 1.0);
-    std::printf("standstill (compensation %d): %d voltage sign changes in 1 s, max |e| %.5f deg\n",
-                comp ? 1 : 0, tr.sign_changes_after, RadToDeg(tr.max_error_after));
+    const LoopTrace tr = RunLoop(
+        p, [&](double t) { return t < 0.5 ? target * t / 0.5 : target; },
+        [&](double t) { return t < 0.5 ? target / 0.5 : 0.0; }, 2.0, 1.0);
+    std::printf("standstill (compensation %d): %d voltage sign changes in 1 s, max |e| %.5f deg\n", comp ? 1 : 0,
+                tr.sign_changes_after, RadToDeg(tr.max_error_after));
     EXPECT_LE(tr.sign_changes_after, 2);
   }
 }

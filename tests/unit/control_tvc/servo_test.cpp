@@ -45,8 +45,7 @@ TEST(Servo, FeedforwardIsZeroAtStandstillAndMatchesTheMotorEquationAboveTheBand)
   EXPECT_NEAR(CalcServoFeedforward(p, m, -rate), -u, 1e-12);
   // Inside the band the dry part ramps linearly.
   const double small = 0.001;  // 0.1 rad/s at the motor: 1/5 of ω_ε
-  EXPECT_NEAR(CalcServoFeedforward(p, m, small),
-              0.4 / 0.02 * (0.01 * 0.2 + 1e-4 * 0.1) + 0.02 * 0.1, 1e-12);
+  EXPECT_NEAR(CalcServoFeedforward(p, m, small), 0.4 / 0.02 * (0.01 * 0.2 + 1e-4 * 0.1) + 0.02 * 0.1, 1e-12);
   ServoParams off = p;
   off.friction_compensation = false;
   off.back_emf_feedforward = false;

@@ -21,7 +21,7 @@ TEST(TorqueBalance, SpeedRatioMatchesTheDesignNoteValue) {
 
 TEST(TorqueBalance, FeedforwardCancelsThePropellerTorqueExactly) {
   ControllerModelParams m;
-  m.k_q = 0.021;       // any estimates: the identity must hold for the model used
+  m.k_q = 0.021;  // any estimates: the identity must hold for the model used
   m.duct_drag = 0.037;
   TorqueBalanceParams p;
   p.mode = TorqueBalanceMode::kFeedforward;
@@ -97,8 +97,8 @@ RollRun RunToyRoll(TorqueBalanceMode mode, double k_q_true, double roll0, double
   const int steps = static_cast<int>(seconds / dt);
   for (int k = 0; k < steps; ++k) {
     const double rate = tb.Update(n, roll, p_rate, tilt, dt).rate;
-    const double m_x = -std::cos(tilt) * (q_t + m.duct_drag * rate * std::abs(rate)) -
-                       WYc * std::sin(roll) - c * p_rate;
+    const double m_x =
+        -std::cos(tilt) * (q_t + m.duct_drag * rate * std::abs(rate)) - WYc * std::sin(roll) - c * p_rate;
     p_rate += dt * m_x / J;
     roll += dt * p_rate;
     r.iae += std::abs(roll) * dt;
@@ -127,8 +127,10 @@ TEST(TorqueBalance, RollFeedbackDrivesTheRollOffsetBack) {
   // back under feed-forward; the roll loop adds stiffness and damping.
   const RollRun ff10 = RunToyRoll(TorqueBalanceMode::kFeedforward, 0.015, DegToRad(10.0), 20.0);
   const RollRun fb10 = RunToyRoll(TorqueBalanceMode::kFeedforwardAndRoll, 0.015, DegToRad(10.0), 20.0);
-  std::printf("roll 10 deg initial, IAE over 20 s: feed-forward %.4f rad*s, with feedback %.4f rad*s; "
-              "final %.2e / %.2e rad\n", ff10.iae, fb10.iae, ff10.final_roll, fb10.final_roll);
+  std::printf(
+      "roll 10 deg initial, IAE over 20 s: feed-forward %.4f rad*s, with feedback %.4f rad*s; "
+      "final %.2e / %.2e rad\n",
+      ff10.iae, fb10.iae, ff10.final_roll, fb10.final_roll);
   EXPECT_LT(fb10.iae, 0.25 * ff10.iae);
   EXPECT_LT(std::abs(fb10.final_roll), DegToRad(0.01));
 }

@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <new>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -18,14 +17,15 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <new>
 #include <random>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "swan/io/output.hpp"
 #include "support/test_outputs.hpp"
+#include "swan/io/output.hpp"
 
 #include "support/allocation_counter.hpp"  // replaces operator new in this binary
 
@@ -79,8 +79,8 @@ TEST_F(CsvWriterTest, RowsReadBackWithStrtodEqualBitForBit) {
   const std::vector<std::string> header{"t", "x", "y", "z"};
   std::mt19937_64 rng(3);
   std::vector<std::vector<double>> rows;
-  const std::vector<double> special{0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308,
-                                    0.1, 1.0 / 3.0, -123456789.125, 1e21, 1e-7};
+  const std::vector<double> special{
+      0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 0.1, 1.0 / 3.0, -123456789.125, 1e21, 1e-7};
   for (std::size_t k = 0; k + 3 < special.size(); k += 4) {
     rows.push_back({special[k], special[k + 1], special[k + 2], special[k + 3]});
   }
@@ -337,8 +337,8 @@ TEST_F(OutputDirTest, DirectoriesFollowTheUmaskLikeTheFiles) {
                              fs::perms::others_read | fs::perms::others_exec;  // 0755
   EXPECT_EQ(mode(root_ / "p"), dir_mode);
   EXPECT_EQ(mode(root_ / "p" / "out"), dir_mode);
-  EXPECT_EQ(mode(root_ / "p" / "out" / "a"), fs::perms::owner_read | fs::perms::owner_write |
-                                                  fs::perms::group_read | fs::perms::others_read);  // 0644
+  EXPECT_EQ(mode(root_ / "p" / "out" / "a"),
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read);  // 0644
 }
 
 TEST_F(OutputDirTest, MissingParentsItCreatedAreRemovedWhenTheRunIsAbandoned) {

@@ -141,10 +141,9 @@ TEST(YamlLoad, RealWristParamsLoadThroughTheSameVisitor) {
 
 TEST(YamlLoad, ReportTellsWhichKeysWereGivenAndWhere) {
   io_internal::LoadReport report;
-  (void)LoadYamlText<TestParams>("dt: 0.5\nvehicle:\n  mass: 3\n  cg: [0, 0.5, 0]\n", "test.yaml",
-                                 {"motor.poles=6"}, &report);
-  EXPECT_EQ(report.given_keys,
-            (std::set<std::string>{"dt", "vehicle", "vehicle.mass", "vehicle.cg", "motor.poles"}));
+  (void)LoadYamlText<TestParams>("dt: 0.5\nvehicle:\n  mass: 3\n  cg: [0, 0.5, 0]\n", "test.yaml", {"motor.poles=6"},
+                                 &report);
+  EXPECT_EQ(report.given_keys, (std::set<std::string>{"dt", "vehicle", "vehicle.mass", "vehicle.cg", "motor.poles"}));
   EXPECT_EQ(report.positions.at("dt"), std::make_pair(1, 5));
   EXPECT_EQ(report.positions.at("vehicle.mass"), std::make_pair(3, 9));
   EXPECT_EQ(report.positions.at("vehicle.cg[1]"), std::make_pair(4, 11));
@@ -154,9 +153,9 @@ TEST(YamlLoad, ReportTellsWhichKeysWereGivenAndWhere) {
 // ---- unknown keys ----------------------------------------------------------------------------
 
 TEST(YamlLoad, UnknownKeyIsReportedWithAHintForAClosedName) {
-  ExpectOnlyViolation("vehicle:\n  mas: 3\n",
-                      {.key = "vehicle.mas", .value = "3", .allowed = "unknown key; did you mean 'mass'?", .line = 2,
-                       .column = 3});
+  ExpectOnlyViolation(
+      "vehicle:\n  mas: 3\n",
+      {.key = "vehicle.mas", .value = "3", .allowed = "unknown key; did you mean 'mass'?", .line = 2, .column = 3});
 }
 
 TEST(YamlLoad, UnknownKeyWithNoCloseNameListsTheKnownOnes) {
@@ -229,9 +228,9 @@ TEST(YamlLoad, EnumOutsideItsNameTableIsAViolation) {
 }
 
 TEST(YamlLoad, NullValuesAreMissingValues) {
-  ExpectOnlyViolation("seed: 3\ndt:\nverbose: false\n",
-                      {.key = "dt", .value = "", .allowed = "missing value; expected a number in (0, 1] s",
-                       .line = 2, .column = 1});
+  ExpectOnlyViolation(
+      "seed: 3\ndt:\nverbose: false\n",
+      {.key = "dt", .value = "", .allowed = "missing value; expected a number in (0, 1] s", .line = 2, .column = 1});
   EXPECT_EQ(OnlyViolation("name: ~\n").allowed, "missing value; expected a string (\"\" for empty)");
   EXPECT_EQ(OnlyViolation("shape: null\n").allowed, "missing value; expected one of: cone, box");
   EXPECT_EQ(OnlyViolation("vehicle:\n").allowed, "a mapping");
@@ -257,12 +256,12 @@ TEST(YamlLoad, DuplicateKeysAreViolations) {
 
 TEST(YamlLoad, EveryViolationIsReportedAtOnceInLineOrder) {
   const std::string text =
-      "dt: -1\n"               // 1 out of range
-      "seed: 2.5\n"            // 2 not an integer
+      "dt: -1\n"     // 1 out of range
+      "seed: 2.5\n"  // 2 not an integer
       "vehicle:\n"
-      "  mass: .nan\n"         // 4 not finite
-      "  colour: red\n"        // 5 unknown
-      "shape: sphere\n"        // 6 not in table
+      "  mass: .nan\n"            // 4 not finite
+      "  colour: red\n"           // 5 unknown
+      "shape: sphere\n"           // 6 not in table
       "motor: {enabled: yes}\n";  // 7 not a bool
   const Failure f = FailureOf(text);
   ASSERT_EQ(f.violations.size(), 6u) << f.what;
@@ -357,7 +356,8 @@ TEST(YamlLoad, DeeplyNestedInputIsAViolationNotAStackOverflow) {
 /// The one message of a refused text.
 std::string OnlyAllowed(const std::string& text) {
   const Failure f = FailureOf(text);
-  return f.violations.size() == 1 ? f.violations[0].allowed : "(" + std::to_string(f.violations.size()) + " violations)";
+  return f.violations.size() == 1 ? f.violations[0].allowed
+                                  : "(" + std::to_string(f.violations.size()) + " violations)";
 }
 
 TEST(YamlLimits, NestingBeyondTheLimitSaysNestingIsTheProblem) {
@@ -374,7 +374,8 @@ TEST(YamlLimits, NestingBeyondTheLimitSaysNestingIsTheProblem) {
   EXPECT_EQ(f.violations[0].column, 5 + n - 1);
   // Block style too, and far beyond what yaml-cpp's recursion would survive.
   std::string block;
-  for (int i = 0; i < 40; ++i) block += std::string(static_cast<std::size_t>(2 * i), ' ') + "k" + std::to_string(i) + ":\n";
+  for (int i = 0; i < 40; ++i)
+    block += std::string(static_cast<std::size_t>(2 * i), ' ') + "k" + std::to_string(i) + ":\n";
   EXPECT_NE(OnlyAllowed(block).find("nesting deeper than"), std::string::npos);
   EXPECT_NE(OnlyAllowed("dt: " + std::string(100000, '[') + "\n").find("nesting deeper than"), std::string::npos);
 }
@@ -495,8 +496,8 @@ TEST(YamlLoad, FileIsReadAndNamedInMessages) {
 TEST(YamlOverride, OverridesWinOverTheFileAndReachAbsentGroups) {
   const TestParams p = LoadYamlText<TestParams>(
       "vehicle:\n  mass: 50\n", "test.yaml",
-      {"vehicle.mass=90", "motor.poles=6", "vehicle.cg=[0.1, 0.2, 0.3]", "waypoints=[[1, 2, 3]]",
-       "shape=box", "name=with spaces", "tilt_max_deg=20", "deep.inner.x=-2", "seed=5", "seed=9"});
+      {"vehicle.mass=90", "motor.poles=6", "vehicle.cg=[0.1, 0.2, 0.3]", "waypoints=[[1, 2, 3]]", "shape=box",
+       "name=with spaces", "tilt_max_deg=20", "deep.inner.x=-2", "seed=5", "seed=9"});
   EXPECT_EQ(p.vehicle.mass, 90.0);
   EXPECT_EQ(p.motor.poles, 6);
   EXPECT_EQ(p.vehicle.cg, Vec3(0.1, 0.2, 0.3));

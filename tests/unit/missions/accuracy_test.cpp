@@ -23,10 +23,10 @@ void ExpectAgreement(const std::string& name, const std::string& yaml, const std
   ASSERT_FALSE(rep.metrics.empty()) << name;
   for (const MetricAgreement& a : rep.metrics) {
     const double rel = a.reference != 0.0 ? (a.value - a.reference) / std::abs(a.reference) : 0.0;
-    std::printf("%-18s %-26s %12.6g vs %12.6g (%+.2f %%, allowed %.3g %s)%s\n", name.c_str(), a.name.c_str(),
-                a.value, a.reference, 100.0 * rel, a.allowed, a.unit.c_str(), a.ok ? "" : "  DIFFERS");
-    EXPECT_TRUE(a.ok) << name << " " << a.name << " = " << a.value << " vs " << a.reference
-                      << " at dt/10 (allowed +-" << a.allowed << " " << a.unit << ")";
+    std::printf("%-18s %-26s %12.6g vs %12.6g (%+.2f %%, allowed %.3g %s)%s\n", name.c_str(), a.name.c_str(), a.value,
+                a.reference, 100.0 * rel, a.allowed, a.unit.c_str(), a.ok ? "" : "  DIFFERS");
+    EXPECT_TRUE(a.ok) << name << " " << a.name << " = " << a.value << " vs " << a.reference << " at dt/10 (allowed +-"
+                      << a.allowed << " " << a.unit << ")";
   }
 }
 

@@ -46,8 +46,7 @@ constexpr double kDockSpeedBound = 0.05;     // [m/s]
 constexpr double kDockHeadingBound = 3.0;    // [deg]
 constexpr double kPathDeviationBound = 0.8;  // [m]
 
-void ExpectDocked(const char* scenario, bool heading_constrained,
-                  const std::vector<std::string>& overrides = {}) {
+void ExpectDocked(const char* scenario, bool heading_constrained, const std::vector<std::string>& overrides = {}) {
   const ScenarioModel model = LoadAndBuildScenario(PaperScenario(scenario), overrides);
   const RunResult r = RunScenario(model, nullptr);
   EXPECT_EQ(r.status, RunStatus::kCompleted) << scenario << ": " << r.message;
@@ -61,27 +60,19 @@ void ExpectDocked(const char* scenario, bool heading_constrained,
       << scenario;
   if (heading_constrained) {
     EXPECT_LE(MetricValue(r, "dock_heading_error_deg"), kDockHeadingBound) << scenario;
-    const double e = RadToDeg(WrapPi(DegToRad(MetricValue(r, "final_heading_deg")) -
-                                     model.params.mission.dock.final_heading));
+    const double e =
+        RadToDeg(WrapPi(DegToRad(MetricValue(r, "final_heading_deg")) - model.params.mission.dock.final_heading));
     EXPECT_LE(std::abs(e), kDockHeadingBound) << scenario;
   }
 }
 
-TEST(Missions, DockingWithoutHeadingConstraintStopsAtTheObject) {
-  ExpectDocked("fig8_dock_free", false);
-}
+TEST(Missions, DockingWithoutHeadingConstraintStopsAtTheObject) { ExpectDocked("fig8_dock_free", false); }
 
-TEST(Missions, DockingWithFinalHeadingPlus90StopsAtTheObjectAligned) {
-  ExpectDocked("fig8_dock_plus90", true);
-}
+TEST(Missions, DockingWithFinalHeadingPlus90StopsAtTheObjectAligned) { ExpectDocked("fig8_dock_plus90", true); }
 
-TEST(Missions, DockingWithFinalHeadingMinus90StopsAtTheObjectAligned) {
-  ExpectDocked("fig8_dock_minus90", true);
-}
+TEST(Missions, DockingWithFinalHeadingMinus90StopsAtTheObjectAligned) { ExpectDocked("fig8_dock_minus90", true); }
 
-TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) {
-  ExpectDocked("dock_behind", true);
-}
+TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) { ExpectDocked("dock_behind", true); }
 
 // Station keeping (docs/guidance.md §12, math.md §6.6): after arriving, the docking is complete
 // only once the vehicle has kept within the tolerances for the whole `mission.dock.hold`. The
@@ -113,8 +104,8 @@ void ExpectHeld(const char* scenario, bool heading_constrained) {
     worst_position = std::max(worst_position, (p - d.target).norm());
     worst_speed = std::max(worst_speed, v.norm());
     if (heading_constrained) {
-      worst_heading = std::max(worst_heading, std::abs(RadToDeg(WrapPi(row[static_cast<std::size_t>(Col::kHeading)] -
-                                                                          d.final_heading))));
+      worst_heading = std::max(
+          worst_heading, std::abs(RadToDeg(WrapPi(row[static_cast<std::size_t>(Col::kHeading)] - d.final_heading))));
     }
   }
   EXPECT_GT(rows, static_cast<int>(10 * d.hold * 0.9)) << "the hold must be in the telemetry";
@@ -219,9 +210,10 @@ SteadyAverage RunOpenLoop(double thrust, double delta_d) {
       "mission: {type: open_loop}\n"
       "controller:\n"
       "  duct: {mode: feedforward_and_roll_feedback}\n"
-      "  open_loop: {prop_mode: thrust, thrust0: " + std::to_string(thrust) +
-      ", thrust1: " + std::to_string(thrust) + ", t_step: 0, deflection_mode: constant, delta_d_deg: " +
-      std::to_string(RadToDeg(delta_d)) + ", delta_r_deg: 0}\n"
+      "  open_loop: {prop_mode: thrust, thrust0: " +
+      std::to_string(thrust) + ", thrust1: " + std::to_string(thrust) +
+      ", t_step: 0, deflection_mode: constant, delta_d_deg: " + std::to_string(RadToDeg(delta_d)) +
+      ", delta_r_deg: 0}\n"
       "simulation: {duration: 200, record_rate: 10}\n";
   const ScenarioModel model = LoadAndBuildScenarioText(yaml, "min_speed_check", {});
   SteadyAverage avg(100.0);
@@ -364,8 +356,8 @@ TEST(Missions, TurnRadiusFormulaMatchesTheSteadyTurnOfThePlant) {
         "mission: {type: open_loop}\n"
         "controller:\n"
         "  duct: {mode: feedforward_and_roll_feedback}\n"
-        "  open_loop: {prop_mode: thrust, thrust0: " + std::to_string(thrust) +
-        ", thrust1: " + std::to_string(thrust) +
+        "  open_loop: {prop_mode: thrust, thrust0: " +
+        std::to_string(thrust) + ", thrust1: " + std::to_string(thrust) +
         ", t_step: 0, deflection_mode: constant, delta_d_deg: 0, delta_r_deg: 17.5}\n"
         "simulation: {duration: 120, record_rate: 10}\n";
     const ScenarioModel model = LoadAndBuildScenarioText(yaml, "turn_check", {});

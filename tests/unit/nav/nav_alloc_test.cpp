@@ -14,8 +14,8 @@ namespace swan {
 namespace {
 
 TEST(NavAllocation, UpdateNeverAllocates) {
-  navtest::TruthRun run = navtest::MakeTruth({.seed = 5, .duration = 60.0, .dvl_drop_start = 20.0,
-                                              .dvl_drop_end = 30.0, .outlier_fix = 10});
+  navtest::TruthRun run = navtest::MakeTruth(
+      {.seed = 5, .duration = 60.0, .dvl_drop_start = 20.0, .dvl_drop_end = 30.0, .outlier_fix = 10});
   for (auto& st : run.steps) {  // a persistent jump late on exercises the forcing rule
     if (st.s.fix.fresh && st.s.fix.t > 40.0) st.s.fix.p_0G.x() += 30.0;
   }

@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "swan/nav/navigation_filter.hpp"
@@ -26,8 +26,9 @@ constexpr int kRuns = 50;
 constexpr int kSeconds = 150;
 constexpr int kWarmup = 40;  // [s] NEES is checked from here on
 enum Channel { kPos, kVel, kCur, kAtt, kNisAhrs, kNisDvl, kNisDepth, kNisFix, kChannels };
-constexpr std::array<const char*, kChannels> kName{"NEES position", "NEES water velocity", "NEES current",
-                                                   "NEES attitude", "NIS AHRS", "NIS DVL", "NIS depth", "NIS fix"};
+constexpr std::array<const char*, kChannels> kName{
+    "NEES position", "NEES water velocity", "NEES current", "NEES attitude", "NIS AHRS",
+    "NIS DVL",       "NIS depth",           "NIS fix"};
 constexpr std::array<int, kChannels> kDof{3, 3, 3, 3, 3, 3, 1, 3};
 
 double Nees(const Vec3& e, const Mat3& P) { return e.dot(P.ldlt().solve(e)); }
@@ -80,7 +81,8 @@ TEST(NavConsistency, NeesAndNisLieWithinTheirChiSquareBounds) {
         sum[sec][kPos] += Nees(x.head<3>() - st.x.p, P.block<3, 3>(0, 0));
         sum[sec][kVel] += Nees(x.segment<3>(3) - st.x.v, P.block<3, 3>(3, 3));
         sum[sec][kCur] += Nees(x.segment<3>(6) - st.x.c, P.block<3, 3>(6, 6));
-        sum[sec][kAtt] += Nees(navtest::AttitudeError(nav.attitude_state(), st.x), nav.attitude_covariance().topLeftCorner<3, 3>());
+        sum[sec][kAtt] +=
+            Nees(navtest::AttitudeError(nav.attitude_state(), st.x), nav.attitude_covariance().topLeftCorner<3, 3>());
         for (int c = kPos; c <= kAtt; ++c) cnt[sec][c] += 1.0;
       }
     }
@@ -99,7 +101,8 @@ TEST(NavConsistency, NeesAndNisLieWithinTheirChiSquareBounds) {
       inside += (avg >= lo && avg <= hi) ? 1 : 0;
       ++total;
       mean += avg;
-      if (std::getenv("SWAN_NAV_TRACE") != nullptr && sec % 10 == 0) std::printf("  %s t=%d avg=%.3f [%.3f, %.3f]\n", kName[c], sec, avg, lo, hi);
+      if (std::getenv("SWAN_NAV_TRACE") != nullptr && sec % 10 == 0)
+        std::printf("  %s t=%d avg=%.3f [%.3f, %.3f]\n", kName[c], sec, avg, lo, hi);
     }
     mean /= total;
     const double frac = static_cast<double>(inside) / total;

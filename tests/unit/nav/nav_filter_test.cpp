@@ -210,8 +210,10 @@ TEST(NavigationFilter, DvlDropoutGrowsTheSigmasSetsStaleAndRecovers) {
       verr_after = std::max(verr_after, v_err.norm());
     }
   }
-  std::printf("dvl dropout: sigma_v %.4f -> %.4f m/s, sigma_p %.3f -> max %.3f m, max |p err| %.3f m, after: sigma_v %.4f, |v err| %.4f\n",
-              sv_before, sv_end, sp_before, sp_drop_max, err_drop_max, sv_after, verr_after);
+  std::printf(
+      "dvl dropout: sigma_v %.4f -> %.4f m/s, sigma_p %.3f -> max %.3f m, max |p err| %.3f m, after: sigma_v %.4f, |v "
+      "err| %.4f\n",
+      sv_before, sv_end, sp_before, sp_drop_max, err_drop_max, sv_after, verr_after);
   EXPECT_TRUE(stale_seen);
   EXPECT_FALSE(stale_after);
   EXPECT_GT(sv_end, 2.0 * sv_before);

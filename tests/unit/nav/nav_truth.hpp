@@ -24,14 +24,14 @@ namespace swan::navtest {
 
 struct TruthConfig {
   std::uint64_t seed{1};
-  double duration{120.0};        // [s]
-  int fix_latency_steps{50};     // 0.5 s
+  double duration{120.0};     // [s]
+  int fix_latency_steps{50};  // 0.5 s
   int fix_every{100};
   int dvl_every{20};
   int depth_every{10};
   Vec3 current0{0.25, 0.0, -0.15};
   double dvl_drop_start{-1.0}, dvl_drop_end{-1.0};  // DVL silent in [start, end) [s]
-  int outlier_fix{-1};           // index (1, 2, ...) of the fix to corrupt
+  int outlier_fix{-1};                              // index (1, 2, ...) of the fix to corrupt
   Vec3 outlier_offset{20.0, 0.0, 0.0};
   bool process_noise{true};
   Vec3 p0{0.0, -10.0, 0.0};
@@ -78,8 +78,8 @@ inline TruthRun MakeTruth(const TruthConfig& cfg, const NavParams& par = {}, con
   const double ph0 = kTwoPi * u01(rng), ph1 = kTwoPi * u01(rng), ph2 = kTwoPi * u01(rng), ph3 = kTwoPi * u01(rng);
   const Vec3 M = Vec3::Constant(model.mass) + model.added_mass;
   const double qa = par.model_accel_noise * par.model_accel_noise, qc = par.current_walk * par.current_walk;
-  const double sb = std::sqrt(spec.gyro_bias_walk * spec.gyro_bias_walk +
-                              std::pow(DegToRad(par.gyro_bias_walk_deg_s), 2));
+  const double sb =
+      std::sqrt(spec.gyro_bias_walk * spec.gyro_bias_walk + std::pow(DegToRad(par.gyro_bias_walk_deg_s), 2));
 
   TruthRun run;
   TruthState x;
@@ -104,8 +104,8 @@ inline TruthRun MakeTruth(const TruthConfig& cfg, const NavParams& par = {}, con
     const Vec3 gyro = w + x.b + n3(spec.gyro_sigma);
     // Truth step.
     const Mat3 R = RotationFromEuler({x.e[0], x.e[1], x.e[2]});
-    const Vec3 acc = (F - model.drag.cwiseProduct(x.v).cwiseProduct(x.v.cwiseAbs()) - w.cross(M.cwiseProduct(x.v)))
-                         .cwiseQuotient(M);
+    const Vec3 acc =
+        (F - model.drag.cwiseProduct(x.v).cwiseProduct(x.v.cwiseAbs()) - w.cross(M.cwiseProduct(x.v))).cwiseQuotient(M);
     TruthState y = x;
     y.p = x.p + dt * (R * x.v + x.c);
     y.v = x.v + dt * acc;

@@ -13,8 +13,8 @@ namespace {
 using test::PlantConfig;
 
 struct Series {
-  std::vector<double> x[3];           // δ per world axis, every step
-  double a{0.0}, g{0.0};              // δ⁺ = a δ + g σ N(0,1)
+  std::vector<double> x[3];  // δ per world axis, every step
+  double a{0.0}, g{0.0};     // δ⁺ = a δ + g σ N(0,1)
   Vec3 sigma{Vec3::Zero()};
 };
 

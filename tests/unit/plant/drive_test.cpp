@@ -29,7 +29,8 @@ Analytic StepResponse(const DriveParams& p, double u, double t) {
   const double w = w_ss * (1.0 - (l2 * std::exp(l1 * t) - l1 * std::exp(l2 * t)) / (l2 - l1));
   const double w_dot = -w_ss * l1 * l2 * (std::exp(l1 * t) - std::exp(l2 * t)) / (l2 - l1);
   const double i = (p.rotor_inertia * w_dot + p.viscous_friction * w) / p.k_m;
-  const double theta = w_ss * (t - (l2 / l1 * (std::exp(l1 * t) - 1.0) - l1 / l2 * (std::exp(l2 * t) - 1.0)) / (l2 - l1));
+  const double theta =
+      w_ss * (t - (l2 / l1 * (std::exp(l1 * t) - 1.0) - l1 / l2 * (std::exp(l2 * t) - 1.0)) / (l2 - l1));
   return {i, w, theta};
 }
 
@@ -39,8 +40,10 @@ Analytic StepResponse(const DriveParams& p, double u, double t) {
 class LinearDrive {
  public:
   LinearDrive(const DriveParams& p, double u, double d)
-      : a11_(-p.resistance / p.inductance), a12_(-p.k_omega / p.inductance),
-        a21_(p.k_m / p.rotor_inertia), a22_(-p.viscous_friction / p.rotor_inertia) {
+      : a11_(-p.resistance / p.inductance),
+        a12_(-p.k_omega / p.inductance),
+        a21_(p.k_m / p.rotor_inertia),
+        a22_(-p.viscous_friction / p.rotor_inertia) {
     const double tr = a11_ + a22_, det = a11_ * a22_ - a12_ * a21_;
     const double disc = std::sqrt(tr * tr - 4.0 * det);
     l1_ = 0.5 * (tr + disc);
@@ -54,8 +57,10 @@ class LinearDrive {
     const double e1 = std::exp(l1_ * t), e2 = std::exp(l2_ * t);
     const double g1 = (e1 - 1.0) / l1_, g2 = (e2 - 1.0) / l2_;
     // Rows of P1 = (A − λ2)/(λ1 − λ2) and P2 = (A − λ1)/(λ2 − λ1) applied to (di, dw).
-    const double p1i = ((a11_ - l2_) * di + a12_ * dw) / (l1_ - l2_), p1w = (a21_ * di + (a22_ - l2_) * dw) / (l1_ - l2_);
-    const double p2i = ((a11_ - l1_) * di + a12_ * dw) / (l2_ - l1_), p2w = (a21_ * di + (a22_ - l1_) * dw) / (l2_ - l1_);
+    const double p1i = ((a11_ - l2_) * di + a12_ * dw) / (l1_ - l2_),
+                 p1w = (a21_ * di + (a22_ - l2_) * dw) / (l1_ - l2_);
+    const double p2i = ((a11_ - l1_) * di + a12_ * dw) / (l2_ - l1_),
+                 p2w = (a21_ * di + (a22_ - l1_) * dw) / (l2_ - l1_);
     return {ip_ + p1i * e1 + p2i * e2, wp_ + p1w * e1 + p2w * e2, wp_ * t + p1w * g1 + p2w * g2};
   }
   /// First t in (0, t_max] with ω(t) = 0 (ω0 ≠ 0), by bisection to machine precision.
@@ -124,7 +129,8 @@ TEST(Drive, TorqueBelowDryFrictionKeepsTheShaftExactlyStillAndAboveItBreaksAway)
   MotorState moving{0.0, 0.0, true};
   for (int j = 0; j < 8000; ++j) (void)StepDrive(m, 0.3, 0.0, moving);  // 2 s
   // Slip equilibrium K_m (u − K_ω ω)/R − b ω = M_c.
-  const double w_ss = (p.k_m * 0.3 / p.resistance - p.coulomb_friction) / (p.k_m * p.k_omega / p.resistance + p.viscous_friction);
+  const double w_ss =
+      (p.k_m * 0.3 / p.resistance - p.coulomb_friction) / (p.k_m * p.k_omega / p.resistance + p.viscous_friction);
   EXPECT_FALSE(moving.stuck);
   EXPECT_NEAR(moving.speed, w_ss, 1e-6 * w_ss);
 
@@ -153,7 +159,7 @@ TEST(Drive, ACoastingDriveStopsAtTheClosedFormTimeAndAngleInsideTheSubStep) {
   const Case cases[] = {{MotorIntegrator::kExact, 2, 1e-6, 1e-9},
                         {MotorIntegrator::kExact, 3, 1e-6, 1e-9},
                         {MotorIntegrator::kRk4, 20, 1e-4, 1e-7}};  // RK4 at h = 50 µs: O((h λ)^4)
-  const double w0 = 28.0;  // t* = 0.122 s, no multiple of any h here
+  const double w0 = 28.0;                                          // t* = 0.122 s, no multiple of any h here
   for (const Case& k : cases) {
     PlantConfig c;
     c.numerics.motor_integrator = k.integrator;

@@ -13,7 +13,7 @@ namespace {
 
 using test::PlantConfig;
 
-constexpr int kSteps = 300;       // 0.3 s at the default dt = 1 ms
+constexpr int kSteps = 300;  // 0.3 s at the default dt = 1 ms
 constexpr double kFaultTime = 0.1;
 
 /// Joint angles after every step of a run with equal voltages on the three drives.

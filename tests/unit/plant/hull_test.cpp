@@ -72,8 +72,8 @@ TEST(Hull, FreeRollAndPitchOscillateWithTheLinearisedMetacentricPeriod) {
       const EulerAngles e = EulerFromRotation(s.q_0b.toRotationMatrix());
       angle.push_back(roll ? e.roll : e.pitch);
     }
-    const double inertia = roll ? c.hull.inertia.x() + c.hull.added_inertia.x()
-                                : c.hull.inertia.z() + c.hull.added_inertia.z();
+    const double inertia =
+        roll ? c.hull.inertia.x() + c.hull.added_inertia.x() : c.hull.inertia.z() + c.hull.added_inertia.z();
     const double expected = kTwoPi * std::sqrt(inertia / w_yc);
     EXPECT_NEAR(MeanPeriod(angle, dt), expected, 1e-3 * expected) << (roll ? "roll" : "pitch");
   }

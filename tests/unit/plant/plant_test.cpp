@@ -7,9 +7,9 @@
 #include <cstring>
 #include <string>
 
-#include "unit/plant/plant_test_util.hpp"
 #include "swan/common/error.hpp"
 #include "swan/wrist/thrust.hpp"
+#include "unit/plant/plant_test_util.hpp"
 
 namespace swan {
 namespace {
@@ -79,8 +79,8 @@ TEST(Plant, HalvingTheStepChangesTheTurningTrajectoryByLessThanOnePercent) {
   const PlantState fine = run_fine.Run(t_end);
   const PlantState finer = run_finer.Run(t_end);
   const double path = run_fine.path_length;
-  std::printf("path %.4f m, |p(2dt)-p(dt)| %.3g m, |p(dt)-p(dt/2)| %.3g m\n", path,
-              (coarse.p_0G - fine.p_0G).norm(), (fine.p_0G - finer.p_0G).norm());
+  std::printf("path %.4f m, |p(2dt)-p(dt)| %.3g m, |p(dt)-p(dt/2)| %.3g m\n", path, (coarse.p_0G - fine.p_0G).norm(),
+              (fine.p_0G - finer.p_0G).norm());
   ASSERT_GT(path, 10.0);
   EXPECT_LT((coarse.p_0G - fine.p_0G).norm(), 0.01 * path);
   EXPECT_LT((fine.p_0G - finer.p_0G).norm(), 0.01 * path);
@@ -172,7 +172,7 @@ TEST(Plant, BuildListsEveryViolationWithItsKey) {
   PlantConfig c;
   c.hull.mass = -3.0;
   c.numerics.motor_integrator = MotorIntegrator::kSemiImplicitEuler;
-  c.numerics.motor_substeps = 1;  // h = 1 ms > L/(20R) = 0.5 ms
+  c.numerics.motor_substeps = 1;         // h = 1 ms > L/(20R) = 0.5 ms
   c.drives.static_friction_ratio = 0.5;  // below 1: stiction weaker than the Coulomb friction
   c.propeller.spin_direction = 0;
   try {

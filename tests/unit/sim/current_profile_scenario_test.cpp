@@ -48,14 +48,18 @@ TEST(CurrentProfileScenario, BadRowsAreRefusedWithTheirLine) {
   EXPECT_NE(shape.find("p.yaml:3:7: environment.current_profile[0] = [0, 0.1, 0]: a sequence of 4 numbers"),
             std::string::npos)
       << shape;
-  const std::string order = BuildError("environment:\n  current_profile:\n    - [0, 0.1, 0, 0]\n    - [-1, 0.1, 0, 0]\n");
-  EXPECT_NE(order.find("p.yaml:4:8: environment.current_profile[1][0] = -1: must be > the height of the row before (0 m)"),
-            std::string::npos)
+  const std::string order =
+      BuildError("environment:\n  current_profile:\n    - [0, 0.1, 0, 0]\n    - [-1, 0.1, 0, 0]\n");
+  EXPECT_NE(
+      order.find("p.yaml:4:8: environment.current_profile[1][0] = -1: must be > the height of the row before (0 m)"),
+      std::string::npos)
       << order;
   const std::string fast = BuildError("environment:\n  current_profile: [[0, 0.1, 0, -12]]\n");
   EXPECT_NE(fast.find("environment.current_profile[0][3] = -12: must be in [-10, 10] m/s"), std::string::npos) << fast;
-  EXPECT_NE(BuildError("environment:\n  current_profile: [[.nan, 0.1, 0, 0]]\n").find("a finite number"), std::string::npos);
-  EXPECT_NE(BuildError("environment:\n  current_profile: 3\n").find("a sequence of rows of 4 numbers"), std::string::npos);
+  EXPECT_NE(BuildError("environment:\n  current_profile: [[.nan, 0.1, 0, 0]]\n").find("a finite number"),
+            std::string::npos);
+  EXPECT_NE(BuildError("environment:\n  current_profile: 3\n").find("a sequence of rows of 4 numbers"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -32,8 +32,7 @@ bool SameBits(const std::vector<TelemetryRow>& a, const std::vector<TelemetryRow
 
 TEST(Determinism, ARunGivesTheSameBitsAloneAndInTwoThreadsBesideAThirdScenario) {
   // Random current (Gauss–Markov) and the duct loop: the run with the most internal state.
-  const std::vector<std::string> overrides{"environment.current_sigma=[0.05, 0.02, 0.05]",
-                                           "simulation.duration=5"};
+  const std::vector<std::string> overrides{"environment.current_sigma=[0.05, 0.02, 0.05]", "simulation.duration=5"};
   const ScenarioModel model = BuildPreset("wobble_duct", overrides);
   const ScenarioModel other = BuildPreset("fig4_sine_comp", {"simulation.duration=5"});
 

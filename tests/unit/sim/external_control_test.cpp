@@ -75,8 +75,14 @@ TEST(ExternalControl, AVehicleCommandEqualToAnOpenLoopScheduleGivesThatRunBitwis
 class Forwarding final : public Controller {
  public:
   explicit Forwarding(std::unique_ptr<Controller> inner) : inner_(std::move(inner)) {}
-  void Start(const SensorData& s) override { ++starts; inner_->Start(s); }
-  void TickVehicle(const SensorData& s) override { ++vehicle_ticks; inner_->TickVehicle(s); }
+  void Start(const SensorData& s) override {
+    ++starts;
+    inner_->Start(s);
+  }
+  void TickVehicle(const SensorData& s) override {
+    ++vehicle_ticks;
+    inner_->TickVehicle(s);
+  }
   void TickServo(const SensorData& s, ActuatorCommand& out) override { inner_->TickServo(s, out); }
   const ControlTelemetry& telemetry() const override { return inner_->telemetry(); }
   int starts{0};

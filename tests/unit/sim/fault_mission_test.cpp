@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "swan/common/angles.hpp"
 #include "swan/io/presets.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/io/scenario_io.hpp"
-#include "swan/common/angles.hpp"
 #include "swan/sim/scenario.hpp"
 #include "swan/sim/simulation.hpp"
-#include "unit/sim/sim_test_util.hpp"
 #include "swan/wrist/wrist.hpp"
+#include "unit/sim/sim_test_util.hpp"
 
 namespace swan {
 namespace {
@@ -46,7 +46,8 @@ struct Found {
 Found FirstFault(const std::vector<TelemetryRow>& rows) {
   for (const TelemetryRow& row : rows) {
     if (At(row, Col::kFaultDrive) > 0.0) {
-      return {At(row, Col::kT), static_cast<int>(At(row, Col::kFaultDrive)), static_cast<int>(At(row, Col::kFaultClass))};
+      return {At(row, Col::kT), static_cast<int>(At(row, Col::kFaultDrive)),
+              static_cast<int>(At(row, Col::kFaultClass))};
     }
   }
   return {};
@@ -58,9 +59,9 @@ TEST(FaultMission, AStuckOrRunawayDriveIsFoundWithinHalfASecondAndTheDockingStil
   for (const char* kind : {"stuck", "runaway"}) {
     for (int drive = 1; drive <= 3; ++drive) {
       // A 30 s hold: with a held drive the 120 s default hold is not kept yet (docs/faults.md).
-      const ScenarioParams p = LoadPreset("fig8_dock_free", {"drives.fault_motor=" + std::to_string(drive),
-                                                             "drives.fault_time=20", std::string("drives.fault_kind=") + kind,
-                                                             "mission.dock.hold=30"});
+      const ScenarioParams p =
+          LoadPreset("fig8_dock_free", {"drives.fault_motor=" + std::to_string(drive), "drives.fault_time=20",
+                                        std::string("drives.fault_kind=") + kind, "mission.dock.hold=30"});
       CollectingSink s;
       const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
       const std::string what = std::string(kind) + " drive " + std::to_string(drive);
@@ -96,7 +97,8 @@ TEST(FaultMission, AStuckOrRunawayDriveIsFoundWithinHalfASecondAndTheDockingStil
 TEST(FaultMission, NoFaultIsFoundInAnyPaperScenario) {
   for (const Preset& preset : PaperPresets()) {
     for (const char* profile : {"ideal", "mems_nav"}) {
-      const ScenarioParams p = LoadPreset(std::string(preset.name).c_str(), {std::string("sensors.profile=") + profile});
+      const ScenarioParams p =
+          LoadPreset(std::string(preset.name).c_str(), {std::string("sensors.profile=") + profile});
       CollectingSink s;
       RunScenario(ScenarioModel::Build(p), &s);
       EXPECT_EQ(FirstFault(s.rows).drive, 0) << preset.name << " " << profile << " at t = " << FirstFault(s.rows).t;
@@ -107,8 +109,9 @@ TEST(FaultMission, NoFaultIsFoundInAnyPaperScenario) {
 TEST(FaultMission, AWeakDriveIsFoundAsWeakWithinHalfASecondAndStaysInUse) {
   // Half the motor torque lost on each drive in turn, at 20 s of the free docking.
   for (int drive = 1; drive <= 3; ++drive) {
-    const ScenarioParams p = LoadPreset("fig8_dock_free", {"drives.fault_motor=" + std::to_string(drive), "drives.fault_time=20",
-                                                           "drives.fault_kind=slowed", "drives.fault_torque_scale=0.5"});
+    const ScenarioParams p =
+        LoadPreset("fig8_dock_free", {"drives.fault_motor=" + std::to_string(drive), "drives.fault_time=20",
+                                      "drives.fault_kind=slowed", "drives.fault_torque_scale=0.5"});
     CollectingSink s;
     const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
     EXPECT_EQ(r.status, RunStatus::kCompleted) << drive << ": " << r.message;
@@ -161,8 +164,9 @@ TEST(FaultMission, TheRollBoundHoldsInTheDegradedModeWhereItWouldOtherwiseBeExce
 TEST(FaultMission, AnUnreachableTargetInTheDegradedModeEndsWithItsOwnStatusAndReason) {
   // A roll bound of 0.1 deg leaves the propeller a thrust that cannot drive the vehicle at
   // degraded_min_speed: the mission ends when the stuck drive is found.
-  const ScenarioParams p = LoadPreset("fig8_dock_plus90", {"drives.fault_motor=3", "drives.fault_time=30", "drives.fault_kind=stuck",
-                                                           "controller.fault_detection.roll_max_deg=0.1"});
+  const ScenarioParams p =
+      LoadPreset("fig8_dock_plus90", {"drives.fault_motor=3", "drives.fault_time=30", "drives.fault_kind=stuck",
+                                      "controller.fault_detection.roll_max_deg=0.1"});
   const RunResult r = RunScenario(ScenarioModel::Build(p), nullptr);
   EXPECT_EQ(r.status, RunStatus::kDegradedUnreachable) << r.message;
   EXPECT_EQ(ToString(r.status), "degraded_unreachable");
@@ -174,7 +178,8 @@ TEST(FaultMission, AnUnreachableTargetInTheDegradedModeEndsWithItsOwnStatusAndRe
 }
 
 TEST(FaultMission, TheSummaryCarriesTheFaultBlock) {
-  const ScenarioParams p = LoadPreset("fig11_path", {"drives.fault_motor=2", "drives.fault_time=40", "drives.fault_kind=runaway"});
+  const ScenarioParams p =
+      LoadPreset("fig11_path", {"drives.fault_motor=2", "drives.fault_time=40", "drives.fault_kind=runaway"});
   const ScenarioModel m = ScenarioModel::Build(p);
   const RunResult r = RunScenario(m, nullptr);
   const std::string j = SummaryJson(m, r, "");
@@ -208,8 +213,7 @@ TEST(FaultMission, NoFalseAlarmOnNavigationGradeSensorsAcrossSeeds) {
 TEST(FaultMission, ACurrentStrongerThanTheVehicleEndsTheDockingAsAFailureWithoutHanging) {
   // A steady 2 m/s along X0: the vehicle cannot hold the dock point against it (it is swept away).
   // 100 s of the 400 s mission keep the sanitizer build fast; the drift is plain by then.
-  const ScenarioParams p = LoadPreset("fig8_dock_free", {"environment.current=[2, 0, 0]",
-                                                         "simulation.duration=100"});
+  const ScenarioParams p = LoadPreset("fig8_dock_free", {"environment.current=[2, 0, 0]", "simulation.duration=100"});
   const RunResult r = RunScenario(ScenarioModel::Build(p), nullptr);
   ExpectAnEndedFailure(p, r);
   const double miss = [&r] {
@@ -220,7 +224,6 @@ TEST(FaultMission, ACurrentStrongerThanTheVehicleEndsTheDockingAsAFailureWithout
   }();
   EXPECT_GT(miss, 20.0) << "the vehicle should have been swept away from the dock point";
 }
-
 
 TEST(FaultMission, ADockingWithTheWristSaturatedAtTwoDegreesEndsAsAFailureWithoutHanging) {
   // A wrist limited to a 2 deg cone cannot give the steering moment the approach needs: the thrust
@@ -266,8 +269,8 @@ TEST(DockingFailureText, WithoutACurrentTheDriftIsNotBlamedOnOne) {
 
 TEST(DockingFailureText, ACrossCurrentIsNamedWithItsEstimateAndThePresetHeading) {
   for (const char* profile : {"ideal", "mems_nav"}) {
-    const std::string m = FailureOf("fig8_dock_plus90", {"environment.current=[0.1, 0, 0]",
-                                                         std::string("sensors.profile=") + profile});
+    const std::string m =
+        FailureOf("fig8_dock_plus90", {"environment.current=[0.1, 0, 0]", std::string("sensors.profile=") + profile});
     EXPECT_NE(m.find("the estimated water current across the axis is"), std::string::npos) << m;
     EXPECT_NE(m.find("not with the final heading 90.0 deg"), std::string::npos) << m;
     EXPECT_EQ(m.find("no water current"), std::string::npos) << m;

@@ -20,9 +20,7 @@ using swan::testing::AllocationCount;
 /// With `allocate_per_row`, it also allocates once per row (to show the check can fail).
 class CountingSink final : public TelemetrySink {
  public:
-  CountingSink(std::size_t capacity, bool allocate_per_row) : allocate_(allocate_per_row) {
-    counts.reserve(capacity);
-  }
+  CountingSink(std::size_t capacity, bool allocate_per_row) : allocate_(allocate_per_row) { counts.reserve(capacity); }
   void Write(const TelemetryRow& row) override {
     if (counts.size() < counts.capacity()) counts.push_back(AllocationCount());
     if (allocate_) keep_ = std::make_unique<double>(row[0]);  // escapes: cannot be elided
@@ -79,10 +77,10 @@ TEST(MissionAllocation, PathLoopNeverAllocates) {
 }
 
 TEST(MissionAllocation, DisturbedRunNeverAllocates) {
-  ExpectNoAllocationInLoop("fig4_sine_comp",
-                           {"environment.current_sigma=[0.05, 0.05, 0.05]", "sensors.profile=mems_nav",
-                            "sensors.encoders.resolution_deg=0.01", "environment.current_profile=[[-10, 0.1, 0, 0], [0, 0.2, 0, 0]]",
-                            "simulation.duration=20"});
+  ExpectNoAllocationInLoop(
+      "fig4_sine_comp", {"environment.current_sigma=[0.05, 0.05, 0.05]", "sensors.profile=mems_nav",
+                         "sensors.encoders.resolution_deg=0.01",
+                         "environment.current_profile=[[-10, 0.1, 0, 0], [0, 0.2, 0, 0]]", "simulation.duration=20"});
 }
 
 // The check can fail: one allocation per telemetry row is seen between the progress calls.

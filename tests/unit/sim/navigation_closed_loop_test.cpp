@@ -36,14 +36,17 @@ TEST(NavigationClosedLoop, TheFig11PathStaysWithinItsBoundOnNavigationGradeSenso
   // bound is checked on the controller's cross-track plus the largest position-estimate error
   // (|true deviation| <= |estimated deviation| + |position error|).
   for (int seed : {1, 2, 3}) {
-    const RunResult r = RunScenario(
-        ScenarioModel::Build(LoadPreset("fig11_path", {"sensors.profile=mems_nav", "sensors.seed=" + std::to_string(seed)})),
-        nullptr);
+    const RunResult r =
+        RunScenario(ScenarioModel::Build(
+                        LoadPreset("fig11_path", {"sensors.profile=mems_nav", "sensors.seed=" + std::to_string(seed)})),
+                    nullptr);
     ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
     const double seen = MetricValue(r, "cross_track_max_m");
     const double pos_err = MetricValue(r, "nav_position_error_max_m");
-    std::printf("[ measured ] fig11_path mems_nav seed %d: cross-track max %.3f m, position error max %.3f m, "
-                "heading error rms %.3f deg\n", seed, seen, pos_err, MetricValue(r, "nav_heading_error_rms_deg"));
+    std::printf(
+        "[ measured ] fig11_path mems_nav seed %d: cross-track max %.3f m, position error max %.3f m, "
+        "heading error rms %.3f deg\n",
+        seed, seen, pos_err, MetricValue(r, "nav_heading_error_rms_deg"));
     EXPECT_LT(seen + pos_err, 0.8);
     EXPECT_GT(pos_err, 0.0);  // the filter ran: the estimate is not the truth
   }
@@ -55,7 +58,8 @@ TEST(NavigationClosedLoop, TheIdealProfileGivesTheControllerTheTruthAndIgnoresTh
   CollectingSink a, b;
   const RunResult r = RunScenario(ScenarioModel::Build(LoadPreset("fig11_path", {"simulation.duration=30"})), &a);
   const RunResult q = RunScenario(
-      ScenarioModel::Build(LoadPreset("fig11_path", {"simulation.duration=30", "navigation.gate_probability=0.9"})), &b);
+      ScenarioModel::Build(LoadPreset("fig11_path", {"simulation.duration=30", "navigation.gate_probability=0.9"})),
+      &b);
   ASSERT_EQ(a.rows.size(), b.rows.size());
   EXPECT_EQ(std::memcmp(a.rows.data(), b.rows.data(), a.rows.size() * sizeof(TelemetryRow)), 0);
   for (const TelemetryRow& row : a.rows) {
@@ -117,8 +121,9 @@ TEST(NavigationClosedLoop, TheTelemetryKeepsTheTruthAndTheErrorColumnsAreEstimat
     const TelemetryRow& a = sink.rows[i - 1];
     const TelemetryRow& b = sink.rows[i];
     const TelemetryRow& c = sink.rows[i + 1];
-    const Vec3 moved = (Vec3(At(c, Col::kX), At(c, Col::kY), At(c, Col::kZ)) -
-                        Vec3(At(a, Col::kX), At(a, Col::kY), At(a, Col::kZ))) / (2.0 * h);
+    const Vec3 moved =
+        (Vec3(At(c, Col::kX), At(c, Col::kY), At(c, Col::kZ)) - Vec3(At(a, Col::kX), At(a, Col::kY), At(a, Col::kZ))) /
+        (2.0 * h);
     const Mat3 R = RotationFromEuler({At(b, Col::kHeading), At(b, Col::kPitch), At(b, Col::kRoll)});
     worst = std::max(worst, (moved - R * Vec3(At(b, Col::kU), At(b, Col::kV), At(b, Col::kW))).norm());
     ASSERT_DOUBLE_EQ(At(b, Col::kHeadingErr), WrapPi(At(b, Col::kHeadingEst) - At(b, Col::kHeading)));
@@ -153,26 +158,26 @@ TEST(NavigationClosedLoop, ANoisyRunIsBitwiseRepeatableAndItsSeedMatters) {
 }
 
 TEST(NavigationClosedLoop, TheFilterConvergesInTheLoopFromAWrongLaunchPositionAndHeading) {
-  const RunResult r = RunScenario(
-      ScenarioModel::Build(LoadPreset("fig11_path", {"sensors.profile=mems_nav", "simulation.duration=60",
-                                                     "navigation.initial_position_error=[5, 0, 0]",
-                                                     "navigation.initial_heading_error_deg=20"})),
-      nullptr);
+  const RunResult r =
+      RunScenario(ScenarioModel::Build(LoadPreset("fig11_path", {"sensors.profile=mems_nav", "simulation.duration=60",
+                                                                 "navigation.initial_position_error=[5, 0, 0]",
+                                                                 "navigation.initial_heading_error_deg=20"})),
+                  nullptr);
   // The position error starts at 5 m (the max metric sees it) and ends small. The heading is
   // measured directly by the AHRS: its first sample, fused at t = 0 before any metric sample,
   // removes the 20 deg at once (initial sigma 20 deg against 0.5 deg of AHRS noise).
   EXPECT_GT(MetricValue(r, "nav_position_error_max_m"), 4.5);
   EXPECT_LT(MetricValue(r, "nav_heading_error_max_deg"), 1.0);
   CollectingSink sink;
-  (void)RunScenario(
-      ScenarioModel::Build(LoadPreset("fig11_path", {"sensors.profile=mems_nav", "simulation.duration=60",
-                                                     "navigation.initial_position_error=[5, 0, 0]",
-                                                     "navigation.initial_heading_error_deg=20"})),
-      &sink);
+  (void)RunScenario(ScenarioModel::Build(LoadPreset("fig11_path", {"sensors.profile=mems_nav", "simulation.duration=60",
+                                                                   "navigation.initial_position_error=[5, 0, 0]",
+                                                                   "navigation.initial_heading_error_deg=20"})),
+                    &sink);
   const TelemetryRow& last = sink.rows.back();
   const double pos = Vec3(At(last, Col::kXErr), At(last, Col::kYErr), At(last, Col::kZErr)).norm();
   const double head = std::abs(RadToDeg(At(last, Col::kHeadingErr)));
-  std::printf("[ measured ] after 60 s from 5 m / 20 deg off: position error %.3f m, heading error %.3f deg\n", pos, head);
+  std::printf("[ measured ] after 60 s from 5 m / 20 deg off: position error %.3f m, heading error %.3f deg\n", pos,
+              head);
   EXPECT_LT(pos, 0.3);
   EXPECT_LT(head, 1.0);
 }

@@ -54,8 +54,12 @@ class NumericKeys {
   }
 
  private:
-  std::string Path(std::string_view n) const { return prefix_.empty() ? std::string(n) : prefix_ + "." + std::string(n); }
-  void Add(std::string_view n, const FieldInfo& i, NumericKey::Shape s) { out_.push_back({Path(n), i.bounds, i.range_source, s}); }
+  std::string Path(std::string_view n) const {
+    return prefix_.empty() ? std::string(n) : prefix_ + "." + std::string(n);
+  }
+  void Add(std::string_view n, const FieldInfo& i, NumericKey::Shape s) {
+    out_.push_back({Path(n), i.bounds, i.range_source, s});
+  }
   std::vector<NumericKey>& out_;
   std::string prefix_;
 };

@@ -64,8 +64,9 @@ SensorData TimeTruth(double t) {
 double TickTime(long k) { return static_cast<double>(k) * kPeriod; }
 
 /// What the filter receives at every vehicle tick 0..ticks−1 of a run at 100 Hz.
-std::vector<NavSamples> RunSuite(const SensorParams& p, long ticks,
-                            const std::function<SensorData(double)>& truth_at = [](double) { return Truth(); }) {
+std::vector<NavSamples> RunSuite(
+    const SensorParams& p, long ticks,
+    const std::function<SensorData(double)>& truth_at = [](double) { return Truth(); }) {
   SensorSuite suite(p, kPeriod);
   std::vector<NavSamples> out(static_cast<std::size_t>(ticks));
   for (long k = 0; k < ticks; ++k) {
@@ -191,19 +192,32 @@ TEST(SensorSuite, SampleMeanAndSpreadMatchTheConfiguredBiasAndSigmaOnEveryChanne
       "  depth:\n    rate: 100\n    noise_m: 0.05\n    bias_m: 0.3\n"
       "  fix:\n    rate: 100\n    noise_m: 0.7\n");
   const std::vector<Channel> channels{
-      {"heading", [](const NavSamples& s) { return s.ahrs.heading; }, [](const SensorData& d) { return d.heading; }, 3 * kDeg, 2 * kDeg},
-      {"pitch", [](const NavSamples& s) { return s.ahrs.pitch; }, [](const SensorData& d) { return d.pitch; }, -1 * kDeg, 0.5 * kDeg},
-      {"roll", [](const NavSamples& s) { return s.ahrs.roll; }, [](const SensorData& d) { return d.roll; }, 0.25 * kDeg, 1 * kDeg},
-      {"gyro p", [](const NavSamples& s) { return s.ahrs.gyro.x(); }, [](const SensorData& d) { return d.w_b.x(); }, 0.1 * kDeg, 0.3 * kDeg},
-      {"gyro q", [](const NavSamples& s) { return s.ahrs.gyro.y(); }, [](const SensorData& d) { return d.w_b.y(); }, -0.2 * kDeg, 0.3 * kDeg},
-      {"gyro r", [](const NavSamples& s) { return s.ahrs.gyro.z(); }, [](const SensorData& d) { return d.w_b.z(); }, 0.4 * kDeg, 0.3 * kDeg},
-      {"dvl u", [](const NavSamples& s) { return s.dvl.v_b.x(); }, [](const SensorData& d) { return d.v_b.x(); }, 0.01, 0.02},
-      {"dvl v", [](const NavSamples& s) { return s.dvl.v_b.y(); }, [](const SensorData& d) { return d.v_b.y(); }, -0.03, 0.02},
-      {"dvl w", [](const NavSamples& s) { return s.dvl.v_b.z(); }, [](const SensorData& d) { return d.v_b.z(); }, 0.05, 0.02},
-      {"depth", [](const NavSamples& s) { return s.depth.depth; }, [](const SensorData& d) { return -d.p_0G.y(); }, 0.3, 0.05},
-      {"fix x", [](const NavSamples& s) { return s.fix.p_0G.x(); }, [](const SensorData& d) { return d.p_0G.x(); }, 0.0, 0.7},
-      {"fix y", [](const NavSamples& s) { return s.fix.p_0G.y(); }, [](const SensorData& d) { return d.p_0G.y(); }, 0.0, 0.7},
-      {"fix z", [](const NavSamples& s) { return s.fix.p_0G.z(); }, [](const SensorData& d) { return d.p_0G.z(); }, 0.0, 0.7},
+      {"heading", [](const NavSamples& s) { return s.ahrs.heading; }, [](const SensorData& d) { return d.heading; },
+       3 * kDeg, 2 * kDeg},
+      {"pitch", [](const NavSamples& s) { return s.ahrs.pitch; }, [](const SensorData& d) { return d.pitch; },
+       -1 * kDeg, 0.5 * kDeg},
+      {"roll", [](const NavSamples& s) { return s.ahrs.roll; }, [](const SensorData& d) { return d.roll; }, 0.25 * kDeg,
+       1 * kDeg},
+      {"gyro p", [](const NavSamples& s) { return s.ahrs.gyro.x(); }, [](const SensorData& d) { return d.w_b.x(); },
+       0.1 * kDeg, 0.3 * kDeg},
+      {"gyro q", [](const NavSamples& s) { return s.ahrs.gyro.y(); }, [](const SensorData& d) { return d.w_b.y(); },
+       -0.2 * kDeg, 0.3 * kDeg},
+      {"gyro r", [](const NavSamples& s) { return s.ahrs.gyro.z(); }, [](const SensorData& d) { return d.w_b.z(); },
+       0.4 * kDeg, 0.3 * kDeg},
+      {"dvl u", [](const NavSamples& s) { return s.dvl.v_b.x(); }, [](const SensorData& d) { return d.v_b.x(); }, 0.01,
+       0.02},
+      {"dvl v", [](const NavSamples& s) { return s.dvl.v_b.y(); }, [](const SensorData& d) { return d.v_b.y(); }, -0.03,
+       0.02},
+      {"dvl w", [](const NavSamples& s) { return s.dvl.v_b.z(); }, [](const SensorData& d) { return d.v_b.z(); }, 0.05,
+       0.02},
+      {"depth", [](const NavSamples& s) { return s.depth.depth; }, [](const SensorData& d) { return -d.p_0G.y(); }, 0.3,
+       0.05},
+      {"fix x", [](const NavSamples& s) { return s.fix.p_0G.x(); }, [](const SensorData& d) { return d.p_0G.x(); }, 0.0,
+       0.7},
+      {"fix y", [](const NavSamples& s) { return s.fix.p_0G.y(); }, [](const SensorData& d) { return d.p_0G.y(); }, 0.0,
+       0.7},
+      {"fix z", [](const NavSamples& s) { return s.fix.p_0G.z(); }, [](const SensorData& d) { return d.p_0G.z(); }, 0.0,
+       0.7},
   };
 
   constexpr long kN = 40000;
@@ -229,8 +243,8 @@ TEST(SensorSuite, SampleMeanAndSpreadMatchTheConfiguredBiasAndSigmaOnEveryChanne
     double lag = 0.0;
     for (long n = 1; n < kN; ++n) lag += (err[c][n] - m[c].mean) * (err[c][n - 1] - m[c].mean);
     EXPECT_LT(std::abs(lag / ((kN - 1) * m[c].sd * m[c].sd)), 5.0 / sqrt_n);
-    std::printf("  %-8s mean %+.6g (bias %+.6g)  sd %.6g (sigma %.6g)\n", channels[c].name, m[c].mean,
-                channels[c].bias, m[c].sd, sigma);
+    std::printf("  %-8s mean %+.6g (bias %+.6g)  sd %.6g (sigma %.6g)\n", channels[c].name, m[c].mean, channels[c].bias,
+                m[c].sd, sigma);
   }
   for (std::size_t c = 1; c < channels.size(); ++c) {
     double cross = 0.0;
@@ -245,7 +259,8 @@ TEST(SensorSuite, QuantisedValuesAreMultiplesOfTheStepWithinHalfAStepOfTheUnquan
   const std::string figures =
       "  profile: exact\n  seed: 9\n"
       "  ahrs:\n    heading_noise_deg: 0.5\n    pitch_noise_deg: 0.5\n    roll_noise_deg: 0.5\n";
-  const std::string dvl_depth = "  dvl:\n    rate: 100\n    noise_mps: 0.02\n  depth:\n    rate: 100\n    noise_m: 0.05\n";
+  const std::string dvl_depth =
+      "  dvl:\n    rate: 100\n    noise_mps: 0.02\n  depth:\n    rate: 100\n    noise_m: 0.05\n";
   const SensorParams raw = ParamsFromYaml(figures + dvl_depth);
   const SensorParams q = ParamsFromYaml(figures + "    resolution_deg: 0.05\n" + dvl_depth,
                                         {"sensors.dvl.resolution_mps=0.002", "sensors.depth.resolution_m=0.01"});
@@ -638,7 +653,8 @@ TEST(SensorSuite, ABiasRandomWalkGrowsItsVarianceAsWalkSquaredTimesTime) {
   for (int stage = 0; stage < 2; ++stage) {
     const double T = stage == 0 ? 2.0 : 10.0;
     SCOPED_TRACE(T);
-    ExpectVariance(heading[stage], w_heading * w_heading * T, stage == 0 ? "heading bias, T=2 s" : "heading bias, T=10 s");
+    ExpectVariance(heading[stage], w_heading * w_heading * T,
+                   stage == 0 ? "heading bias, T=2 s" : "heading bias, T=10 s");
     ExpectVariance(gyro[stage], w_gyro * w_gyro * T, stage == 0 ? "gyro bias, T=2 s" : "gyro bias, T=10 s");
     ExpectVariance(dvl[stage], w_dvl * w_dvl * T, stage == 0 ? "DVL bias, T=2 s" : "DVL bias, T=10 s");
     ExpectVariance(depth[stage], w_depth * w_depth * T, stage == 0 ? "depth bias, T=2 s" : "depth bias, T=10 s");
@@ -920,7 +936,8 @@ TEST(SensorProfiles, AKeyNextToTheProfileOverridesOnlyItsFigure) {
   const SensorParams by_set = LoadScenarioText("name: x\n", "x", {"sensors.profile=mems_nav"}).sensors;
   EXPECT_TRUE(DifferingKeys(by_set, code).empty()) << ::testing::PrintToString(DifferingKeys(by_set, code));
   const SensorParams set_on_file =
-      LoadScenarioText("sensors:\n  profile: exact\n  fix: {latency: 1.0}\n", "x", {"sensors.profile=mems_nav"}).sensors;
+      LoadScenarioText("sensors:\n  profile: exact\n  fix: {latency: 1.0}\n", "x", {"sensors.profile=mems_nav"})
+          .sensors;
   EXPECT_EQ(DifferingKeys(set_on_file, code), std::vector<std::string>{"sensors.fix.latency"});
   EXPECT_EQ(set_on_file.fix.latency, 1.0);
   const SensorParams two_sets =
@@ -980,8 +997,10 @@ std::string BuildError(const std::string& yaml, const std::vector<std::string>& 
 TEST(SensorConfig, BadValuesAreRefusedByTheLoaderWithFileLineAndKey) {
   EXPECT_MESSAGE(LoadError("sensors:\n  ahrs:\n    roll_noise_deg: -0.5\n"),
                  "s.yaml:3:21: sensors.ahrs.roll_noise_deg = -0.5: in [0, 90] deg");
-  EXPECT_MESSAGE(LoadError("sensors:\n  dvl:\n    noise_mps: -0.01\n"), "s.yaml:3:16: sensors.dvl.noise_mps = -0.01: in [0, 10] m/s");
-  EXPECT_MESSAGE(LoadError("sensors:\n  depth:\n    rate: 0\n"), "s.yaml:3:11: sensors.depth.rate = 0: in (0, 10000] Hz");
+  EXPECT_MESSAGE(LoadError("sensors:\n  dvl:\n    noise_mps: -0.01\n"),
+                 "s.yaml:3:16: sensors.dvl.noise_mps = -0.01: in [0, 10] m/s");
+  EXPECT_MESSAGE(LoadError("sensors:\n  depth:\n    rate: 0\n"),
+                 "s.yaml:3:11: sensors.depth.rate = 0: in (0, 10000] Hz");
   EXPECT_MESSAGE(LoadError("sensors:\n  ahrs:\n    gyro_noise_deg_s: .nan\n"),
                  "s.yaml:3:23: sensors.ahrs.gyro_noise_deg_s = .nan: a finite number");
   EXPECT_MESSAGE(LoadError("sensors:\n  profile: mems\n"),
@@ -993,7 +1012,8 @@ TEST(SensorConfig, BadValuesAreRefusedByTheLoaderWithFileLineAndKey) {
   EXPECT_MESSAGE(LoadError("sensors:\n  heading_noise_deg: 1\n"), "s.yaml:2:3: sensors.heading_noise_deg");
   EXPECT_MESSAGE(LoadError("name: x\n", {"sensors.encoders.resolution_deg=-0.1"}),
                  "sensors.encoders.resolution_deg = -0.1");
-  EXPECT_MESSAGE(LoadError("name: x\n", {"sensors.profile=perfect"}), "sensors.profile = perfect: one of: ideal, exact, mems_nav");
+  EXPECT_MESSAGE(LoadError("name: x\n", {"sensors.profile=perfect"}),
+                 "sensors.profile = perfect: one of: ideal, exact, mems_nav");
 }
 
 TEST(SensorConfig, RatesAndLatenciesMustFitTheVehicleLoop) {
@@ -1040,8 +1060,9 @@ TEST(SensorConfig, ScenarioBuildRefusesValuesSetFromCode) {
   } catch (const ConfigError& e) {
     std::vector<std::string> keys;
     for (const Violation& v : e.violations()) keys.push_back(v.key);
-    for (const char* k : {"sensors.ahrs.roll_noise_deg", "sensors.ahrs.pitch_bias_deg", "sensors.ahrs.gyro_bias_deg_s[1]",
-                          "sensors.dvl.rate", "sensors.depth.rate", "sensors.fix.latency", "sensors.seed"}) {
+    for (const char* k :
+         {"sensors.ahrs.roll_noise_deg", "sensors.ahrs.pitch_bias_deg", "sensors.ahrs.gyro_bias_deg_s[1]",
+          "sensors.dvl.rate", "sensors.depth.rate", "sensors.fix.latency", "sensors.seed"}) {
       EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k << "\n" << e.what();
     }
     EXPECT_EQ(keys.size(), 7u) << e.what();

@@ -30,8 +30,8 @@ double MetricValue(const RunResult& r, std::string_view name) {
 
 TEST(Simulation, TheSameScenarioGivesBitwiseIdenticalTelemetry) {
   // A run with a Gauss–Markov current (random numbers) and the duct loop active.
-  ScenarioParams p = LoadPreset("wobble_duct", {"environment.current_sigma=[0.05, 0.02, 0.05]",
-                                            "simulation.duration=8"});
+  ScenarioParams p =
+      LoadPreset("wobble_duct", {"environment.current_sigma=[0.05, 0.02, 0.05]", "simulation.duration=8"});
   const ScenarioModel m = ScenarioModel::Build(p);
   CollectingSink a, b;
   const RunResult ra = RunScenario(m, &a);
@@ -141,9 +141,9 @@ namespace {
 
 TEST(Simulation, ANumericallyUnstableSetupStopsAsDivergedAndKeepsItsTelemetry) {
   // Explicit (semi-implicit Euler) integration of a very stiff roll damper: k dt / J = 50 >> 2.
-  ScenarioParams p = LoadPreset("wobble_noduct", {"vehicle.roll_damping_linear=100000",
-                                                  "simulation.hull_integrator=semi_implicit_euler",
-                                                  "simulation.duration=5"});
+  ScenarioParams p =
+      LoadPreset("wobble_noduct", {"vehicle.roll_damping_linear=100000",
+                                   "simulation.hull_integrator=semi_implicit_euler", "simulation.duration=5"});
   CollectingSink s;
   const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
   EXPECT_EQ(r.status, RunStatus::kDiverged);

@@ -57,17 +57,17 @@ TEST(StepAllocation, DockingOnTheFilterNeverAllocatesInStep) {
 TEST(StepAllocation, PathNeverAllocatesInStep) { ExpectNoAllocationInStep("fig11_path", {}); }
 
 TEST(StepAllocation, DisturbedOpenLoopNeverAllocatesInStep) {
-  ExpectNoAllocationInStep("fig4_sine_comp",
-                           {"environment.current_sigma=[0.05, 0.05, 0.05]", "sensors.profile=mems_nav",
-                            "sensors.encoders.resolution_deg=0.01",
-                            "environment.current_profile=[[-10, 0.1, 0, 0], [0, 0.2, 0, 0]]", "simulation.duration=20"});
+  ExpectNoAllocationInStep(
+      "fig4_sine_comp", {"environment.current_sigma=[0.05, 0.05, 0.05]", "sensors.profile=mems_nav",
+                         "sensors.encoders.resolution_deg=0.01",
+                         "environment.current_profile=[[-10, 0.1, 0, 0], [0, 0.2, 0, 0]]", "simulation.duration=20"});
 }
 
 TEST(StepAllocation, VehicleAndDriveLevelCommandsNeverAllocate) {
   // The caller's set-points between steps, on the filter: Step and the accepted commands are free
   // of allocation (a refused command builds its message, which is allowed to allocate).
-  const ScenarioModel m =
-      ScenarioModel::Build(swan::testing::LoadPreset("fig8_dock_plus90", {"sensors.profile=mems_nav", "simulation.duration=20"}));
+  const ScenarioModel m = ScenarioModel::Build(
+      swan::testing::LoadPreset("fig8_dock_plus90", {"sensors.profile=mems_nav", "simulation.duration=20"}));
   Simulation vehicle(m, nullptr, ControlLevel::kVehicle);
   VehicleCommand c;
   c.prop_speed = 10.0;

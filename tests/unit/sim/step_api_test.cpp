@@ -144,7 +144,8 @@ TEST(StepApi, ResetGivesTheSameRunAgainBitwise) {
 }
 
 TEST(StepApi, AnotherSensorSeedGivesAnotherRunWhenSensorsAreModelled) {
-  const ScenarioModel m = ScenarioModel::Build(LoadPreset("fig8_dock_plus90", {"sensors.profile=mems_nav", "simulation.duration=20"}));
+  const ScenarioModel m =
+      ScenarioModel::Build(LoadPreset("fig8_dock_plus90", {"sensors.profile=mems_nav", "simulation.duration=20"}));
   Simulation s(m);
   s.StepFor(20.0);
   const PlantState a = s.state();
@@ -185,7 +186,8 @@ TEST(StepApi, TheAccessorsAgreeWithEachOther) {
   EXPECT_EQ(s.outputs().current_0, s.estimate().current_0);
 
   // mems_nav: the filter's estimate is close to the truth but not equal to it.
-  const ScenarioModel n = ScenarioModel::Build(LoadPreset("fig8_dock_plus90", {"simulation.duration=30", "sensors.profile=mems_nav"}));
+  const ScenarioModel n =
+      ScenarioModel::Build(LoadPreset("fig8_dock_plus90", {"simulation.duration=30", "sensors.profile=mems_nav"}));
   Simulation f(n);
   f.StepFor(12.0);
   EXPECT_EQ(f.truth().p_0G, f.state().p_0G);
@@ -193,7 +195,8 @@ TEST(StepApi, TheAccessorsAgreeWithEachOther) {
   EXPECT_LT((f.estimate().p_0G - f.truth().p_0G).norm(), 2.0);
   EXPECT_NE(f.estimate().heading, f.truth().heading);
   EXPECT_LT(std::abs(f.estimate().heading - f.truth().heading), 0.1);
-  EXPECT_DOUBLE_EQ(f.last_samples().t, f.time() - static_cast<double>(n.vehicle_every) * n.params.simulation.numerics.dt);
+  EXPECT_DOUBLE_EQ(f.last_samples().t,
+                   f.time() - static_cast<double>(n.vehicle_every) * n.params.simulation.numerics.dt);
 }
 
 TEST(StepApi, AnEndedRunStaysEnded) {
@@ -262,8 +265,8 @@ RunResult DocsExample() {
     if (sim.time() >= 60.0 && worst > 5.0) break;  // give up: Finish ends the run here
   }
   const swan::RunResult result = sim.Finish();  // metrics and criteria, as RunScenario returns
-  std::printf("%s at t = %.2f s, worst position error %.3f m\n",
-              std::string(swan::ToString(result.status)).c_str(), result.sim_time, worst);
+  std::printf("%s at t = %.2f s, worst position error %.3f m\n", std::string(swan::ToString(result.status)).c_str(),
+              result.sim_time, worst);
   // --- docs example end ---
   return result;
 }

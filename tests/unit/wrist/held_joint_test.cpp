@@ -108,7 +108,8 @@ TEST(HeldJoint, TheReachableSetsBoundaryAgreesWithABruteForceScan) {
             // a second root with the IK not scaled back there (math.md §3.4.1: the set is what the
             // degraded mode's solver can use, a conservative one); count those cases.
             EXPECT_FALSE(SolveDuctForHeldJoint(m, ToDeflection({b + 1e-3, a}), roll, leg, held,
-                                               held - m.theta_home()[leg] + roll).ok);
+                                               held - m.theta_home()[leg] + roll)
+                             .ok);
             if (BruteForceReachable(m, ToDeflection({b + 1e-2, a}), roll, leg, held)) ++second_root;
             ++boundaries;
           }
@@ -120,7 +121,8 @@ TEST(HeldJoint, TheReachableSetsBoundaryAgreesWithABruteForceScan) {
   EXPECT_GT(boundaries, 0);
   // Most boundaries are real ones (no usable pose just outside, by brute force).
   EXPECT_LE(second_root * 10, boundaries) << second_root << " of " << boundaries;
-  std::printf("reachable-set boundaries checked: %d, with a second usable root just outside: %d\n", boundaries, second_root);
+  std::printf("reachable-set boundaries checked: %d, with a second usable root just outside: %d\n", boundaries,
+              second_root);
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ TEST(WristIk, EveryLegClosesAndStaysOnTheWPlusBranch) {
     for (int i = 0; i < 3; ++i) {
       const Vec3 w = ProximalAxis(m, r.theta[i]);
       const Vec3 v = DistalAxis(m, i, R);
-      EXPECT_LT(Vec3::UnitZ().cross(w).dot(v), 0.0);  // s = +1: every B_ii < 0
+      EXPECT_LT(Vec3::UnitZ().cross(w).dot(v), 0.0);              // s = +1: every B_ii < 0
       EXPECT_LE(std::fabs(r.theta[i] - m.theta_home()[i]), kPi);  // representative near home
     }
   }
@@ -267,7 +267,7 @@ TEST(WristIk, TheCarriedThreeTermCommandAgreesWithTheDirectOneOverManyTurns) {
     prev_direct = a.theta;
     prev_carried = b.theta;
   }
-  EXPECT_GT(sigma, 20.0 * kPi);   // more than ten duct turns
+  EXPECT_GT(sigma, 20.0 * kPi);  // more than ten duct turns
   EXPECT_EQ(scaled, 1);
   EXPECT_GT(carried_calls, 35000);
   EXPECT_LT(worst, 5e-13);  // measured 1.1e-13: a few ulps of joint angles of ~100 rad

@@ -168,8 +168,8 @@ TEST(WristFrames, ThrustAxisInBodyAxesIsTheWristAxisPermuted) {
   // Paper eq. (1) signs: δd > 0 tilts towards +y_b (up), δr > 0 towards +z_b (starboard).
   EXPECT_GT(ThrustAxisBody({0.2, 0.0}).y(), 0.0);
   EXPECT_GT(ThrustAxisBody({0.0, 0.2}).z(), 0.0);
-  EXPECT_NEAR(ToTiltAzimuth({0.2, 0.0}).azimuth, 0.0, 1e-15);       // x_s = y_b
-  EXPECT_NEAR(ToTiltAzimuth({0.0, 0.2}).azimuth, kPi / 2, 1e-15);   // y_s = z_b
+  EXPECT_NEAR(ToTiltAzimuth({0.2, 0.0}).azimuth, 0.0, 1e-15);      // x_s = y_b
+  EXPECT_NEAR(ToTiltAzimuth({0.0, 0.2}).azimuth, kPi / 2, 1e-15);  // y_s = z_b
 }
 
 TEST(WristFrames, TiltTorsionRoundTripsAndMatchesTheZyzExtraction) {

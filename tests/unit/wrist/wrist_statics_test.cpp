@@ -133,8 +133,8 @@ TEST(WristSingularity, OtherGeometriesMatchTheTableOfMathMd) {
   struct Row {
     double a1, a2, z1, z2, inv_cond;
   };
-  for (const Row& r : {Row{40, 90, 0.451, 0.885, 0.425}, Row{50, 90, 0.663, 0.752, 0.424},
-                       Row{60, 90, 0.749, 0.441, 0.239}}) {
+  for (const Row& r :
+       {Row{40, 90, 0.451, 0.885, 0.425}, Row{50, 90, 0.663, 0.752, 0.424}, Row{60, 90, 0.749, 0.441, 0.239}}) {
     const Minima mins = ScanMinima(Geometry(r.a1, r.a2), 35);
     EXPECT_NEAR(mins.z1, r.z1, 0.003) << r.a1;
     EXPECT_NEAR(mins.z2, r.z2, 0.003) << r.a1;
@@ -146,8 +146,8 @@ TEST(WristSingularity, InverseConditionFallsWithTiltAsInMathMd) {
   // 1/κ minimum over torsions: 0.65 at 10°, 0.61 at 20°, 0.575 at 25°, 0.53 at 30°, 0.38 at 40°,
   // 0.19 at 44°.
   const WristModel m = DefaultWrist();
-  for (auto [eps, want] : {std::pair{10.0, 0.65}, {20.0, 0.61}, {25.0, 0.575}, {30.0, 0.53},
-                           {40.0, 0.38}, {44.0, 0.19}}) {
+  for (auto [eps, want] :
+       {std::pair{10.0, 0.65}, {20.0, 0.61}, {25.0, 0.575}, {30.0, 0.53}, {40.0, 0.38}, {44.0, 0.19}}) {
     double lo = 1e9;
     for (int j = 0; j < 720; ++j) {
       const Mat3 R = TiltTorsion(kTwoPi * j / 720, DegToRad(eps), 0.0);
