@@ -203,18 +203,25 @@ class SteadyAverage final : public TelemetrySink {
   double n_{0.0}, pitch_{0.0}, u_{0.0}, thrust_{0.0}, delta_d_{0.0};
 };
 
+// An open-loop scenario from rest at constant thrust and constant deflections (as YAML text).
+std::string ConstantOpenLoopYaml(const std::string& name, double thrust, const std::string& delta_d_deg,
+                                 const std::string& delta_r_deg, int duration) {
+  return "name: " + name +
+         "\n"
+         "initial: {position: [0, 0, 0], heading_deg: 0, pitch_deg: 0}\n"
+         "mission: {type: open_loop}\n"
+         "controller:\n"
+         "  duct: {mode: feedforward_and_roll_feedback}\n"
+         "  open_loop: {prop_mode: thrust, thrust0: " +
+         std::to_string(thrust) + ", thrust1: " + std::to_string(thrust) +
+         ", t_step: 0, deflection_mode: constant, delta_d_deg: " + delta_d_deg + ", delta_r_deg: " + delta_r_deg +
+         "}\n"
+         "simulation: {duration: " +
+         std::to_string(duration) + ", record_rate: 10}\n";
+}
+
 SteadyAverage RunOpenLoop(double thrust, double delta_d) {
-  const std::string yaml =
-      "name: min_speed_check\n"
-      "initial: {position: [0, 0, 0], heading_deg: 0, pitch_deg: 0}\n"
-      "mission: {type: open_loop}\n"
-      "controller:\n"
-      "  duct: {mode: feedforward_and_roll_feedback}\n"
-      "  open_loop: {prop_mode: thrust, thrust0: " +
-      std::to_string(thrust) + ", thrust1: " + std::to_string(thrust) +
-      ", t_step: 0, deflection_mode: constant, delta_d_deg: " + std::to_string(RadToDeg(delta_d)) +
-      ", delta_r_deg: 0}\n"
-      "simulation: {duration: 200, record_rate: 10}\n";
+  const std::string yaml = ConstantOpenLoopYaml("min_speed_check", thrust, std::to_string(RadToDeg(delta_d)), "0", 200);
   const ScenarioModel model = LoadAndBuildScenarioText(yaml, "min_speed_check", {});
   SteadyAverage avg(100.0);
   const RunResult r = RunScenario(model, &avg);
@@ -350,16 +357,7 @@ TEST(Missions, TurnRadiusFormulaMatchesTheSteadyTurnOfThePlant) {
   const VehicleModelParams vehicle;
   const SteadyTurn predicted = SteadyTurnAt(vehicle, DegToRad(17.5));
   for (double thrust : {25.0, 50.0}) {
-    const std::string yaml =
-        "name: turn_check\n"
-        "initial: {position: [0, 0, 0], heading_deg: 0, pitch_deg: 0}\n"
-        "mission: {type: open_loop}\n"
-        "controller:\n"
-        "  duct: {mode: feedforward_and_roll_feedback}\n"
-        "  open_loop: {prop_mode: thrust, thrust0: " +
-        std::to_string(thrust) + ", thrust1: " + std::to_string(thrust) +
-        ", t_step: 0, deflection_mode: constant, delta_d_deg: 0, delta_r_deg: 17.5}\n"
-        "simulation: {duration: 120, record_rate: 10}\n";
+    const std::string yaml = ConstantOpenLoopYaml("turn_check", thrust, "0", "17.5", 120);
     const ScenarioModel model = LoadAndBuildScenarioText(yaml, "turn_check", {});
     class Circle final : public TelemetrySink {
      public:
