@@ -12,18 +12,20 @@ mode="${1:-both}"
 build=build/release
 [ -x "$build/apps/swan/swan" ] || { echo "test_timing: build first (scripts/build.sh release)" >&2; exit 2; }
 select="${SWAN_TIMING_TESTS:-.}"  # a ctest -R regex; the whole release suite by default
+# The repository checks read files, not the clock (tests/repo): the plain suite runs them once.
+skip="^repo_checks$"
 
 slowed() {
   taskset -c 0 bash -c 'while :; do :; done' &
   local hog=$!
   trap 'kill $hog 2>/dev/null || true' RETURN
   echo "test_timing: slowed (one core shared with a busy loop)"
-  SWAN_TEST_TIMEOUT_SCALE=4 taskset -c 0 ctest --test-dir "$build" -R "$select" --output-on-failure --timeout 6000
+  SWAN_TEST_TIMEOUT_SCALE=4 taskset -c 0 ctest --test-dir "$build" -R "$select" -E "$skip" --output-on-failure --timeout 6000
 }
 
 sped() {
   echo "test_timing: sped (SWAN_TEST_SPEED=8)"
-  SWAN_TEST_SPEED=8 ctest --test-dir "$build" -R "$select" --output-on-failure
+  SWAN_TEST_SPEED=8 ctest --test-dir "$build" -R "$select" -E "$skip" --output-on-failure
 }
 
 case "$mode" in
