@@ -1,8 +1,6 @@
 #include "io/params_text_internal.hpp"
 
 #include <algorithm>
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <vector>
 
