@@ -178,7 +178,8 @@ class Result:
 
     Attributes:
         status: ``completed`` (the mission reported completion), ``finished`` (the run reached its
-            duration), ``mission_failed``, ``diverged``, ``fk_failed`` or ``wall_timeout`` (RunStatus).
+            duration), ``mission_failed``, ``degraded_unreachable`` or ``degraded_failed`` (a drive
+            fault, docs/faults.md), ``diverged``, ``fk_failed`` or ``wall_timeout`` (RunStatus).
         success: True when the status is completed/finished and every criterion was met (exit code
             0 of ``swan run``).
         message: detail of a failure ('' otherwise).

@@ -69,11 +69,13 @@ const DriveDiagnosis& DriveMonitor::Update(const SensorData& s, const Vec3& u_pr
     bool weak = false;
     if (watch_weak && slip_for_[k] > 3.0 * p_.weak_filter_time && std::abs(i_f_[k]) > weak_current_) {
       const double drive_torque = m_.torque_constant * i_f_[k];
-      const double taken = p_.rotor_inertia * (w_m - w_prev) * inv_accel + fr_f_[k];
-      const double ratio = taken / drive_torque;
-      peaks_.weak = std::max(peaks_.weak, Ratio(1.0 - ratio, 1.0 - p_.weak_torque_ratio));
-      weak = ratio < p_.weak_torque_ratio;
-      if (weak && weak_for_[k] + dt >= p_.weak_persistence) d_.torque_ratio = ratio;
+      const double inertial = p_.rotor_inertia * (w_m - w_prev) * inv_accel;
+      if (std::abs(inertial) <= p_.weak_max_inertial_share * std::abs(drive_torque)) {
+        const double ratio = (inertial + fr_f_[k]) / drive_torque;
+        peaks_.weak = std::max(peaks_.weak, Ratio(1.0 - ratio, 1.0 - p_.weak_torque_ratio));
+        weak = ratio < p_.weak_torque_ratio;
+        if (weak && weak_for_[k] + dt >= p_.weak_persistence) d_.torque_ratio = ratio;
+      }
     }
     weak_for_[k] = weak ? weak_for_[k] + dt : 0.0;
     if (watch_weak) peaks_.weak_time = std::max(peaks_.weak_time, Ratio(weak_for_[k], p_.weak_persistence));

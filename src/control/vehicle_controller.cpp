@@ -36,6 +36,9 @@ void VehicleController::Start(const SensorData& s) {
   reach_ = HeldReachableSet{};
   unreachable_since_ = -1.0;
   unreachable_[0] = '\0';
+  degraded_failure_[0] = '\0';
+  q_degraded_ = 0.0;
+  reversal_ = false;
   last_voltage_.setZero();
   t_vehicle_ = t_servo_ = s.t;
   telemetry_ = ControlTelemetry{};
@@ -46,12 +49,18 @@ void VehicleController::TickVehicle(const SensorData& s) {
   const double dt = s.t - t_vehicle_;
   t_vehicle_ = s.t;
   last_ = autopilot_.Update(s, dt);
+  if (tvc_.held_drive() >= 0 && degraded_failure_[0] == '\0' && autopilot_.mission_state() == MissionState::kFailed) {
+    // The mission failed on two drives: say so, with the fault and the limits the mode flew under.
+    const DriveDiagnosis& d = monitor_.diagnosis();
+    std::snprintf(degraded_failure_, sizeof degraded_failure_,
+                  "drive %d %s at t = %.6g s, flying on two drives with the propeller limited to %.3g rev/s by the "
+                  "roll bound (top speed %.3g m/s): %s",
+                  d.drive + 1, d.kind == DriveFaultClass::kStuck ? "stuck" : "ran away", d.time, n_degraded_,
+                  u_degraded_, autopilot_.failure_reason());
+  }
   // Degraded mode: the propeller speed limited by the roll bound (math.md §5.1.2).
   double n_ref = last_.prop_speed_ref;
-  if (tvc_.held_drive() >= 0) {
-    const double n_max = ramp_ > 0.0 ? n_degraded_ * std::clamp((s.t - t_hold_) / ramp_, 0.0, 1.0) : n_degraded_;
-    n_ref = std::clamp(n_ref, -n_max, n_max);
-  }
+  if (tvc_.held_drive() >= 0) n_ref = DegradedPropSpeed(n_ref, s.t, dt);
   tvc_.SetDemand(last_.deflection_ref, n_ref);
   tvc_.UpdateVehicle(s, dt);
   telemetry_.heading_ref = last_.heading_ref;
@@ -62,6 +71,28 @@ void VehicleController::TickVehicle(const SensorData& s) {
   telemetry_.leg = last_.leg;
   telemetry_.holding = last_.phase == AutopilotPhase::kHolding;
   tvc_.FillTelemetry(telemetry_);
+}
+
+double VehicleController::DegradedPropSpeed(double n_ref, double t, double dt) {
+  // The speed limit of the roll bound, rising from 0 over degraded_thrust_ramp after the hold.
+  // A reversal of the propeller reverses its unbalanced roll torque q = n|n|: as a step, twice
+  // the static roll's torque, which a lightly damped roll mode answers with up to three times the
+  // static roll. So a reversal moves q through zero at most at q_max per degraded_thrust_ramp, a
+  // change slower than the roll period (math.md §5.1.2); any other change is followed at once.
+  const double n_max = ramp_ > 0.0 ? n_degraded_ * std::clamp((t - t_hold_) / ramp_, 0.0, 1.0) : n_degraded_;
+  const double q_target = std::clamp(n_ref, -n_max, n_max) * std::min(std::abs(n_ref), n_max);
+  const bool reversing = q_target * q_degraded_ < 0.0 ||
+                         (reversal_ && q_target * reversal_sign_ > 0.0 && std::abs(q_degraded_) < std::abs(q_target));
+  if (ramp_ > 0.0 && reversing) {
+    if (!reversal_) reversal_sign_ = q_target > 0.0 ? 1.0 : -1.0;
+    reversal_ = true;
+    const double step = n_degraded_ * n_degraded_ / ramp_ * std::max(dt, 0.0);
+    q_degraded_ += std::clamp(q_target - q_degraded_, -step, step);
+  } else {
+    reversal_ = false;
+    q_degraded_ = q_target;
+  }
+  return std::copysign(std::sqrt(std::abs(q_degraded_)), q_degraded_);
 }
 
 void VehicleController::TickServo(const SensorData& s, ActuatorCommand& out) {
@@ -77,6 +108,8 @@ void VehicleController::TickServo(const SensorData& s, ActuatorCommand& out) {
       // others. A weak drive stays in use (docs/faults.md).
       tvc_.HoldDrive(d.drive);
       t_hold_ = s.t;
+      q_degraded_ = 0.0;
+      reversal_ = false;
       reach_ = ComputeHeldReachableSet(tvc_.wrist(), d.drive, s.theta(d.drive), s.roll, tvc_.wrist().tilt_reach_max());
       if (u_degraded_ < min_speed_ && unreachable_[0] == '\0') {
         std::snprintf(unreachable_, sizeof unreachable_,

@@ -31,6 +31,7 @@ std::string_view ToString(RunStatus s) {
     case RunStatus::kFkFailed: return "fk_failed";
     case RunStatus::kWallTimeout: return "wall_timeout";
     case RunStatus::kDegradedUnreachable: return "degraded_unreachable";
+    case RunStatus::kDegradedFailed: return "degraded_failed";
   }
   return "unknown";
 }
@@ -313,11 +314,12 @@ struct Simulation::Impl {
       End(RunStatus::kMissionFailed, j);
       return true;
     }
-    if (ms == MissionState::kDegradedUnreachable) {
-      PrintfInto(r.message, "the degraded mode cannot reach the target at t = %.6g s", t);
-      r.message += ": ";
-      r.message += ctrl->failure_reason();
-      End(RunStatus::kDegradedUnreachable, j);
+    if (ms == MissionState::kDegradedUnreachable || ms == MissionState::kDegradedFailed) {
+      const bool unreachable = ms == MissionState::kDegradedUnreachable;
+      PrintfInto(r.message, "%s at t = %.6g s: %s",
+                 unreachable ? "the degraded mode cannot reach the target" : "the mission failed in the degraded mode",
+                 t, ctrl->failure_reason());
+      End(unreachable ? RunStatus::kDegradedUnreachable : RunStatus::kDegradedFailed, j);
       return true;
     }
     if (ms == MissionState::kComplete && complete_at < 0) complete_at = j + 1;

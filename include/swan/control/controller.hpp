@@ -8,9 +8,10 @@
 namespace swan {
 
 /// Mission outcome reported by a controller.
-/// kDegradedUnreachable: a drive failed and the degraded mode cannot reach the target
-/// (docs/faults.md); failure_reason() says why.
-enum class MissionState { kRunning, kComplete, kFailed, kDegradedUnreachable };
+/// kDegradedUnreachable: a drive failed and the degraded mode cannot reach the target;
+/// kDegradedFailed: the mission failed while flying in the degraded mode (docs/faults.md).
+/// failure_reason() says why.
+enum class MissionState { kRunning, kComplete, kFailed, kDegradedUnreachable, kDegradedFailed };
 
 /// Internal references a controller exposes for telemetry (NaN-free; 0 when unused).
 struct ControlTelemetry {

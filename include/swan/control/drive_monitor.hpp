@@ -11,9 +11,9 @@
 ///               A = F[K̂_m i]                          (the torque the current should give)
 ///               B = Ĵ (ω_m − F[ω_m])/(T_w + Δt) + F[b̂ ω_m + M̂_r sgn ω_m]   (the torque the motion took)
 ///             ŝ = B/A < weak_torque_ratio for `weak_persistence`, evaluated only while the shaft
-///             has turned one way faster than weak_min_rate for 3 T_w and |A| > weak_min_torque M̂_r
-///             (math.md §5.1.1). A weak drive stays in use; the monitor goes on watching for a
-///             stuck or runaway drive, which then replaces it in the diagnosis.
+///             has turned one way faster than weak_min_rate for 3 T_w, |A| > weak_min_torque M̂_r and the
+///             inertial part of B stays within weak_max_inertial_share |A| (math.md §5.1.1). A weak drive stays in use;
+///             the monitor goes on watching for a stuck or runaway drive, which then replaces it in the diagnosis.
 /// A stuck or runaway fault is latched: one drive, one class, the time it was decided.
 #include <array>
 #include <cstdint>
@@ -36,17 +36,18 @@ inline constexpr std::array<EnumName<DriveFaultClass>, 4> kDriveFaultClassNames{
 /// YAML block `controller.fault_detection`.
 struct DriveMonitorParams {
   bool enabled{true};
-  double persistence{0.04};        ///< a residual must stay over its threshold this long [s]
-  double stuck_rate{0.01};         ///< |θ̇| below this is "not moving" [rad/s, joint side]
-  double stuck_torque_ratio{3.0};  ///< K̂_m|i| above this many times M̂_r is "pushing hard" [-]
-  double voltage_residual{7.2};    ///< |r_u| above this is an amplifier fault [V] (0.3 u_max)
-  double motor_inductance{4e-3};   ///< L̂, the monitor's estimate of the armature inductance [H]
-  double rotor_inertia{1e-4};      ///< Ĵ, the monitor's estimate of the inertia at the motor shaft [kg·m²]
-  double weak_torque_ratio{0.75};  ///< ŝ below this is a weak drive [-]
-  double weak_filter_time{0.05};   ///< T_w, low-pass time constant of both sides of the shaft equation [s]
-  double weak_persistence{0.1};    ///< ŝ must stay below its threshold this long [s]
-  double weak_min_rate{0.1};       ///< the test runs only while |θ̇| exceeds this [rad/s, joint side]
-  double weak_min_torque{2.0};     ///< … and while |A| exceeds this many M̂_r [-]
+  double persistence{0.04};             ///< a residual must stay over its threshold this long [s]
+  double stuck_rate{0.01};              ///< |θ̇| below this is "not moving" [rad/s, joint side]
+  double stuck_torque_ratio{3.0};       ///< K̂_m|i| above this many times M̂_r is "pushing hard" [-]
+  double voltage_residual{7.2};         ///< |r_u| above this is an amplifier fault [V] (0.3 u_max)
+  double motor_inductance{4e-3};        ///< L̂, the monitor's estimate of the armature inductance [H]
+  double rotor_inertia{1e-4};           ///< Ĵ, the monitor's estimate of the inertia at the motor shaft [kg·m²]
+  double weak_torque_ratio{0.75};       ///< ŝ below this is a weak drive [-]
+  double weak_filter_time{0.05};        ///< T_w, low-pass time constant of both sides of the shaft equation [s]
+  double weak_persistence{0.1};         ///< ŝ must stay below its threshold this long [s]
+  double weak_min_rate{0.1};            ///< the test runs only while |θ̇| exceeds this [rad/s, joint side]
+  double weak_min_torque{1.2};          ///< … and while |A| exceeds this many M̂_r [-]
+  double weak_max_inertial_share{1.0};  ///< … and while |Ĵ ω̇_m| ≤ this share of |A| [-]
   double roll_max{DegToRad(8.0)};  ///< degraded mode: propeller speed limited so the static roll is half this [rad]
   double degraded_min_speed{0.2};  ///< degraded mode: top speed under that limit below which the mission ends [m/s]
   double degraded_thrust_ramp{
@@ -130,6 +131,15 @@ struct DriveMonitorParams {
              .source = "math.md §5.1.1",
              .range_source = "in units of the estimated dry friction: from half of it (below, friction dominates the "
                              "shaft equation) to 100 times, beyond any torque the amplifier gives"});
+    v.Field("weak_max_inertial_share", weak_max_inertial_share,
+            {.unit = "",
+             .bounds = {0.05, 100.0},
+             .doc = "largest inertial torque J w_dot at the motor shaft, as a share of the filtered motor torque |A|, "
+                    "at which the weak-drive test runs: beyond it the torque the motion took is a small difference of "
+                    "large terms and the inertia the monitor does not know (the platform's, reflected) decides it",
+             .source = "math.md §5.1.1",
+             .range_source = "a share of the motor torque: from 0.05 (the test runs only in nearly steady slipping) "
+                             "to 100, where it never pauses"});
     v.Angle(
         "roll_max_deg", roll_max,
         {.unit = "deg",

@@ -20,10 +20,14 @@ class VehicleController final : public Controller {
   void TickServo(const SensorData& s, ActuatorCommand& out) override;
   const ControlTelemetry& telemetry() const override { return telemetry_; }
   MissionState mission_state() const override {
-    return unreachable_[0] != '\0' ? MissionState::kDegradedUnreachable : autopilot_.mission_state();
+    if (unreachable_[0] != '\0') return MissionState::kDegradedUnreachable;
+    if (degraded_failure_[0] != '\0') return MissionState::kDegradedFailed;
+    return autopilot_.mission_state();
   }
   const char* failure_reason() const override {
-    return unreachable_[0] != '\0' ? unreachable_ : autopilot_.failure_reason();
+    if (unreachable_[0] != '\0') return unreachable_;
+    if (degraded_failure_[0] != '\0') return degraded_failure_;
+    return autopilot_.failure_reason();
   }
 
   const Autopilot& autopilot() const { return autopilot_; }
@@ -37,6 +41,9 @@ class VehicleController final : public Controller {
   const HeldReachableSet& degraded_reachable_set() const { return reach_; }
 
  private:
+  /// Degraded mode: the propeller speed the roll bound and its rate limit allow for n_ref.
+  double DegradedPropSpeed(double n_ref, double t, double dt);
+
   Autopilot autopilot_;
   ThrustVectorControl tvc_;
   DriveMonitor monitor_;
@@ -45,14 +52,18 @@ class VehicleController final : public Controller {
   ControlTelemetry telemetry_{};
   double t_vehicle_{0.0};
   double t_servo_{0.0};
-  double n_degraded_;   // |n*| limit once a drive is held [rev/s]
-  double u_degraded_;   // top speed at the thrust of that limit [m/s]
-  double min_speed_;    // degraded_min_speed [m/s]
-  double ramp_;         // degraded_thrust_ramp [s]
-  double t_hold_{0.0};  // when the drive was held [s]
+  double n_degraded_;          // |n*| limit once a drive is held [rev/s]
+  double u_degraded_;          // top speed at the thrust of that limit [m/s]
+  double min_speed_;           // degraded_min_speed [m/s]
+  double ramp_;                // degraded_thrust_ramp [s]
+  double t_hold_{0.0};         // when the drive was held [s]
+  bool reversal_{false};       // degraded mode: a propeller reversal under way
+  double reversal_sign_{0.0};  // … towards this sign of q
+  double q_degraded_{0.0};     // degraded mode: the propeller's n|n| commanded, rate-limited [rev²/s²]
   HeldReachableSet reach_{};
   double unreachable_since_{-1.0};  // first servo tick of the current run of unsolvable held-joint ticks
   char unreachable_[200]{};         // reason of kDegradedUnreachable, "" while reachable
+  char degraded_failure_[512]{};    // reason of kDegradedFailed: the fault, the mode's limits, the mission's reason
 };
 
 }  // namespace swan

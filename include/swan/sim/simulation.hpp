@@ -22,6 +22,7 @@ enum class RunStatus {
   kFkFailed,             ///< the wrist forward kinematics lost the working mode
   kWallTimeout,          ///< wall-clock limit exceeded
   kDegradedUnreachable,  ///< a drive failed and the degraded mode cannot reach the target (docs/faults.md)
+  kDegradedFailed,       ///< the mission failed while flying in the degraded mode (docs/faults.md)
 };
 std::string_view ToString(RunStatus s);
 

@@ -127,6 +127,41 @@ TEST(FaultMission, AWeakDriveIsFoundAsWeakWithinHalfASecondAndStaysInUse) {
   }
 }
 
+TEST(FaultMission, AWeakDriveIsFoundWhileTheVehicleHoldsStation) {
+  // At 110 s of docking mission 2 the vehicle brakes and holds P0: the propeller turns slowly and
+  // reverses, the duct spin with it, and a healthy drive needs only 1.4-2.6 times its dry friction.
+  // The torque floor k_w = 1.2 (math.md §5.1.1) lets the test run there.
+  for (int drive = 1; drive <= 3; ++drive) {
+    const ScenarioParams p =
+        LoadPreset("fig8_dock_plus90", {"drives.fault_motor=" + std::to_string(drive), "drives.fault_time=110",
+                                        "drives.fault_kind=slowed", "drives.fault_torque_scale=0.5"});
+    CollectingSink s;
+    const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
+    const Found f = FirstFault(s.rows);
+    EXPECT_EQ(f.drive, drive);
+    EXPECT_EQ(f.kind, 3);
+    EXPECT_GE(f.t, 110.0);
+    EXPECT_LE(f.t, 110.5) << "drive " << drive;
+    EXPECT_EQ(r.status, RunStatus::kCompleted) << drive << ": " << r.message;
+  }
+}
+
+TEST(FaultMission, TheWeakTestPausesWhileTheShaftAcceleratesHard) {
+  // A fault-free docking on mems_nav sensors in a weak cross current (row 188 of
+  // scenarios/studies/fault_false_alarm.sweep.yaml): a healthy joint decelerating from 5.6 rad/s
+  // reads as weak for 99 ms of the 100 ms persistence when the inertial share is not bounded. With
+  // the default bound (weak_max_inertial_share = 1) the same run stays far from a false alarm.
+  const std::vector<std::string> row = {"sensors.profile=mems_nav", "sensors.seed=1151067737",
+                                        "environment.current=[0.0528830652256454, 0, 0.0528830652256454]"};
+  std::vector<std::string> unbounded = row;
+  unbounded.push_back("controller.fault_detection.weak_max_inertial_share=100");
+  const RunResult with_bound = RunScenario(ScenarioModel::Build(LoadPreset("fig8_dock_plus90", row)), nullptr);
+  const RunResult without = RunScenario(ScenarioModel::Build(LoadPreset("fig8_dock_plus90", unbounded)), nullptr);
+  EXPECT_EQ(with_bound.fault.drive, 0);
+  EXPECT_GT(without.fault.peak_weak_time, 0.8) << "the hard deceleration must reach the test without the bound";
+  EXPECT_LT(with_bound.fault.peak_weak_time, 0.3);
+}
+
 TEST(FaultMission, AWeakDriveWithNinetyPercentOfItsTorqueIsNotFlagged) {
   // The limit of the test (docs/faults.md): 10 % lost is inside the threshold of 0.75.
   const ScenarioParams p = LoadPreset("fig8_dock_free", {"drives.fault_motor=2", "drives.fault_time=20",
@@ -159,6 +194,33 @@ TEST(FaultMission, TheRollBoundHoldsInTheDegradedModeWhereItWouldOtherwiseBeExce
   EXPECT_TRUE(r.fault.held);
   EXPECT_LE(r.fault.roll_max_abs_deg, 8.0);
   EXPECT_NE(r_free.status, RunStatus::kFkFailed);
+}
+
+TEST(FaultMission, APropellerReversalInTheDegradedModeKeepsTheRollWithinItsBound) {
+  // Drive 1 stuck at 60 s of fig8_dock_plus90: the vehicle brakes and holds P0 on two drives,
+  // reversing the propeller, whose unbalanced torque then reverses too. As a step that rolled the
+  // hull to 9.4 deg; moved through zero at the ramp's rate it stays within roll_max_deg = 8.
+  const ScenarioParams p =
+      LoadPreset("fig8_dock_plus90", {"drives.fault_motor=1", "drives.fault_time=60", "drives.fault_kind=stuck"});
+  CollectingSink s;
+  const RunResult r = RunScenario(ScenarioModel::Build(p), &s);
+  EXPECT_TRUE(r.fault.held);
+  EXPECT_LE(RadToDeg(MaxAbsRollAfter(s.rows, 60.0)), 8.0);
+  EXPECT_TRUE(r.status == RunStatus::kCompleted || r.status == RunStatus::kDegradedFailed) << r.message;
+}
+
+TEST(FaultMission, AMissionThatFailsOnTwoDrivesEndsWithTheDegradedStatusAndBothReasons) {
+  // Drive 3 stuck at 60 s of fig8_dock_plus90: the docking on two drives does not settle within
+  // the 120 s hold (docs/faults.md); the run says it failed in the degraded mode, and why.
+  const ScenarioParams p =
+      LoadPreset("fig8_dock_plus90", {"drives.fault_motor=3", "drives.fault_time=60", "drives.fault_kind=stuck"});
+  const RunResult r = RunScenario(ScenarioModel::Build(p), nullptr);
+  ASSERT_EQ(r.status, RunStatus::kDegradedFailed) << r.message;
+  EXPECT_EQ(ToString(r.status), "degraded_failed");
+  EXPECT_NE(r.message.find("drive 3 stuck at t = 60.04"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("two drives"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("docking:"), std::string::npos) << "the mission's own reason: " << r.message;
+  EXPECT_FALSE(RunSucceeded(r));
 }
 
 TEST(FaultMission, AnUnreachableTargetInTheDegradedModeEndsWithItsOwnStatusAndReason) {
