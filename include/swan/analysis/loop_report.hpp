@@ -1,0 +1,25 @@
+#pragma once
+/// One analysed loop as `swan margins` reports it, and the margins.json text of a list of them
+/// (analysis.md §4). Every loop family appends its reports to one list (ServoLoopReports, ...).
+#include <string>
+#include <vector>
+
+#include "swan/analysis/lti.hpp"
+
+namespace swan {
+
+struct LoopReport {
+  std::string name;           ///< e.g. "drive1_servo"
+  std::string broken_at;      ///< the signal where the loop is cut, e.g. "drive1 amplifier voltage"
+  std::string construction;   ///< how the plant part was obtained
+  double sample_time_s{0.0};  ///< 0 for a continuous loop
+  int delay_samples{0};       ///< computation delay in the loop [samples]
+  LoopMargins margins;
+};
+
+/// margins.json: {"loops": [ {name, broken_at, construction, sample_time_s, delay_samples, gain_margin_db,
+/// gain_margin_rad_s, lower_gain_margin_db, phase_margin_deg, delay_margin_s, delay_margin_samples,
+/// crossover_rad_s, crossover_hz, closed_loop_stable}, ... ]}; an absent margin is null.
+std::string MarginsJsonText(const std::vector<LoopReport>& reports);
+
+}  // namespace swan
