@@ -7,8 +7,15 @@
 namespace swan {
 namespace {
 
-/// A finite number, or null for an absent margin (JSON has no infinity).
-nlohmann::json NumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+/// Puts `key: x` into `entry` when x is finite; an absent margin (no crossing) is left out and
+/// named in `absent`, since no output holds null or a non-finite number (reliability.md).
+void PutMargin(nlohmann::json& entry, nlohmann::json& absent, const char* key, double x) {
+  if (std::isfinite(x)) {
+    entry[key] = x;
+  } else {
+    absent.push_back(key);
+  }
+}
 
 }  // namespace
 
@@ -16,20 +23,24 @@ std::string MarginsJsonText(const std::vector<LoopReport>& reports) {
   nlohmann::json loops = nlohmann::json::array();
   for (const LoopReport& r : reports) {
     const LoopMargins& m = r.margins;
-    loops.push_back({{"name", r.name},
-                     {"broken_at", r.broken_at},
-                     {"construction", r.construction},
-                     {"sample_time_s", r.sample_time_s},
-                     {"delay_samples", r.delay_samples},
-                     {"gain_margin_db", NumberOrNull(m.gain_margin_db)},
-                     {"gain_margin_rad_s", NumberOrNull(m.gain_margin_freq)},
-                     {"lower_gain_margin_db", NumberOrNull(m.lower_gain_margin_db)},
-                     {"phase_margin_deg", NumberOrNull(m.phase_margin_deg)},
-                     {"delay_margin_s", NumberOrNull(m.delay_margin_s)},
-                     {"delay_margin_samples", NumberOrNull(m.delay_margin_samples)},
-                     {"crossover_rad_s", NumberOrNull(m.crossover_rad_s)},
-                     {"crossover_hz", NumberOrNull(m.crossover_hz())},
-                     {"closed_loop_stable", m.closed_loop_stable}});
+    nlohmann::json e = {{"name", r.name},
+                        {"broken_at", r.broken_at},
+                        {"construction", r.construction},
+                        {"sample_time_s", r.sample_time_s},
+                        {"delay_samples", r.delay_samples},
+                        {"closed_loop_stable", m.closed_loop_stable}};
+    nlohmann::json absent = nlohmann::json::array();
+    PutMargin(e, absent, "gain_margin_db", m.gain_margin_db);
+    PutMargin(e, absent, "gain_margin_rad_s", m.gain_margin_freq);
+    PutMargin(e, absent, "lower_gain_margin_db", m.lower_gain_margin_db);
+    PutMargin(e, absent, "lower_gain_margin_rad_s", m.lower_gain_margin_freq);
+    PutMargin(e, absent, "phase_margin_deg", m.phase_margin_deg);
+    PutMargin(e, absent, "delay_margin_s", m.delay_margin_s);
+    PutMargin(e, absent, "delay_margin_samples", m.delay_margin_samples);
+    PutMargin(e, absent, "crossover_rad_s", m.crossover_rad_s);
+    PutMargin(e, absent, "crossover_hz", m.crossover_hz());
+    e["absent"] = absent;
+    loops.push_back(e);
   }
   return nlohmann::json{{"loops", loops}}.dump(2) + "\n";
 }

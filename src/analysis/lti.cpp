@@ -254,6 +254,7 @@ LoopMargins ComputeMargins(const StateSpace& loop, const MarginOptions& options)
     const double positive = pm > 0.0 ? pm : pm + 2.0 * std::numbers::pi;  // the delay that brings −1 onto L
     r.delay_margin_s = std::min(r.delay_margin_s, positive / w);
   }
+  if (!r.closed_loop_stable) r.delay_margin_s = LoopMargins::kNone;  // no margin to lose: already unstable
   if (loop.discrete() && std::isfinite(r.delay_margin_s)) r.delay_margin_samples = r.delay_margin_s / loop.dt;
   return r;
 }

@@ -17,9 +17,10 @@ struct LoopReport {
   LoopMargins margins;
 };
 
-/// margins.json: {"loops": [ {name, broken_at, construction, sample_time_s, delay_samples, gain_margin_db,
-/// gain_margin_rad_s, lower_gain_margin_db, phase_margin_deg, delay_margin_s, delay_margin_samples,
-/// crossover_rad_s, crossover_hz, closed_loop_stable}, ... ]}; an absent margin is null.
+/// margins.json: {"loops": [ {name, broken_at, construction, sample_time_s, delay_samples,
+/// closed_loop_stable, gain_margin_db, gain_margin_rad_s, lower_gain_margin_db, lower_gain_margin_rad_s,
+/// phase_margin_deg, delay_margin_s, delay_margin_samples, crossover_rad_s, crossover_hz, absent}, ...]}.
+/// A margin without a crossing is left out and its key listed in `absent` (no output holds null).
 std::string MarginsJsonText(const std::vector<LoopReport>& reports);
 
 }  // namespace swan

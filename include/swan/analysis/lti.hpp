@@ -60,9 +60,10 @@ struct LoopMargins {
   double gain_margin_freq{kNone};       ///< its frequency [rad/s]
   double lower_gain_margin_db{-kNone};  ///< the same for |L| > 1 (a conditionally stable loop), ≤ 0 dB; −inf: none
   double lower_gain_margin_freq{kNone};
-  double phase_margin_deg{kNone};      ///< 180° + ∠L at the gain crossover with the smallest margin
-  double crossover_rad_s{kNone};       ///< that gain crossover [rad/s]
-  double delay_margin_s{kNone};        ///< smallest extra delay that destabilises: min over crossovers of PM/ω_c [s]
+  double phase_margin_deg{kNone};  ///< 180° + ∠L at the gain crossover with the smallest margin
+  double crossover_rad_s{kNone};   ///< that gain crossover [rad/s]
+  double delay_margin_s{kNone};    ///< smallest extra delay that destabilises: min over crossovers of PM/ω_c [s]; +inf
+                                   ///< when the closed loop is unstable
   double delay_margin_samples{kNone};  ///< delay_margin_s / dt (sampled loops; +inf when continuous)
   int gain_crossovers{0}, phase_crossovers{0};
   bool closed_loop_stable{false};

@@ -45,6 +45,7 @@ TEST(Margins, AnUnstableGainIsFlaggedAndItsCrossoverNamedAsLowerMargin) {
   EXPECT_FALSE(std::isfinite(m.gain_margin_db));
   EXPECT_NEAR(m.lower_gain_margin_db, 20.0 * std::log10(6.0 / 10.0), 1e-8);
   EXPECT_LT(m.phase_margin_deg, 0.0);
+  EXPECT_FALSE(std::isfinite(m.delay_margin_s));  // nothing left to lose
 }
 
 TEST(Margins, SampledIntegratorMatchesTheClosedFormUpToNyquist) {

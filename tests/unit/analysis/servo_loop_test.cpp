@@ -110,7 +110,8 @@ TEST(ServoLoop, ReportsOfAScenarioAndTheirJson) {
   EXPECT_EQ(first["name"], "drive1_servo");
   EXPECT_EQ(first["delay_samples"], 0);
   EXPECT_EQ(j["loops"][1]["delay_samples"], 1);
-  EXPECT_TRUE(first["lower_gain_margin_db"].is_null());
+  EXPECT_FALSE(first.contains("lower_gain_margin_db"));  // a stable loop: no lower gain margin
+  EXPECT_EQ(first["absent"], nlohmann::json::array({"lower_gain_margin_db", "lower_gain_margin_rad_s"}));
   EXPECT_TRUE(first["closed_loop_stable"].get<bool>());
   EXPECT_NEAR(first["crossover_hz"].get<double>(), first["crossover_rad_s"].get<double>() / (2.0 * M_PI), 1e-9);
   // The computation delay costs phase: ω_c T of it at the crossover.
