@@ -11,6 +11,7 @@
 #include "swan/plant/drive.hpp"
 #include "swan/plant/plant.hpp"
 #include "swan/sim/scenario.hpp"
+#include "swan/wrist/wrist.hpp"
 
 namespace swan {
 namespace {
@@ -38,6 +39,18 @@ StateSpace MotorTransferFunction(const DriveParams& p, double load_inertia) {
   s.input_names = {"u"};
   s.output_names = {"theta"};
   return s;
+}
+
+Eigen::Vector3d ReflectedLoadInertia(const PlantModel& m) {
+  const FkResult fk = SolveFk(m.wrist(), m.wrist().theta_home());
+  const Eigen::Matrix3d j_inv = fk.jacobian.inverse();  // ω_s = J⁻¹ θ̇ (CalcWristLoads)
+  const Eigen::Vector3d t = fk.R_sp.col(2);
+  const DuctParams& d = m.duct();
+  const Eigen::Matrix3d i_s =
+      d.inertia_transverse * Eigen::Matrix3d::Identity() + (d.inertia_axial - d.inertia_transverse) * t * t.transpose();
+  const Eigen::Matrix3d joint = j_inv.transpose() * i_s * j_inv;
+  const double g = m.drives().gear_ratio;
+  return joint.diagonal() / (g * g * m.drives().gear_efficiency);
 }
 
 StateSpace LineariseDriveStep(const PlantModel& m, int steps_per_period, double period,

@@ -20,6 +20,12 @@ struct ScenarioModel;
 /// at the motor shaft), as a continuous transfer function (output: joint angle [rad]; input [V]).
 StateSpace MotorTransferFunction(const DriveParams& p, double load_inertia = 0.0);
 
+/// The moving frame's inertia (duct, fins, platform: `duct.inertia_axial`, `inertia_transverse`)
+/// reflected to each motor shaft at the wrist's home pose: the diagonal of J⁻ᵀ I_s J⁻¹ divided by
+/// i_g² η_g [kg·m²] (math.md §12.2). The plant applies it as a load torque, not as inertia of the
+/// drive, so the servo loop leaves it out; this measures what it would change.
+Eigen::Vector3d ReflectedLoadInertia(const PlantModel& m);
+
 /// How the plant's drive step is linearised (LineariseDriveStep).
 struct DriveLinearisationOptions {
   double shaft_speed{20.0};    ///< slipping operating point ω_m0 > 0 at the shaft [rad/s]

@@ -68,6 +68,28 @@ TEST(ServoLoop, TheCentralDifferencesDoNotDependOnTheirStep) {
   }
 }
 
+TEST(ServoLoop, TheReflectedFrameInertiaIsSmallAndChangesTheMarginsLittle) {
+  // The frame's inertia seen at each shaft, 1/i_g² of a joint-side inertia of order 0.01 kg·m²:
+  // about 1 % of the rotor's. Added to J it must lower the crossover and change the margins little.
+  const ScenarioModel m = DefaultScenario();
+  const Eigen::Vector3d load = ReflectedLoadInertia(m.plant);
+  const ServoParams& servo = m.params.controller.tvc.servo;
+  const LoopMargins bare =
+      ComputeMargins(ServoLoop(DiscretiseZoh(MotorTransferFunction(m.params.drives), Period(m)), servo, 0));
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GT(load[k], 0.0);
+    EXPECT_LT(load[k], 0.05 * m.params.drives.rotor_inertia);
+    const StateSpace motor = DiscretiseZoh(MotorTransferFunction(m.params.drives, load[k]), Period(m));
+    const LoopMargins with = ComputeMargins(ServoLoop(motor, servo, 0));
+    std::printf("drive %d: J_load %.4g kg m^2 (%.2f %% of J): PM %.4f deg GM %.4f dB wc %.3f rad/s\n", k + 1, load[k],
+                100.0 * load[k] / m.params.drives.rotor_inertia, with.phase_margin_deg, with.gain_margin_db,
+                with.crossover_rad_s);
+    EXPECT_LT(with.crossover_rad_s, bare.crossover_rad_s);
+    EXPECT_NEAR(with.phase_margin_deg, bare.phase_margin_deg, 1.0);
+    EXPECT_NEAR(with.gain_margin_db, bare.gain_margin_db, 0.5);
+  }
+}
+
 TEST(ServoLoop, ThePidStateSpaceIsStepServo) {
   // StepServo with θ = 0 and θ* = e_k, no feed-forward, far from saturation, integral on.
   ServoParams p;
