@@ -2,7 +2,7 @@
 file(GLOB SWAN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(swan_cli ${SWAN_CLI_SOURCES})
 set_target_properties(swan_cli PROPERTIES OUTPUT_NAME swan)
-target_link_libraries(swan_cli PRIVATE swan::io swan::sim swan::wrist CLI11::CLI11 nlohmann_json::nlohmann_json swan_warnings)
+target_link_libraries(swan_cli PRIVATE swan::io swan::sim swan::analysis swan::wrist CLI11::CLI11 nlohmann_json::nlohmann_json swan_warnings)
 target_include_directories(swan_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 swan_lto_program(swan_cli)
 install(TARGETS swan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,250 @@
+// The attitude loops closed around the linearised vehicle (docs/linearization.md §5, §6).
+#include "swan/analysis/attitude_loops.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace swan {
+namespace {
+
+using Complex = std::complex<double>;
+
+struct AxisNames {
+  const char* rate;
+  const char* angle;
+  const char* input;
+  double sign;  // δ* = sign · C(e), math.md §8
+};
+
+AxisNames NamesOf(AttitudeAxis axis) {
+  if (axis == AttitudeAxis::kHeading) return {"q", "heading", "delta_r", 1.0};
+  return {"r", "pitch", "delta_d", -1.0};
+}
+
+int IndexOf(const std::vector<std::string>& names, const char* name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::invalid_argument(std::string("linear model has no signal named ") + name);
+  return static_cast<int>(it - names.begin());
+}
+
+// The PID as δ_cmd = g_e e + g_f x_f + g_I I (continuous form with the filter x_f' = (e − x_f)/T_f).
+struct PidGains {
+  double e, f, i;
+};
+PidGains ContinuousPid(const AttitudeBlockParams& g, double sign) {
+  const double d = g.k_y * g.t1 / g.t_f;
+  return {sign * (d + g.k_y * g.t2), -sign * d, sign * g.k_y};
+}
+
+// Plant plus servo lag as one continuous model with the deflection command as its only input.
+struct Actuated {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  Eigen::RowVectorXd c;  // the angle
+  Eigen::MatrixXd C;     // every plant output over the actuated state
+};
+Actuated WithServo(const LinearModel& plant, AttitudeAxis axis, double servo_lag) {
+  const AxisNames n = NamesOf(axis);
+  const int in = IndexOf(plant.input_names, n.input), out = IndexOf(plant.output_names, n.angle);
+  const Eigen::Index np = plant.A.rows(), ns = servo_lag > 0.0 ? 1 : 0;
+  Actuated a;
+  a.A = Eigen::MatrixXd::Zero(np + ns, np + ns);
+  a.b = Eigen::VectorXd::Zero(np + ns);
+  a.A.topLeftCorner(np, np) = plant.A;
+  if (ns) {
+    a.A.block(0, np, np, 1) = plant.B.col(in);
+    a.A(np, np) = -1.0 / servo_lag;
+    a.b[np] = 1.0 / servo_lag;
+  } else {
+    a.b.head(np) = plant.B.col(in);
+  }
+  a.C = Eigen::MatrixXd::Zero(plant.C.rows(), np + ns);
+  a.C.leftCols(np) = plant.C;
+  a.c = a.C.row(out);
+  return a;
+}
+
+std::vector<std::string> LoopOutputs(const LinearModel& plant) {
+  std::vector<std::string> names = plant.output_names;
+  names.push_back("delta_cmd");
+  return names;
+}
+
+}  // namespace
+
+LinearModel AxisChannel(const LinearModel& vehicle, AttitudeAxis axis) {
+  const AxisNames n = NamesOf(axis);
+  const int rate = IndexOf(vehicle.state_names, n.rate), angle = IndexOf(vehicle.state_names, n.angle);
+  const int in = IndexOf(vehicle.input_names, n.input);
+  LinearModel ch;
+  ch.A.resize(2, 2);
+  ch.A << vehicle.A(rate, rate), vehicle.A(rate, angle), vehicle.A(angle, rate), vehicle.A(angle, angle);
+  ch.B.resize(2, 1);
+  ch.B << vehicle.B(rate, in), vehicle.B(angle, in);
+  ch.C = Eigen::MatrixXd::Identity(2, 2);
+  ch.D = Eigen::MatrixXd::Zero(2, 1);
+  ch.state_names = {n.rate, n.angle};
+  ch.input_names = {n.input};
+  ch.output_names = ch.state_names;
+  return ch;
+}
+
+std::vector<double> ContinuousCharacteristic(const LinearModel& ch, AttitudeAxis axis, const AttitudeBlockParams& g) {
+  const double sign = NamesOf(axis).sign;
+  const double a = ch.A(0, 0), k = ch.A(0, 1), c = ch.A(1, 0), b = ch.B(0, 0);
+  // s (s² − a s − k c) + σ b c K_y (T1 s² + T2 s + 1) = 0
+  const double bc = sign * b * c * g.k_y;
+  return {1.0, -a + bc * g.t1, -k * c + bc * g.t2, bc};
+}
+
+std::vector<Complex> PolynomialRoots(const std::vector<double>& p) {
+  const int n = static_cast<int>(p.size()) - 1;
+  if (n < 1) return {};
+  Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < n; ++j) comp(0, j) = -p[static_cast<std::size_t>(j + 1)] / p[0];
+  for (int i = 1; i < n; ++i) comp(i, i - 1) = 1.0;
+  const Eigen::VectorXcd ev = comp.eigenvalues();
+  return {ev.data(), ev.data() + ev.size()};
+}
+
+LinearModel ContinuousAttitudeLoop(const LinearModel& plant, AttitudeAxis axis, const AttitudeBlockParams& g,
+                                   double servo_lag) {
+  const Actuated a = WithServo(plant, axis, servo_lag);
+  const PidGains k = ContinuousPid(g, NamesOf(axis).sign);
+  const Eigen::Index na = a.A.rows(), iI = na, iF = na + 1, n = na + 2;
+  LinearModel cl;
+  cl.A = Eigen::MatrixXd::Zero(n, n);
+  cl.B = Eigen::MatrixXd::Zero(n, 1);
+  // δ_cmd = k.e (r − c x) + k.f x_f + k.i I
+  cl.A.topLeftCorner(na, na) = a.A - k.e * a.b * a.c;
+  cl.A.col(iF).head(na) = k.f * a.b;
+  cl.A.col(iI).head(na) = k.i * a.b;
+  cl.B.col(0).head(na) = k.e * a.b;
+  cl.A.row(iI).head(na) = -a.c;  // I' = e
+  cl.B(iI, 0) = 1.0;
+  cl.A.row(iF).head(na) = -a.c / g.t_f;  // x_f' = (e − x_f)/T_f
+  cl.A(iF, iF) = -1.0 / g.t_f;
+  cl.B(iF, 0) = 1.0 / g.t_f;
+  cl.C = Eigen::MatrixXd::Zero(a.C.rows() + 1, n);
+  cl.C.topLeftCorner(a.C.rows(), na) = a.C;
+  cl.C.row(a.C.rows()).head(na) = -k.e * a.c;
+  cl.C(a.C.rows(), iF) = k.f;
+  cl.C(a.C.rows(), iI) = k.i;
+  cl.D = Eigen::MatrixXd::Zero(a.C.rows() + 1, 1);
+  cl.D(a.C.rows(), 0) = k.e;
+  cl.state_names = plant.state_names;
+  if (servo_lag > 0.0) cl.state_names.push_back("servo");
+  cl.state_names.insert(cl.state_names.end(), {"integral", "filter"});
+  cl.input_names = {std::string(NamesOf(axis).angle) + "_ref"};
+  cl.output_names = LoopOutputs(plant);
+  return cl;
+}
+
+LinearModel DiscreteAttitudeLoop(const LinearModel& plant, AttitudeAxis axis, const AttitudeBlockParams& g,
+                                 const LoopTiming& t) {
+  const Actuated a = WithServo(plant, axis, t.servo_lag);
+  const double dt = t.sample_time, sign = NamesOf(axis).sign;
+  const Eigen::Index na = a.A.rows();
+  // ZOH: [Φ Γ; 0 1] = exp([A b; 0 0] dt).
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(na + 1, na + 1);
+  aug.topLeftCorner(na, na) = a.A * dt;
+  aug.col(na).head(na) = a.b * dt;
+  const Eigen::MatrixXd E = MatrixExponential(aug);
+  const Eigen::MatrixXd Phi = E.topLeftCorner(na, na);
+  const Eigen::VectorXd Gam = E.col(na).head(na);
+  // AttitudeBlock::Update: x_f+ = a x_f + (1 − a) e, D = a (e − x_f)/T_f, I+ = I + e dt,
+  // u = σ K_y (T1 D + T2 e + I+) = g_e e + g_f x_f + g_I I.
+  const double af = std::exp(-dt / g.t_f), d = g.k_y * g.t1 * af / g.t_f;
+  const double ge = sign * (d + g.k_y * g.t2 + g.k_y * dt), gf = -sign * d, gi = sign * g.k_y;
+  const Eigen::Index delay = t.one_sample_delay ? 1 : 0, iU = na, iI = na + delay, iF = iI + 1, n = iF + 1;
+  LinearModel cl;
+  cl.dt = dt;
+  cl.A = Eigen::MatrixXd::Zero(n, n);
+  cl.B = Eigen::MatrixXd::Zero(n, 1);
+  // The command row u_k over the loop state, and its set-point gain.
+  Eigen::RowVectorXd u_row = Eigen::RowVectorXd::Zero(n);
+  u_row.head(na) = -ge * a.c;
+  u_row[iF] = gf;
+  u_row[iI] = gi;
+  cl.A.topLeftCorner(na, na) = Phi;
+  if (delay) {
+    cl.A.col(iU).head(na) = Gam;
+    cl.A.row(iU) = u_row;
+    cl.B(iU, 0) = ge;
+  } else {
+    cl.A.topRows(na) += Gam * u_row;
+    cl.B.col(0).head(na) = ge * Gam;
+  }
+  cl.A.row(iI).head(na) = -dt * a.c;
+  cl.A(iI, iI) += 1.0;
+  cl.B(iI, 0) = dt;
+  cl.A.row(iF).head(na) = -(1.0 - af) * a.c;
+  cl.A(iF, iF) = af;
+  cl.B(iF, 0) = 1.0 - af;
+  cl.C = Eigen::MatrixXd::Zero(a.C.rows() + 1, n);
+  cl.C.topLeftCorner(a.C.rows(), na) = a.C;
+  cl.C.row(a.C.rows()) = u_row;
+  cl.D = Eigen::MatrixXd::Zero(a.C.rows() + 1, 1);
+  cl.D(a.C.rows(), 0) = ge;
+  cl.state_names = plant.state_names;
+  if (t.servo_lag > 0.0) cl.state_names.push_back("servo");
+  if (delay) cl.state_names.push_back("delayed_cmd");
+  cl.state_names.insert(cl.state_names.end(), {"integral", "filter"});
+  cl.input_names = {std::string(NamesOf(axis).angle) + "_ref"};
+  cl.output_names = LoopOutputs(plant);
+  return cl;
+}
+
+std::vector<Complex> Poles(const LinearModel& model) {
+  const Eigen::VectorXcd ev = model.A.eigenvalues();
+  std::vector<Complex> out;
+  for (Eigen::Index k = 0; k < ev.size(); ++k) out.push_back(model.dt > 0.0 ? std::log(ev[k]) / model.dt : ev[k]);
+  return out;
+}
+
+std::vector<double> StepResponse(const LinearModel& loop, AttitudeAxis axis, double amplitude, int samples) {
+  const int row = IndexOf(loop.output_names, NamesOf(axis).angle);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(loop.A.rows());
+  std::vector<double> y;
+  for (int k = 0; k < samples; ++k) {
+    y.push_back(loop.C.row(row).dot(x) + loop.D(row, 0) * amplitude);
+    x = loop.A * x + loop.B.col(0) * amplitude;
+  }
+  return y;
+}
+
+std::function<Complex(double)> OpenLoopResponse(const LinearModel& plant, AttitudeAxis axis,
+                                                const AttitudeBlockParams& g, const LoopTiming& t) {
+  const AxisNames n = NamesOf(axis);
+  const int in = IndexOf(plant.input_names, n.input), out = IndexOf(plant.output_names, n.angle);
+  const Eigen::MatrixXcd A = plant.A.cast<Complex>();
+  const Eigen::VectorXcd b = plant.B.col(in).cast<Complex>();
+  const Eigen::RowVectorXcd c = plant.C.row(out).cast<Complex>();
+  return [A, b, c, g, t, sign = n.sign](double w) {
+    const Complex s(0.0, w);
+    const Eigen::MatrixXcd sI_A = s * Eigen::MatrixXcd::Identity(A.rows(), A.cols()) - A;
+    const Complex G = c * sI_A.partialPivLu().solve(b);
+    const Complex pid = g.k_y * (g.t1 * s / (1.0 + g.t_f * s) + g.t2 + 1.0 / s);
+    const Complex servo = t.servo_lag > 0.0 ? 1.0 / (1.0 + t.servo_lag * s) : Complex(1.0);
+    return sign * pid * servo * std::exp(-s * t.delay) * G;
+  };
+}
+
+Eigen::MatrixXd MatrixExponential(const Eigen::MatrixXd& A) {
+  const double norm = A.cwiseAbs().rowwise().sum().maxCoeff();
+  const int squarings = norm > 0.5 ? static_cast<int>(std::ceil(std::log2(norm / 0.5))) : 0;
+  const Eigen::MatrixXd As = A / std::ldexp(1.0, squarings);
+  Eigen::MatrixXd E = Eigen::MatrixXd::Identity(A.rows(), A.cols()), term = E;
+  for (int k = 1; k <= 20; ++k) {
+    term = term * As / k;
+    E += term;
+  }
+  for (int i = 0; i < squarings; ++i) E = E * E;
+  return E;
+}
+
+}  // namespace swan
