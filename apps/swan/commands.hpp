@@ -17,6 +17,7 @@ void AddRunCommands(CLI::App& app, int& exit_code);       // cmd_run.cpp: run, v
 void AddReproduceCommand(CLI::App& app, int& exit_code);  // cmd_reproduce.cpp: reproduce, plot
 void AddBenchCommand(CLI::App& app, int& exit_code);      // cmd_bench.cpp
 void AddSweepCommand(CLI::App& app, int& exit_code);      // cmd_sweep.cpp: sweep (python3 -m swan.sweeps)
+void AddLinearizeCommand(CLI::App& app, int& exit_code);  // cmd_linearize.cpp: linearize (trim, A, B, modes)
 
 /// The signal that asked the command to stop (0: none). Set by the handler CatchStopSignals
 /// installs; `run` and `reproduce` pass it to RunToDirectory (RunOutputOptions::interrupt).

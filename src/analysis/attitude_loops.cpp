@@ -206,9 +206,13 @@ std::vector<Complex> Poles(const LinearModel& model) {
   return out;
 }
 
-std::vector<double> StepResponse(const LinearModel& loop, AttitudeAxis axis, double amplitude, int samples) {
+std::vector<double> StepResponse(const LinearModel& loop, AttitudeAxis axis, double amplitude, int samples,
+                                 bool derivative_kick) {
   const int row = IndexOf(loop.output_names, NamesOf(axis).angle);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(loop.A.rows());
+  // As AttitudeBlock on its first call: the derivative filter starts at the initial error (no kick).
+  const auto f = std::find(loop.state_names.begin(), loop.state_names.end(), "filter");
+  if (!derivative_kick && f != loop.state_names.end()) x[f - loop.state_names.begin()] = amplitude;
   std::vector<double> y;
   for (int k = 0; k < samples; ++k) {
     y.push_back(loop.C.row(row).dot(x) + loop.D(row, 0) * amplitude);

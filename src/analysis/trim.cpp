@@ -152,9 +152,19 @@ TrimResult FindTrim(const PlantModel& m, const TrimRequest& q) {
   const double alpha = z[0] - q.climb, alpha_fold = k > 0.0 ? c / (2.0 * k) : 0.0;
   const bool on_low = std::abs(alpha) <= alpha_fold;
   const double dd_max = m.wrist().params().delta_d_max;
-  if (!converged) {
+  const double fold = k > 0.0 ? c / (4.0 * k) : M_PI / 2.0;  // small-angle fold, math.md §7.1
+  if (!converged && q.branch == TrimBranch::kLow && std::abs(q.climb) > fold) {
+    out.reason = Printf(
+        "no low-branch trim at %.3g m/s and %.3g deg: beyond the fold of steady flight at about %.3g deg "
+        "(math.md §7.1)",
+        q.speed, q.climb * 180.0 / M_PI, fold * 180.0 / M_PI);
+  } else if (!converged) {
     out.reason = Printf("no steady flight found at %.3g m/s and %.3g deg (Newton did not converge)", q.speed,
                         q.climb * 180.0 / M_PI);
+  } else if (!(z[1] > 0.0) || std::abs(z[0]) >= 0.5 * M_PI || std::abs(alpha) >= 0.5 * M_PI) {
+    out.reason =
+        Printf("no forward-thrust trim at %.3g m/s and %.3g deg (Newton reached n = %.3g rev/s, pitch %.3g deg)",
+               q.speed, q.climb * 180.0 / M_PI, z[1], z[0] * 180.0 / M_PI);
   } else if (c > 0.0 && (q.branch == TrimBranch::kLow) != on_low) {
     out.reason = Printf("no %s-branch trim at %.3g m/s and %.3g deg: beyond the fold of steady flight (math.md §7.1)",
                         q.branch == TrimBranch::kLow ? "low" : "high", q.speed, q.climb * 180.0 / M_PI);

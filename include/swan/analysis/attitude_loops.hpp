@@ -50,8 +50,11 @@ LinearModel DiscreteAttitudeLoop(const LinearModel& plant, AttitudeAxis axis, co
 /// Poles of a model: eigenvalues of A, mapped to s = ln(z)/dt for a sampled one [1/s].
 std::vector<std::complex<double>> Poles(const LinearModel& model);
 /// Response of the angle (row of the plant output) to a set-point step of `amplitude` at t = 0,
-/// sampled at the model's dt, `samples` values (first at t = 0).
-std::vector<double> StepResponse(const LinearModel& discrete_loop, AttitudeAxis axis, double amplitude, int samples);
+/// sampled at the model's dt, `samples` values (first at t = 0), from rest. With derivative_kick
+/// the step passes through the D term (a set-point step of a running block, both derivative
+/// forms); without it the filter starts at the error, as AttitudeBlock's first call does.
+std::vector<double> StepResponse(const LinearModel& discrete_loop, AttitudeAxis axis, double amplitude, int samples,
+                                 bool derivative_kick = true);
 
 /// Open-loop frequency response L(jω) = C(jω) S(jω) e^{−jωτ} G(jω), with the sign of the
 /// deflection folded in so that the loop closes as 1 + L (negative feedback).

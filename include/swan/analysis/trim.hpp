@@ -78,7 +78,8 @@ struct TrimResult {
 
 /// Newton on the residual (u̇, v̇, ṙ) in the free variables (ψ, n, δd) with a finite-difference
 /// Jacobian and a backtracking line search; δr = 0, heading 0, roll 0, no roll torque. Refuses
-/// (ok = false, reason) when Newton does not converge, the low branch is asked beyond its fold,
+/// (ok = false, reason) when Newton does not converge or reaches reverse thrust or a pitch or
+/// angle of attack beyond ±90°, the requested branch is not the one found (beyond the fold),
 /// or the solution needs |δd| beyond the wrist's delta_d_max or n beyond propeller.max_speed.
 TrimResult FindTrim(const PlantModel& m, const TrimRequest& request);
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 
 #include "analysis_test_util.hpp"
 #include "swan/analysis/attitude_loops.hpp"
@@ -92,6 +93,7 @@ TEST(AttitudeLoops, OpenLoopPhaseMarginMatchesTheTableOfGuidance23) {
     (std::abs(L(mid)) > 1.0 ? lo : hi) = mid;
   }
   const double pm = 180.0 + std::arg(L(lo)) * 180.0 / M_PI;
+  std::printf("default gains at 25 N: phase margin %.2f deg at %.3f rad/s\n", pm, lo);
   EXPECT_NEAR(pm, 59.0, 2.0) << "crossover " << lo << " rad/s";
 }
 

@@ -102,6 +102,14 @@ TEST(Trim, HighBranchClimbLimitAgreesWithMaxClimbAngle) {
   }
 }
 
+TEST(Trim, RefusesTheNonPhysicalRootsNewtonCanReach) {
+  // At 0.3 m/s the high branch would need |α| > 90° (c/k = 2.3 rad): Newton finds the reversed
+  // hull (pitch ≈ 180°, n < 0), which is not a trim of forward flight.
+  const TrimResult t = FindTrim(DefaultPlant(), {.speed = 0.3, .climb = DegToRad(5.0), .branch = TrimBranch::kHigh});
+  EXPECT_FALSE(t.ok);
+  EXPECT_FALSE(t.reason.empty());
+}
+
 // The derivative the trim and the linearisation use is the plant's: one StepPlant of 10 µs from a
 // state with the wrist at a deflected pose, drives stuck, propeller at its set-point.
 TEST(VehicleDerivative, AgreesWithOneShortStepOfThePlant) {
