@@ -10,6 +10,7 @@
 
 #include "analysis_test_util.hpp"
 #include "swan/analysis/attitude_loops.hpp"
+#include "swan/analysis/trim.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
@@ -19,7 +20,7 @@ namespace swan {
 namespace {
 
 struct Trace {
-  std::vector<double> t, heading;
+  std::vector<double> t, heading, heading_ref, delta_r, delta_r_ref;
 };
 
 class HeadingSink final : public TelemetrySink {
@@ -28,6 +29,9 @@ class HeadingSink final : public TelemetrySink {
   void Write(const TelemetryRow& row) override {
     out_.t.push_back(row[static_cast<int>(Col::kT)]);
     out_.heading.push_back(row[static_cast<int>(Col::kHeading)]);
+    out_.heading_ref.push_back(row[static_cast<int>(Col::kHeadingRef)]);
+    out_.delta_r.push_back(row[static_cast<int>(Col::kDeltaR)]);
+    out_.delta_r_ref.push_back(row[static_cast<int>(Col::kDeltaRRef)]);
   }
 
  private:
@@ -102,6 +106,59 @@ TEST(AttitudeSim, PaperGainsOscillateNearThePredictedPeriod) {
   EXPECT_GT(amp_late, DegToRad(10.0));  // it grows from 0.001°: unstable, as predicted
   EXPECT_NEAR(linear, predicted, 0.1 * predicted);
   EXPECT_GT(late, 1.3 * linear);  // saturation lengthens the limit cycle
+}
+
+// The linearised vehicle alone against the nonlinear plant: the deflection δr(t) the simulated
+// wrist actually produced after a 0.25° heading set-point step (default gains) drives the linear
+// model (ZOH over each 10 ms record interval of the interval's mean), and its heading is compared
+// with the simulated one. This leaves out the controller and the servo, whose fit is the open
+// point of docs/linearization.md §6.
+TEST(AttitudeSim, LinearVehicleFollowsTheSimulatedHeadingForTheMeasuredDeflection) {
+  const LinearModel lin = test::LevelLinearModel(test::DefaultPlant(), 1.0);
+  const Trace tr = RunHeading("{}", 40, 0.0, 0.25);
+  std::size_t k0 = 0;
+  while (k0 + 1 < tr.t.size() && std::abs(tr.heading_ref[k0]) < DegToRad(0.125)) ++k0;
+  ASSERT_GT(tr.t[k0], 15.0);
+  const double dt = 0.01;
+  const Eigen::Index n = lin.A.rows();
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  aug.topLeftCorner(n, n) = lin.A * dt;
+  aug.col(n).head(n) = lin.B.col(kUDeltaR) * dt;
+  const Eigen::MatrixXd E = MatrixExponential(aug);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  // The deflection of the steady flight before the step (its mean over the last second) is the trim's.
+  double dr0 = 0.0;
+  for (std::size_t k = k0 - 100; k < k0; ++k) dr0 += tr.delta_r[k] / 100.0;
+  const double h0 = tr.heading[k0];
+  std::printf("delta_r before the step %.5f deg (at the step %.5f deg), heading drift over that second %.5f deg\n",
+              RadToDeg(dr0), RadToDeg(tr.delta_r[k0]), RadToDeg(tr.heading[k0] - tr.heading[k0 - 100]));
+  double worst = 0.0, peak = 0.0;
+  for (std::size_t i = 0; i < 800 && k0 + i + 1 < tr.t.size(); ++i) {
+    const double sim = tr.heading[k0 + i] - h0;
+    worst = std::max(worst, std::abs(sim - x[kXHeading]));
+    peak = std::max(peak, std::abs(sim));
+    const double dr = 0.5 * (tr.delta_r[k0 + i] + tr.delta_r[k0 + i + 1]) - dr0;
+    x = E.topLeftCorner(n, n) * x + E.col(n).head(n) * dr;
+  }
+  std::printf(
+      "linear vehicle driven by the simulated delta_r: largest heading difference over 8 s %.5f deg, %.2f %% "
+      "of the peak change %.4f deg\n",
+      RadToDeg(worst), 100.0 * worst / peak, RadToDeg(peak));
+  EXPECT_LT(worst, 0.02 * peak);
+  // The controller side agrees too: the first deflection demand after the step is the sampled
+  // block's g_e·Δe of DiscreteAttitudeLoop (its D output at x = 0): K_y (T1 a/T_f + T2 + dt) Δe.
+  const AttitudeBlockParams g = AttitudeParams{}.heading;
+  const double ge = g.k_y * (g.t1 * std::exp(-dt / g.t_f) / g.t_f + g.t2 + dt);
+  const double step = tr.heading_ref[k0] - tr.heading_ref[k0 - 1];
+  EXPECT_NEAR(tr.delta_r_ref[k0], ge * step, 0.01 * ge * step);
+  // What the wrist made of that pulse: the area of δr over the first 0.3 s against the demand's.
+  double area_ref = 0.0, area = 0.0;
+  for (std::size_t i = 0; i < 30; ++i) {
+    area_ref += tr.delta_r_ref[k0 + i] * dt;
+    area += (tr.delta_r[k0 + i] - dr0) * dt;
+  }
+  std::printf("first demand %.4f deg (block %.4f deg); area of delta_r over 0.3 s %.5f deg s of the demand's %.5f\n",
+              RadToDeg(tr.delta_r_ref[k0]), RadToDeg(ge * step), RadToDeg(area), RadToDeg(area_ref));
 }
 
 }  // namespace
