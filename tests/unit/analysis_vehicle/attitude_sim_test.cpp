@@ -1,0 +1,165 @@
+// The linear heading loop against the nonlinear closed-loop simulation (docs/linearization.md §6):
+// the growing oscillation of the paper's gains.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "analysis_test_util.hpp"
+#include "swan/analysis/attitude_loops.hpp"
+#include "swan/analysis/trim.hpp"
+#include "swan/common/angles.hpp"
+#include "swan/io/scenario_io.hpp"
+#include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
+
+namespace swan {
+namespace {
+
+struct Trace {
+  std::vector<double> t, heading, heading_ref, delta_r, delta_r_ref;
+};
+
+class HeadingSink final : public TelemetrySink {
+ public:
+  explicit HeadingSink(Trace& out) : out_(out) {}
+  void Write(const TelemetryRow& row) override {
+    out_.t.push_back(row[static_cast<int>(Col::kT)]);
+    out_.heading.push_back(row[static_cast<int>(Col::kHeading)]);
+    out_.heading_ref.push_back(row[static_cast<int>(Col::kHeadingRef)]);
+    out_.delta_r.push_back(row[static_cast<int>(Col::kDeltaR)]);
+    out_.delta_r_ref.push_back(row[static_cast<int>(Col::kDeltaRRef)]);
+  }
+
+ private:
+  Trace& out_;
+};
+
+// Level flight at 1 m/s along X0, the heading block's gains as given, the pitch block's defaults,
+// no slip compensation (so the heading set-point is the bearing of the waypoint), ideal sensors.
+// The first waypoint lies ahead (20 m); the second 2 km on, 1° to the left of X0, so that the
+// set-point steps by step_deg when the first is reached. `start_deg` is the initial heading.
+Trace RunHeading(const std::string& heading_gains, int duration, double start_deg, double step_deg = 1.0) {
+  const double far = 2000.0, off = far * std::tan(DegToRad(step_deg));
+  const std::string yaml =
+      "name: heading_step\n"
+      "initial: {position: [0, 0, 0], heading_deg: " +
+      std::to_string(start_deg) +
+      ", pitch_deg: 0, speed: 1}\n"
+      "mission:\n"
+      "  type: waypoints\n"
+      "  waypoints: {points: [[20, 0, 0], [" +
+      std::to_string(20.0 + far) + ", 0, " + std::to_string(-off) +
+      "]], speed: 1, acceptance: 1}\n"
+      "controller:\n"
+      "  guidance: {slip_compensation: false}\n"
+      "  attitude:\n"
+      "    heading: " +
+      heading_gains +
+      "\n"
+      "simulation: {duration: " +
+      std::to_string(duration) + ", record_rate: 100}\n";
+  const ScenarioModel model = LoadAndBuildScenarioText(yaml, "heading_step", {});
+  Trace tr;
+  HeadingSink sink(tr);
+  const RunResult r = RunScenario(model, &sink);
+  EXPECT_NE(r.status, RunStatus::kDiverged) << r.message;
+  return tr;
+}
+
+TEST(AttitudeSim, PaperGainsOscillateNearThePredictedPeriod) {
+  // Prediction: the unstable pair of the sampled linear loop (with servo lag and delay).
+  const LinearModel lin = test::LevelLinearModel(test::DefaultPlant(), 1.0);
+  const AttitudeParams paper = AttitudeParams::Paper();
+  double growth = 0.0, omega = 0.0;
+  for (std::complex<double> p : Poles(DiscreteAttitudeLoop(lin, AttitudeAxis::kHeading, paper.heading, {})))
+    if (p.real() > growth) {
+      growth = p.real();
+      omega = std::abs(p.imag());
+    }
+  const double predicted = 2.0 * M_PI / omega;
+  // Started 0.001° off the bearing, so that a few periods pass before the amplitude saturates.
+  const Trace tr = RunHeading("{t1: 0.02, t2: 0.06, k_y: 10}", 60, 0.001);
+  // Upward zero crossings of the heading (set-point ≈ 0): periods while |φ| < 2° (linear regime)
+  // and over the last 20 s (limit cycle).
+  std::vector<double> ups, ups_small;
+  double amp_late = 0.0, amp = 0.0;
+  for (std::size_t k = 1; k < tr.t.size(); ++k) {
+    amp = std::max(amp, std::abs(tr.heading[k]));
+    if (tr.heading[k - 1] < 0.0 && tr.heading[k] >= 0.0) {
+      ups.push_back(tr.t[k]);
+      if (amp < DegToRad(2.0)) ups_small.push_back(tr.t[k]);
+    }
+    if (tr.t[k] > 40.0) amp_late = std::max(amp_late, std::abs(tr.heading[k]));
+  }
+  ASSERT_GE(ups_small.size(), 2u);
+  ASSERT_GE(ups.size(), 6u);
+  const double linear = (ups_small.back() - ups_small.front()) / static_cast<double>(ups_small.size() - 1);
+  const double late = (ups.back() - ups[ups.size() - 4]) / 3.0;
+  std::printf(
+      "paper gains: predicted period %.3f s (growth %.3f 1/s); measured %.3f s over %zu periods below 2 deg, "
+      "limit cycle %.3f s, amplitude %.1f deg after 40 s\n",
+      predicted, growth, linear, ups_small.size() - 1, late, RadToDeg(amp_late));
+  EXPECT_GT(amp_late, DegToRad(10.0));  // it grows from 0.001°: unstable, as predicted
+  EXPECT_NEAR(linear, predicted, 0.1 * predicted);
+  EXPECT_GT(late, 1.3 * linear);  // saturation lengthens the limit cycle
+}
+
+// The linearised vehicle alone against the nonlinear plant: the deflection δr(t) the simulated
+// wrist actually produced after a 0.25° heading set-point step (default gains) drives the linear
+// model (ZOH over each 10 ms record interval of the interval's mean), and its heading is compared
+// with the simulated one. This leaves out the controller and the servo, whose fit is the open
+// point of docs/linearization.md §6.
+TEST(AttitudeSim, LinearVehicleFollowsTheSimulatedHeadingForTheMeasuredDeflection) {
+  const LinearModel lin = test::LevelLinearModel(test::DefaultPlant(), 1.0);
+  const Trace tr = RunHeading("{}", 40, 0.0, 0.25);
+  std::size_t k0 = 0;
+  while (k0 + 1 < tr.t.size() && std::abs(tr.heading_ref[k0]) < DegToRad(0.125)) ++k0;
+  ASSERT_GT(tr.t[k0], 15.0);
+  const double dt = 0.01;
+  const Eigen::Index n = lin.A.rows();
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  aug.topLeftCorner(n, n) = lin.A * dt;
+  aug.col(n).head(n) = lin.B.col(kUDeltaR) * dt;
+  const Eigen::MatrixXd E = MatrixExponential(aug);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  // The deflection of the steady flight before the step (its mean over the last second) is the trim's.
+  double dr0 = 0.0;
+  for (std::size_t k = k0 - 100; k < k0; ++k) dr0 += tr.delta_r[k] / 100.0;
+  const double h0 = tr.heading[k0];
+  std::printf("delta_r before the step %.5f deg (at the step %.5f deg), heading drift over that second %.5f deg\n",
+              RadToDeg(dr0), RadToDeg(tr.delta_r[k0]), RadToDeg(tr.heading[k0] - tr.heading[k0 - 100]));
+  double worst = 0.0, peak = 0.0;
+  for (std::size_t i = 0; i < 800 && k0 + i + 1 < tr.t.size(); ++i) {
+    const double sim = tr.heading[k0 + i] - h0;
+    worst = std::max(worst, std::abs(sim - x[kXHeading]));
+    peak = std::max(peak, std::abs(sim));
+    const double dr = 0.5 * (tr.delta_r[k0 + i] + tr.delta_r[k0 + i + 1]) - dr0;
+    x = E.topLeftCorner(n, n) * x + E.col(n).head(n) * dr;
+  }
+  std::printf(
+      "linear vehicle driven by the simulated delta_r: largest heading difference over 8 s %.5f deg, %.2f %% "
+      "of the peak change %.4f deg\n",
+      RadToDeg(worst), 100.0 * worst / peak, RadToDeg(peak));
+  EXPECT_LT(worst, 0.02 * peak);
+  // The controller side agrees too: the first deflection demand after the step is the sampled
+  // block's g_e·Δe of DiscreteAttitudeLoop (its D output at x = 0): K_y (T1 a/T_f + T2 + dt) Δe.
+  const AttitudeBlockParams g = AttitudeParams{}.heading;
+  const double ge = g.k_y * (g.t1 * std::exp(-dt / g.t_f) / g.t_f + g.t2 + dt);
+  const double step = tr.heading_ref[k0] - tr.heading_ref[k0 - 1];
+  EXPECT_NEAR(tr.delta_r_ref[k0], ge * step, 0.01 * ge * step);
+  // What the wrist made of that pulse: the area of δr over the first 0.3 s against the demand's.
+  double area_ref = 0.0, area = 0.0;
+  for (std::size_t i = 0; i < 30; ++i) {
+    area_ref += tr.delta_r_ref[k0 + i] * dt;
+    area += (tr.delta_r[k0 + i] - dr0) * dt;
+  }
+  std::printf("first demand %.4f deg (block %.4f deg); area of delta_r over 0.3 s %.5f deg s of the demand's %.5f\n",
+              RadToDeg(tr.delta_r_ref[k0]), RadToDeg(ge * step), RadToDeg(area), RadToDeg(area_ref));
+}
+
+}  // namespace
+}  // namespace swan
