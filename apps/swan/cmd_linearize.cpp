@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "swan/analysis/attitude_loops.hpp"
+#include "swan/analysis/attitude_margins.hpp"
 #include "swan/analysis/trim.hpp"
 #include "swan/analysis/vehicle_linear.hpp"
 #include "swan/common/angles.hpp"
@@ -57,16 +58,9 @@ nlohmann::json TrimJson(const TrimResult& t, const LinearizeOptions& o) {
           {"input", std::vector<double>(t.u.data(), t.u.data() + t.u.size())}};
 }
 
-// The blocks as the controller runs them at thrust T: gain scheduling multiplies the output, so K_y,
-// by min(schedule_max, schedule_thrust/T) (math.md §8).
-double ScheduleFactor(const AttitudeParams& a, double thrust) {
-  if (!(a.schedule_thrust > 0.0) || !(thrust > 0.0)) return 1.0;
-  return std::min(a.schedule_max, std::max(1.0, a.schedule_thrust / thrust));
-}
-
 nlohmann::json LoopsJson(const LinearModel& lin, const AttitudeParams& a, double thrust) {
   nlohmann::json loops;
-  const double k = ScheduleFactor(a, thrust);
+  const double k = AttitudeScheduleFactor(a, thrust);
   loops["schedule_factor"] = k;
   for (AttitudeAxis axis : {AttitudeAxis::kHeading, AttitudeAxis::kPitch}) {
     const bool heading = axis == AttitudeAxis::kHeading;

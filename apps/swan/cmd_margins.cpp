@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "swan/analysis/attitude_margins.hpp"
 #include "swan/analysis/loop_report.hpp"
 #include "swan/analysis/servo_loop.hpp"
 #include "swan/io/output.hpp"
@@ -23,11 +24,16 @@ struct MarginsOptions {
   std::string scenario;
   std::string out_dir{"out"};
   std::vector<std::string> overrides;
+  std::vector<double> speeds{0.3, 1.0, 2.0};  // attitude loops: level trims at these speeds [m/s]
 };
 
-/// Every loop family appends its reports here (one call each).
-std::vector<LoopReport> AllLoopReports(const ScenarioModel& model) {
+/// Every loop family appends its reports here (one call each). A speed without a level trim is
+/// reported on stderr and left out.
+std::vector<LoopReport> AllLoopReports(const ScenarioModel& model, const std::vector<double>& speeds) {
   std::vector<LoopReport> reports = ServoLoopReports(model);
+  AttitudeReports attitude = AttitudeLoopReports(model, speeds);
+  for (const std::string& why : attitude.refused) std::cerr << "swan: attitude loops: " << why << "\n";
+  reports.insert(reports.end(), attitude.loops.begin(), attitude.loops.end());
   return reports;
 }
 
@@ -64,6 +70,9 @@ void AddMarginsCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", opts->out_dir, "output directory (replaced whole if it holds a previous SWAN output)")
       ->capture_default_str();
   cmd->add_option("--set", opts->overrides, "override a key: --set controller.servo.k_y=200 (repeatable)");
+  cmd->add_option("--speeds", opts->speeds, "speeds through the water of the attitude loops' level trims [m/s]")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-3, 50.0));
   cmd->callback([opts, &exit_code]() {
     ScenarioModel model;
     if (!LoadAndBuild(opts->scenario, opts->overrides, model)) {
@@ -71,7 +80,7 @@ void AddMarginsCommand(CLI::App& app, int& exit_code) {
       return;
     }
     try {
-      const std::vector<LoopReport> reports = AllLoopReports(model);
+      const std::vector<LoopReport> reports = AllLoopReports(model, opts->speeds);
       WriteMarginsJson(reports, opts->out_dir);
       PrintReports(reports, opts->out_dir);
       exit_code = 0;

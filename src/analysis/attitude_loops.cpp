@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace swan {
 namespace {
@@ -153,7 +154,7 @@ LinearModel DiscreteAttitudeLoop(const LinearModel& plant, AttitudeAxis axis, co
   Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(na + 1, na + 1);
   aug.topLeftCorner(na, na) = a.A * dt;
   aug.col(na).head(na) = a.b * dt;
-  const Eigen::MatrixXd E = MatrixExponential(aug);
+  const Eigen::MatrixXd E = aug.exp();
   const Eigen::MatrixXd Phi = E.topLeftCorner(na, na);
   const Eigen::VectorXd Gam = E.col(na).head(na);
   // AttitudeBlock::Update: x_f+ = a x_f + (1 − a) e, D = a (e − x_f)/T_f, I+ = I + e dt,
@@ -238,17 +239,25 @@ std::function<Complex(double)> OpenLoopResponse(const LinearModel& plant, Attitu
   };
 }
 
-Eigen::MatrixXd MatrixExponential(const Eigen::MatrixXd& A) {
-  const double norm = A.cwiseAbs().rowwise().sum().maxCoeff();
-  const int squarings = norm > 0.5 ? static_cast<int>(std::ceil(std::log2(norm / 0.5))) : 0;
-  const Eigen::MatrixXd As = A / std::ldexp(1.0, squarings);
-  Eigen::MatrixXd E = Eigen::MatrixXd::Identity(A.rows(), A.cols()), term = E;
-  for (int k = 1; k <= 20; ++k) {
-    term = term * As / k;
-    E += term;
-  }
-  for (int i = 0; i < squarings; ++i) E = E * E;
-  return E;
+StateSpace AttitudeOpenLoop(const LinearModel& plant, AttitudeAxis axis, const AttitudeBlockParams& g,
+                            const LoopTiming& t) {
+  const Actuated a = WithServo(plant, axis, t.servo_lag);
+  const double dt = t.sample_time, sign = NamesOf(axis).sign;
+  StateSpace channel;
+  channel.A = a.A;
+  channel.B = a.b;
+  channel.C = a.c;
+  channel.D = Eigen::MatrixXd::Zero(1, 1);
+  // The same gains as DiscreteAttitudeLoop: u = g_e e + g_f x_f + g_I I, x_f⁺ = a x_f + (1 − a) e, I⁺ = I + e dt.
+  const double af = std::exp(-dt / g.t_f), d = g.k_y * g.t1 * af / g.t_f;
+  StateSpace pid;
+  pid.dt = dt;
+  pid.A = Eigen::Matrix2d{{af, 0.0}, {0.0, 1.0}};
+  pid.B = Eigen::Vector2d{1.0 - af, dt};
+  pid.C = Eigen::RowVector2d{-sign * d, sign * g.k_y};
+  pid.D = Eigen::MatrixXd::Constant(1, 1, sign * (d + g.k_y * g.t2 + g.k_y * dt));
+  StateSpace loop = t.one_sample_delay ? Series(pid, MakeDelay(1, dt)) : pid;
+  return Series(loop, DiscretiseZoh(channel, dt));
 }
 
 }  // namespace swan

@@ -209,9 +209,13 @@ Eigen::VectorXcd ClosedLoopPoles(const StateSpace& loop) {
 bool ClosedLoopStable(const StateSpace& loop) {
   RequireSiso(loop, "ClosedLoopStable");
   if (1.0 + loop.D(0, 0) == 0.0) return false;
+  // A pole on the boundary to rounding (kNeutralPole) is a neutral mode the loop does not act on,
+  // such as the sway drift or the undamped pitch oscillator of the hull in the heading loop.
   const Eigen::VectorXcd p = ClosedLoopPoles(loop);
   for (Eigen::Index k = 0; k < p.size(); ++k) {
-    if (loop.discrete() ? std::abs(p[k]) >= 1.0 : p[k].real() >= 0.0) return false;
+    if (loop.discrete() ? std::abs(p[k]) > 1.0 + kNeutralPole
+                        : p[k].real() > kNeutralPole * std::max(1.0, std::abs(p[k])))
+      return false;
   }
   return true;
 }

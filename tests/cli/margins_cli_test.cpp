@@ -33,7 +33,9 @@ TEST(MarginsCli, WritesOneEntryPerLoopWithEveryKey) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("drive1_servo"), std::string::npos) << r.out;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "margins.json"));
-  ASSERT_EQ(j["loops"].size(), 6u);
+  // Six servo loops, then heading and pitch (with and without the one-sample delay) at the three
+  // default speeds of --speeds.
+  ASSERT_EQ(j["loops"].size(), 6u + 12u);
   for (const char* key :
        {"name", "broken_at", "sample_time_s", "delay_samples", "gain_margin_db", "absent", "phase_margin_deg",
         "delay_margin_s", "delay_margin_samples", "crossover_rad_s", "crossover_hz", "closed_loop_stable"}) {
@@ -44,6 +46,24 @@ TEST(MarginsCli, WritesOneEntryPerLoopWithEveryKey) {
   EXPECT_EQ(j["loops"][4]["name"], "drive3_servo");
   EXPECT_TRUE(j["loops"][0]["closed_loop_stable"].get<bool>());
   EXPECT_GT(j["loops"][0]["phase_margin_deg"].get<double>(), 20.0);
+  EXPECT_EQ(j["loops"][6]["name"], "heading_U0.3");
+  EXPECT_EQ(j["loops"][17]["name"], "pitch_U2_delay1");
+  swan::testing::RemoveUnlessKept(out);
+}
+
+TEST(MarginsCli, ThePaperAttitudeGainsAreFlaggedAtTheSpeedsAsked) {
+  const fs::path out = FreshDir("paper_attitude");
+  std::string sets;
+  for (const char* axis : {"heading", "pitch"}) {
+    for (const char* kv : {"t1=0.02", "t2=0.06", "k_y=10"})
+      sets += std::string(" --set controller.attitude.") + axis + "." + kv;
+  }
+  const auto r = Margins("--out " + out.string() + " --speeds 1.5" + sets);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "margins.json"));
+  ASSERT_EQ(j["loops"].size(), 6u + 4u);
+  EXPECT_EQ(j["loops"][6]["name"], "heading_U1.5");
+  for (std::size_t k = 6; k < 10; ++k) EXPECT_FALSE(j["loops"][k]["closed_loop_stable"].get<bool>()) << k;
   swan::testing::RemoveUnlessKept(out);
 }
 

@@ -62,7 +62,12 @@ std::function<std::complex<double>(double)> OpenLoopResponse(const LinearModel& 
                                                              const AttitudeBlockParams& gains,
                                                              const LoopTiming& timing);
 
-/// e^{A dt} by scaling and squaring with a Taylor series (small dense matrices).
-Eigen::MatrixXd MatrixExponential(const Eigen::MatrixXd& A);
+/// The loop of one attitude block broken at its deflection command δ*, as a sampled SISO model
+/// for ComputeMargins (docs/analysis.md §8): the block's discrete PID (AttitudeBlock::Update,
+/// error form, the sign of the deflection folded in), the optional one-sample delay, and the
+/// channel with its servo lag behind a ZOH at timing.sample_time. Closed by u = r − y it has the
+/// poles of DiscreteAttitudeLoop.
+StateSpace AttitudeOpenLoop(const LinearModel& plant, AttitudeAxis axis, const AttitudeBlockParams& gains,
+                            const LoopTiming& timing);
 
 }  // namespace swan

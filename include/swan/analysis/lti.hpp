@@ -48,8 +48,11 @@ StateSpace DiscretiseZoh(const StateSpace& sys, double dt);
 /// Eigenvalues of the closed loop u = r − y around a SISO loop (A − B C / (1 + D)).
 Eigen::VectorXcd ClosedLoopPoles(const StateSpace& loop);
 
-/// True when every closed-loop pole is inside the unit circle (sampled) or left of the imaginary
-/// axis (continuous); false when 1 + D = 0 (the loop is not well posed).
+/// Poles this close to the stability boundary (|z| − 1, or Re s relative to max(1, |s|)) count as
+/// neutral, not unstable: rounding puts the neutral modes of a model on either side of it.
+inline constexpr double kNeutralPole = 1e-8;
+/// True when no closed-loop pole lies outside the unit circle (sampled) or right of the imaginary
+/// axis (continuous) by more than kNeutralPole; false when 1 + D = 0 (the loop is not well posed).
 bool ClosedLoopStable(const StateSpace& loop);
 
 /// Stability margins of a SISO loop L under unit negative feedback (math.md §12.4).

@@ -7,16 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "swan/analysis/lti.hpp"
 #include "swan/analysis/trim.hpp"
 
 namespace swan {
 
-/// ẋ = A x + B u, y = C x + D u (dt = 0: continuous), with named states, inputs and outputs.
-struct LinearModel {
-  Eigen::MatrixXd A, B, C, D;
-  double dt{0.0};  ///< 0 for a continuous model, else the sample time [s]
-  std::vector<std::string> state_names, input_names, output_names;
-};
+/// ẋ = A x + B u, y = C x + D u (dt = 0: continuous), with named states, inputs and outputs: the
+/// analysis layer's one state-space type.
+using LinearModel = StateSpace;
 
 /// How much the central-difference Jacobians change when the step is halved.
 struct StepStudy {

@@ -97,13 +97,5 @@ TEST(AttitudeLoops, OpenLoopPhaseMarginMatchesTheTableOfGuidance23) {
   EXPECT_NEAR(pm, 59.0, 2.0) << "crossover " << lo << " rad/s";
 }
 
-TEST(AttitudeLoops, MatrixExponentialOfARotationGenerator) {
-  Eigen::MatrixXd A(2, 2);
-  A << 0.0, -3.0, 3.0, 0.0;
-  const Eigen::MatrixXd E = MatrixExponential(A);
-  EXPECT_NEAR(E(0, 0), std::cos(3.0), 1e-13);
-  EXPECT_NEAR(E(1, 0), std::sin(3.0), 1e-13);
-}
-
 }  // namespace
 }  // namespace swan

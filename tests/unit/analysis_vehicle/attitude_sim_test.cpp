@@ -2,6 +2,8 @@
 // the growing oscillation of the paper's gains.
 #include <gtest/gtest.h>
 
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -124,7 +126,7 @@ TEST(AttitudeSim, LinearVehicleFollowsTheSimulatedHeadingForTheMeasuredDeflectio
   Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(n + 1, n + 1);
   aug.topLeftCorner(n, n) = lin.A * dt;
   aug.col(n).head(n) = lin.B.col(kUDeltaR) * dt;
-  const Eigen::MatrixXd E = MatrixExponential(aug);
+  const Eigen::MatrixXd E = aug.exp();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   // The deflection of the steady flight before the step (its mean over the last second) is the trim's.
   double dr0 = 0.0;
