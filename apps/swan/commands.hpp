@@ -18,6 +18,7 @@ void AddReproduceCommand(CLI::App& app, int& exit_code);  // cmd_reproduce.cpp: 
 void AddBenchCommand(CLI::App& app, int& exit_code);      // cmd_bench.cpp
 void AddSweepCommand(CLI::App& app, int& exit_code);      // cmd_sweep.cpp: sweep (python3 -m swan.sweeps)
 void AddMarginsCommand(CLI::App& app, int& exit_code);    // cmd_margins.cpp: margins (docs/analysis.md)
+void AddTuneCommand(CLI::App& app, int& exit_code);       // cmd_tune.cpp: tune (docs/analysis.md §9)
 void AddLinearizeCommand(CLI::App& app, int& exit_code);  // cmd_linearize.cpp: linearize (trim, A, B, modes)
 
 /// The signal that asked the command to stop (0: none). Set by the handler CatchStopSignals

@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
   swan::cli::AddBenchCommand(app, exit_code);
   swan::cli::AddSweepCommand(app, exit_code);
   swan::cli::AddMarginsCommand(app, exit_code);
+  swan::cli::AddTuneCommand(app, exit_code);
   swan::cli::AddLinearizeCommand(app, exit_code);
   if (const std::optional<std::string> unknown = UnknownSubcommand(app, argc, argv)) {
     std::cerr << *unknown << " (see --help)\n";

@@ -1,0 +1,119 @@
+// `swan tune SCENARIO --out DIR [--speeds ...] [--pm 45] [--gm 6] [--dm 2] [--wc 0.8] [--set key=value ...]`:
+// attitude gains designed against margin targets (docs/analysis.md §9), written to
+// DIR/tuned_gains.yaml and DIR/tune.json. Bad input: exit 2, nothing written. Targets not met:
+// both files are still written, the reasons go to stderr, exit 1.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "swan/analysis/attitude_tune.hpp"
+#include "swan/io/output.hpp"
+#include "swan/io/run_output.hpp"
+#include "swan/sim/scenario.hpp"
+
+namespace swan::cli {
+namespace {
+
+struct TuneOptions {
+  std::string scenario;
+  std::string out_dir{"out"};
+  std::vector<std::string> overrides;
+  std::vector<double> speeds{0.3, 1.0, 2.0};
+  TuneTargets targets;
+};
+
+void WriteTuneOutputs(const AttitudeTuneResult& r, const std::filesystem::path& dir) {
+  OutputDir out(dir);
+  WriteTextFile(out.PathOf("tuned_gains.yaml"), TunedGainsYaml(r.tuned));
+  WriteTextFile(out.PathOf("tune.json"), TuneJsonText(r));
+  out.Commit();
+}
+
+void PrintAxis(const AxisTuneResult& a) {
+  std::printf("%s: t1 %.6g, t2 %.6g, k_y %.6g, t_f %.6g\n", a.axis.c_str(), a.gains.t1, a.gains.t2, a.gains.k_y,
+              a.gains.t_f);
+  for (const TunedSpeed& s : a.speeds) {
+    std::printf(
+        "  U %-5.3g PM %7.2f -> %7.2f deg  GM %6.2f -> %6.2f dB  DM %7.2f -> %7.2f samples  wc %5.2f -> %5.2f\n",
+        s.speed, s.before.phase_margin_deg, s.after.phase_margin_deg, s.before.gain_margin_db, s.after.gain_margin_db,
+        s.before.delay_margin_samples, s.after.delay_margin_samples, s.before.crossover_rad_s, s.after.crossover_rad_s);
+  }
+}
+
+/// 0 when every target holds, 1 (with the reasons on stderr) when one does not.
+int Report(const AttitudeTuneResult& r, const std::string& dir) {
+  PrintAxis(r.heading);
+  PrintAxis(r.pitch);
+  std::printf("tuned gains in %s/tuned_gains.yaml, margins in %s/tune.json\n", dir.c_str(), dir.c_str());
+  for (const std::string& why : r.heading.unmet) std::cerr << "swan: target not met: " << why << "\n";
+  for (const std::string& why : r.pitch.unmet) std::cerr << "swan: target not met: " << why << "\n";
+  return r.met() ? 0 : 1;
+}
+
+void AddTargetOptions(CLI::App* cmd, TuneOptions& o) {
+  cmd->add_option("--pm", o.targets.pm_min_deg, "phase margin target at every speed [deg]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 90.0));
+  cmd->add_option("--gm", o.targets.gm_min_db, "gain margin target at every speed [dB]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 60.0));
+  cmd->add_option("--dm", o.targets.dm_min_samples, "delay margin target at every speed [samples]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--wc", o.targets.crossover_min, "least gain crossover at the nominal speed [rad/s]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--nominal", o.targets.nominal_speed, "speed of the crossover target, one of --speeds [m/s]")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-3, 50.0));
+}
+
+}  // namespace
+
+void AddTuneCommand(CLI::App& app, int& exit_code) {
+  auto opts = std::make_shared<TuneOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "tune", "Attitude gains designed against margin targets; writes DIR/tuned_gains.yaml and DIR/tune.json");
+  cmd->add_option("scenario", opts->scenario, "scenario YAML file, or preset:NAME for a built-in preset")->required();
+  cmd->add_option("--out", opts->out_dir, "output directory (replaced whole if it holds a previous SWAN output)")
+      ->capture_default_str();
+  cmd->add_option("--set", opts->overrides, "override a key: --set controller.attitude.heading.t_f=0.05 (repeatable)");
+  cmd->add_option("--speeds", opts->speeds, "speeds through the water of the schedule's level trims [m/s]")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(1e-3, 50.0));
+  AddTargetOptions(cmd, *opts);
+  cmd->callback([opts, &exit_code]() {
+    bool nominal_listed = false;
+    for (const double s : opts->speeds) nominal_listed = nominal_listed || s == opts->targets.nominal_speed;
+    if (!nominal_listed) {
+      std::cerr << "swan: --nominal " << opts->targets.nominal_speed << " is not one of --speeds\n";
+      exit_code = 2;
+      return;
+    }
+    ScenarioModel model;
+    if (!LoadAndBuild(opts->scenario, opts->overrides, model)) {
+      exit_code = 2;
+      return;
+    }
+    try {
+      const AttitudeTuneResult r = TuneAttitude(model, opts->targets, opts->speeds);
+      if (!r.refused.empty()) {
+        for (const std::string& why : r.refused) std::cerr << "swan: tune: " << why << "\n";
+        exit_code = 2;
+        return;
+      }
+      WriteTuneOutputs(r, opts->out_dir);
+      exit_code = Report(r, opts->out_dir);
+    } catch (const IoError& e) {
+      std::cerr << "swan: " << e.what() << "\n";
+      exit_code = 2;
+    }
+  });
+}
+
+}  // namespace swan::cli

@@ -1,0 +1,138 @@
+// swan tune's gain design (docs/analysis.md §9): the tuned gains re-evaluated independently by
+// AttitudeLoopReports meet every target at every speed; the YAML fragment round-trips through the
+// scenario loader; an impossible target is reported with its reason; the path of fig11 flown with
+// the tuned gains.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "swan/analysis/attitude_margins.hpp"
+#include "swan/analysis/attitude_tune.hpp"
+#include "swan/io/presets.hpp"
+#include "swan/io/scenario_io.hpp"
+#include "swan/sim/scenario.hpp"
+#include "swan/sim/simulation.hpp"
+
+namespace swan {
+namespace {
+
+const std::vector<double> kSpeeds{0.3, 1.0, 2.0};
+
+ScenarioModel Fig11(const std::vector<std::string>& overrides = {}) {
+  const Preset* p = FindPreset("fig11_path");
+  EXPECT_NE(p, nullptr);
+  return ScenarioModel::Build(LoadScenarioText(p ? std::string(p->yaml) : std::string(), "fig11_path", overrides));
+}
+
+/// Tuned once for all tests (the search takes a few seconds).
+const AttitudeTuneResult& Tuned() {
+  static const AttitudeTuneResult r = TuneAttitude(Fig11(), TuneTargets{}, kSpeeds);
+  return r;
+}
+
+double Metric(const RunResult& r, const char* name) {
+  for (const swan::Metric& m : r.metrics) {
+    if (m.name == name) return m.value;
+  }
+  ADD_FAILURE() << "no metric " << name;
+  return NAN;
+}
+
+TEST(AttitudeTune, TheTunedGainsMeetEveryTargetAtEverySpeedReevaluatedByTheMarginReports) {
+  const AttitudeTuneResult& r = Tuned();
+  for (const std::string& why : r.heading.unmet) ADD_FAILURE() << why;
+  for (const std::string& why : r.pitch.unmet) ADD_FAILURE() << why;
+  ASSERT_TRUE(r.refused.empty());
+  // Independent evaluation: the scenario with the tuned gains through AttitudeLoopReports.
+  ScenarioModel m = Fig11(TunedGainsOverrides(r.tuned));
+  const AttitudeReports reports = AttitudeLoopReports(m, kSpeeds);
+  ASSERT_TRUE(reports.refused.empty());
+  int checked = 0;
+  for (const LoopReport& lr : reports.loops) {
+    if (lr.delay_samples != 1) continue;
+    const LoopMargins& mm = lr.margins;
+    EXPECT_TRUE(mm.closed_loop_stable) << lr.name;
+    EXPECT_GE(mm.phase_margin_deg, 45.0) << lr.name;
+    EXPECT_GE(mm.gain_margin_db, 6.0) << lr.name;
+    EXPECT_GE(mm.delay_margin_samples, 2.0) << lr.name;
+    if (lr.name.find("_U1_") != std::string::npos) {
+      EXPECT_GE(mm.crossover_rad_s, 0.8) << lr.name;
+    }
+    std::printf("%-18s PM %7.2f deg GM %6.2f dB DM %7.2f samples wc %5.2f rad/s\n", lr.name.c_str(),
+                mm.phase_margin_deg, mm.gain_margin_db, mm.delay_margin_samples, mm.crossover_rad_s);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 6);
+  // The scenario's own gains miss the phase margin target on heading at 0.3 m/s (docs/analysis.md
+  // §8), so the tuner had something to do.
+  EXPECT_LT(r.heading.speeds[0].before.phase_margin_deg, 45.0);
+}
+
+TEST(AttitudeTune, TheYamlFragmentRoundTripsThroughTheLoaderAndGivesTheSameMargins) {
+  const AttitudeTuneResult& r = Tuned();
+  const Preset* p = FindPreset("fig11_path");
+  ASSERT_NE(p, nullptr);
+  const ScenarioParams fragment = LoadScenarioText(TunedGainsYaml(r.tuned), "tuned_gains.yaml", {});
+  for (const auto& [got, want] : {std::pair{fragment.controller.attitude.heading, r.tuned.heading},
+                                  std::pair{fragment.controller.attitude.pitch, r.tuned.pitch}}) {
+    EXPECT_EQ(got.t1, want.t1);
+    EXPECT_EQ(got.t2, want.t2);
+    EXPECT_EQ(got.k_y, want.k_y);
+    EXPECT_EQ(got.t_f, want.t_f);
+  }
+  ScenarioParams fig11 = LoadScenarioText(std::string(p->yaml), "fig11_path", {});
+  fig11.controller.attitude.heading = fragment.controller.attitude.heading;
+  fig11.controller.attitude.pitch = fragment.controller.attitude.pitch;
+  const AttitudeReports a = AttitudeLoopReports(ScenarioModel::Build(fig11), kSpeeds);
+  ASSERT_EQ(a.loops.size(), 12u);
+  for (const LoopReport& lr : a.loops) {
+    if (lr.delay_samples != 1) continue;
+    const bool heading = lr.name.rfind("heading", 0) == 0;
+    const AxisTuneResult& axis = heading ? r.heading : r.pitch;
+    bool found = false;
+    for (const TunedSpeed& s : axis.speeds) {
+      if (lr.name.find("_U" +
+                       std::string(s.speed == 0.3   ? "0.3"
+                                   : s.speed == 1.0 ? "1"
+                                                    : "2") +
+                       "_") == std::string::npos)
+        continue;
+      found = true;
+      EXPECT_EQ(lr.margins.phase_margin_deg, s.after.phase_margin_deg) << lr.name;
+      EXPECT_EQ(lr.margins.gain_margin_db, s.after.gain_margin_db) << lr.name;
+      EXPECT_EQ(lr.margins.delay_margin_samples, s.after.delay_margin_samples) << lr.name;
+    }
+    EXPECT_TRUE(found) << lr.name;
+  }
+}
+
+TEST(AttitudeTune, AnImpossibleTargetIsReportedUnmetWithItsSpeedAndBestValue) {
+  TuneTargets t;
+  t.pm_min_deg = 89.0;
+  const AttitudeTuneResult r = TuneAttitude(Fig11(), t, {1.0});
+  EXPECT_FALSE(r.met());
+  EXPECT_FALSE(r.heading.pm_met);
+  ASSERT_FALSE(r.heading.unmet.empty());
+  EXPECT_NE(r.heading.unmet[0].find("phase margin"), std::string::npos) << r.heading.unmet[0];
+  EXPECT_NE(r.heading.unmet[0].find("1 m/s"), std::string::npos) << r.heading.unmet[0];
+  EXPECT_LT(r.heading.speeds[0].after.phase_margin_deg, 89.0);
+}
+
+TEST(AttitudeTune, TheFig11PathFlownWithTheTunedGainsStaysWithinThePapersBound) {
+  // Metric: the largest cross-track error of the 3-D path (paper: 0.8 m, the preset's criterion).
+  const RunResult base = RunScenario(Fig11(), nullptr);
+  const RunResult tuned = RunScenario(Fig11(TunedGainsOverrides(Tuned().tuned)), nullptr);
+  ASSERT_TRUE(base.failed_criteria.empty()) << base.message;
+  EXPECT_TRUE(tuned.failed_criteria.empty()) << tuned.message;
+  EXPECT_EQ(tuned.status, base.status) << tuned.message;
+  const double e0 = Metric(base, "cross_track_max_m"), e1 = Metric(tuned, "cross_track_max_m");
+  std::printf("cross_track_max_m default %.4f tuned %.4f; rms %.4f / %.4f\n", e0, e1, Metric(base, "cross_track_rms_m"),
+              Metric(tuned, "cross_track_rms_m"));
+  EXPECT_LT(e1, 0.8);
+}
+
+}  // namespace
+}  // namespace swan
