@@ -1,7 +1,7 @@
-// `swan tune SCENARIO --out DIR [--speeds ...] [--pm 45] [--gm 6] [--dm 2] [--wc 0.8] [--set key=value ...]`:
-// attitude gains designed against margin targets (docs/analysis.md §9), written to
-// DIR/tuned_gains.yaml and DIR/tune.json. Bad input: exit 2, nothing written. Targets not met:
-// both files are still written, the reasons go to stderr, exit 1.
+// `swan tune SCENARIO --out DIR [--speeds ...] [--pm 45] [--gm 6] [--dm 2] [--wc 0.8] [--ki-min 1] [--set key=value
+// ...]`: attitude gains designed against margin targets (docs/analysis.md §9), written to DIR/tuned_gains.yaml and
+// DIR/tune.json. Bad input: exit 2, nothing written. Targets not met: both files are still written, the reasons go to
+// stderr, exit 1.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -67,6 +67,10 @@ void AddTargetOptions(CLI::App* cmd, TuneOptions& o) {
   cmd->add_option("--wc", o.targets.crossover_min, "least gain crossover at the nominal speed [rad/s]")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--ki-min", o.targets.integral_min_ratio,
+                  "least integral gain K_y as a fraction of the scenario's (0: free)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--nominal", o.targets.nominal_speed, "speed of the crossover target, one of --speeds [m/s]")
       ->capture_default_str()
       ->check(CLI::Range(1e-3, 50.0));

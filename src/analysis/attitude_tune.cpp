@@ -97,6 +97,8 @@ double Cost(Problem& pr, const std::array<double, 3>& x) {
   const AttitudeBlockParams g = GainsOf(pr, x);
   double worst = 1e9;
   for (const SpeedPoint& p : pr.points) worst = std::min(worst, SpeedExcess(pr, p, g));
+  if (pr.targets.integral_min_ratio > 0.0)
+    worst = std::min(worst, std::exp(x[2] - pr.start[2]) / pr.targets.integral_min_ratio - 1.0);
   double d2 = 0.0;
   for (int i = 0; i < 3; ++i) d2 += (x[i] - pr.start[i]) * (x[i] - pr.start[i]);
   return -std::min(worst, kExcessCap) + kStayNear * d2;
@@ -309,7 +311,8 @@ std::string TuneJsonText(const AttitudeTuneResult& r) {
         {"gain_margin_min_db", t.gm_min_db},
         {"delay_margin_min_samples", t.dm_min_samples},
         {"crossover_min_rad_s", t.crossover_min},
-        {"crossover_at_speed_m_s", t.nominal_speed}}},
+        {"crossover_at_speed_m_s", t.nominal_speed},
+        {"integral_gain_min_ratio", t.integral_min_ratio}}},
       {"loop", "the attitude block's loop broken at its deflection command, one-sample delay (docs/analysis.md §8)"},
       {"met", r.met()},
       {"refused", r.refused},

@@ -20,6 +20,9 @@ struct TuneTargets {
   double dm_min_samples{2.0};  ///< delay margin at every speed [samples]
   double crossover_min{0.8};   ///< gain crossover at the nominal speed [rad/s]
   double nominal_speed{1.0};   ///< speed of the bandwidth target [m/s] (must be in the schedule)
+  /// Integral gain K_y at least this fraction of the scenario's (0: free): margins alone would
+  /// buy phase with a softer loop that no longer holds a heading at low thrust (docs/analysis.md §9).
+  double integral_min_ratio{1.0};
 };
 
 /// The margins of one axis at one speed (the loop with the one-sample delay).

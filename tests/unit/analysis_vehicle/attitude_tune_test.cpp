@@ -134,5 +134,33 @@ TEST(AttitudeTune, TheFig11PathFlownWithTheTunedGainsStaysWithinThePapersBound) 
   EXPECT_LT(e1, 0.8);
 }
 
+TEST(AttitudeTune, TheDockingOfFig8FlownWithTheTunedGainsStillCompletesWithinItsCriteria) {
+  // Metrics: the docking's criteria (position 0.5 m, speed 0.05 m/s, heading 3 deg at the object).
+  const auto dock = [](const std::vector<std::string>& overrides) {
+    const Preset* p = FindPreset("fig8_dock_plus90");
+    EXPECT_NE(p, nullptr);
+    return RunScenario(
+        ScenarioModel::Build(LoadScenarioText(p ? std::string(p->yaml) : std::string(), "fig8", overrides)), nullptr);
+  };
+  const RunResult base = dock({});
+  const RunResult tuned = dock(TunedGainsOverrides(Tuned().tuned));
+  ASSERT_EQ(base.status, RunStatus::kCompleted) << base.message;
+  EXPECT_EQ(tuned.status, RunStatus::kCompleted) << tuned.message;
+  EXPECT_TRUE(tuned.failed_criteria.empty()) << tuned.message;
+  for (const char* name : {"dock_position_error_m", "dock_final_speed_mps", "dock_heading_error_deg"})
+    std::printf("%-24s default %.4f tuned %.4f\n", name, Metric(base, name), Metric(tuned, name));
+}
+
+TEST(AttitudeTune, WithoutTheIntegralFloorTheMarginsAloneSoftenTheHeadingBlock) {
+  // The reason for TuneTargets::integral_min_ratio (docs/analysis.md §9): left free, the search
+  // halves the heading block's integral gain (and the docking of fig8 then fails, §9).
+  TuneTargets t;
+  t.integral_min_ratio = 0.0;
+  const AttitudeTuneResult r = TuneAttitude(Fig11(), t, kSpeeds);
+  EXPECT_TRUE(r.met());
+  EXPECT_LT(r.heading.gains.k_y, 0.75 * AttitudeBlockParams{}.k_y);
+  EXPECT_GE(Tuned().heading.gains.k_y, AttitudeBlockParams{}.k_y);
+}
+
 }  // namespace
 }  // namespace swan
