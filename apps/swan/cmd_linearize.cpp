@@ -4,13 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include "commands.hpp"
@@ -19,6 +16,8 @@
 #include "swan/analysis/trim.hpp"
 #include "swan/analysis/vehicle_linear.hpp"
 #include "swan/common/angles.hpp"
+#include "swan/io/output.hpp"
+#include "swan/io/run_output.hpp"
 #include "swan/sim/scenario.hpp"
 
 namespace swan::cli {
@@ -103,25 +102,6 @@ nlohmann::json Report(const ScenarioModel& model, const TrimResult& t, const Lin
           {"attitude_loops", LoopsJson(lin, model.params.controller.attitude, t.thrust)}};
 }
 
-// DIR/linearization.json through a temporary file renamed into place.
-bool WriteReport(const std::string& dir, const nlohmann::json& j) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  const fs::path tmp = fs::path(dir) / ".linearization.json.tmp", final_path = fs::path(dir) / "linearization.json";
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    if (!f) {
-      std::cerr << "swan: cannot write " << tmp.string() << "\n";
-      return false;
-    }
-  }
-  fs::rename(tmp, final_path, ec);
-  if (ec) std::cerr << "swan: cannot write " << final_path.string() << ": " << ec.message() << "\n";
-  return !ec;
-}
-
 }  // namespace
 
 void AddLinearizeCommand(CLI::App& app, int& exit_code) {
@@ -151,7 +131,13 @@ void AddLinearizeCommand(CLI::App& app, int& exit_code) {
       exit_code = 1;
       return;
     }
-    if (!WriteReport(o->out_dir, Report(model, t, *o))) {
+    try {
+      // DIR appears whole or not at all (OutputDir), as for every other command.
+      OutputDir out(o->out_dir);
+      WriteTextFile(out.PathOf("linearization.json"), Report(model, t, *o).dump(2) + "\n");
+      out.Commit();
+    } catch (const IoError& e) {
+      std::cerr << "swan: " << e.what() << "\n";
       exit_code = 2;
       return;
     }

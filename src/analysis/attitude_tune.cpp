@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "margins_json_internal.hpp"
 #include "swan/analysis/attitude_loops.hpp"
 #include "swan/analysis/attitude_margins.hpp"
 #include "swan/analysis/trim.hpp"
@@ -243,23 +244,7 @@ AttitudeTuneResult TuneAttitude(const ScenarioModel& model, const TuneTargets& t
 
 namespace {
 
-nlohmann::json MarginsJson(const LoopMargins& m) {
-  nlohmann::json e = {{"closed_loop_stable", m.closed_loop_stable}};
-  nlohmann::json absent = nlohmann::json::array();
-  const std::array<std::pair<const char*, double>, 4> keys{{{"phase_margin_deg", m.phase_margin_deg},
-                                                            {"gain_margin_db", m.gain_margin_db},
-                                                            {"delay_margin_samples", m.delay_margin_samples},
-                                                            {"crossover_rad_s", m.crossover_rad_s}}};
-  for (const auto& [key, x] : keys) {
-    if (std::isfinite(x)) {
-      e[key] = x;
-    } else {
-      absent.push_back(key);
-    }
-  }
-  e["absent"] = absent;
-  return e;
-}
+using analysis_internal::MarginsJson;
 
 nlohmann::json AxisJson(const AxisTuneResult& r) {
   nlohmann::json speeds = nlohmann::json::array();
