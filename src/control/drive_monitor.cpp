@@ -31,7 +31,19 @@ void DriveMonitor::Reset() {
   w_f_.setZero();
   fr_f_.setZero();
   slip_for_.setZero();
+  friction_offset_.setZero();
+  learn_for_.setZero();
+  weak_pause_.setZero();
   have_last_ = false;
+}
+
+void DriveMonitor::LearnFriction(int k, double extra_friction, double dt) {
+  if (!(p_.friction_learn_time > 0.0)) return;
+  // The plain mean over the first friction_learn_start of the test's time, then a forgetting of memory T_L.
+  learn_for_[k] += dt;
+  const double memory = learn_for_[k] < p_.friction_learn_start ? learn_for_[k] : p_.friction_learn_time;
+  const double updated = friction_offset_[k] + std::min(dt / memory, 1.0) * (extra_friction - friction_offset_[k]);
+  friction_offset_[k] = std::clamp(updated, -friction_, (p_.friction_max_ratio - 1.0) * friction_);
 }
 
 const DriveDiagnosis& DriveMonitor::Update(const SensorData& s, const Vec3& u_prev, double dt) {
@@ -66,18 +78,29 @@ const DriveDiagnosis& DriveMonitor::Update(const SensorData& s, const Vec3& u_pr
     const bool slipping =
         std::abs(rate) > p_.weak_min_rate && (slip_for_[k] == 0.0 || (rate > 0.0) == (last_rate_[k] > 0.0));
     slip_for_[k] = slipping ? slip_for_[k] + dt : 0.0;
-    bool weak = false;
+    bool weak = false, tested = false;
     if (watch_weak && slip_for_[k] > 3.0 * p_.weak_filter_time && std::abs(i_f_[k]) > weak_current_) {
       const double drive_torque = m_.torque_constant * i_f_[k];
       const double inertial = p_.rotor_inertia * (w_m - w_prev) * inv_accel;
       if (std::abs(inertial) <= p_.weak_max_inertial_share * std::abs(drive_torque)) {
-        const double ratio = (inertial + fr_f_[k]) / drive_torque;
-        peaks_.weak = std::max(peaks_.weak, Ratio(1.0 - ratio, 1.0 - p_.weak_torque_ratio));
-        weak = ratio < p_.weak_torque_ratio;
+        tested = true;
+        const double sign = w_m > 0.0 ? 1.0 : -1.0;
+        const double ratio = (inertial + fr_f_[k] + sign * friction_offset_[k]) / drive_torque;
+        // The test decides only once the drive's friction has been learned over friction_learn_start;
+        // from then on it is learned only from ticks that raise no suspicion (math.md §5.1.3).
+        const bool settled = !(p_.friction_learn_time > 0.0) || learn_for_[k] >= p_.friction_learn_start;
+        if (settled) {
+          peaks_.weak = std::max(peaks_.weak, Ratio(1.0 - ratio, 1.0 - p_.weak_torque_ratio));
+          weak = ratio < p_.weak_torque_ratio;
+        }
+        if (!settled || (!weak && weak_for_[k] == 0.0))
+          LearnFriction(k, (drive_torque - inertial - fr_f_[k]) * sign, dt);
         if (weak && weak_for_[k] + dt >= p_.weak_persistence) d_.torque_ratio = ratio;
       }
     }
-    weak_for_[k] = weak ? weak_for_[k] + dt : 0.0;
+    // While the test pauses its evidence is held, for at most weak_max_pause (math.md §5.1.1).
+    weak_pause_[k] = tested ? 0.0 : weak_pause_[k] + dt;
+    if (tested || weak_pause_[k] > p_.weak_max_pause) weak_for_[k] = weak ? weak_for_[k] + dt : 0.0;
     if (watch_weak) peaks_.weak_time = std::max(peaks_.weak_time, Ratio(weak_for_[k], p_.weak_persistence));
     peaks_.runaway_time = std::max(peaks_.runaway_time, Ratio(runaway_for_[k], p_.persistence));
     peaks_.stuck_time = std::max(peaks_.stuck_time, Ratio(stuck_for_[k], p_.persistence));

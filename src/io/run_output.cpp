@@ -68,6 +68,8 @@ std::string SummaryJson(const ScenarioModel& m, const RunResult& r, const std::s
       fb["peaks"] = {
           {"runaway", f.peak_runaway},           {"stuck", f.peak_stuck},           {"weak", f.peak_weak},
           {"runaway_time", f.peak_runaway_time}, {"stuck_time", f.peak_stuck_time}, {"weak_time", f.peak_weak_time}};
+      fb["friction_estimate_Nm"] = f.friction_estimate;
+      fb["friction_learned_Nm"] = f.friction_learned;
     }
     j["fault"] = fb;
   }

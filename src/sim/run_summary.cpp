@@ -89,6 +89,9 @@ void FillFaultSummary(const DriveParams& drives, const Controller* law, double r
   f.peak_runaway_time = mon.peaks().runaway_time;
   f.peak_stuck_time = mon.peaks().stuck_time;
   f.peak_weak_time = mon.peaks().weak_time;
+  const Vec3 friction = mon.learned_friction();
+  f.friction_learned = {friction[0], friction[1], friction[2]};
+  f.friction_estimate = mon.friction_estimate();
   out_r.metrics.push_back({"fault_detected", d.kind == DriveFaultClass::kNone ? 0.0 : 1.0, ""});
   out_r.metrics.push_back({"fault_peak_runaway", f.peak_runaway, ""});
   out_r.metrics.push_back({"fault_peak_stuck", f.peak_stuck, ""});

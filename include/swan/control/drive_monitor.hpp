@@ -12,7 +12,11 @@
 ///               B = Ĵ (ω_m − F[ω_m])/(T_w + Δt) + F[b̂ ω_m + M̂_r sgn ω_m]   (the torque the motion took)
 ///             ŝ = B/A < weak_torque_ratio for `weak_persistence`, evaluated only while the shaft
 ///             has turned one way faster than weak_min_rate for 3 T_w, |A| > weak_min_torque M̂_r and the
-///             inertial part of B stays within weak_max_inertial_share |A| (math.md §5.1.1). A weak drive stays in use;
+///             inertial part of B stays within weak_max_inertial_share |A| (math.md §5.1.1). M̂_r is each
+///             drive's own dry friction, learned from the same two sides while the test runs (math.md §5.1.3):
+///               ΔM̂ ← ΔM̂ + Δt/min(t_learn, T_L) · ((A − B) sgn ω_m − ΔM̂),  M̂_r + ΔM̂ ∈ [0, k_M M̂_r]
+///             (t_learn: the test's time on that drive; it decides only once t_learn ≥ T_L0)
+///             A weak drive stays in use;
 ///             the monitor goes on watching for a stuck or runaway drive, which then replaces it in the diagnosis.
 /// A stuck or runaway fault is latched: one drive, one class, the time it was decided.
 #include <array>
@@ -48,6 +52,10 @@ struct DriveMonitorParams {
   double weak_min_rate{0.1};            ///< the test runs only while |θ̇| exceeds this [rad/s, joint side]
   double weak_min_torque{1.2};          ///< … and while |A| exceeds this many M̂_r [-]
   double weak_max_inertial_share{1.0};  ///< … and while |Ĵ ω̇_m| ≤ this share of |A| [-]
+  double weak_max_pause{0.5};           ///< the weak test's evidence is held over pauses up to this long [s]
+  double friction_learn_time{20.0};     ///< T_L, memory of the learned friction [s]; 0: not learned
+  double friction_learn_start{1.0};     ///< T_L0, test time learned before the weak test decides [s]
+  double friction_max_ratio{3.0};       ///< k_M, the learned friction stays within k_M M̂_r [-]
   double roll_max{DegToRad(8.0)};  ///< degraded mode: propeller speed limited so the static roll is half this [rad]
   double degraded_min_speed{0.2};  ///< degraded mode: top speed under that limit below which the mission ends [m/s]
   double degraded_thrust_ramp{
@@ -140,6 +148,39 @@ struct DriveMonitorParams {
              .source = "math.md §5.1.1",
              .range_source = "a share of the motor torque: from 0.05 (the test runs only in nearly steady slipping) "
                              "to 100, where it never pauses"});
+    v.Field("weak_max_pause", weak_max_pause,
+            {.unit = "s",
+             .bounds = {0.0, 5.0},
+             .doc = "longest pause of the weak-drive test (the joint reversing or at rest, the shaft accelerating "
+                    "hard) over which the time already spent below the torque-ratio threshold is kept; 0 restarts it "
+                    "at every pause",
+             .source = "math.md §5.1.1",
+             .range_source = "0 (no memory over a pause) to 5 s, ten times the 0.5 s in which a weak drive is to be "
+                             "found"});
+    v.Field(
+        "friction_learn_time", friction_learn_time,
+        {.unit = "s",
+         .bounds = {0.0, 3600.0},
+         .doc = "memory of each drive's learned dry friction (weak-drive test) once learning has settled; 0 keeps "
+                "the fixed estimate controller.servo.friction_torque",
+         .source = "math.md §5.1.3",
+         .range_source = "0 (not learned) to an hour, beyond any mission of this vehicle; it must be long against "
+                         "the 0.5 s in which a weak drive is to be found, so a new fault is not learned as friction"});
+    v.Field("friction_learn_start", friction_learn_start,
+            {.unit = "s",
+             .bounds = {0.0, 3600.0},
+             .doc = "time of the weak-drive test over which a drive's friction is learned before the test may decide "
+                    "(with learning on): until then a drive with more friction than the estimate would read as weak",
+             .source = "math.md §5.1.3",
+             .range_source = "0 (decide at once) to an hour, as friction_learn_time"});
+    v.Field("friction_max_ratio", friction_max_ratio,
+            {.unit = "",
+             .bounds = {1.0, 100.0},
+             .doc = "largest learned dry friction, in units of controller.servo.friction_torque; a drive that seems to "
+                    "need more is read as weak",
+             .source = "math.md §5.1.3",
+             .range_source = "1 (friction may be learned lower only) to 100 times the estimate, beyond any torque the "
+                             "amplifier can give"});
     v.Angle(
         "roll_max_deg", roll_max,
         {.unit = "deg",
@@ -199,8 +240,14 @@ class DriveMonitor {
   bool faulted() const { return d_.kind == DriveFaultClass::kStuck || d_.kind == DriveFaultClass::kRunaway; }
   const DriveMonitorPeaks& peaks() const { return peaks_; }
   const DriveMonitorParams& params() const { return p_; }
+  /// Each drive's dry friction as the weak-drive test uses it, M̂_r + ΔM̂ [N·m] (math.md §5.1.3).
+  double friction_estimate() const { return friction_; }  ///< M̂_r, what learning starts from [N·m]
+  Vec3 learned_friction() const { return Vec3::Constant(friction_) + friction_offset_; }
 
  private:
+  /// One tick of the friction learning of drive k from the friction the shaft equation did not explain [N·m].
+  void LearnFriction(int k, double extra_friction, double dt);
+
   DriveMonitorParams p_;
   ControllerModelParams m_;
   double stuck_current_;
@@ -213,6 +260,9 @@ class DriveMonitor {
   // Weak-drive test (math.md §5.1.1), shaft side: F[i], F[ω_m], F[b̂ ω_m + M̂_r sgn ω_m], and how
   // long the shaft has turned one way above weak_min_rate.
   Vec3 i_f_{Vec3::Zero()}, w_f_{Vec3::Zero()}, fr_f_{Vec3::Zero()}, slip_for_{Vec3::Zero()};
+  // The learned friction (math.md §5.1.3): ΔM̂ per drive and the time the weak test has run on it.
+  Vec3 friction_offset_{Vec3::Zero()}, learn_for_{Vec3::Zero()};
+  Vec3 weak_pause_{Vec3::Zero()};  // time since the weak test last ran on each drive [s]
   bool have_last_{false};
 };
 

@@ -3,6 +3,7 @@
 /// whole closed loop in one call: a multi-rate scheduler that ticks a Controller at its vehicle
 /// and servo rates, advances the plant in fixed steps, records telemetry and computes metrics
 /// (docs/code.md §1). Both are defined in simulation.cpp, with the Simulation of step.hpp.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -51,6 +52,8 @@ struct FaultSummary {
   double peak_runaway{0.0}, peak_stuck{0.0},
       peak_weak{0.0};  ///< test statistics over their thresholds (DriveMonitorPeaks)
   double peak_runaway_time{0.0}, peak_stuck_time{0.0}, peak_weak_time{0.0};  ///< time beyond them over the persistence
+  std::array<double, 3> friction_learned{};  ///< each drive's dry friction as the weak test ended with [N·m]
+  double friction_estimate{0.0};             ///< controller.servo.friction_torque, what it started from [N·m]
 };
 
 struct RunResult {

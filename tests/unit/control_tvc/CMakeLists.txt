@@ -1,6 +1,6 @@
 # Thrust-vector control: allocation, torque balance, servo loops (docs/control-tvc.md).
 swan_add_test(control_tvc_test
-  SOURCES allocation_test.cpp torque_balance_test.cpp servo_test.cpp tvc_test.cpp
+  SOURCES allocation_test.cpp torque_balance_test.cpp servo_test.cpp tvc_test.cpp drive_monitor_test.cpp
   LIBS swan::control)
 # Closed loop of one servo against the plant's DC drive (Karnopp friction).
 swan_add_test(control_tvc_servo_loop_test

@@ -151,8 +151,12 @@ TEST(FaultMission, TheWeakTestPausesWhileTheShaftAcceleratesHard) {
   // scenarios/studies/fault_false_alarm.sweep.yaml): a healthy joint decelerating from 5.6 rad/s
   // reads as weak for 99 ms of the 100 ms persistence when the inertial share is not bounded. With
   // the default bound (weak_max_inertial_share = 1) the same run stays far from a false alarm.
+  // The friction learning and the memory over pauses (which came later) are off, so that the
+  // bound's own effect is what is measured.
   const std::vector<std::string> row = {"sensors.profile=mems_nav", "sensors.seed=1151067737",
-                                        "environment.current=[0.0528830652256454, 0, 0.0528830652256454]"};
+                                        "environment.current=[0.0528830652256454, 0, 0.0528830652256454]",
+                                        "controller.fault_detection.friction_learn_time=0",
+                                        "controller.fault_detection.weak_max_pause=0"};
   std::vector<std::string> unbounded = row;
   unbounded.push_back("controller.fault_detection.weak_max_inertial_share=100");
   const RunResult with_bound = RunScenario(ScenarioModel::Build(LoadPreset("fig8_dock_plus90", row)), nullptr);
@@ -160,6 +164,35 @@ TEST(FaultMission, TheWeakTestPausesWhileTheShaftAcceleratesHard) {
   EXPECT_EQ(with_bound.fault.drive, 0);
   EXPECT_GT(without.fault.peak_weak_time, 0.8) << "the hard deceleration must reach the test without the bound";
   EXPECT_LT(with_bound.fault.peak_weak_time, 0.3);
+}
+
+TEST(FaultMission, ADriveWithMoreFrictionThanEstimatedIsLearnedNotFlagged) {
+  // Row 0 of scenarios/studies/path_noise_friction.sweep.yaml: the drives' real dry friction is
+  // 2.2 times the controller's estimate. With the fixed estimate drive 1 read as weak at 4.5 s;
+  // with each drive's friction learned (math.md §5.1.3) nothing is found, and what was learned
+  // exceeds what the fault-free nominal run learns (the wrist load the model ignores) by the
+  // friction added: 0.0221 - 0.01 N*m.
+  const double friction = 0.0221428599331792;
+  const std::vector<std::string> row = {"sensors.profile=mems_nav",
+                                        "sensors.seed=1737092545",
+                                        "sensors.ahrs.heading_noise_deg=1.140378",
+                                        "sensors.ahrs.pitch_noise_deg=0.057654",
+                                        "sensors.ahrs.roll_noise_deg=0.386250",
+                                        "sensors.ahrs.gyro_noise_deg_s=0.048226",
+                                        "drives.coulomb_friction=" + std::to_string(friction)};
+  std::vector<std::string> fixed = row;
+  fixed.push_back("controller.fault_detection.friction_learn_time=0");
+  const RunResult learned = RunScenario(ScenarioModel::Build(LoadPreset("fig11_path", row)), nullptr);
+  const RunResult nominal = RunScenario(ScenarioModel::Build(LoadPreset("fig11_path", {row[0], row[1]})), nullptr);
+  const RunResult without = RunScenario(ScenarioModel::Build(LoadPreset("fig11_path", fixed)), nullptr);
+  EXPECT_EQ(learned.fault.drive, 0) << learned.fault.kind << " at " << learned.fault.time;
+  EXPECT_LT(learned.fault.peak_weak_time, 0.5);
+  EXPECT_EQ(without.fault.kind, "weak") << "the case the learning is for";
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(learned.fault.friction_learned[k] - nominal.fault.friction_learned[k], friction - 0.01,
+                0.1 * (friction - 0.01))
+        << "drive " << k + 1;
+  }
 }
 
 TEST(FaultMission, AWeakDriveWithNinetyPercentOfItsTorqueIsNotFlagged) {
