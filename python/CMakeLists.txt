@@ -18,8 +18,8 @@ set(SWAN_PYTHON_INSTALL_DIR
 set(SWAN_PY_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/swan)
 
 pybind11_add_module(_swan MODULE NO_EXTRAS
-  src/swan_module.cpp src/simulation_binding.cpp src/wrist_binding.cpp)
-target_link_libraries(_swan PRIVATE swan::io swan::sim swan::wrist swan_warnings)
+  src/swan_module.cpp src/simulation_binding.cpp src/wrist_binding.cpp src/analysis_binding.cpp)
+target_link_libraries(_swan PRIVATE swan::analysis swan::io swan::sim swan::wrist swan_warnings)
 swan_lto_program(_swan)
 set_target_properties(_swan PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SWAN_PY_PACKAGE_DIR})
 

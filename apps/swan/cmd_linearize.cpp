@@ -1,20 +1,14 @@
 // `swan linearize SCENARIO --speed U [--climb DEG] [--branch low|high] [--out DIR] [--set k=v ...]`:
 // the trim of steady straight flight of the scenario's plant, the linearisation about it and its
 // modes, written to DIR/linearization.json (docs/linearization.md §7).
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
-#include "swan/analysis/attitude_loops.hpp"
-#include "swan/analysis/attitude_margins.hpp"
-#include "swan/analysis/trim.hpp"
-#include "swan/analysis/vehicle_linear.hpp"
+#include "swan/analysis/linearization_report.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/io/output.hpp"
 #include "swan/io/run_output.hpp"
@@ -31,76 +25,6 @@ struct LinearizeOptions {
   double climb_deg{0.0};
   std::string branch{"low"};
 };
-
-nlohmann::json MatrixJson(const Eigen::MatrixXd& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(M(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-nlohmann::json TrimJson(const TrimResult& t, const LinearizeOptions& o) {
-  return {{"speed", o.speed},
-          {"climb_deg", o.climb_deg},
-          {"branch", o.branch},
-          {"pitch_deg", RadToDeg(t.pitch)},
-          {"angle_of_attack_deg", RadToDeg(t.angle_of_attack)},
-          {"delta_d_deg", RadToDeg(t.delta_d)},
-          {"prop_speed", t.prop_speed},
-          {"thrust", t.thrust},
-          {"residual", t.residual},
-          {"iterations", t.iterations},
-          {"state", std::vector<double>(t.x.data(), t.x.data() + t.x.size())},
-          {"input", std::vector<double>(t.u.data(), t.u.data() + t.u.size())}};
-}
-
-nlohmann::json LoopsJson(const LinearModel& lin, const AttitudeParams& a, double thrust) {
-  nlohmann::json loops;
-  const double k = AttitudeScheduleFactor(a, thrust);
-  loops["schedule_factor"] = k;
-  for (AttitudeAxis axis : {AttitudeAxis::kHeading, AttitudeAxis::kPitch}) {
-    const bool heading = axis == AttitudeAxis::kHeading;
-    AttitudeBlockParams g = heading ? a.heading : a.pitch;
-    g.k_y *= k;
-    nlohmann::json poles = nlohmann::json::array();
-    for (std::complex<double> p : Poles(DiscreteAttitudeLoop(lin, axis, g, {}))) poles.push_back({p.real(), p.imag()});
-    loops[heading ? "heading" : "pitch"] = {
-        {"characteristic_pure_derivative", ContinuousCharacteristic(AxisChannel(lin, axis), axis, g)},
-        {"sampled_loop_poles", poles}};
-  }
-  return loops;
-}
-
-nlohmann::json Report(const ScenarioModel& model, const TrimResult& t, const LinearizeOptions& o) {
-  StepStudy st;
-  const LinearModel lin = LinearizeVehicleWithStudy(model.plant, t.x, t.u, st);
-  nlohmann::json modes = nlohmann::json::array();
-  for (const Mode& m : VehicleModes(lin))
-    modes.push_back({{"re", m.eigenvalue.real()},
-                     {"im", m.eigenvalue.imag()},
-                     {"mode", m.name},
-                     {"dominant_state", m.dominant_state},
-                     {"share", m.share}});
-  return {{"scenario", o.scenario},
-          {"trim", TrimJson(t, o)},
-          {"state_names", lin.state_names},
-          {"input_names", lin.input_names},
-          {"A", MatrixJson(lin.A)},
-          {"B", MatrixJson(lin.B)},
-          {"modes", modes},
-          {"step_study",
-           {{"steps", st.steps},
-            {"change_A_half", st.change_A_half},
-            {"change_A_quarter", st.change_A_quarter},
-            {"change_B_half", st.change_B_half},
-            {"change_B_quarter", st.change_B_quarter},
-            {"max_abs_A", st.max_abs_A},
-            {"max_abs_B", st.max_abs_B}}},
-          {"attitude_loops", LoopsJson(lin, model.params.controller.attitude, t.thrust)}};
-}
 
 }  // namespace
 
@@ -124,8 +48,9 @@ void AddLinearizeCommand(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    const TrimRequest req{o->speed, DegToRad(o->climb_deg), o->branch == "high" ? TrimBranch::kHigh : TrimBranch::kLow};
-    const TrimResult t = FindTrim(model.plant, req);
+    const LinearizationReport r =
+        BuildLinearization(model, {o->speed, o->climb_deg, o->branch == "high" ? TrimBranch::kHigh : TrimBranch::kLow});
+    const TrimResult& t = r.trim;
     if (!t.ok) {
       std::cerr << "swan: no trim: " << t.reason << "; nothing was written\n";
       exit_code = 1;
@@ -134,7 +59,7 @@ void AddLinearizeCommand(CLI::App& app, int& exit_code) {
     try {
       // DIR appears whole or not at all (OutputDir), as for every other command.
       OutputDir out(o->out_dir);
-      WriteTextFile(out.PathOf("linearization.json"), Report(model, t, *o).dump(2) + "\n");
+      WriteTextFile(out.PathOf("linearization.json"), LinearizationJsonText(r, o->scenario));
       out.Commit();
     } catch (const IoError& e) {
       std::cerr << "swan: " << e.what() << "\n";

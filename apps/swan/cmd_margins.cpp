@@ -10,9 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "swan/analysis/attitude_margins.hpp"
-#include "swan/analysis/loop_report.hpp"
-#include "swan/analysis/servo_loop.hpp"
+#include "swan/analysis/all_loops.hpp"
 #include "swan/io/output.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/sim/scenario.hpp"
@@ -26,16 +24,6 @@ struct MarginsOptions {
   std::vector<std::string> overrides;
   std::vector<double> speeds{0.3, 1.0, 2.0};  // attitude loops: level trims at these speeds [m/s]
 };
-
-/// Every loop family appends its reports here (one call each). A speed without a level trim is
-/// reported on stderr and left out.
-std::vector<LoopReport> AllLoopReports(const ScenarioModel& model, const std::vector<double>& speeds) {
-  std::vector<LoopReport> reports = ServoLoopReports(model);
-  AttitudeReports attitude = AttitudeLoopReports(model, speeds);
-  for (const std::string& why : attitude.refused) std::cerr << "swan: attitude loops: " << why << "\n";
-  reports.insert(reports.end(), attitude.loops.begin(), attitude.loops.end());
-  return reports;
-}
 
 /// DIR/margins.json, written atomically (the directory appears whole or not at all).
 void WriteMarginsJson(const std::vector<LoopReport>& reports, const std::filesystem::path& dir) {
@@ -80,7 +68,9 @@ void AddMarginsCommand(CLI::App& app, int& exit_code) {
       return;
     }
     try {
-      const std::vector<LoopReport> reports = AllLoopReports(model, opts->speeds);
+      const LoopReports all = AllLoopReports(model, opts->speeds);
+      for (const std::string& why : all.refused) std::cerr << "swan: attitude loops: " << why << "\n";
+      const std::vector<LoopReport>& reports = all.loops;
       WriteMarginsJson(reports, opts->out_dir);
       PrintReports(reports, opts->out_dir);
       exit_code = 0;

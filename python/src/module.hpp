@@ -1,7 +1,7 @@
 #pragma once
 // What the parts of the _swan extension share: the Scenario handle, the telemetry buffer and the
-// result dictionary (swan_module.cpp), the binding of swan.Simulation (simulation_binding.cpp) and
-// that of the wrist functions (wrist_binding.cpp).
+// result dictionary (swan_module.cpp), the binding of swan.Simulation (simulation_binding.cpp),
+// that of the wrist functions (wrist_binding.cpp) and the analysis functions (analysis_binding.cpp).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -55,5 +55,7 @@ py::dict ResultDict(const ScenarioModel& m, const RunResult& r, const std::strin
 void BindSimulation(py::module_& mod);
 /// Registers _swan.WristModel and the vectorised wrist functions (swan/wrist/wrist.hpp).
 void BindWrist(py::module_& mod);
+/// Registers _swan.linearize, _swan.margins and _swan.tune (python/src/analysis_binding.cpp).
+void BindAnalysis(py::module_& mod);
 
 }  // namespace swan::python

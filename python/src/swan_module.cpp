@@ -347,6 +347,7 @@ PYBIND11_MODULE(_swan, mod) {
   BindWrist(mod);  // the wrist kinematics and WristModel: python/src/wrist_binding.cpp
   BindScenario(mod);
   BindSimulation(mod);  // swan.Simulation: python/src/simulation_binding.cpp
+  BindAnalysis(mod);    // linearize, margins, tune: python/src/analysis_binding.cpp
 
   mod.def("load_scenario_file", &LoadFile, py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
           "Loads and validates a scenario file strictly, like `swan run` (LoadAndBuildScenario). "

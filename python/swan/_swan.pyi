@@ -132,3 +132,15 @@ class Simulation:
     command_limits: Dict[str, Any]
 
 def scenario_key_reference() -> str: ...
+
+# python/src/analysis_binding.cpp; use swan.linearize, swan.margins, swan.tune (swan/analysis.py).
+# A state-space dict has A, B, C, D (float64 arrays), dt [s] and state_names, input_names, output_names.
+def linearize(scenario: Scenario, speed: float, climb_deg: float = ..., branch: str = ...,
+              name: str = ...) -> Dict[str, Any]:
+    """Keys: json (linearization.json text), vehicle (state-space dict), loops {heading, pitch}."""
+def margins(scenario: Scenario, speeds: Sequence[float] = ...) -> Dict[str, Any]:
+    """Keys: json (margins.json text), loops {name: state-space dict}, refused [str]."""
+def tune(scenario: Scenario, speeds: Sequence[float] = ..., pm: float = ..., gm: float = ..., dm: float = ...,
+         wc: float = ..., ki_min: float = ..., nominal: float = ...) -> Dict[str, Any]:
+    """Keys: json (tune.json text), tuned_gains_yaml, overrides [str], met, loops {name: state-space dict},
+    margins_json (margins.json text of the tuned loops)."""

@@ -31,8 +31,11 @@ estimate (some ``*_err`` telemetry column non-zero, i.e. sensors.profile ``exact
 DIR/figures/navigation_NAME.png) captioned with the RMS and max of its position, heading and
 current errors; ``fig11_path_mems_nav`` comes first when present.
 
-This module assembles the page; the figures are drawn in :mod:`swan.report_figures` and
-:mod:`swan.report_docking`, on what :mod:`swan.report_context` holds.
+Control analysis (docs/analysis.md §10): Bode and Nyquist plots of the servo, heading and pitch
+loops and their margins under the paper's, the default and the tuned gains (:mod:`swan.report_analysis`).
+
+This module assembles the page; the figures are drawn in :mod:`swan.report_figures`,
+:mod:`swan.report_docking` and :mod:`swan.report_analysis`, on what :mod:`swan.report_context` holds.
 """
 from __future__ import annotations
 
@@ -55,7 +58,8 @@ import numpy as np  # noqa: E402
 
 from .plot import cli_action, save_figure  # noqa: E402
 # The figure builders, here under the names the report has always had.
-from .report_context import DPI, EXCLUDED_GID, Context, Figure, _num, shade_excluded  # noqa: E402,F401
+from .report_context import DPI, EXCLUDED_GID, Context, Figure, _num, _png_tag, shade_excluded  # noqa: E402,F401
+from .report_analysis import analysis_section  # noqa: E402
 from .report_docking import (DOCK_MODES, HEADING_ARROW_GID, docking_plan, draw_docking,  # noqa: E402,F401
                              draw_docking_3d, draw_heading_pitch, heading_arrow)
 from .report_figures import (FIGURES, FIGURES_BY_NAME, NAV_TITLE, WOBBLE_LABELS, draw_fig4,  # noqa: E402,F401
@@ -211,15 +215,6 @@ def find_sweeps(root: str) -> List[str]:
     return [os.path.join(root, n) for n in names if os.path.isfile(os.path.join(root, n, "sweep.json"))]
 
 
-def _png_tag(path: str, title: str, caption: str) -> str:
-    with open(path, "rb") as fh:
-        data = fh.read()
-    width, height = int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
-    b64 = base64.b64encode(data).decode("ascii")
-    return (f"<figure><img alt=\"{html.escape(title)}\" width=\"{width}\" height=\"{height}\" "
-            f"src=\"data:image/png;base64,{b64}\">\n<figcaption>{html.escape(caption)}</figcaption></figure>\n")
-
-
 def sweep_section(sweep_dir: str, fig_root: str) -> str:
     """HTML of one sweep: spec, outcome, percentiles of the metrics of interest, plots. Anything
     that cannot be read or drawn becomes a warning in the section, never an exception."""
@@ -345,7 +340,8 @@ def _figures_html(ctx: Context, figs: ReportOutput) -> str:
 
 
 def render_html(root: str, reproduction: Dict[str, Any], figs: ReportOutput, sweeps_html: str = "") -> str:
-    """The report page: claims table, experiments table, figures as data URIs, notes, sweeps."""
+    """The report page: claims table, experiments table, figures as data URIs, notes, the control
+    analysis (:mod:`swan.report_analysis`), sweeps."""
     ctx = Context(root=root, reproduction=reproduction)
     claims = ctx.claims
     n_pass = sum(1 for c in claims if c.get("pass") is True)
@@ -382,6 +378,7 @@ def render_html(root: str, reproduction: Dict[str, Any], figs: ReportOutput, swe
     w("</tbody>\n</table>\n")
 
     w(_figures_html(ctx, figs))
+    w(analysis_section(ctx, os.path.join(root, "figures")))
     w(sweeps_html)
     w("<h2>Conventions</h2>\n<p class=\"note\">Angles in degrees in the figures (radians in the files). "
       "Horizontal plane drawn with X0 to the right and −Z0 up, so headings are counter-clockwise from X0. "

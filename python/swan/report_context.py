@@ -2,6 +2,7 @@
 the reproduction's runs on demand, and the shading of a metric's excluded time span."""
 from __future__ import annotations
 
+import base64
 import html
 import math
 import os
@@ -108,3 +109,13 @@ def _num(x: Any) -> str:
             return "—"
         return f"{float(x):.4g}"
     return html.escape(str(x))
+
+
+def _png_tag(path: str, title: str, caption: str) -> str:
+    """A <figure> holding the PNG at `path` as a data URI, at its own pixel size, with a caption."""
+    with open(path, "rb") as fh:
+        data = fh.read()
+    width, height = int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+    b64 = base64.b64encode(data).decode("ascii")
+    return (f"<figure><img alt=\"{html.escape(title)}\" width=\"{width}\" height=\"{height}\" "
+            f"src=\"data:image/png;base64,{b64}\">\n<figcaption>{html.escape(caption)}</figcaption></figure>\n")

@@ -44,7 +44,8 @@ AttitudeReports AttitudeLoopReports(const ScenarioModel& model, const std::vecto
         r.delay_samples = delay ? 1 : 0;
         const LoopTiming timing{
             .sample_time = period, .servo_lag = kAttitudeServoLag, .one_sample_delay = delay, .delay = 0.0};
-        r.margins = ComputeMargins(AttitudeOpenLoop(vehicle, axis, gains, timing));
+        r.loop = AttitudeOpenLoop(vehicle, axis, gains, timing);
+        r.margins = ComputeMargins(r.loop);
         out.loops.push_back(r);
       }
     }

@@ -138,7 +138,8 @@ std::vector<LoopReport> ServoLoopReports(const ScenarioModel& model) {
       r.construction = "StepDrive central differences, slipping at 20 rad/s";
       r.sample_time_s = period;
       r.delay_samples = delay;
-      r.margins = ComputeMargins(ServoLoop(motor, servo, delay));
+      r.loop = ServoLoop(motor, servo, delay);
+      r.margins = ComputeMargins(r.loop);
       reports.push_back(r);
     }
   }

@@ -15,6 +15,7 @@ struct LoopReport {
   double sample_time_s{0.0};  ///< 0 for a continuous loop
   int delay_samples{0};       ///< computation delay in the loop [samples]
   LoopMargins margins;
+  StateSpace loop;  ///< the open loop L (unit negative feedback) these margins are of
 };
 
 /// margins.json: {"loops": [ {name, broken_at, construction, sample_time_s, delay_samples,

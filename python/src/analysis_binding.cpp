@@ -1,0 +1,178 @@
+// _swan.linearize, _swan.margins and _swan.tune: the analysis layer (docs/analysis.md) for Python.
+// Each computes with the builders `swan linearize|margins|tune` use (BuildLinearization,
+// AllLoopReports, TuneAttitude) with the GIL released, and returns the CLI's JSON text plus the
+// state-space of every loop as numpy arrays. Options are range-checked here as the CLI checks its
+// options, with CLI11's text, so a bad value raises ValueError with the message the CLI prints.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "module.hpp"
+#include "swan/analysis/all_loops.hpp"
+#include "swan/analysis/attitude_margins.hpp"
+#include "swan/analysis/attitude_tune.hpp"
+#include "swan/analysis/linearization_report.hpp"
+#include "swan/common/format.hpp"
+
+namespace swan::python {
+namespace {
+
+/// CLI::Range's check and message ("--speed: Value 60 not in range 0.001000 to 50.000000").
+void CheckRange(const char* option, double value, double lo, double hi) {
+  if (value >= lo && value <= hi) return;
+  throw std::invalid_argument(std::string(option) + ": Value " + FormatShortest(value) + " not in range " +
+                              std::to_string(lo) + " to " + std::to_string(hi));
+}
+
+void CheckSpeeds(const char* option, const std::vector<double>& speeds) {
+  for (const double s : speeds) CheckRange(option, s, 1e-3, 50.0);  // as cmd_margins.cpp, cmd_tune.cpp
+}
+
+py::dict StateSpaceDict(const StateSpace& s) {
+  py::dict d;
+  d["A"] = py::cast(s.A);
+  d["B"] = py::cast(s.B);
+  d["C"] = py::cast(s.C);
+  d["D"] = py::cast(s.D);
+  d["dt"] = s.dt;
+  d["state_names"] = s.state_names;
+  d["input_names"] = s.input_names;
+  d["output_names"] = s.output_names;
+  return d;
+}
+
+py::dict LoopsDict(const std::vector<LoopReport>& loops) {
+  py::dict d;
+  for (const LoopReport& r : loops) d[py::str(r.name)] = StateSpaceDict(r.loop);
+  return d;
+}
+
+py::dict Linearize(const Scenario& s, double speed, double climb_deg, const std::string& branch,
+                   const std::string& name) {
+  CheckRange("--speed", speed, 1e-3, 50.0);  // as cmd_linearize.cpp
+  CheckRange("--climb", climb_deg, -89.0, 89.0);
+  if (branch != "low" && branch != "high") {
+    throw std::invalid_argument("--branch: " + branch + " not in {low,high}");
+  }
+  const LinearizationRequest req{speed, climb_deg, branch == "high" ? TrimBranch::kHigh : TrimBranch::kLow};
+  LinearizationReport r;
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    r = BuildLinearization(*s.model, req);
+    if (r.trim.ok) text = LinearizationJsonText(r, name.empty() ? s.source : name);
+  }
+  if (!r.trim.ok) throw std::invalid_argument("no trim: " + r.trim.reason);
+  py::dict d;
+  d["json"] = text;
+  d["vehicle"] = StateSpaceDict(r.vehicle);
+  py::dict loops;
+  for (const TrimAttitudeLoop& l : r.loops) {
+    loops[l.axis == AttitudeAxis::kHeading ? "heading" : "pitch"] = StateSpaceDict(l.open_loop);
+  }
+  d["loops"] = loops;
+  return d;
+}
+
+py::dict Margins(const Scenario& s, const std::vector<double>& speeds) {
+  CheckSpeeds("--speeds", speeds);
+  LoopReports all;
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    all = AllLoopReports(*s.model, speeds);
+    text = MarginsJsonText(all.loops);
+  }
+  py::dict d;
+  d["json"] = text;
+  d["loops"] = LoopsDict(all.loops);
+  d["refused"] = all.refused;
+  return d;
+}
+
+void CheckTargets(const TuneTargets& t, const std::vector<double>& speeds) {
+  // The ranges of cmd_tune.cpp's options.
+  CheckRange("--pm", t.pm_min_deg, 0.0, 90.0);
+  CheckRange("--gm", t.gm_min_db, 0.0, 60.0);
+  CheckRange("--dm", t.dm_min_samples, 0.0, 1000.0);
+  CheckRange("--wc", t.crossover_min, 0.0, 100.0);
+  CheckRange("--ki-min", t.integral_min_ratio, 0.0, 10.0);
+  CheckRange("--nominal", t.nominal_speed, 1e-3, 50.0);
+  CheckSpeeds("--speeds", speeds);
+  bool listed = false;
+  for (const double v : speeds) listed = listed || v == t.nominal_speed;
+  if (!listed) throw std::invalid_argument("--nominal " + FormatShortest(t.nominal_speed) + " is not one of --speeds");
+}
+
+py::dict Tune(const Scenario& s, const std::vector<double>& speeds, const TuneTargets& targets) {
+  CheckTargets(targets, speeds);
+  AttitudeTuneResult r;
+  std::vector<LoopReport> tuned_loops;
+  std::string json, yaml, tuned_margins;
+  {
+    py::gil_scoped_release release;
+    r = TuneAttitude(*s.model, targets, speeds);
+    if (r.refused.empty()) {
+      json = TuneJsonText(r);
+      yaml = TunedGainsYaml(r.tuned);
+      // The loops with the tuned gains, as `swan margins` builds them for the tuned scenario.
+      ScenarioModel tuned = *s.model;
+      tuned.params.controller.attitude = r.tuned;
+      tuned_loops = AttitudeLoopReports(tuned, speeds).loops;
+      tuned_margins = MarginsJsonText(tuned_loops);
+    }
+  }
+  if (!r.refused.empty()) {
+    std::string why;
+    for (const std::string& line : r.refused) why += (why.empty() ? "tune: " : "\ntune: ") + line;
+    throw std::invalid_argument(why);
+  }
+  py::dict d;
+  d["json"] = json;
+  d["tuned_gains_yaml"] = yaml;
+  d["overrides"] = TunedGainsOverrides(r.tuned);
+  d["met"] = r.met();
+  d["loops"] = LoopsDict(tuned_loops);
+  d["margins_json"] = tuned_margins;
+  return d;
+}
+
+}  // namespace
+
+void BindAnalysis(py::module_& mod) {
+  mod.def("linearize", &Linearize, py::arg("scenario"), py::arg("speed"), py::arg("climb_deg") = 0.0,
+          py::arg("branch") = "low", py::arg("name") = "",
+          "`swan linearize`: dict json (its \"scenario\" is `name`, default the scenario's source) (linearization.json "
+          "text), vehicle and loops {heading, pitch} as "
+          "state-space dicts (A, B, C, D, dt, names). ValueError for a bad option or no trim. GIL released.");
+  mod.def("margins", &Margins, py::arg("scenario"), py::arg("speeds") = std::vector<double>{0.3, 1.0, 2.0},
+          "`swan margins`: dict json (margins.json text), loops {name: state-space dict}, refused "
+          "(speeds without a level trim). ValueError for a bad speed. GIL released.");
+  mod.def(
+      "tune",
+      [](const Scenario& s, const std::vector<double>& speeds, double pm, double gm, double dm, double wc,
+         double ki_min, double nominal) {
+        TuneTargets t;
+        t.pm_min_deg = pm;
+        t.gm_min_db = gm;
+        t.dm_min_samples = dm;
+        t.crossover_min = wc;
+        t.integral_min_ratio = ki_min;
+        t.nominal_speed = nominal;
+        return Tune(s, speeds, t);
+      },
+      py::arg("scenario"), py::arg("speeds") = std::vector<double>{0.3, 1.0, 2.0},
+      py::arg("pm") = TuneTargets{}.pm_min_deg, py::arg("gm") = TuneTargets{}.gm_min_db,
+      py::arg("dm") = TuneTargets{}.dm_min_samples, py::arg("wc") = TuneTargets{}.crossover_min,
+      py::arg("ki_min") = TuneTargets{}.integral_min_ratio, py::arg("nominal") = TuneTargets{}.nominal_speed,
+      "`swan tune`: dict json (tune.json text), tuned_gains_yaml, overrides, met, loops (the tuned "
+      "attitude loops, state-space dicts) and margins_json (their margins.json text). ValueError for a bad option or a "
+      "speed without a trim. GIL released.");
+}
+
+}  // namespace swan::python
