@@ -24,7 +24,10 @@ def margins_default():
 
 @pytest.fixture(scope="module")
 def tuned():
-    return swan.tune(SCENARIO, speeds=SPEEDS)
+    """swan.tune, called while an observer thread ticks: it fails unless the tuning (seconds of
+    C++) released the GIL (test_tune_releases_the_gil)."""
+    tick_s = gil_observer.tick_seconds()
+    return gil_observer.assert_call_releases_the_gil(lambda: swan.tune(SCENARIO, speeds=SPEEDS), tick_s)
 
 
 def cli_json(run_cli, tmp_path, command, out_name, *args):
@@ -82,10 +85,9 @@ def test_tune_is_the_cli_json(run_cli, tmp_path, tuned):
             assert loop.margins["phase_margin_deg"] == pytest.approx(s["after"]["phase_margin_deg"], abs=1e-6)
 
 
-def test_tune_releases_the_gil():
-    tick_s = gil_observer.tick_seconds()
-    r = gil_observer.assert_call_releases_the_gil(lambda: swan.tune(SCENARIO, speeds=[1.0, 2.0]), tick_s)
-    assert r.data["heading"]["gains"]
+def test_tune_releases_the_gil(tuned):
+    # The check is made by the fixture, around the one tuning the module does.
+    assert tuned.data["heading"]["gains"] and tuned.loops
 
 
 # ---- scipy's frequency response against the C++ margins -----------------------------------------
@@ -185,7 +187,7 @@ def test_a_speed_without_trim_is_left_out_with_a_warning():
 
 # ---- the report --------------------------------------------------------------------------------
 
-def test_report_has_the_control_analysis_section(tmp_path, tuned):
+def test_report_has_the_control_analysis_section(tmp_path):
     root = tmp_path / "repro"
     root.mkdir()
     (root / "reproduction.json").write_text(json.dumps({"claims": [], "experiments": []}))
