@@ -2,8 +2,9 @@
 # Builds SWAN and runs every test: the C++ suite under ASan + UBSan (build/asan), bounded
 # libFuzzer runs on the scenario loader, the --set overrides and the ROS node's command parsing
 # (build/fuzz, clang), bounded mutation fuzzes of the sweep spec parser and the Python entry points
-# (swan.run, swan.Simulation), then the release suite (CTest, the Python
-# suite included) slowed, sped and as is.
+# (swan.run, swan.Simulation), then the release build's tests that touch threads, processes,
+# signals or clocks slowed and sped (scripts/test_timing.sh), and its whole suite (CTest, the
+# Python suite included) as is.
 # Quiet on success, loud on failure; the last lines printed are the release ctest summary.
 #   SWAN_FUZZ_SECONDS=60 (fuzzing time, 0 = skip)   SWAN_SKIP_SANITIZERS=1 (release suite only)
 set -euo pipefail

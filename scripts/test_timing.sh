@@ -11,7 +11,13 @@ cd "$(dirname "$0")/.."
 mode="${1:-both}"
 build=build/release
 [ -x "$build/apps/swan/swan" ] || { echo "test_timing: build first (scripts/build.sh release)" >&2; exit 2; }
-select="${SWAN_TIMING_TESTS:-.}"  # a ctest -R regex; the whole release suite by default
+# A ctest -R regex. By default the tests that start threads or processes, send signals or read a
+# clock (docs/reliability.md): the Python suite, the ROS node, the CLI tests (each runs the swan
+# binary), the benchmark smokes, the thread tests of the simulation and of the output directory,
+# and the simulation's wall-clock limit. The rest of the suite is single-threaded arithmetic that
+# no machine speed can change; "." selects everything.
+default_select='^(python_tests|ros_.*|.*_bench_smoke|(BenchCli|LinearizeCli|MarginsCli|RunCli|SignalsCli|TuneCli|WristCli|ConfigCorpus|ScenarioDocs|Determinism|OutputDirTest|Simulation)\..*)$'
+select="${SWAN_TIMING_TESTS:-$default_select}"
 # The repository checks read files, not the clock (tests/repo): the plain suite runs them once.
 skip="^repo_checks$"
 
