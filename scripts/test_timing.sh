@@ -15,7 +15,8 @@ build=build/release
 # clock (docs/reliability.md): the Python suite, the ROS node, the CLI tests (each runs the swan
 # binary), the benchmark smokes, the thread tests of the simulation and of the output directory,
 # and the simulation's wall-clock limit. The rest of the suite is single-threaded arithmetic that
-# no machine speed can change; "." selects everything.
+# no machine speed can change; "." selects everything. A new test that starts a thread or a
+# process, or reads a clock, must be named here (or in a suite named here) to be slowed and sped.
 default_select='^(python_tests|ros_.*|.*_bench_smoke|(BenchCli|LinearizeCli|MarginsCli|RunCli|SignalsCli|TuneCli|WristCli|ConfigCorpus|ScenarioDocs|Determinism|OutputDirTest|Simulation)\..*)$'
 select="${SWAN_TIMING_TESTS:-$default_select}"
 # The repository checks read files, not the clock (tests/repo): the plain suite runs them once.
