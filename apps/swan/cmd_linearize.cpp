@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "swan/analysis/linearization_report.hpp"
+#include "swan/analysis/option_ranges.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/io/output.hpp"
 #include "swan/io/run_output.hpp"
@@ -33,9 +34,11 @@ void AddLinearizeCommand(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "linearize", "Trim steady straight flight and linearise the vehicle about it (DIR/linearization.json)");
   cmd->add_option("scenario", o->scenario, "scenario YAML file, or preset:NAME")->required();
-  cmd->add_option("--speed", o->speed, "speed through the water U [m/s]")->required()->check(CLI::Range(1e-3, 50.0));
+  cmd->add_option("--speed", o->speed, "speed through the water U [m/s]")
+      ->required()
+      ->check(CLI::Range(analysis_options::kSpeed.lo, analysis_options::kSpeed.hi));
   cmd->add_option("--climb", o->climb_deg, "flight-path angle, > 0 climbing [deg]")
-      ->check(CLI::Range(-89.0, 89.0))
+      ->check(CLI::Range(analysis_options::kClimbDeg.lo, analysis_options::kClimbDeg.hi))
       ->capture_default_str();
   cmd->add_option("--branch", o->branch, "equilibrium: low (alpha = 0 when level) or high (math.md §7.1)")
       ->check(CLI::IsMember({"low", "high"}))

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "swan/analysis/all_loops.hpp"
+#include "swan/analysis/option_ranges.hpp"
 #include "swan/io/output.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/sim/scenario.hpp"
@@ -60,7 +61,7 @@ void AddMarginsCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--set", opts->overrides, "override a key: --set controller.servo.k_y=200 (repeatable)");
   cmd->add_option("--speeds", opts->speeds, "speeds through the water of the attitude loops' level trims [m/s]")
       ->capture_default_str()
-      ->check(CLI::Range(1e-3, 50.0));
+      ->check(CLI::Range(analysis_options::kSpeed.lo, analysis_options::kSpeed.hi));
   cmd->callback([opts, &exit_code]() {
     ScenarioModel model;
     if (!LoadAndBuild(opts->scenario, opts->overrides, model)) {

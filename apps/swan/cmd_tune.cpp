@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "swan/analysis/attitude_tune.hpp"
+#include "swan/analysis/option_ranges.hpp"
 #include "swan/io/output.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/sim/scenario.hpp"
@@ -57,23 +58,23 @@ int Report(const AttitudeTuneResult& r, const std::string& dir) {
 void AddTargetOptions(CLI::App* cmd, TuneOptions& o) {
   cmd->add_option("--pm", o.targets.pm_min_deg, "phase margin target at every speed [deg]")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 90.0));
+      ->check(CLI::Range(analysis_options::kPhaseMarginDeg.lo, analysis_options::kPhaseMarginDeg.hi));
   cmd->add_option("--gm", o.targets.gm_min_db, "gain margin target at every speed [dB]")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 60.0));
+      ->check(CLI::Range(analysis_options::kGainMarginDb.lo, analysis_options::kGainMarginDb.hi));
   cmd->add_option("--dm", o.targets.dm_min_samples, "delay margin target at every speed [samples]")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(CLI::Range(analysis_options::kDelayMarginSamples.lo, analysis_options::kDelayMarginSamples.hi));
   cmd->add_option("--wc", o.targets.crossover_min, "least gain crossover at the nominal speed [rad/s]")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(CLI::Range(analysis_options::kCrossover.lo, analysis_options::kCrossover.hi));
   cmd->add_option("--ki-min", o.targets.integral_min_ratio,
                   "least integral gain K_y as a fraction of the scenario's (0: free)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(CLI::Range(analysis_options::kIntegralMinRatio.lo, analysis_options::kIntegralMinRatio.hi));
   cmd->add_option("--nominal", o.targets.nominal_speed, "speed of the crossover target, one of --speeds [m/s]")
       ->capture_default_str()
-      ->check(CLI::Range(1e-3, 50.0));
+      ->check(CLI::Range(analysis_options::kSpeed.lo, analysis_options::kSpeed.hi));
 }
 
 }  // namespace
@@ -89,7 +90,7 @@ void AddTuneCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--speeds", opts->speeds, "speeds through the water of the schedule's level trims [m/s]")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::Range(1e-3, 50.0));
+      ->check(CLI::Range(analysis_options::kSpeed.lo, analysis_options::kSpeed.hi));
   AddTargetOptions(cmd, *opts);
   cmd->callback([opts, &exit_code]() {
     bool nominal_listed = false;

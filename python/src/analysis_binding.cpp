@@ -1,8 +1,9 @@
 // _swan.linearize, _swan.margins and _swan.tune: the analysis layer (docs/analysis.md) for Python.
 // Each computes with the builders `swan linearize|margins|tune` use (BuildLinearization,
 // AllLoopReports, TuneAttitude) with the GIL released, and returns the CLI's JSON text plus the
-// state-space of every loop as numpy arrays. Options are range-checked here as the CLI checks its
-// options, with CLI11's text, so a bad value raises ValueError with the message the CLI prints.
+// state-space of every loop as numpy arrays. Options are range-checked against the CLI's own ranges
+// (swan/analysis/option_ranges.hpp), with CLI11's text, so a bad value raises ValueError with the
+// message the CLI prints.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -17,6 +18,7 @@
 #include "swan/analysis/attitude_margins.hpp"
 #include "swan/analysis/attitude_tune.hpp"
 #include "swan/analysis/linearization_report.hpp"
+#include "swan/analysis/option_ranges.hpp"
 #include "swan/common/format.hpp"
 
 namespace swan::python {
@@ -30,7 +32,7 @@ void CheckRange(const char* option, double value, double lo, double hi) {
 }
 
 void CheckSpeeds(const char* option, const std::vector<double>& speeds) {
-  for (const double s : speeds) CheckRange(option, s, 1e-3, 50.0);  // as cmd_margins.cpp, cmd_tune.cpp
+  for (const double s : speeds) CheckRange(option, s, analysis_options::kSpeed.lo, analysis_options::kSpeed.hi);
 }
 
 py::dict StateSpaceDict(const StateSpace& s) {
@@ -54,8 +56,8 @@ py::dict LoopsDict(const std::vector<LoopReport>& loops) {
 
 py::dict Linearize(const Scenario& s, double speed, double climb_deg, const std::string& branch,
                    const std::string& name) {
-  CheckRange("--speed", speed, 1e-3, 50.0);  // as cmd_linearize.cpp
-  CheckRange("--climb", climb_deg, -89.0, 89.0);
+  CheckRange("--speed", speed, analysis_options::kSpeed.lo, analysis_options::kSpeed.hi);
+  CheckRange("--climb", climb_deg, analysis_options::kClimbDeg.lo, analysis_options::kClimbDeg.hi);
   if (branch != "low" && branch != "high") {
     throw std::invalid_argument("--branch: " + branch + " not in {low,high}");
   }
@@ -96,13 +98,14 @@ py::dict Margins(const Scenario& s, const std::vector<double>& speeds) {
 }
 
 void CheckTargets(const TuneTargets& t, const std::vector<double>& speeds) {
-  // The ranges of cmd_tune.cpp's options.
-  CheckRange("--pm", t.pm_min_deg, 0.0, 90.0);
-  CheckRange("--gm", t.gm_min_db, 0.0, 60.0);
-  CheckRange("--dm", t.dm_min_samples, 0.0, 1000.0);
-  CheckRange("--wc", t.crossover_min, 0.0, 100.0);
-  CheckRange("--ki-min", t.integral_min_ratio, 0.0, 10.0);
-  CheckRange("--nominal", t.nominal_speed, 1e-3, 50.0);
+  CheckRange("--pm", t.pm_min_deg, analysis_options::kPhaseMarginDeg.lo, analysis_options::kPhaseMarginDeg.hi);
+  CheckRange("--gm", t.gm_min_db, analysis_options::kGainMarginDb.lo, analysis_options::kGainMarginDb.hi);
+  CheckRange("--dm", t.dm_min_samples, analysis_options::kDelayMarginSamples.lo,
+             analysis_options::kDelayMarginSamples.hi);
+  CheckRange("--wc", t.crossover_min, analysis_options::kCrossover.lo, analysis_options::kCrossover.hi);
+  CheckRange("--ki-min", t.integral_min_ratio, analysis_options::kIntegralMinRatio.lo,
+             analysis_options::kIntegralMinRatio.hi);
+  CheckRange("--nominal", t.nominal_speed, analysis_options::kSpeed.lo, analysis_options::kSpeed.hi);
   CheckSpeeds("--speeds", speeds);
   bool listed = false;
   for (const double v : speeds) listed = listed || v == t.nominal_speed;

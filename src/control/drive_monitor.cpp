@@ -38,7 +38,7 @@ void DriveMonitor::Reset() {
 }
 
 void DriveMonitor::LearnFriction(int k, double extra_friction, double dt) {
-  if (!(p_.friction_learn_time > 0.0)) return;
+  if (!learning()) return;
   // The plain mean over the first friction_learn_start of the test's time, then a forgetting of memory T_L.
   learn_for_[k] += dt;
   const double memory = learn_for_[k] < p_.friction_learn_start ? learn_for_[k] : p_.friction_learn_time;
@@ -88,7 +88,7 @@ const DriveDiagnosis& DriveMonitor::Update(const SensorData& s, const Vec3& u_pr
         const double ratio = (inertial + fr_f_[k] + sign * friction_offset_[k]) / drive_torque;
         // The test decides only once the drive's friction has been learned over friction_learn_start;
         // from then on it is learned only from ticks that raise no suspicion (math.md §5.1.3).
-        const bool settled = !(p_.friction_learn_time > 0.0) || learn_for_[k] >= p_.friction_learn_start;
+        const bool settled = !learning() || learn_for_[k] >= p_.friction_learn_start;
         if (settled) {
           peaks_.weak = std::max(peaks_.weak, Ratio(1.0 - ratio, 1.0 - p_.weak_torque_ratio));
           weak = ratio < p_.weak_torque_ratio;

@@ -14,8 +14,10 @@
 ///             has turned one way faster than weak_min_rate for 3 T_w, |A| > weak_min_torque M̂_r and the
 ///             inertial part of B stays within weak_max_inertial_share |A| (math.md §5.1.1). M̂_r is each
 ///             drive's own dry friction, learned from the same two sides while the test runs (math.md §5.1.3):
-///               ΔM̂ ← ΔM̂ + Δt/min(t_learn, T_L) · ((A − B) sgn ω_m − ΔM̂),  M̂_r + ΔM̂ ∈ [0, k_M M̂_r]
-///             (t_learn: the test's time on that drive; it decides only once t_learn ≥ T_L0)
+///               ΔM̂ ← ΔM̂ + Δt/τ · ((A − B) sgn ω_m − ΔM̂),  τ = t_learn while t_learn < T_L0, else T_L,
+///               M̂_r + ΔM̂ ∈ [0, k_M M̂_r]
+///             (t_learn: the test's time on that drive; it decides only once t_learn ≥ T_L0, and from then
+///             on learns only from ticks that are not below the threshold nor inside a run of them)
 ///             A weak drive stays in use;
 ///             the monitor goes on watching for a stuck or runaway drive, which then replaces it in the diagnosis.
 /// A stuck or runaway fault is latched: one drive, one class, the time it was decided.
@@ -240,13 +242,15 @@ class DriveMonitor {
   bool faulted() const { return d_.kind == DriveFaultClass::kStuck || d_.kind == DriveFaultClass::kRunaway; }
   const DriveMonitorPeaks& peaks() const { return peaks_; }
   const DriveMonitorParams& params() const { return p_; }
+  /// M̂_r, the estimate the friction learning starts from [N·m].
+  double friction_estimate() const { return friction_; }
   /// Each drive's dry friction as the weak-drive test uses it, M̂_r + ΔM̂ [N·m] (math.md §5.1.3).
-  double friction_estimate() const { return friction_; }  ///< M̂_r, what learning starts from [N·m]
   Vec3 learned_friction() const { return Vec3::Constant(friction_) + friction_offset_; }
 
  private:
   /// One tick of the friction learning of drive k from the friction the shaft equation did not explain [N·m].
   void LearnFriction(int k, double extra_friction, double dt);
+  bool learning() const { return p_.friction_learn_time > 0.0; }
 
   DriveMonitorParams p_;
   ControllerModelParams m_;
