@@ -7,7 +7,8 @@ fragment added to each row, on the same row draws, and prints both success rates
 
 TUNED_GAINS_YAML is the tuned_gains.yaml that `swan tune` writes. Each study is copied into
 --work with an absolute `base` and the fragment's keys as one-element parameter lists, then both
-versions run with `swan sweep --serial`. About 15 minutes for the seven studies.
+versions run with `swan sweep --serial`. About 15 minutes for the seven studies. SWAN_BIN names
+another swan binary (for example a copy, so the build tree can be rebuilt meanwhile).
 """
 import argparse
 import glob
@@ -20,7 +21,7 @@ import pandas as pd
 import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SWAN = os.path.join(ROOT, "build", "release", "apps", "swan", "swan")
+SWAN = os.environ.get("SWAN_BIN", os.path.join(ROOT, "build", "release", "apps", "swan", "swan"))
 
 
 def flatten(tree, prefix=""):
@@ -46,6 +47,7 @@ def main():
     parser.add_argument("--only", action="append", help="run only this study (repeatable)")
     args = parser.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="swan_tuned_")
+    os.makedirs(work, exist_ok=True)
     gains = dict(flatten(yaml.safe_load(open(args.tuned_gains))))
     for study in sorted(glob.glob(os.path.join(ROOT, "scenarios", "studies", "*.sweep.yaml"))):
         name = os.path.basename(study)[: -len(".sweep.yaml")]

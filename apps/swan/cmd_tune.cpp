@@ -1,7 +1,7 @@
-// `swan tune SCENARIO --out DIR [--speeds ...] [--pm 45] [--gm 6] [--dm 2] [--wc 0.8] [--ki-min 1] [--set key=value
-// ...]`: attitude gains designed against margin targets (docs/analysis.md §9), written to DIR/tuned_gains.yaml and
-// DIR/tune.json. Bad input: exit 2, nothing written. Targets not met: both files are still written, the reasons go to
-// stderr, exit 1.
+// `swan tune SCENARIO --out DIR [--speeds ...] [--pm 45] [--gm 6] [--dm 2] [--wc 0.8] [--wc-keep 0.9] [--ki-min 1]
+// [--schedule fit|keep] [--set key=value ...]`: attitude gains designed against margin targets (docs/analysis.md
+// §9), written to DIR/tuned_gains.yaml and DIR/tune.json. Bad input: exit 2, nothing written. Targets not met: both
+// files are still written, the reasons go to stderr, exit 1.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -25,6 +25,7 @@ struct TuneOptions {
   std::vector<std::string> overrides;
   std::vector<double> speeds{0.3, 1.0, 2.0};
   TuneTargets targets;
+  std::string schedule{"fit"};  ///< --schedule: fit | keep (TuneTargets::fit_schedule)
 };
 
 void WriteTuneOutputs(const AttitudeTuneResult& r, const std::filesystem::path& dir) {
@@ -35,8 +36,8 @@ void WriteTuneOutputs(const AttitudeTuneResult& r, const std::filesystem::path& 
 }
 
 void PrintAxis(const AxisTuneResult& a) {
-  std::printf("%s: t1 %.6g, t2 %.6g, k_y %.6g, t_f %.6g\n", a.axis.c_str(), a.gains.t1, a.gains.t2, a.gains.k_y,
-              a.gains.t_f);
+  std::printf("%s: t1 %.6g, t2 %.6g, k_y %.6g, t_f %.6g%s\n", a.axis.c_str(), a.gains.t1, a.gains.t2, a.gains.k_y,
+              a.gains.t_f, a.kept ? " (the scenario's: every target met with the schedule)" : "");
   for (const TunedSpeed& s : a.speeds) {
     std::printf(
         "  U %-5.3g PM %7.2f -> %7.2f deg  GM %6.2f -> %6.2f dB  DM %7.2f -> %7.2f samples  wc %5.2f -> %5.2f\n",
@@ -47,6 +48,8 @@ void PrintAxis(const AxisTuneResult& a) {
 
 /// 0 when every target holds, 1 (with the reasons on stderr) when one does not.
 int Report(const AttitudeTuneResult& r, const std::string& dir) {
+  std::printf("schedule_max %.6g -> %.6g (schedule_thrust %.6g N)\n", r.schedule_max_before, r.tuned.schedule_max,
+              r.tuned.schedule_thrust);
   PrintAxis(r.heading);
   PrintAxis(r.pitch);
   std::printf("tuned gains in %s/tuned_gains.yaml, margins in %s/tune.json\n", dir.c_str(), dir.c_str());
@@ -72,6 +75,14 @@ void AddTargetOptions(CLI::App* cmd, TuneOptions& o) {
                   "least integral gain K_y as a fraction of the scenario's (0: free)")
       ->capture_default_str()
       ->check(CLI::Range(analysis_options::kIntegralMinRatio.lo, analysis_options::kIntegralMinRatio.hi));
+  cmd->add_option("--wc-keep", o.targets.crossover_keep,
+                  "bandwidth floor: the crossover at every speed at least this fraction of the scenario's (0: off)")
+      ->capture_default_str()
+      ->check(CLI::Range(analysis_options::kCrossoverKeep.lo, analysis_options::kCrossoverKeep.hi));
+  cmd->add_option("--schedule", o.schedule,
+                  "fit: the schedule's cap gives the slowest speed the design thrust's loop gain; keep: the scenario's")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fit", "keep"}));
   cmd->add_option("--nominal", o.targets.nominal_speed, "speed of the crossover target, one of --speeds [m/s]")
       ->capture_default_str()
       ->check(CLI::Range(analysis_options::kSpeed.lo, analysis_options::kSpeed.hi));
@@ -100,6 +111,7 @@ void AddTuneCommand(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
+    opts->targets.fit_schedule = opts->schedule == "fit";
     ScenarioModel model;
     if (!LoadAndBuild(opts->scenario, opts->overrides, model)) {
       exit_code = 2;

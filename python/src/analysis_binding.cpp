@@ -105,6 +105,7 @@ void CheckTargets(const TuneTargets& t, const std::vector<double>& speeds) {
   CheckRange("--wc", t.crossover_min, analysis_options::kCrossover.lo, analysis_options::kCrossover.hi);
   CheckRange("--ki-min", t.integral_min_ratio, analysis_options::kIntegralMinRatio.lo,
              analysis_options::kIntegralMinRatio.hi);
+  CheckRange("--wc-keep", t.crossover_keep, analysis_options::kCrossoverKeep.lo, analysis_options::kCrossoverKeep.hi);
   CheckRange("--nominal", t.nominal_speed, analysis_options::kSpeed.lo, analysis_options::kSpeed.hi);
   CheckSpeeds("--speeds", speeds);
   bool listed = false;
@@ -159,7 +160,9 @@ void BindAnalysis(py::module_& mod) {
   mod.def(
       "tune",
       [](const Scenario& s, const std::vector<double>& speeds, double pm, double gm, double dm, double wc,
-         double ki_min, double nominal) {
+         double ki_min, double nominal, double wc_keep, const std::string& schedule) {
+        if (schedule != "fit" && schedule != "keep")
+          throw std::invalid_argument("--schedule: " + schedule + " not in {fit,keep}");  // CLI11's text
         TuneTargets t;
         t.pm_min_deg = pm;
         t.gm_min_db = gm;
@@ -167,12 +170,15 @@ void BindAnalysis(py::module_& mod) {
         t.crossover_min = wc;
         t.integral_min_ratio = ki_min;
         t.nominal_speed = nominal;
+        t.crossover_keep = wc_keep;
+        t.fit_schedule = schedule == "fit";
         return Tune(s, speeds, t);
       },
       py::arg("scenario"), py::arg("speeds") = std::vector<double>{0.3, 1.0, 2.0},
       py::arg("pm") = TuneTargets{}.pm_min_deg, py::arg("gm") = TuneTargets{}.gm_min_db,
       py::arg("dm") = TuneTargets{}.dm_min_samples, py::arg("wc") = TuneTargets{}.crossover_min,
       py::arg("ki_min") = TuneTargets{}.integral_min_ratio, py::arg("nominal") = TuneTargets{}.nominal_speed,
+      py::arg("wc_keep") = TuneTargets{}.crossover_keep, py::arg("schedule") = std::string("fit"),
       "`swan tune`: dict json (tune.json text), tuned_gains_yaml, overrides, met, loops (the tuned "
       "attitude loops, state-space dicts) and margins_json (their margins.json text). ValueError for a bad option or a "
       "speed without a trim. GIL released.");

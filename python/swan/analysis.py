@@ -178,12 +178,15 @@ def margins(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = Non
 
 def tune(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = None, *,
          speeds: Optional[Sequence[float]] = None, pm: float = 45.0, gm: float = 6.0, dm: float = 2.0,
-         wc: float = 0.8, ki_min: float = 1.0, nominal: float = 1.0, **kwargs: Any) -> TuneResult:
+         wc: float = 0.8, ki_min: float = 1.0, nominal: float = 1.0, wc_keep: float = 0.9,
+         schedule: str = "fit", **kwargs: Any) -> TuneResult:
     """Attitude gains designed against margin targets, as ``swan tune`` designs them (the keyword
-    arguments are its options ``--pm``, ``--gm``, ``--dm``, ``--wc``, ``--ki-min``, ``--nominal``).
+    arguments are its options ``--pm``, ``--gm``, ``--dm``, ``--wc``, ``--ki-min``, ``--nominal``,
+    ``--wc-keep``, ``--schedule``: ``"fit"`` or ``"keep"``).
     Unmet targets do not raise: ``met`` is False and ``data["heading"]["unmet"]`` says why."""
     sc = load_scenario(scenario, overrides, **kwargs)
-    raw = _swan.tune(sc, _speeds(speeds), float(pm), float(gm), float(dm), float(wc), float(ki_min), float(nominal))
+    raw = _swan.tune(sc, _speeds(speeds), float(pm), float(gm), float(dm), float(wc), float(ki_min), float(nominal),
+                      float(wc_keep), str(schedule))
     entries = {e["name"]: e for e in json.loads(raw["margins_json"])["loops"]}
     return TuneResult(data=json.loads(raw["json"]), tuned_gains_yaml=str(raw["tuned_gains_yaml"]),
                       overrides=list(raw["overrides"]), met=bool(raw["met"]), loops=_loops(raw["loops"], entries))

@@ -11,16 +11,21 @@
 #include "swan/analysis/attitude_margins.hpp"
 #include "swan/analysis/trim.hpp"
 #include "swan/analysis/vehicle_linear.hpp"
+#include "swan/common/bounds_check.hpp"
 #include "swan/common/format.hpp"
 
 namespace swan {
 namespace {
 
-/// One speed of the schedule: the linearised vehicle and the schedule factor at its trim thrust.
+/// One speed of the schedule: the linearised vehicle and the schedule factor at its trim thrust,
+/// with the scenario's cap (before) and the tuned one (factor); the bandwidth floor of the axis.
 struct SpeedPoint {
   double speed{0.0};
+  double thrust{0.0};  ///< trim thrust [N]
   LinearModel vehicle;
+  double factor_before{1.0};
   double factor{1.0};
+  double crossover_floor{0.0};  ///< [rad/s], 0 = none (TuneTargets::crossover_keep)
 };
 
 struct Problem {
@@ -74,10 +79,9 @@ double SpeedExcess(const Problem& pr, const SpeedPoint& p, const AttitudeBlockPa
   double e = std::min({(m.phase_margin_deg - t.pm_min_deg) / t.pm_min_deg,
                        std::min(m.gain_margin_db, 60.0) / t.gm_min_db - 1.0,
                        std::min(m.delay_margin_samples, 1e3) / t.dm_min_samples - 1.0});
-  if (std::abs(p.speed - t.nominal_speed) < 1e-9) {
-    const double wc = std::isfinite(m.crossover_rad_s) ? m.crossover_rad_s : 0.0;
-    e = std::min(e, wc / t.crossover_min - 1.0);
-  }
+  const double wc = std::isfinite(m.crossover_rad_s) ? m.crossover_rad_s : 0.0;
+  if (std::abs(p.speed - t.nominal_speed) < 1e-9) e = std::min(e, wc / t.crossover_min - 1.0);
+  if (p.crossover_floor > 0.0) e = std::min(e, wc / p.crossover_floor - 1.0);
   return e;
 }
 
@@ -168,8 +172,12 @@ void Judge(const Problem& pr, AxisTuneResult& r) {
   const TuneTargets& t = pr.targets;
   r.pm_met = r.gm_met = r.dm_met = r.stable_met = r.crossover_met = true;
   for (const SpeedPoint& p : pr.points) {
+    SpeedPoint scenario = p;
+    scenario.factor = p.factor_before;
     TunedSpeed s{.speed = p.speed,
-                 .before = Evaluate(p, pr.axis, pr.base, pr.period),
+                 .factor_before = p.factor_before,
+                 .factor_after = p.factor,
+                 .before = Evaluate(scenario, pr.axis, pr.base, pr.period),
                  .after = Evaluate(p, pr.axis, r.gains, pr.period)};
     const LoopMargins& m = s.after;
     auto fail = [&](bool& flag, const char* what, double value, double want) {
@@ -185,14 +193,45 @@ void Judge(const Problem& pr, AxisTuneResult& r) {
     if (std::abs(p.speed - t.nominal_speed) < 1e-9 &&
         !(m.crossover_rad_s >= t.crossover_min && std::isfinite(m.crossover_rad_s)))
       fail(r.crossover_met, "crossover [rad/s]", m.crossover_rad_s, t.crossover_min);
+    if (p.crossover_floor > 0.0 && !(m.crossover_rad_s >= p.crossover_floor && std::isfinite(m.crossover_rad_s)))
+      fail(r.crossover_met, "crossover [rad/s] (bandwidth floor)", m.crossover_rad_s, p.crossover_floor);
     r.speeds.push_back(s);
   }
+}
+
+/// The bandwidth floor of each speed: crossover_keep times the crossover of the scenario's gains
+/// with the scenario's cap (a loop without a crossover gets no floor).
+void SetCrossoverFloors(Problem& pr) {
+  for (SpeedPoint& p : pr.points) {
+    SpeedPoint scenario = p;
+    scenario.factor = p.factor_before;
+    const double wc = Evaluate(scenario, pr.axis, pr.base, pr.period).crossover_rad_s;
+    p.crossover_floor = std::isfinite(wc) ? pr.targets.crossover_keep * wc : 0.0;
+  }
+}
+
+/// True when the scenario's gains, with the fitted schedule, meet every target on the full grid.
+bool StartMeetsEveryTarget(Problem& pr) {
+  pr.full_grid = true;
+  const double cost = Cost(pr, pr.start);
+  pr.full_grid = false;
+  return -cost >= 0.0;  // the distance term is 0 at the start
 }
 
 AxisTuneResult TuneAxis(Problem pr) {
   AxisTuneResult r;
   r.axis = pr.axis == AttitudeAxis::kHeading ? "heading" : "pitch";
   pr.start = {std::log(pr.base.t1), std::log(pr.base.t2), std::log(pr.base.k_y)};
+  SetCrossoverFloors(pr);
+  // A block that already holds every target keeps its gains: the search would trade them for
+  // margin nobody asked for, and the missions pay for it (docs/analysis.md §9.1).
+  if (StartMeetsEveryTarget(pr)) {
+    r.gains = pr.base;
+    r.kept = true;
+    r.evaluations = pr.evaluations;
+    Judge(pr, r);
+    return r;
+  }
   const std::array<double, 3> scanned = CoarseScan(pr, pr.start);
   std::array<double, 3> x = scanned;
   for (int round = 0; round < 3; ++round) x = NelderMead(pr, x, 200);  // restarts refresh the simplex
@@ -210,6 +249,21 @@ AxisTuneResult TuneAxis(Problem pr) {
   return r;
 }
 
+/// The cap that gives the slowest speed of the schedule the loop gain of the design thrust T_s:
+/// T_s / T_trim(slowest), never below the scenario's cap (which would take compensation away
+/// below the schedule's speeds) and within the key's range (math.md §12.6). With the schedule
+/// off (T_s = 0) the cap does nothing and is kept.
+double FittedScheduleMax(const AttitudeParams& a, const std::vector<SpeedPoint>& points) {
+  if (!(a.schedule_thrust > 0.0)) return a.schedule_max;
+  double slowest = std::abs(points.front().thrust);
+  for (const SpeedPoint& p : points) slowest = std::min(slowest, std::abs(p.thrust));
+  AttitudeParams copy = a;
+  DeclaredBounds range("schedule_max");
+  copy.Visit(range);
+  const double fitted = std::max(a.schedule_max, a.schedule_thrust / std::max(slowest, 1e-9));
+  return std::clamp(fitted, range.bounds().min, range.bounds().max);
+}
+
 }  // namespace
 
 AttitudeTuneResult TuneAttitude(const ScenarioModel& model, const TuneTargets& targets,
@@ -217,6 +271,7 @@ AttitudeTuneResult TuneAttitude(const ScenarioModel& model, const TuneTargets& t
   AttitudeTuneResult out;
   out.targets = targets;
   out.tuned = model.params.controller.attitude;
+  out.schedule_max_before = out.tuned.schedule_max;
   Problem pr;
   pr.targets = targets;
   pr.period = model.params.simulation.numerics.dt * static_cast<double>(model.vehicle_every);
@@ -226,11 +281,18 @@ AttitudeTuneResult TuneAttitude(const ScenarioModel& model, const TuneTargets& t
       out.refused.push_back(Printf("no level trim at %.6g m/s: %s", speed, trim.reason.c_str()));
       continue;
     }
+    const double factor = AttitudeScheduleFactor(out.tuned, trim.thrust);
     pr.points.push_back({.speed = speed,
+                         .thrust = trim.thrust,
                          .vehicle = LinearizeVehicle(model.plant, trim.x, trim.u),
-                         .factor = AttitudeScheduleFactor(out.tuned, trim.thrust)});
+                         .factor_before = factor,
+                         .factor = factor});
   }
   if (!out.refused.empty() || pr.points.empty()) return out;
+  if (targets.fit_schedule) {
+    out.tuned.schedule_max = FittedScheduleMax(out.tuned, pr.points);
+    for (SpeedPoint& p : pr.points) p.factor = AttitudeScheduleFactor(out.tuned, p.thrust);
+  }
   pr.axis = AttitudeAxis::kHeading;
   pr.base = out.tuned.heading;
   out.heading = TuneAxis(pr);
@@ -249,7 +311,11 @@ using analysis_internal::MarginsJson;
 nlohmann::json AxisJson(const AxisTuneResult& r) {
   nlohmann::json speeds = nlohmann::json::array();
   for (const TunedSpeed& s : r.speeds)
-    speeds.push_back({{"speed_m_s", s.speed}, {"before", MarginsJson(s.before)}, {"after", MarginsJson(s.after)}});
+    speeds.push_back({{"speed_m_s", s.speed},
+                      {"schedule_factor_before", s.factor_before},
+                      {"schedule_factor_after", s.factor_after},
+                      {"before", MarginsJson(s.before)},
+                      {"after", MarginsJson(s.after)}});
   return {{"gains", {{"t1", r.gains.t1}, {"t2", r.gains.t2}, {"k_y", r.gains.k_y}, {"t_f", r.gains.t_f}}},
           {"speeds", speeds},
           {"met",
@@ -259,6 +325,7 @@ nlohmann::json AxisJson(const AxisTuneResult& r) {
             {"closed_loop_stable", r.stable_met},
             {"crossover", r.crossover_met}}},
           {"unmet", r.unmet},
+          {"gains_kept", r.kept},
           {"evaluations", r.evaluations}};
 }
 
@@ -273,6 +340,7 @@ std::string TunedGainsYaml(const AttitudeParams& a) {
     out += Printf("    %s: {t1: %s, t2: %s, k_y: %s, t_f: %s}\n", name, FormatShortest(g.t1).c_str(),
                   FormatShortest(g.t2).c_str(), FormatShortest(g.k_y).c_str(), FormatShortest(g.t_f).c_str());
   }
+  out += Printf("    schedule_max: %s\n", FormatShortest(a.schedule_max).c_str());
   return out;
 }
 
@@ -285,6 +353,7 @@ std::vector<std::string> TunedGainsOverrides(const AttitudeParams& a) {
     for (const auto& [key, x] : keys)
       out.push_back(Printf("controller.attitude.%s.%s=%s", name, key, FormatShortest(x).c_str()));
   }
+  out.push_back(Printf("controller.attitude.schedule_max=%s", FormatShortest(a.schedule_max).c_str()));
   return out;
 }
 
@@ -297,7 +366,13 @@ std::string TuneJsonText(const AttitudeTuneResult& r) {
         {"delay_margin_min_samples", t.dm_min_samples},
         {"crossover_min_rad_s", t.crossover_min},
         {"crossover_at_speed_m_s", t.nominal_speed},
-        {"integral_gain_min_ratio", t.integral_min_ratio}}},
+        {"integral_gain_min_ratio", t.integral_min_ratio},
+        {"fit_schedule", t.fit_schedule},
+        {"crossover_keep_ratio", t.crossover_keep}}},
+      {"schedule",
+       {{"schedule_thrust_n", r.tuned.schedule_thrust},
+        {"schedule_max_before", r.schedule_max_before},
+        {"schedule_max", r.tuned.schedule_max}}},
       {"loop", "the attitude block's loop broken at its deflection command, one-sample delay (docs/analysis.md §8)"},
       {"met", r.met()},
       {"refused", r.refused},

@@ -16,30 +16,6 @@
 namespace swan {
 namespace {
 
-/// The bounds a params struct's Visit() declares for one of its fields (none when it has no such
-/// field), so that a check of a related value can reuse them instead of restating them.
-class DeclaredBounds {
- public:
-  explicit DeclaredBounds(std::string_view name) : name_(name) {}
-  template <class T>
-  void Field(std::string_view name, T&, const FieldInfo& info) {
-    Take(name, info);
-  }
-  void Angle(std::string_view name, double&, const FieldInfo& info) { Take(name, info); }
-  template <class E>
-  void Enum(std::string_view, E&, std::span<const EnumName<E>>, const FieldInfo&) {}
-  template <class Sub>
-  void Group(std::string_view, Sub&) {}
-  const Bounds& bounds() const { return bounds_; }
-
- private:
-  void Take(std::string_view name, const FieldInfo& info) {
-    if (name == name_) bounds_ = info.bounds;
-  }
-  std::string_view name_;
-  Bounds bounds_{};
-};
-
 /// environment.current_profile: heights strictly increasing, currents within the bounds of
 /// environment.current. Non-finite entries are left to the BoundsChecker (one message each).
 void CheckCurrentProfile(EnvironmentParams environment, std::vector<Violation>& out) {

@@ -36,7 +36,9 @@ TEST(TuneCli, WritesTheGainsAndTheMarginsAndMeetsTheDefaultTargets) {
     EXPECT_TRUE(j[axis]["speeds"][0].contains("before")) << axis;
     EXPECT_TRUE(j[axis]["met"]["phase_margin"].get<bool>()) << axis;
   }
-  ASSERT_EQ(j["overrides"].size(), 8u);
+  ASSERT_EQ(j["overrides"].size(), 9u);  // t1, t2, k_y, t_f of both blocks and schedule_max
+  // At 1 m/s the trim thrust is the design thrust: the fitted cap raises nothing, the scenario's stays.
+  EXPECT_EQ(j["schedule"]["schedule_max"].get<double>(), j["schedule"]["schedule_max_before"].get<double>());
   // The fragment is a scenario the loader accepts.
   const fs::path margins = FreshDir("margins_of_fragment");
   const auto m = RunSwan("margins " + (out / "tuned_gains.yaml").string() + " --out " + margins.string());
@@ -75,6 +77,14 @@ TEST(TuneCli, BadInputExitsTwoWithTheKeyAndWritesNothing) {
   const auto nominal = Tune("--out " + out.string() + " --speeds 0.3,2");
   EXPECT_EQ(nominal.exit_code, 2);
   EXPECT_NE(nominal.err.find("--nominal"), std::string::npos) << nominal.err;
+  EXPECT_FALSE(fs::exists(out));
+  const auto floor = Tune("--out " + out.string() + " --wc-keep 5");
+  EXPECT_EQ(floor.exit_code, 2);
+  EXPECT_NE(floor.err.find("--wc-keep"), std::string::npos) << floor.err;
+  EXPECT_FALSE(fs::exists(out));
+  const auto schedule = Tune("--out " + out.string() + " --schedule fast");
+  EXPECT_EQ(schedule.exit_code, 2);
+  EXPECT_NE(schedule.err.find("fast"), std::string::npos) << schedule.err;
   EXPECT_FALSE(fs::exists(out));
 }
 

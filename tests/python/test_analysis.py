@@ -155,6 +155,8 @@ BAD = [
     ("linearize", None, {"speed": 0.0}, ["--speed", "0"], "--speed"),
     ("tune", None, {"speeds": [0.3, 2.0]}, ["--speeds", "0.3,2"], "--nominal"),
     ("tune", None, {"pm": 95.0}, ["--pm", "95"], "95"),
+    ("tune", None, {"wc_keep": 5.0}, ["--wc-keep", "5"], "--wc-keep"),
+    ("tune", None, {"schedule": "fast"}, ["--schedule", "fast"], "fast"),
 ]
 
 

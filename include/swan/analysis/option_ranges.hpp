@@ -15,5 +15,6 @@ inline constexpr OptionRange kGainMarginDb{0.0, 60.0};          ///< --gm [dB]
 inline constexpr OptionRange kDelayMarginSamples{0.0, 1000.0};  ///< --dm [samples]
 inline constexpr OptionRange kCrossover{0.0, 100.0};            ///< --wc [rad/s]
 inline constexpr OptionRange kIntegralMinRatio{0.0, 10.0};      ///< --ki-min [-]
+inline constexpr OptionRange kCrossoverKeep{0.0, 4.0};          ///< --wc-keep [-]
 
 }  // namespace swan::analysis_options

@@ -11,6 +11,7 @@
 
 #include "swan/analysis/attitude_margins.hpp"
 #include "swan/analysis/attitude_tune.hpp"
+#include "swan/common/format.hpp"
 #include "swan/io/presets.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
@@ -61,6 +62,12 @@ TEST(AttitudeTune, TheTunedGainsMeetEveryTargetAtEverySpeedReevaluatedByTheMargi
     if (lr.name.find("_U1_") != std::string::npos) {
       EXPECT_GE(mm.crossover_rad_s, 0.8) << lr.name;
     }
+    // The bandwidth floor: no speed's loop is slower than 0.9 times the scenario's own.
+    const AxisTuneResult& axis = lr.name.rfind("heading", 0) == 0 ? r.heading : r.pitch;
+    for (const TunedSpeed& s : axis.speeds) {
+      if (lr.name.find("_U" + FormatShortest(s.speed) + "_") != std::string::npos)
+        EXPECT_GE(mm.crossover_rad_s, 0.9 * s.before.crossover_rad_s) << lr.name;
+    }
     std::printf("%-18s PM %7.2f deg GM %6.2f dB DM %7.2f samples wc %5.2f rad/s\n", lr.name.c_str(),
                 mm.phase_margin_deg, mm.gain_margin_db, mm.delay_margin_samples, mm.crossover_rad_s);
     ++checked;
@@ -83,9 +90,11 @@ TEST(AttitudeTune, TheYamlFragmentRoundTripsThroughTheLoaderAndGivesTheSameMargi
     EXPECT_EQ(got.k_y, want.k_y);
     EXPECT_EQ(got.t_f, want.t_f);
   }
+  EXPECT_EQ(fragment.controller.attitude.schedule_max, r.tuned.schedule_max);
   ScenarioParams fig11 = LoadScenarioText(std::string(p->yaml), "fig11_path", {});
   fig11.controller.attitude.heading = fragment.controller.attitude.heading;
   fig11.controller.attitude.pitch = fragment.controller.attitude.pitch;
+  fig11.controller.attitude.schedule_max = fragment.controller.attitude.schedule_max;
   const AttitudeReports a = AttitudeLoopReports(ScenarioModel::Build(fig11), kSpeeds);
   ASSERT_EQ(a.loops.size(), 12u);
   for (const LoopReport& lr : a.loops) {
@@ -151,11 +160,58 @@ TEST(AttitudeTune, TheDockingOfFig8FlownWithTheTunedGainsStillCompletesWithinIts
     std::printf("%-24s default %.4f tuned %.4f\n", name, Metric(base, name), Metric(tuned, name));
 }
 
+TEST(AttitudeTune, TheFittedCapGivesTheSlowestSpeedTheLoopOfTheDesignThrust) {
+  // Independent of the tuner: the level trim's thrust at 0.3 m/s is the drag d2x U^2, so the cap
+  // that restores the 25 N design point's loop gain there is 25 / (d2x 0.09); with it the heading
+  // loop at 0.3 m/s has (nearly) the margins of the 1 m/s loop, where the factor is 1.
+  const AttitudeTuneResult& r = Tuned();
+  const ScenarioModel m = Fig11();
+  const double d2x = m.params.vehicle.d2x;
+  EXPECT_NEAR(r.tuned.schedule_max, 25.0 / (d2x * 0.09), 1e-3 * r.tuned.schedule_max);
+  EXPECT_EQ(r.schedule_max_before, 4.0);
+  for (const AxisTuneResult* axis : {&r.heading, &r.pitch}) {
+    ASSERT_EQ(axis->speeds.size(), 3u);
+    const LoopMargins& slow = axis->speeds[0].after;
+    const LoopMargins& cruise = axis->speeds[1].after;
+    EXPECT_NEAR(slow.phase_margin_deg, cruise.phase_margin_deg, 2.0) << axis->axis;
+    EXPECT_NEAR(slow.crossover_rad_s, cruise.crossover_rad_s, 0.05 * cruise.crossover_rad_s) << axis->axis;
+    EXPECT_EQ(axis->speeds[1].factor_after, axis->speeds[1].factor_before);  // the design point is not touched
+    // With the fitted schedule the pole placement meets every target, so its gains are kept.
+    EXPECT_TRUE(axis->kept) << axis->axis;
+  }
+  EXPECT_EQ(r.tuned.heading.k_y, AttitudeBlockParams{}.k_y);
+  EXPECT_EQ(r.tuned.pitch.t1, AttitudeBlockParams{}.t1);
+}
+
+TEST(AttitudeTune, TheBandwidthFloorKeepsTheSearchFromBuyingMarginWithASlowerLoop) {
+  // On the scenario's schedule (cap 4) the gains must be searched. Without the floor the search
+  // slows the heading loop at 0.3 m/s (the design that made the Monte Carlo studies worse,
+  // docs/analysis.md §9.1); with it every crossover stays at 0.9 times the scenario's or more,
+  // or the target is reported unmet.
+  TuneTargets keep;
+  keep.fit_schedule = false;
+  TuneTargets unfloored = keep;
+  unfloored.crossover_keep = 0.0;
+  const AttitudeTuneResult with = TuneAttitude(Fig11(), keep, kSpeeds);
+  const AttitudeTuneResult without = TuneAttitude(Fig11(), unfloored, kSpeeds);
+  EXPECT_EQ(with.tuned.schedule_max, 4.0);
+  EXPECT_FALSE(with.heading.kept);
+  const TunedSpeed& slow = without.heading.speeds[0];
+  EXPECT_LT(slow.after.crossover_rad_s, 0.9 * slow.before.crossover_rad_s);
+  for (const TunedSpeed& s : with.heading.speeds) {
+    const bool reported = !with.heading.crossover_met;
+    EXPECT_TRUE(s.after.crossover_rad_s >= 0.9 * s.before.crossover_rad_s || reported) << s.speed;
+  }
+}
+
 TEST(AttitudeTune, WithoutTheIntegralFloorTheMarginsAloneSoftenTheHeadingBlock) {
   // The reason for TuneTargets::integral_min_ratio (docs/analysis.md §9): left free, the search
-  // halves the heading block's integral gain (and the docking of fig8 then fails, §9).
+  // halves the heading block's integral gain (and the docking of fig8 then fails, §9). On the
+  // scenario's schedule: with the fitted one the gains meet every target and are not searched.
   TuneTargets t;
   t.integral_min_ratio = 0.0;
+  t.fit_schedule = false;
+  t.crossover_keep = 0.0;
   const AttitudeTuneResult r = TuneAttitude(Fig11(), t, kSpeeds);
   EXPECT_TRUE(r.met());
   EXPECT_LT(r.heading.gains.k_y, 0.75 * AttitudeBlockParams{}.k_y);
