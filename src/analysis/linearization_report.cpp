@@ -56,7 +56,68 @@ nlohmann::json StudyJson(const StepStudy& st) {
           {"max_abs_B", st.max_abs_B}};
 }
 
+nlohmann::json ModesJson(const std::vector<Mode>& modes) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Mode& m : modes)
+    out.push_back({{"re", m.eigenvalue.real()},
+                   {"im", m.eigenvalue.imag()},
+                   {"mode", m.name},
+                   {"dominant_state", m.dominant_state},
+                   {"share", m.share}});
+  return out;
+}
+
+std::vector<double> ToVector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+nlohmann::json HoverTrimJson(const HoverTrimResult& t, const HoverTrimRequest& q) {
+  nlohmann::json free = nlohmann::json::object();
+  for (std::size_t i = 0; i < kHoverFreeNames.size(); ++i) {
+    free[std::string(kHoverFreeNames[i])] = t.free_values[static_cast<Eigen::Index>(i)];
+  }
+  return {{"kind", "hover"},
+          {"current_earth", ToVector(q.current_earth)},
+          {"heading_mode", q.heading_mode == HoverHeading::kIntoCurrent ? "into_current" : "preset"},
+          {"heading_deg", RadToDeg(t.heading)},
+          {"free_variables", std::vector<std::string>(kHoverFreeNames.begin(), kHoverFreeNames.end())},
+          {"free_values", free},
+          {"pitch_deg", RadToDeg(t.pitch)},
+          {"roll_deg", RadToDeg(t.roll)},
+          {"delta_d_deg", RadToDeg(t.delta_d)},
+          {"delta_r_deg", RadToDeg(t.delta_r)},
+          {"prop_speed", t.prop_speed},
+          {"roll_torque", t.roll_torque},
+          {"max_roll_torque", q.max_roll_torque},
+          {"thrust", t.thrust},
+          {"relative_velocity_body", ToVector(t.relative_velocity)},
+          {"residual", t.residual},
+          {"iterations", t.iterations},
+          {"state", ToVector(t.x)},
+          {"input", ToVector(t.u)}};
+}
+
 }  // namespace
+
+HoverLinearizationReport BuildHoverLinearization(const ScenarioModel& model, const HoverTrimRequest& request) {
+  HoverLinearizationReport r;
+  r.request = request;
+  r.trim = FindHoverTrim(model.plant, request);
+  if (!r.trim.ok) return r;
+  r.vehicle = LinearizeVehicleWithStudy(model.plant, r.trim.x, r.trim.u, r.study, 1e-6, request.current_earth);
+  r.modes = VehicleModes(r.vehicle);
+  return r;
+}
+
+std::string HoverLinearizationJsonText(const HoverLinearizationReport& r, const std::string& scenario) {
+  const nlohmann::json j = {{"scenario", scenario},
+                            {"trim", HoverTrimJson(r.trim, r.request)},
+                            {"state_names", r.vehicle.state_names},
+                            {"input_names", r.vehicle.input_names},
+                            {"A", MatrixJson(r.vehicle.A)},
+                            {"B", MatrixJson(r.vehicle.B)},
+                            {"modes", ModesJson(r.modes)},
+                            {"step_study", StudyJson(r.study)}};
+  return j.dump(2) + "\n";
+}
 
 LinearizationReport BuildLinearization(const ScenarioModel& model, const LinearizationRequest& request) {
   LinearizationReport r;
@@ -81,20 +142,13 @@ LinearizationReport BuildLinearization(const ScenarioModel& model, const Lineari
 }
 
 std::string LinearizationJsonText(const LinearizationReport& r, const std::string& scenario) {
-  nlohmann::json modes = nlohmann::json::array();
-  for (const Mode& m : r.modes)
-    modes.push_back({{"re", m.eigenvalue.real()},
-                     {"im", m.eigenvalue.imag()},
-                     {"mode", m.name},
-                     {"dominant_state", m.dominant_state},
-                     {"share", m.share}});
   const nlohmann::json j = {{"scenario", scenario},
                             {"trim", TrimJson(r.trim, r.request)},
                             {"state_names", r.vehicle.state_names},
                             {"input_names", r.vehicle.input_names},
                             {"A", MatrixJson(r.vehicle.A)},
                             {"B", MatrixJson(r.vehicle.B)},
-                            {"modes", modes},
+                            {"modes", ModesJson(r.modes)},
                             {"step_study", StudyJson(r.study)},
                             {"attitude_loops", LoopsJson(r)}};
   return j.dump(2) + "\n";

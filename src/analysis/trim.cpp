@@ -108,7 +108,8 @@ const std::array<std::string_view, kVehicleInputs>& VehicleInputNames() {
   return names;
 }
 
-VehicleState VehicleDerivative(const PlantModel& m, const VehicleState& x, const VehicleInput& u) {
+VehicleState VehicleDerivative(const PlantModel& m, const VehicleState& x, const VehicleInput& u,
+                               const Vec3d& current_0) {
   const double heading = x[kXHeading], pitch = x[kXPitch], roll = x[kXRoll];
   HullState hs;
   hs.p_0G = Vec3(0.0, -x[kXDepth], 0.0);
@@ -118,13 +119,15 @@ VehicleState VehicleDerivative(const PlantModel& m, const VehicleState& x, const
   const double tau_n = m.propeller().time_constant;
   const double n = tau_n > 0.0 ? x[kXProp] : u[kUProp];  // no lag: n follows its set-point
   const Vec3 t_b = ThrustAxisBody({u[kUDeltaD], u[kUDeltaR]});
-  const PropellerForces prop = CalcPropeller(m, n, hs.v_b.dot(t_b));
+  // The propeller's axial water speed is taken through the water, as StepPlant does.
+  const Vec3 v_r = hs.v_b - hs.q_0b.conjugate() * current_0;
+  const PropellerForces prop = CalcPropeller(m, n, v_r.dot(t_b));
   // Thrust at P; the screw reaction −s Q_T t_b and the duct's balancing +s Q_T t_b cancel, leaving
   // the input roll torque along t_b.
   const Vec3 force = prop.thrust * t_b;
   Vec6 tau;
   tau << force, MomentAboutG(force, m.hull().thrust_arm) + u[kURollTorque] * t_b;
-  const HullDerivative d = CalcHullDerivative(m, hs, tau, Vec3::Zero());
+  const HullDerivative d = CalcHullDerivative(m, hs, tau, current_0);
   VehicleState dx;
   dx.segment<6>(kXu) = d.nu_dot;
   // Euler-angle kinematics of math.md §1.3.

@@ -25,7 +25,8 @@ constexpr std::array<const char*, 5> kGroups{"surge", "heave/pitch", "sway/yaw",
 
 }  // namespace
 
-LinearModel LinearizeVehicle(const PlantModel& m, const VehicleState& x0, const VehicleInput& u0, double h) {
+LinearModel LinearizeVehicle(const PlantModel& m, const VehicleState& x0, const VehicleInput& u0, double h,
+                             const Eigen::Vector3d& c) {
   LinearModel lin;
   lin.A.resize(kVehicleStates, kVehicleStates);
   lin.B.resize(kVehicleStates, kVehicleInputs);
@@ -34,14 +35,14 @@ LinearModel LinearizeVehicle(const PlantModel& m, const VehicleState& x0, const 
     VehicleState xp = x0, xm = x0;
     xp[j] += s;
     xm[j] -= s;
-    lin.A.col(j) = (VehicleDerivative(m, xp, u0) - VehicleDerivative(m, xm, u0)) / (2.0 * s);
+    lin.A.col(j) = (VehicleDerivative(m, xp, u0, c) - VehicleDerivative(m, xm, u0, c)) / (2.0 * s);
   }
   for (int j = 0; j < kVehicleInputs; ++j) {
     const double s = StepOf(u0, j, h);
     VehicleInput up = u0, um = u0;
     up[j] += s;
     um[j] -= s;
-    lin.B.col(j) = (VehicleDerivative(m, x0, up) - VehicleDerivative(m, x0, um)) / (2.0 * s);
+    lin.B.col(j) = (VehicleDerivative(m, x0, up, c) - VehicleDerivative(m, x0, um, c)) / (2.0 * s);
   }
   lin.C = Eigen::MatrixXd::Identity(kVehicleStates, kVehicleStates);
   lin.D = Eigen::MatrixXd::Zero(kVehicleStates, kVehicleInputs);
@@ -52,10 +53,10 @@ LinearModel LinearizeVehicle(const PlantModel& m, const VehicleState& x0, const 
 }
 
 LinearModel LinearizeVehicleWithStudy(const PlantModel& m, const VehicleState& x0, const VehicleInput& u0,
-                                      StepStudy& study, double h) {
-  const LinearModel l1 = LinearizeVehicle(m, x0, u0, h);
-  const LinearModel l2 = LinearizeVehicle(m, x0, u0, 0.5 * h);
-  LinearModel l4 = LinearizeVehicle(m, x0, u0, 0.25 * h);
+                                      StepStudy& study, double h, const Eigen::Vector3d& c) {
+  const LinearModel l1 = LinearizeVehicle(m, x0, u0, h, c);
+  const LinearModel l2 = LinearizeVehicle(m, x0, u0, 0.5 * h, c);
+  LinearModel l4 = LinearizeVehicle(m, x0, u0, 0.25 * h, c);
   study.steps = {h, 0.5 * h, 0.25 * h};
   study.change_A_half = (l1.A - l2.A).cwiseAbs().maxCoeff();
   study.change_A_quarter = (l2.A - l4.A).cwiseAbs().maxCoeff();

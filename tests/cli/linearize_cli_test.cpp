@@ -66,5 +66,56 @@ TEST(LinearizeCli, NoTrimExitsNonzeroWithTheReasonAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
+TEST(LinearizeCli, HoverWritesTheHoverTrimAndItsFreeVariables) {
+  const auto dir = FreshTempPath("linearize", "hover");
+  const auto r =
+      RunSwan("linearize " + kScenario + " --hover --current 0.1,0,-0.1 --into-current --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadFile(dir / "linearization.json"));
+  const auto& t = j["trim"];
+  EXPECT_EQ(t["kind"], "hover");
+  EXPECT_EQ(t["heading_mode"], "into_current");
+  EXPECT_NEAR(t["heading_deg"].get<double>(), -135.0, 1e-9);  // atan2(c_z, -c_x)
+  ASSERT_EQ(t["free_variables"].size(), 6u);
+  EXPECT_EQ(t["free_variables"][5], "roll_torque");
+  EXPECT_NEAR(t["thrust"].get<double>(), 25.0 * 0.02, 1e-9);  // d2x |c|²
+  EXPECT_NEAR(t["max_roll_torque"].get<double>(), 0.05 * 64.0, 1e-12);
+  ASSERT_EQ(j["A"].size(), 11u);
+  EXPECT_EQ(j["modes"].size(), 11u);
+  EXPECT_FALSE(j.contains("attitude_loops"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(LinearizeCli, HoverBadInputExitsTwoNamingTheOptionAndWritesNothing) {
+  const auto dir = FreshTempPath("linearize", "hoverbad");
+  const std::string base = "linearize " + kScenario + " --out " + dir.string() + " ";
+  auto r = RunSwan(base + "--hover --current 0.1,0");  // three components
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--current"), std::string::npos) << r.err;
+  r = RunSwan(base + "--hover --current 20,0,0");  // each in [-10, 10] m/s
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("20"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("10"), std::string::npos) << r.err;
+  r = RunSwan(base + "--hover --heading 400");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--heading"), std::string::npos) << r.err;
+  r = RunSwan(base + "--hover --heading 10 --into-current");
+  EXPECT_EQ(r.exit_code, 2);
+  r = RunSwan(base + "--hover --speed 1");
+  EXPECT_EQ(r.exit_code, 2);
+  r = RunSwan(base + "--current 0.1,0,0");  // needs --hover
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+TEST(LinearizeCli, HoverWithoutATrimExitsOneWithTheReason) {
+  const auto dir = FreshTempPath("linearize", "hovernotrim");
+  // 0.1 m/s across the hull at a preset heading: no side force without a yaw moment.
+  const auto r = RunSwan("linearize " + kScenario + " --hover --current 0,0,0.1 --heading 0 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("heading 0 deg"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
 }  // namespace
 }  // namespace swan

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "swan/analysis/attitude_loops.hpp"
+#include "swan/analysis/hover_trim.hpp"
 #include "swan/analysis/trim.hpp"
 #include "swan/analysis/vehicle_linear.hpp"
 #include "swan/sim/scenario.hpp"
@@ -45,5 +46,22 @@ LinearizationReport BuildLinearization(const ScenarioModel& model, const Lineari
 /// linearization.json (docs/linearization.md §7) of a report whose trim succeeded; `scenario` is
 /// the name written under "scenario" (the path or preset:NAME as given).
 std::string LinearizationJsonText(const LinearizationReport& r, const std::string& scenario);
+
+/// `swan linearize --hover` (docs/linearization.md §8): the hover trim in a current, the vehicle
+/// linearised about it (with that current) and its modes. No attitude loops: at rest their
+/// authority scales with a thrust that may be zero.
+struct HoverLinearizationReport {
+  HoverTrimRequest request;
+  HoverTrimResult trim;  ///< trim.ok false: nothing below is filled (trim.reason says why)
+  LinearModel vehicle;
+  StepStudy study;
+  std::vector<Mode> modes;
+};
+
+HoverLinearizationReport BuildHoverLinearization(const ScenarioModel& model, const HoverTrimRequest& request);
+
+/// linearization.json of a hover report whose trim succeeded: "trim" holds the hover trim with
+/// "kind": "hover" and the names of its free variables.
+std::string HoverLinearizationJsonText(const HoverLinearizationReport& r, const std::string& scenario);
 
 }  // namespace swan

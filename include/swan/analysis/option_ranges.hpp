@@ -1,6 +1,6 @@
 #pragma once
-/// The allowed ranges of the options of `swan linearize`, `swan margins` and `swan tune`, shared by
-/// the CLI (apps/swan) and the Python binding (python/src/analysis_binding.cpp) so the two cannot
+/// The allowed ranges of the options of `swan linearize` (--current as environment.current), `swan margins` and `swan
+/// tune`, shared by the CLI (apps/swan) and the Python binding (python/src/analysis_binding.cpp) so the two cannot
 /// drift apart (docs/analysis.md §10).
 namespace swan::analysis_options {
 
@@ -15,5 +15,7 @@ inline constexpr OptionRange kGainMarginDb{0.0, 60.0};          ///< --gm [dB]
 inline constexpr OptionRange kDelayMarginSamples{0.0, 1000.0};  ///< --dm [samples]
 inline constexpr OptionRange kCrossover{0.0, 100.0};            ///< --wc [rad/s]
 inline constexpr OptionRange kIntegralMinRatio{0.0, 10.0};      ///< --ki-min [-]
+inline constexpr OptionRange kCurrent{-10.0, 10.0};             ///< --current, each component [m/s]
+inline constexpr OptionRange kHeadingDeg{-360.0, 360.0};        ///< --heading [deg]
 
 }  // namespace swan::analysis_options

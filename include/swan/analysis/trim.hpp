@@ -47,8 +47,12 @@ using VehicleInput = Eigen::Matrix<double, kVehicleInputs, 1>;
 const std::array<std::string_view, kVehicleStates>& VehicleStateNames();
 const std::array<std::string_view, kVehicleInputs>& VehicleInputNames();
 
-/// ẋ = f(x, u) of the hull + thrust-vector model in still water (docs/linearization.md §1).
-VehicleState VehicleDerivative(const PlantModel& m, const VehicleState& x, const VehicleInput& u);
+/// ẋ = f(x, u) of the hull + thrust-vector model (docs/linearization.md §1). (u, v, w) is the
+/// velocity over ground, as in PlantState::v_b; `current_0` is a uniform water velocity in {0}
+/// (zero: still water, where it is also the velocity through the water). The hull sees the
+/// relative velocity v_b − R_0bᵀ current_0 (CalcHullDerivative) and so does the propeller.
+VehicleState VehicleDerivative(const PlantModel& m, const VehicleState& x, const VehicleInput& u,
+                               const Eigen::Vector3d& current_0 = Eigen::Vector3d::Zero());
 
 /// Which equilibrium of steady straight flight (math.md §7.1).
 enum class TrimBranch {

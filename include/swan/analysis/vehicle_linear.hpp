@@ -25,11 +25,14 @@ struct StepStudy {
 };
 
 /// A and B by central differences at relative step h: the step of variable j is
-/// h · max(1, |z_j|). C = I (the outputs are the states), D = 0.
-LinearModel LinearizeVehicle(const PlantModel& m, const VehicleState& x0, const VehicleInput& u0, double h = 1e-6);
+/// h · max(1, |z_j|). C = I (the outputs are the states), D = 0. `current_0` is the uniform
+/// current of VehicleDerivative (zero: still water).
+LinearModel LinearizeVehicle(const PlantModel& m, const VehicleState& x0, const VehicleInput& u0, double h = 1e-6,
+                             const Eigen::Vector3d& current_0 = Eigen::Vector3d::Zero());
 /// The same at h, h/2, h/4; returns the model at h/4 and fills the study.
 LinearModel LinearizeVehicleWithStudy(const PlantModel& m, const VehicleState& x0, const VehicleInput& u0,
-                                      StepStudy& study, double h = 1e-6);
+                                      StepStudy& study, double h = 1e-6,
+                                      const Eigen::Vector3d& current_0 = Eigen::Vector3d::Zero());
 
 struct Mode {
   std::complex<double> eigenvalue;  ///< [1/s]
