@@ -152,6 +152,48 @@ TEST(HoverTrim, ACrossCurrentAtAPresetHeadingIsNotHoldable) {
   EXPECT_NE(refused.reason.find("roll torque"), std::string::npos) << refused.reason;
 }
 
+// The current enters VehicleDerivative as it enters the plant: one StepPlant of 10 µs in a current
+// from a general moving state (the hull, and the propeller's axial speed through the water).
+TEST(HoverTrim, TheDerivativeInACurrentAgreesWithOneShortStepOfThePlant) {
+  PlantNumerics num;
+  num.dt = 1e-5;
+  EnvironmentParams env;
+  env.current = Vec3(0.3, -0.05, 0.2);
+  const PlantModel m = PlantModel::Build(HullParams{}, PropellerParams{}, DuctParams{}, DriveParams{}, env, num,
+                                         WristModel::Build(WristParams{}));
+  const Deflection d{DegToRad(6.0), DegToRad(-4.0)};
+  PlantState s = MakeInitialState(m, InitialConditions{.heading = -0.4, .pitch = 0.08, .roll = 0.1});
+  s.theta = SolveThrustIk(m.wrist(), d, 0.0, 0.0).theta;
+  s.v_b = Vec3(0.4, -0.03, 0.06);
+  s.w_b = Vec3(-0.02, 0.03, 0.05);
+  s.prop_speed = 6.0;
+  PlantScratch w = MakeScratch(m, s);
+  VehicleState x = VehicleState::Zero();
+  x.segment<3>(kXu) = s.v_b;
+  x.segment<3>(kXp) = s.w_b;
+  x[kXRoll] = 0.1;
+  x[kXPitch] = 0.08;
+  x[kXHeading] = -0.4;
+  x[kXProp] = 6.0;
+  const Vec3 v_r = s.v_b - s.q_0b.conjugate() * env.current;
+  VehicleInput u;
+  u << d.delta_d, d.delta_r, 6.0,
+      -m.propeller().spin_direction * CalcPropeller(m, 6.0, v_r.dot(ThrustAxisBody(d))).torque;  // duct held
+  const VehicleState f = VehicleDerivative(m, x, u, env.current);
+  const VehicleState still = VehicleDerivative(m, x, u);
+  const PlantState s0 = s;
+  ActuatorCommand cmd;
+  cmd.prop_speed = 6.0;
+  ASSERT_EQ(StepPlant(m, cmd, s, w), StepStatus::kOk);
+  const Vec3 dv = (s.v_b - s0.v_b) / num.dt, dw = (s.w_b - s0.w_b) / num.dt;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(dv[i], f[kXu + i], 1e-4) << i;
+    EXPECT_NEAR(dw[i], f[kXp + i], 1e-4) << i;
+  }
+  EXPECT_GT((f - still).segment<6>(kXu).cwiseAbs().maxCoeff(), 1e-2);  // the current matters here
+  EXPECT_NEAR(-(s.p_0G.y() - s0.p_0G.y()) / num.dt, f[kXDepth], 1e-6);
+}
+
 // (4) Refusals name the limiting quantity.
 TEST(HoverTrim, RefusesWithTheLimitingQuantity) {
   const PlantModel m = DefaultPlant();
