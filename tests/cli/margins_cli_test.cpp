@@ -34,8 +34,8 @@ TEST(MarginsCli, WritesOneEntryPerLoopWithEveryKey) {
   EXPECT_NE(r.out.find("drive1_servo"), std::string::npos) << r.out;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "margins.json"));
   // Six servo loops, then heading and pitch (with and without the one-sample delay) at the three
-  // default speeds of --speeds.
-  ASSERT_EQ(j["loops"].size(), 6u + 12u);
+  // default speeds of --speeds, then speed and roll (with and without the delay) at the same speeds.
+  ASSERT_EQ(j["loops"].size(), 6u + 12u + 12u);
   for (const char* key :
        {"name", "broken_at", "sample_time_s", "delay_samples", "gain_margin_db", "absent", "phase_margin_deg",
         "delay_margin_s", "delay_margin_samples", "crossover_rad_s", "crossover_hz", "closed_loop_stable"}) {
@@ -48,6 +48,8 @@ TEST(MarginsCli, WritesOneEntryPerLoopWithEveryKey) {
   EXPECT_GT(j["loops"][0]["phase_margin_deg"].get<double>(), 20.0);
   EXPECT_EQ(j["loops"][6]["name"], "heading_U0.3");
   EXPECT_EQ(j["loops"][17]["name"], "pitch_U2_delay1");
+  EXPECT_EQ(j["loops"][18]["name"], "speed_U0.3");
+  EXPECT_EQ(j["loops"][29]["name"], "roll_U2_delay1");
   swan::testing::RemoveUnlessKept(out);
 }
 
@@ -61,9 +63,11 @@ TEST(MarginsCli, ThePaperAttitudeGainsAreFlaggedAtTheSpeedsAsked) {
   const auto r = Margins("--out " + out.string() + " --speeds 1.5" + sets);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "margins.json"));
-  ASSERT_EQ(j["loops"].size(), 6u + 4u);
+  ASSERT_EQ(j["loops"].size(), 6u + 4u + 4u);  // servo, heading/pitch, speed/roll at 1.5 m/s
   EXPECT_EQ(j["loops"][6]["name"], "heading_U1.5");
   for (std::size_t k = 6; k < 10; ++k) EXPECT_FALSE(j["loops"][k]["closed_loop_stable"].get<bool>()) << k;
+  // The attitude gains do not reach the speed and roll loops.
+  for (std::size_t k = 10; k < 14; ++k) EXPECT_TRUE(j["loops"][k]["closed_loop_stable"].get<bool>()) << k;
   swan::testing::RemoveUnlessKept(out);
 }
 

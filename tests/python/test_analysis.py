@@ -116,7 +116,8 @@ def scipy_margins(loop, points_per_decade=20000, decades=6):
 
 
 CROSS_CHECK_LOOPS = ["drive1_servo", "drive1_servo_delay1"] + [
-    report_analysis.loop_name(axis, u, delay) for axis in ("heading", "pitch") for u in SPEEDS for delay in (False, True)]
+    report_analysis.loop_name(axis, u, delay)
+    for axis in ("heading", "pitch", "speed", "roll") for u in SPEEDS for delay in (False, True)]
 
 
 @pytest.mark.parametrize("name", CROSS_CHECK_LOOPS)

@@ -1,6 +1,7 @@
 #pragma once
 /// Every loop `swan margins` reports (docs/analysis.md §4, §8): the drive servo loops, then the
-/// heading and pitch loops at each speed. One list for the CLI and the Python binding.
+/// heading and pitch loops at each speed, then the speed and roll/duct loops at each speed
+/// (docs/analysis.md §8.1). One list for the CLI and the Python binding.
 #include <string>
 #include <vector>
 
@@ -10,8 +11,8 @@
 namespace swan {
 
 struct LoopReports {
-  std::vector<LoopReport> loops;     ///< ServoLoopReports, then AttitudeLoopReports
-  std::vector<std::string> refused;  ///< one line per speed without a level trim (left out of `loops`)
+  std::vector<LoopReport> loops;     ///< ServoLoopReports, AttitudeLoopReports, SpeedRollLoopReports
+  std::vector<std::string> refused;  ///< a speed without a level trim, or a roll loop without authority
 };
 
 /// Each loop family appends its reports (one call each); `speeds` [m/s] are those of the
