@@ -66,12 +66,10 @@ void RunStraight(const LinearizeOptions& o, const ScenarioModel& model, int& exi
 }
 
 void RunHover(const LinearizeOptions& o, const ScenarioModel& model, int& exit_code) {
-  HoverTrimRequest q;
-  q.current_earth = o.current.empty() ? Eigen::Vector3d(model.plant.environment().current)
-                                      : Eigen::Vector3d(o.current[0], o.current[1], o.current[2]);
-  q.heading = DegToRad(o.heading_deg);
-  q.heading_mode = o.into_current ? HoverHeading::kIntoCurrent : HoverHeading::kPreset;
-  q.max_roll_torque = RollTorqueBound(model.plant, model.params.controller.tvc.duct.duct_rate_max);
+  const Eigen::Vector3d given =
+      o.current.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(o.current[0], o.current[1], o.current[2]);
+  const HoverTrimRequest q =
+      HoverRequestFor(model, o.current.empty() ? nullptr : &given, o.heading_deg, o.into_current);
   const HoverLinearizationReport r = BuildHoverLinearization(model, q);
   const HoverTrimResult& t = r.trim;
   if (!t.ok) {

@@ -9,6 +9,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -45,6 +46,32 @@ py::dict StateSpaceDict(const StateSpace& s) {
   d["state_names"] = s.state_names;
   d["input_names"] = s.input_names;
   d["output_names"] = s.output_names;
+  return d;
+}
+
+/// `swan linearize --hover`: the hover trim in a current (the scenario's when `current` is None).
+py::dict LinearizeHover(const Scenario& s, const std::optional<std::vector<double>>& current, double heading_deg,
+                        bool into_current, const std::string& name) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  if (current) {
+    if (current->size() != 3) throw std::invalid_argument("--current: needs 3 components (CX,CY,CZ)");
+    for (int k = 0; k < 3; ++k) {
+      CheckRange("--current", (*current)[k], analysis_options::kCurrent.lo, analysis_options::kCurrent.hi);
+      c[k] = (*current)[k];
+    }
+  }
+  CheckRange("--heading", heading_deg, analysis_options::kHeadingDeg.lo, analysis_options::kHeadingDeg.hi);
+  HoverLinearizationReport r;
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    r = BuildHoverLinearization(*s.model, HoverRequestFor(*s.model, current ? &c : nullptr, heading_deg, into_current));
+    if (r.trim.ok) text = HoverLinearizationJsonText(r, name.empty() ? s.source : name);
+  }
+  if (!r.trim.ok) throw std::invalid_argument("no hover trim: " + r.trim.reason);
+  py::dict d;
+  d["json"] = text;
+  d["vehicle"] = StateSpaceDict(r.vehicle);
   return d;
 }
 
@@ -149,6 +176,10 @@ py::dict Tune(const Scenario& s, const std::vector<double>& speeds, const TuneTa
 }  // namespace
 
 void BindAnalysis(py::module_& mod) {
+  mod.def("linearize_hover", &LinearizeHover, py::arg("scenario"), py::arg("current"), py::arg("heading_deg"),
+          py::arg("into_current"), py::arg("name") = std::string(),
+          "`swan linearize --hover`: dict json (linearization.json text) and vehicle (state-space dict). "
+          "ValueError for a bad option or when no hover trim exists. GIL released.");
   mod.def("linearize", &Linearize, py::arg("scenario"), py::arg("speed"), py::arg("climb_deg") = 0.0,
           py::arg("branch") = "low", py::arg("name") = "",
           "`swan linearize`: dict json (its \"scenario\" is `name`, default the scenario's source) (linearization.json "

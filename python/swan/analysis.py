@@ -163,6 +163,23 @@ def linearize(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = N
     return LinearizeResult(data=json.loads(raw["json"]), vehicle=vehicle, loops=_loops(raw["loops"], {}))
 
 
+def linearize_hover(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = None, *,
+                    current: Optional[Sequence[float]] = None, heading_deg: float = 0.0,
+                    into_current: bool = False, **kwargs: Any) -> LinearizeResult:
+    """The trim at rest over the ground in a current (``current`` (CX, CY, CZ) in world axes, Y up,
+    default the scenario's ``environment.current``), at ``heading_deg`` or heading into the current,
+    and the linearisation about it, as ``swan linearize --hover`` computes them
+    (docs/linearization.md §8). ``loops`` is empty: no attitude loops at rest. ValueError for bad
+    input or when there is no hover trim (the CLI's "no hover trim: ..." reason)."""
+    if into_current and heading_deg != 0.0:
+        raise ValueError("--heading excludes --into-current")
+    sc = load_scenario(scenario, overrides, **kwargs)
+    name = os.fspath(scenario) if isinstance(scenario, (str, os.PathLike)) else (sc.file or sc.source)
+    cur = None if current is None else [float(c) for c in current]
+    raw = _swan.linearize_hover(sc, cur, float(heading_deg), bool(into_current), name)
+    return LinearizeResult(data=json.loads(raw["json"]), vehicle=_loop("vehicle", raw["vehicle"]), loops={})
+
+
 def margins(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = None, *,
             speeds: Optional[Sequence[float]] = None, **kwargs: Any) -> MarginsResult:
     """The margins of every loop, as ``swan margins [--speeds ...]`` computes them (servo loops,

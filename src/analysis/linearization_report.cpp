@@ -107,6 +107,16 @@ HoverLinearizationReport BuildHoverLinearization(const ScenarioModel& model, con
   return r;
 }
 
+HoverTrimRequest HoverRequestFor(const ScenarioModel& model, const Eigen::Vector3d* current, double heading_deg,
+                                 bool into_current) {
+  HoverTrimRequest q;
+  q.current_earth = current != nullptr ? *current : Eigen::Vector3d(model.plant.environment().current);
+  q.heading = DegToRad(heading_deg);
+  q.heading_mode = into_current ? HoverHeading::kIntoCurrent : HoverHeading::kPreset;
+  q.max_roll_torque = RollTorqueBound(model.plant, model.params.controller.tvc.duct.duct_rate_max);
+  return q;
+}
+
 std::string HoverLinearizationJsonText(const HoverLinearizationReport& r, const std::string& scenario) {
   const nlohmann::json j = {{"scenario", scenario},
                             {"trim", HoverTrimJson(r.trim, r.request)},

@@ -182,6 +182,31 @@ def test_linearize_without_trim_raises_the_cli_reason(run_cli, tmp_path):
     assert str(e.value) in p.stderr
 
 
+def test_linearize_hover_is_the_cli_json(run_cli, tmp_path):
+    cli, _ = cli_json(run_cli, tmp_path, "linearize", "linearization.json", "--hover", "--current", "0.1,0,0.1",
+                      "--into-current")
+    py = swan.linearize_hover(SCENARIO, current=(0.1, 0.0, 0.1), into_current=True)
+    assert py.data == cli and py.data["trim"]["kind"] == "hover"
+    np.testing.assert_array_equal(py.A, np.array(cli["A"]))
+    np.testing.assert_array_equal(py.B, np.array(cli["B"]))
+    assert py.loops == {}
+
+
+def test_hover_without_trim_and_bad_hover_input_raise_the_cli_text(run_cli, tmp_path):
+    # A beam current at a preset heading has no trim (docs/linearization.md §8): exit 1, the reason.
+    with pytest.raises(ValueError, match="no hover trim: ") as e:
+        swan.linearize_hover(SCENARIO, current=(0.0, 0.0, 0.1), heading_deg=0.0)
+    p = run_cli("linearize", SCENARIO, "--out", tmp_path / "out", "--hover", "--current", "0,0,0.1", "--heading", "0")
+    assert p.returncode == 1 and not (tmp_path / "out").exists()
+    assert str(e.value) in p.stderr
+    for kwargs, args, named in (({"current": (20.0, 0.0, 0.0)}, ["--current", "20,0,0"], "20"),
+                                ({"heading_deg": 400.0}, ["--heading", "400"], "400")):
+        with pytest.raises(ValueError, match=named):
+            swan.linearize_hover(SCENARIO, **kwargs)
+        p = run_cli("linearize", SCENARIO, "--out", tmp_path / "bad", "--hover", *args)
+        assert p.returncode == 2 and not (tmp_path / "bad").exists() and named in p.stderr
+
+
 def test_a_speed_without_trim_is_left_out_with_a_warning():
     with pytest.warns(RuntimeWarning, match="no level trim at 40"):
         m = swan.margins(SCENARIO, speeds=[1.0, 40.0])

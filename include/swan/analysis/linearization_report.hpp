@@ -60,6 +60,12 @@ struct HoverLinearizationReport {
 
 HoverLinearizationReport BuildHoverLinearization(const ScenarioModel& model, const HoverTrimRequest& request);
 
+/// The request `swan linearize --hover` and `swan.linearize_hover` build: the current given, or
+/// the scenario's environment.current when `current` is null; the preset heading [deg] or the
+/// heading into the current; the duct's roll-torque bound (RollTorqueBound).
+HoverTrimRequest HoverRequestFor(const ScenarioModel& model, const Eigen::Vector3d* current, double heading_deg,
+                                 bool into_current);
+
 /// linearization.json of a hover report whose trim succeeded: "trim" holds the hover trim with
 /// "kind": "hover" and the names of its free variables.
 std::string HoverLinearizationJsonText(const HoverLinearizationReport& r, const std::string& scenario);
