@@ -69,6 +69,65 @@ Actuated WithServo(const LinearModel& plant, AttitudeAxis axis, double servo_lag
   return a;
 }
 
+// Plant plus servo sampled at the vehicle period: x⁺ = Φ x + Γ δ*, angle = c x, outputs C x.
+struct SampledActuated {
+  Eigen::MatrixXd Phi;
+  Eigen::VectorXd Gam;
+  Eigen::RowVectorXd c;
+  Eigen::MatrixXd C;
+  std::vector<std::string> servo_states;
+};
+SampledActuated ZohOfLag(const LinearModel& plant, AttitudeAxis axis, const LoopTiming& t) {
+  const Actuated a = WithServo(plant, axis, t.servo_lag);
+  const Eigen::Index na = a.A.rows();
+  // ZOH: [Φ Γ; 0 1] = exp([A b; 0 0] dt).
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(na + 1, na + 1);
+  aug.topLeftCorner(na, na) = a.A * t.sample_time;
+  aug.col(na).head(na) = a.b * t.sample_time;
+  const Eigen::MatrixXd E = aug.exp();
+  SampledActuated s{E.topLeftCorner(na, na), E.col(na).head(na), a.c, a.C, {}};
+  if (t.servo_lag > 0.0) s.servo_states.push_back("servo");
+  return s;
+}
+// The servo closed loop z⁺ = A_s z + B_s δ*, δ = C_s z + D_s δ* at its period T_s; the vehicle
+// behind a ZOH of δ at T_s; the pair lifted over the N = T/T_s servo ticks of one vehicle period.
+SampledActuated LiftedServoLoop(const LinearModel& plant, AttitudeAxis axis, const LoopTiming& t) {
+  const StateSpace& sv = t.servo_loop;
+  const double ts = sv.dt;
+  const long steps = ts > 0.0 ? std::lround(t.sample_time / ts) : 0;
+  if (steps < 1 || std::abs(static_cast<double>(steps) * ts - t.sample_time) > 1e-9 * t.sample_time ||
+      sv.inputs() != 1 || sv.outputs() != 1)
+    throw std::invalid_argument("LoopTiming::servo_loop: a sampled SISO loop whose period divides sample_time");
+  LoopTiming at_servo = t;
+  at_servo.sample_time = ts;
+  at_servo.servo_lag = 0.0;
+  const SampledActuated v = ZohOfLag(plant, axis, at_servo);
+  const Eigen::Index np = v.Phi.rows(), ns = sv.A.rows(), n = np + ns;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+  M.topLeftCorner(np, np) = v.Phi;
+  M.topRightCorner(np, ns) = v.Gam * sv.C.row(0);
+  M.bottomRightCorner(ns, ns) = sv.A;
+  b.head(np) = v.Gam * sv.D(0, 0);
+  b.tail(ns) = sv.B.col(0);
+  SampledActuated s{Eigen::MatrixXd::Identity(n, n),
+                    Eigen::VectorXd::Zero(n),
+                    Eigen::RowVectorXd::Zero(n),
+                    Eigen::MatrixXd::Zero(v.C.rows(), n),
+                    {}};
+  for (long k = 0; k < steps; ++k) {
+    s.Gam = M * s.Gam + b;
+    s.Phi = M * s.Phi;
+  }
+  s.c.head(np) = v.c;
+  s.C.leftCols(np) = v.C;
+  for (const std::string& name : sv.state_names) s.servo_states.push_back("servo_" + name);
+  return s;
+}
+SampledActuated Sampled(const LinearModel& plant, AttitudeAxis axis, const LoopTiming& t) {
+  return t.servo_model == ServoModel::kLinearisedLoop ? LiftedServoLoop(plant, axis, t) : ZohOfLag(plant, axis, t);
+}
+
 std::vector<std::string> LoopOutputs(const LinearModel& plant) {
   std::vector<std::string> names = plant.output_names;
   names.push_back("delta_cmd");
@@ -147,16 +206,11 @@ LinearModel ContinuousAttitudeLoop(const LinearModel& plant, AttitudeAxis axis, 
 
 LinearModel DiscreteAttitudeLoop(const LinearModel& plant, AttitudeAxis axis, const AttitudeBlockParams& g,
                                  const LoopTiming& t) {
-  const Actuated a = WithServo(plant, axis, t.servo_lag);
+  const SampledActuated a = Sampled(plant, axis, t);
   const double dt = t.sample_time, sign = NamesOf(axis).sign;
-  const Eigen::Index na = a.A.rows();
-  // ZOH: [Φ Γ; 0 1] = exp([A b; 0 0] dt).
-  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(na + 1, na + 1);
-  aug.topLeftCorner(na, na) = a.A * dt;
-  aug.col(na).head(na) = a.b * dt;
-  const Eigen::MatrixXd E = aug.exp();
-  const Eigen::MatrixXd Phi = E.topLeftCorner(na, na);
-  const Eigen::VectorXd Gam = E.col(na).head(na);
+  const Eigen::Index na = a.Phi.rows();
+  const Eigen::MatrixXd& Phi = a.Phi;
+  const Eigen::VectorXd& Gam = a.Gam;
   // AttitudeBlock::Update: x_f+ = a x_f + (1 − a) e, D = a (e − x_f)/T_f, I+ = I + e dt,
   // u = σ K_y (T1 D + T2 e + I+) = g_e e + g_f x_f + g_I I.
   const double af = std::exp(-dt / g.t_f), d = g.k_y * g.t1 * af / g.t_f;
@@ -192,7 +246,7 @@ LinearModel DiscreteAttitudeLoop(const LinearModel& plant, AttitudeAxis axis, co
   cl.D = Eigen::MatrixXd::Zero(a.C.rows() + 1, 1);
   cl.D(a.C.rows(), 0) = ge;
   cl.state_names = plant.state_names;
-  if (t.servo_lag > 0.0) cl.state_names.push_back("servo");
+  cl.state_names.insert(cl.state_names.end(), a.servo_states.begin(), a.servo_states.end());
   if (delay) cl.state_names.push_back("delayed_cmd");
   cl.state_names.insert(cl.state_names.end(), {"integral", "filter"});
   cl.input_names = {std::string(NamesOf(axis).angle) + "_ref"};
@@ -257,7 +311,15 @@ StateSpace AttitudeOpenLoop(const LinearModel& plant, AttitudeAxis axis, const A
   pid.C = Eigen::RowVector2d{-sign * d, sign * g.k_y};
   pid.D = Eigen::MatrixXd::Constant(1, 1, sign * (d + g.k_y * g.t2 + g.k_y * dt));
   StateSpace loop = t.one_sample_delay ? Series(pid, MakeDelay(1, dt)) : pid;
-  return Series(loop, DiscretiseZoh(channel, dt));
+  if (t.servo_model == ServoModel::kFirstOrderLag) return Series(loop, DiscretiseZoh(channel, dt));
+  const SampledActuated s = LiftedServoLoop(plant, axis, t);
+  StateSpace lifted;
+  lifted.dt = dt;
+  lifted.A = s.Phi;
+  lifted.B = s.Gam;
+  lifted.C = s.c;
+  lifted.D = Eigen::MatrixXd::Zero(1, 1);
+  return Series(loop, lifted);
 }
 
 }  // namespace swan

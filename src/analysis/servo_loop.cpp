@@ -121,6 +121,58 @@ StateSpace ServoLoop(const StateSpace& sampled_motor, const ServoParams& p, int 
   return Series(delayed, ServoPid(p, sampled_motor.dt));
 }
 
+StateSpace ServoClosedLoop(const StateSpace& motor, const ServoParams& p, const ControllerModelParams& m,
+                           const AllocationParams& allocation) {
+  // State z = (x_m, x_c, v, r_prev): drive, PID, filtered reference rate, previous reference.
+  // A tick with reference r: e = r − C_m x_m, v⁺ = (1 − g) v + g (r − r_prev)/T,
+  // u = C_c x_c + D_c e + k_ff v⁺, x_m⁺ = A_m x_m + B_m u, x_c⁺ = A_c x_c + B_c e, r_prev⁺ = r.
+  const double t = motor.dt;
+  const StateSpace pid = ServoPid(p, t);
+  const double g = allocation.rate_filter_time > 0.0 ? 1.0 - std::exp(-t / allocation.rate_filter_time) : 1.0;
+  const double k_ff =
+      m.gear_ratio * ((p.back_emf_feedforward ? m.back_emf_constant : 0.0) +
+                      (p.friction_compensation ? m.motor_resistance * m.viscous_friction / m.torque_constant : 0.0));
+  const Eigen::Index nm = motor.A.rows(), nc = pid.A.rows(), iv = nm + nc, ir = iv + 1, n = ir + 1;
+  // u = u_x z + u_r r
+  Eigen::RowVectorXd u_x = Eigen::RowVectorXd::Zero(n);
+  u_x.head(nm) = -pid.D(0, 0) * motor.C.row(0);
+  u_x.segment(nm, nc) = pid.C.row(0);
+  u_x[iv] = k_ff * (1.0 - g);
+  u_x[ir] = -k_ff * g / t;
+  const double u_r = pid.D(0, 0) + k_ff * g / t;
+  StateSpace s;
+  s.dt = t;
+  s.A = Eigen::MatrixXd::Zero(n, n);
+  s.B = Eigen::MatrixXd::Zero(n, 1);
+  s.A.topLeftCorner(nm, nm) = motor.A;
+  s.A.topRows(nm) += motor.B.col(0) * u_x;
+  s.B.col(0).head(nm) = motor.B.col(0) * u_r;
+  s.A.block(nm, 0, nc, nm) = -pid.B.col(0) * motor.C.row(0);
+  s.A.block(nm, nm, nc, nc) = pid.A;
+  s.B.col(0).segment(nm, nc) = pid.B.col(0);
+  s.A(iv, iv) = 1.0 - g;
+  s.A(iv, ir) = -g / t;
+  s.B(iv, 0) = g / t;
+  s.B(ir, 0) = 1.0;
+  s.C = Eigen::MatrixXd::Zero(1, n);
+  s.C.leftCols(nm) = motor.C.row(0);
+  s.D = Eigen::MatrixXd::Zero(1, 1);
+  s.state_names = motor.state_names;
+  s.state_names.insert(s.state_names.end(), pid.state_names.begin(), pid.state_names.end());
+  s.state_names.insert(s.state_names.end(), {"ref_rate", "ref_prev"});
+  s.input_names = {"theta_ref"};
+  s.output_names = {"theta"};
+  return s;
+}
+
+StateSpace ScenarioServoClosedLoop(const ScenarioModel& model) {
+  const PlantNumerics& numerics = model.params.simulation.numerics;
+  const double period = numerics.dt * static_cast<double>(model.servo_every);
+  const int steps = static_cast<int>(model.servo_every) * std::max(1, numerics.motor_substeps);
+  const TvcParams& tvc = model.params.controller.tvc;
+  return ServoClosedLoop(LineariseDriveStep(model.plant, steps, period), tvc.servo, tvc.model, tvc.allocation);
+}
+
 std::vector<LoopReport> ServoLoopReports(const ScenarioModel& model) {
   const PlantNumerics& numerics = model.params.simulation.numerics;
   const double period = numerics.dt * static_cast<double>(model.servo_every);

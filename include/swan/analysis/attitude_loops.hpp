@@ -18,10 +18,22 @@ enum class AttitudeAxis {
   kPitch,    ///< δd → pitch ψ (rate r); δd* = −C_ψ(e)
 };
 
+/// How the wrist servo between the deflection command δ* and the deflection δ is modelled.
+enum class ServoModel {
+  kFirstOrderLag,   ///< 1/(1 + τ_s s), τ_s = LoopTiming::servo_lag
+  kLinearisedLoop,  ///< LoopTiming::servo_loop, the drive servo closed loop at the servo period
+};
+
 /// What surrounds the PID in the loop.
 struct LoopTiming {
-  double sample_time{0.01};     ///< controller period [s] (vehicle_rate 100 Hz)
-  double servo_lag{0.03};       ///< first-order lag of the deflection servo τ_s [s] (0: none)
+  double sample_time{0.01};  ///< controller period [s] (vehicle_rate 100 Hz)
+  ServoModel servo_model{ServoModel::kFirstOrderLag};
+  double servo_lag{0.03};  ///< first-order lag of the deflection servo τ_s [s] (0: none)
+  /// For kLinearisedLoop: δ* → δ as the sampled servo closed loop (ServoClosedLoop of
+  /// swan/analysis/servo_loop.hpp), its period dividing sample_time; δ* is held over the vehicle
+  /// period and the vehicle sees δ held over each servo period (docs/linearization.md §6). Used
+  /// by DiscreteAttitudeLoop and AttitudeOpenLoop; the continuous forms keep the lag.
+  StateSpace servo_loop{};
   bool one_sample_delay{true};  ///< the command computed at sample k acts from sample k + 1
   /// Pure delay used by the continuous L(jω) for sampling and computation: one sample plus the
   /// ZOH's half sample (docs/guidance.md §2.3 uses 15 ms at 100 Hz) [s].

@@ -46,6 +46,21 @@ StateSpace ServoPid(const ServoParams& p, double period);
 /// period, output joint angle; C = ServoPid), for unit negative feedback.
 StateSpace ServoLoop(const StateSpace& sampled_motor, const ServoParams& p, int delay_samples);
 
+/// The drive servo CLOSED around its joint angle, from the joint reference θ* (one value a servo
+/// tick) to the joint angle θ sampled at the tick, linear about a slipping point (math.md §12.3):
+/// StepServo's PID on the error (the reference step passes through its derivative), and the
+/// feed-forward of the reference rate the allocation passes on (the finite difference of θ*
+/// through the low-pass `rate_filter_time`, times i_g (K_ω + R b̂/K_m); the dry-friction ramp is
+/// saturated while slipping, so it does not vary). The voltage limit and the joint rate limit are
+/// left out. With three identical drives the wrist's deflection follows its command through this
+/// loop (the kinematic Jacobian cancels), so it models the deflection servo of the attitude loops
+/// (LoopTiming::ServoModel::kLinearisedLoop). Input "theta_ref", output "theta".
+StateSpace ServoClosedLoop(const StateSpace& sampled_motor, const ServoParams& p, const ControllerModelParams& m,
+                           const AllocationParams& allocation);
+
+/// ServoClosedLoop of a scenario's drives at its servo period (P from the plant's drive step).
+StateSpace ScenarioServoClosedLoop(const ScenarioModel& model);
+
 /// The three drives' servo loops of a scenario at its parameters (P from the plant's drive step),
 /// each without and with a one-sample computation delay: six reports.
 std::vector<LoopReport> ServoLoopReports(const ScenarioModel& model);

@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include "analysis_test_util.hpp"
 #include "swan/analysis/attitude_loops.hpp"
 #include "swan/analysis/attitude_margins.hpp"
+#include "swan/analysis/servo_loop.hpp"
 #include "swan/sim/scenario.hpp"
 
 namespace swan {
@@ -48,6 +50,33 @@ TEST(AttitudeMargins, TheOpenLoopClosedByTheToolkitHasThePolesOfTheAssembledClos
         // linear damping) are defective, and their eigenvalues are then known to about sqrt(ε).
         ExpectSamePoles(ClosedLoopPoles(open), Poles(DiscreteAttitudeLoop(lin, axis, g, t)), t.sample_time, 1e-7);
       }
+    }
+  }
+}
+
+TEST(AttitudeMargins, WithTheServoLoopTheOpenLoopStillHasThePolesOfTheAssembledClosedLoop) {
+  // The servo as the drive servo's closed loop lifted over the vehicle period (math.md §12.5).
+  const ScenarioModel model = ScenarioModel::Build(DefaultParams());
+  const LinearModel lin = test::LevelLinearModel(model.plant, 1.0);
+  for (const AttitudeAxis axis : {AttitudeAxis::kHeading, AttitudeAxis::kPitch}) {
+    for (const bool delay : {false, true}) {
+      const AttitudeParams a;
+      const AttitudeBlockParams g = axis == AttitudeAxis::kHeading ? a.heading : a.pitch;
+      const LoopTiming t{.sample_time = 0.01,
+                         .servo_model = ServoModel::kLinearisedLoop,
+                         .servo_loop = ScenarioServoClosedLoop(model),
+                         .one_sample_delay = delay,
+                         .delay = 0.0};
+      const StateSpace open = AttitudeOpenLoop(lin, axis, g, t);
+      // 1e-5 in z: the lifted servo states are badly scaled against the hull's (the PID's 1/T_s =
+      // 10³ and the voltage gains of 10³–10⁴), so its eigenvalues are known to a few 10⁻⁶ (the
+      // vehicle's poles still agree to 10⁻⁷). The closed loops are the same map, built two ways.
+      ExpectSamePoles(ClosedLoopPoles(open), Poles(DiscreteAttitudeLoop(lin, axis, g, t)), t.sample_time, 1e-5);
+      const LoopMargins m = ComputeMargins(open);
+      std::printf("servo-loop model, %s, delay %d: PM %.1f deg at %.3f rad/s, GM %.1f dB\n",
+                  axis == AttitudeAxis::kHeading ? "heading" : "pitch", delay ? 1 : 0, m.phase_margin_deg,
+                  m.crossover_rad_s, m.gain_margin_db);
+      EXPECT_TRUE(m.closed_loop_stable);
     }
   }
 }

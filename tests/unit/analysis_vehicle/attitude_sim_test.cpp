@@ -1,9 +1,11 @@
 // The linear heading loop against the nonlinear closed-loop simulation (docs/linearization.md §6):
-// the growing oscillation of the paper's gains.
+// the growing oscillation of the paper's gains, the linear vehicle and the linearised wrist servo
+// against their simulated counterparts, and the closed-loop heading step.
 #include <gtest/gtest.h>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -12,6 +14,7 @@
 
 #include "analysis_test_util.hpp"
 #include "swan/analysis/attitude_loops.hpp"
+#include "swan/analysis/servo_loop.hpp"
 #include "swan/analysis/trim.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/io/scenario_io.hpp"
@@ -44,7 +47,8 @@ class HeadingSink final : public TelemetrySink {
 // no slip compensation (so the heading set-point is the bearing of the waypoint), ideal sensors.
 // The first waypoint lies ahead (20 m); the second 2 km on, 1° to the left of X0, so that the
 // set-point steps by step_deg when the first is reached. `start_deg` is the initial heading.
-Trace RunHeading(const std::string& heading_gains, int duration, double start_deg, double step_deg = 1.0) {
+ScenarioModel HeadingScenario(const std::string& heading_gains, int duration, double start_deg, double step_deg,
+                              const std::string& tvc = "", const std::string& top = "") {
   const double far = 2000.0, off = far * std::tan(DegToRad(step_deg));
   const std::string yaml =
       "name: heading_step\n"
@@ -57,19 +61,27 @@ Trace RunHeading(const std::string& heading_gains, int duration, double start_de
       std::to_string(20.0 + far) + ", 0, " + std::to_string(-off) +
       "]], speed: 1, acceptance: 1}\n"
       "controller:\n"
-      "  guidance: {slip_compensation: false}\n"
+      "  guidance: {slip_compensation: false}\n" +
+      tvc +
       "  attitude:\n"
       "    heading: " +
       heading_gains +
       "\n"
       "simulation: {duration: " +
-      std::to_string(duration) + ", record_rate: 100}\n";
-  const ScenarioModel model = LoadAndBuildScenarioText(yaml, "heading_step", {});
+      std::to_string(duration) + ", record_rate: 100}\n" + top;
+  return LoadAndBuildScenarioText(yaml, "heading_step", {});
+}
+
+Trace RunModel(const ScenarioModel& model) {
   Trace tr;
   HeadingSink sink(tr);
   const RunResult r = RunScenario(model, &sink);
   EXPECT_NE(r.status, RunStatus::kDiverged) << r.message;
   return tr;
+}
+
+Trace RunHeading(const std::string& heading_gains, int duration, double start_deg, double step_deg = 1.0) {
+  return RunModel(HeadingScenario(heading_gains, duration, start_deg, step_deg));
 }
 
 TEST(AttitudeSim, PaperGainsOscillateNearThePredictedPeriod) {
@@ -113,8 +125,7 @@ TEST(AttitudeSim, PaperGainsOscillateNearThePredictedPeriod) {
 // The linearised vehicle alone against the nonlinear plant: the deflection δr(t) the simulated
 // wrist actually produced after a 0.25° heading set-point step (default gains) drives the linear
 // model (ZOH over each 10 ms record interval of the interval's mean), and its heading is compared
-// with the simulated one. This leaves out the controller and the servo, whose fit is the open
-// point of docs/linearization.md §6.
+// with the simulated one. This leaves out the controller and the servo (the servo: below).
 TEST(AttitudeSim, LinearVehicleFollowsTheSimulatedHeadingForTheMeasuredDeflection) {
   const LinearModel lin = test::LevelLinearModel(test::DefaultPlant(), 1.0);
   const Trace tr = RunHeading("{}", 40, 0.0, 0.25);
@@ -161,6 +172,91 @@ TEST(AttitudeSim, LinearVehicleFollowsTheSimulatedHeadingForTheMeasuredDeflectio
   }
   std::printf("first demand %.4f deg (block %.4f deg); area of delta_r over 0.3 s %.5f deg s of the demand's %.5f\n",
               RadToDeg(tr.delta_r_ref[k0]), RadToDeg(ge * step), RadToDeg(area), RadToDeg(area_ref));
+}
+
+// The closed-loop heading step of the linear loop against the simulation (docs/linearization.md
+// §6). The simulated change is the run with the set-point step minus the same run without it (the
+// second waypoint straight ahead), so that whatever the steady flight does is taken out.
+struct StepAgreement {
+  double step{0.0};               ///< the simulated set-point step [rad]
+  std::array<double, 3> worst{};  ///< largest |linear − simulated| over 2, 5, 8 s, over the step
+};
+
+constexpr std::array<std::size_t, 3> kWindows{200, 500, 800};  // 2, 5, 8 s at 100 Hz
+
+StepAgreement CompareStep(double step_deg, ServoModel servo, bool delay, const std::string& tvc = "",
+                          const std::string& top = "") {
+  const ScenarioModel with = HeadingScenario("{}", 30, 0.0, step_deg, tvc, top);
+  const Trace tr = RunModel(with), base = RunModel(HeadingScenario("{}", 30, 0.0, 0.0, tvc, top));
+  std::size_t k0 = 0;
+  while (k0 + 1 < tr.t.size() && std::abs(tr.heading_ref[k0] - base.heading_ref[k0]) < DegToRad(0.5 * step_deg)) ++k0;
+  StepAgreement out;
+  out.step = tr.heading_ref[k0] - base.heading_ref[k0];
+  LoopTiming timing;
+  timing.servo_model = servo;
+  timing.one_sample_delay = delay;
+  if (servo == ServoModel::kLinearisedLoop) timing.servo_loop = ScenarioServoClosedLoop(with);
+  const LinearModel lin = test::LevelLinearModel(with.plant, 1.0);
+  const std::vector<double> y =
+      StepResponse(DiscreteAttitudeLoop(lin, AttitudeAxis::kHeading, AttitudeParams{}.heading, timing),
+                   AttitudeAxis::kHeading, out.step, 802);
+  // Row k0, the first with the new set-point, holds the state one vehicle period after the step
+  // (the demand computed at the step acted over the period before the row): sample 1 of y.
+  for (std::size_t i = 0; i < 800 && k0 + i < tr.t.size(); ++i) {
+    const double d = std::abs(tr.heading[k0 + i] - base.heading[k0 + i] - y[i + 1]) / std::abs(out.step);
+    for (int w = 0; w < 3; ++w)
+      if (i < kWindows[static_cast<std::size_t>(w)])
+        out.worst[static_cast<std::size_t>(w)] = std::max(out.worst[static_cast<std::size_t>(w)], d);
+  }
+  return out;
+}
+
+// The wrist alone: the simulated δr after a 0.0005° step (well inside every limit) against the
+// linearised drive servo closed loop (ScenarioServoClosedLoop) fed the recorded demand δr*, held
+// over each 10 ms vehicle period. A telemetry row holds the state at its time and the demand that
+// acted over the period before it. Over the first 0.3 s (the D pulse and the servo's ringing).
+TEST(AttitudeSim, LinearisedServoLoopFollowsTheSimulatedWrist) {
+  const ScenarioModel with = HeadingScenario("{}", 30, 0.0, 0.0005);
+  const Trace tr = RunModel(with), base = RunModel(HeadingScenario("{}", 30, 0.0, 0.0));
+  std::size_t k0 = 0;
+  while (k0 + 1 < tr.t.size() && std::abs(tr.heading_ref[k0] - base.heading_ref[k0]) < DegToRad(0.00025)) ++k0;
+  const StateSpace sv = ScenarioServoClosedLoop(with);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(sv.A.rows());
+  double worst = 0.0, peak = 0.0;
+  for (std::size_t i = 0; i < 30; ++i) {
+    const double ref = tr.delta_r_ref[k0 + i] - base.delta_r_ref[k0 + i];
+    for (int j = 0; j < 10; ++j) z = sv.A * z + sv.B.col(0) * ref;
+    const double sim = tr.delta_r[k0 + i] - base.delta_r[k0 + i];
+    worst = std::max(worst, std::abs(sim - (sv.C * z)(0)));
+    peak = std::max(peak, std::abs(sim));
+  }
+  std::printf(
+      "wrist: linearised servo loop against the simulated delta_r, largest difference %.2f %% of the peak %.5f deg\n",
+      100.0 * worst / peak, RadToDeg(peak));
+  EXPECT_LT(worst, 0.02 * peak);
+}
+
+// The closed loop: DiscreteAttitudeLoop with the linearised servo loop (no extra delay: the
+// simulation applies the demand over the period it was computed for) against the simulated
+// heading, over 8 s. It agrees within 2 % of the step while nothing saturates: 0.002° with the
+// default limits. A 0.05° step drives the servo into its 24 V limit (and the joint rate limit);
+// with the two limits lifted (controller and plant at 1000 V, joint_rate_max 10000 rad/s) it is
+// linear again. The first-order lag of 30 ms does not reach 2 %.
+TEST(AttitudeSim, LinearLoopWithTheServoLoopMatchesTheSimulatedHeadingStep) {
+  const StepAgreement a = CompareStep(0.002, ServoModel::kLinearisedLoop, false);
+  const StepAgreement lag = CompareStep(0.002, ServoModel::kFirstOrderLag, false);
+  const StepAgreement sat = CompareStep(0.05, ServoModel::kLinearisedLoop, false);
+  const StepAgreement lifted =
+      CompareStep(0.05, ServoModel::kLinearisedLoop, false,
+                  "  servo: {u_max: 1000}\n  allocation: {joint_rate_max: 10000}\n", "drives: {voltage_limit: 1000}\n");
+  for (const auto& [name, r] : {std::pair{"0.002 deg, servo loop", a}, std::pair{"0.002 deg, 30 ms lag", lag},
+                                std::pair{"0.05 deg, servo loop", sat}, std::pair{"0.05 deg, limits lifted", lifted}})
+    std::printf("heading step %s: largest difference over 2 s %.2f %%, 5 s %.2f %%, 8 s %.2f %% of the step\n", name,
+                100 * r.worst[0], 100 * r.worst[1], 100 * r.worst[2]);
+  EXPECT_LT(a.worst[2], 0.02);
+  EXPECT_LT(lifted.worst[2], 0.02);
+  EXPECT_GT(lag.worst[2], 0.02);  // the lag is the wrong model
+  EXPECT_GT(sat.worst[2], 0.2);   // and 0.05° is outside the linear range at 24 V
 }
 
 }  // namespace
