@@ -1,6 +1,6 @@
 """The control-analysis section of :mod:`swan.report` (docs/analysis.md §10): Bode and Nyquist
 plots of the drive servo loop and of the heading and pitch loops at 0.3, 1 and 2 m/s, and a table
-of their margins for three gain sets: the paper's attitude gains, the scenario's (today's
+of their margins (with the speed and roll loops) for three gain sets: the paper's attitude gains, the scenario's (today's
 defaults) and the gains ``swan tune`` designs.
 
 The analysed scenario is the resolved scenario of the reproduction's ``fig11_path`` run when it
@@ -35,6 +35,8 @@ SCENARIO_EXPERIMENT = "fig11_path"
 SPEEDS = (0.3, 1.0, 2.0)
 TUNE_FILE = os.path.join("tune", "tune.json")
 SERVO_LOOPS = ("drive1_servo", "drive1_servo_delay1")
+# The loops the attitude gains do not touch, shown once with the scenario's gains (docs/analysis.md §8.1).
+FIXED_LOOPS = (("speed PI", "speed"), ("roll PID", "roll"))
 # The paper's attitude gains (docs/analysis.md §8, docs/guidance.md §2.2).
 PAPER_GAINS = {f"controller.attitude.{axis}.{key}": value for axis in ("heading", "pitch")
                for key, value in (("t1", 0.02), ("t2", 0.06), ("k_y", 10.0))}
@@ -110,11 +112,15 @@ def analysis_figures(a: ControlAnalysis) -> List[Tuple[str, str, Any]]:
 
 
 def margins_table(a: ControlAnalysis) -> str:
-    """HTML table: the servo loops once, then per gain set the heading and pitch loops (N = 1)."""
+    """HTML table: the servo, speed and roll loops once (the attitude gains do not change them), then
+    per gain set the heading and pitch loops (N = 1)."""
     head = "".join(f"<th>{html.escape(t)}</th>" for _, t in TABLE_KEYS)
     rows = [f"<table id=\"margins\">\n<thead><tr><th>gains</th><th>loop</th>{head}<th>closed loop</th></tr></thead>\n"
             "<tbody>\n"]
-    entries = [("servo PID", n, a.gain_sets[1][2][n].margins) for n in SERVO_LOOPS]
+    default = a.gain_sets[1][2]
+    entries = [("servo PID", n, default[n].margins) for n in SERVO_LOOPS]
+    entries += [(label, loop_name(family, u), default[loop_name(family, u)].margins)
+                for label, family in FIXED_LOOPS for u in SPEEDS if loop_name(family, u) in default.loops]
     for label, _, m in a.gain_sets:
         entries += [(label, loop_name(axis, u), m[loop_name(axis, u)].margins)
                     for axis in ("heading", "pitch") for u in SPEEDS]
@@ -132,8 +138,9 @@ def _gains_note(a: ControlAnalysis) -> str:
     items = "".join(f"<li><b>{html.escape(label)}</b>: " + (html.escape(", ".join(ov)) if ov else "the scenario's own")
                     + "</li>\n" for label, ov, _ in a.gain_sets)
     return (f"<p class=\"note\">Scenario: {html.escape(a.scenario)}; tuned gains from {html.escape(a.tuned_from)}. "
-            f"Loops as <code>swan margins</code> builds them (docs/analysis.md §3, §8); the attitude loops with the "
-            f"one-sample delay (N = 1). Curves from scipy.signal's frequency response of the exported "
+            f"Loops as <code>swan margins</code> builds them (docs/analysis.md §3, §8, §8.1); the speed, roll and "
+            f"attitude loops with the one-sample delay (N = 1). The roll loop's phase margin is that of its gain "
+            f"crossing below the roll resonance, where the phase leads (read its delay margin). Curves from scipy.signal's frequency response of the exported "
             f"state-space models.</p>\n<ul class=\"note\">\n{items}</ul>\n")
 
 

@@ -229,6 +229,9 @@ def test_report_has_the_control_analysis_section(tmp_path):
         for axis in ("heading", "pitch"):
             for u in SPEEDS:
                 assert f'data-gains="{gains}" data-loop="{report_analysis.loop_name(axis, u)}"' in page
+    for _, family in report_analysis.FIXED_LOOPS:
+        for u in SPEEDS:
+            assert f'data-loop="{report_analysis.loop_name(family, u)}"' in page
     assert "swan.tune at report time" in page
     # The paper's gains are unstable at 1 m/s, the defaults stable (docs/analysis.md §8).
     assert 'data-gains="paper" data-loop="heading_U1_delay1"' in page
