@@ -18,13 +18,10 @@ AttitudeReports AttitudeLoopReports(const ScenarioModel& model, const std::vecto
   AttitudeReports out;
   const AttitudeParams& attitude = model.params.controller.attitude;
   const double period = model.params.simulation.numerics.dt * static_cast<double>(model.vehicle_every);
-  for (const double speed : speeds) {
-    const TrimResult trim = FindTrim(model.plant, {.speed = speed, .climb = 0.0, .branch = TrimBranch::kLow});
-    if (!trim.ok) {
-      out.refused.push_back(Printf("no level trim at %.6g m/s: %s", speed, trim.reason.c_str()));
-      continue;
-    }
-    const LinearModel vehicle = LinearizeVehicle(model.plant, trim.x, trim.u);
+  for (const LevelPoint& point : LevelPoints(model.plant, speeds, out.refused)) {
+    const double speed = point.speed;
+    const TrimResult& trim = point.trim;
+    const LinearModel& vehicle = point.vehicle;
     const double k = AttitudeScheduleFactor(attitude, trim.thrust);
     for (const AttitudeAxis axis : {AttitudeAxis::kHeading, AttitudeAxis::kPitch}) {
       const bool heading = axis == AttitudeAxis::kHeading;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "margins_json_internal.hpp"
 #include "swan/analysis/attitude_loops.hpp"
@@ -275,16 +276,11 @@ AttitudeTuneResult TuneAttitude(const ScenarioModel& model, const TuneTargets& t
   Problem pr;
   pr.targets = targets;
   pr.period = model.params.simulation.numerics.dt * static_cast<double>(model.vehicle_every);
-  for (const double speed : speeds) {
-    const TrimResult trim = FindTrim(model.plant, {.speed = speed, .climb = 0.0, .branch = TrimBranch::kLow});
-    if (!trim.ok) {
-      out.refused.push_back(Printf("no level trim at %.6g m/s: %s", speed, trim.reason.c_str()));
-      continue;
-    }
-    const double factor = AttitudeScheduleFactor(out.tuned, trim.thrust);
-    pr.points.push_back({.speed = speed,
-                         .thrust = trim.thrust,
-                         .vehicle = LinearizeVehicle(model.plant, trim.x, trim.u),
+  for (LevelPoint& point : LevelPoints(model.plant, speeds, out.refused)) {
+    const double factor = AttitudeScheduleFactor(out.tuned, point.trim.thrust);
+    pr.points.push_back({.speed = point.speed,
+                         .thrust = point.trim.thrust,
+                         .vehicle = std::move(point.vehicle),
                          .factor_before = factor,
                          .factor = factor});
   }

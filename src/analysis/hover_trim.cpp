@@ -192,12 +192,9 @@ HoldableCrossCurrent LargestHoldableCrossCurrent(const PlantModel& m, double hea
     out.reason = last.reason;
     return out;
   }
-  // Scan upwards from a held point, each trim started from the last one held.
-  constexpr int kSteps = 40;
+  // Tries the cross component c: a trim started from the last one held; moves the bracket.
   double lo = 0.0, hi = cross_hi;
-  bool found_fail = false;
-  for (int k = 1; k <= kSteps && !found_fail; ++k) {
-    const double cross = cross_hi * k / kSteps;
+  auto holds = [&](double cross) {
     q.current_earth = CurrentAtHeading(heading, along, cross);
     q.use_guess = true;
     q.guess = last.free_values;
@@ -209,25 +206,16 @@ HoldableCrossCurrent LargestHoldableCrossCurrent(const PlantModel& m, double hea
     } else {
       hi = cross;
       out.reason = t.reason;
-      found_fail = true;
     }
-  }
+    return t.ok;
+  };
+  // Scan upwards from a held point in kSteps, then bisect the bracket of the first failure.
+  constexpr int kSteps = 40;
+  bool found_fail = false;
+  for (int k = 1; k <= kSteps && !found_fail; ++k) found_fail = !holds(cross_hi * k / kSteps);
   out.ok = true;
   out.bounded = found_fail;
-  while (found_fail && hi - lo > tolerance) {
-    const double mid = 0.5 * (lo + hi);
-    q.current_earth = CurrentAtHeading(heading, along, mid);
-    q.guess = last.free_values;
-    const HoverTrimResult t = FindHoverTrim(m, q);
-    ++out.trims;
-    if (t.ok) {
-      lo = mid;
-      last = t;
-    } else {
-      hi = mid;
-      out.reason = t.reason;
-    }
-  }
+  while (found_fail && hi - lo > tolerance) static_cast<void>(holds(0.5 * (lo + hi)));
   out.cross_max = lo;
   out.at_limit = last;
   return out;

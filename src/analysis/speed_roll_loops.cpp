@@ -169,13 +169,10 @@ SpeedRollReports SpeedRollLoopReports(const ScenarioModel& model, const std::vec
   const TvcParams& tvc = model.params.controller.tvc;
   const bool roll_feedback = tvc.duct.mode == TorqueBalanceMode::kFeedforwardAndRoll;
   const double period = model.params.simulation.numerics.dt * static_cast<double>(model.vehicle_every);
-  for (const double speed : speeds) {
-    const TrimResult trim = FindTrim(model.plant, {.speed = speed, .climb = 0.0, .branch = TrimBranch::kLow});
-    if (!trim.ok) {
-      out.refused.push_back(Printf("no level trim at %.6g m/s: %s", speed, trim.reason.c_str()));
-      continue;
-    }
-    const LinearModel vehicle = LinearizeVehicle(model.plant, trim.x, trim.u);
+  for (const LevelPoint& point : LevelPoints(model.plant, speeds, out.refused)) {
+    const double speed = point.speed;
+    const TrimResult& trim = point.trim;
+    const LinearModel& vehicle = point.vehicle;
     for (const bool delay : {false, true}) out.loops.push_back(SpeedReport(model, vehicle, trim, speed, period, delay));
     if (!roll_feedback) continue;
     const DuctPath duct = RollDuctPath(model.plant, tvc.model, trim.prop_speed, TrimTilt(trim), kDuctServoLag);

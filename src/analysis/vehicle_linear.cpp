@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
+
+#include "swan/common/format.hpp"
 
 namespace swan {
 namespace {
@@ -50,6 +53,21 @@ LinearModel LinearizeVehicle(const PlantModel& m, const VehicleState& x0, const 
   lin.input_names = ToStrings(VehicleInputNames());
   lin.output_names = lin.state_names;
   return lin;
+}
+
+std::vector<LevelPoint> LevelPoints(const PlantModel& m, const std::vector<double>& speeds,
+                                    std::vector<std::string>& refused) {
+  std::vector<LevelPoint> out;
+  for (const double speed : speeds) {
+    TrimResult trim = FindTrim(m, {.speed = speed, .climb = 0.0, .branch = TrimBranch::kLow});
+    if (!trim.ok) {
+      refused.push_back(Printf("no level trim at %.6g m/s: %s", speed, trim.reason.c_str()));
+      continue;
+    }
+    LinearModel vehicle = LinearizeVehicle(m, trim.x, trim.u);
+    out.push_back({.speed = speed, .trim = std::move(trim), .vehicle = std::move(vehicle)});
+  }
+  return out;
 }
 
 LinearModel LinearizeVehicleWithStudy(const PlantModel& m, const VehicleState& x0, const VehicleInput& u0,

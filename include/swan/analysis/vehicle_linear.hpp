@@ -34,6 +34,18 @@ LinearModel LinearizeVehicleWithStudy(const PlantModel& m, const VehicleState& x
                                       StepStudy& study, double h = 1e-6,
                                       const Eigen::Vector3d& current_0 = Eigen::Vector3d::Zero());
 
+/// One speed of a loop family's schedule: the level trim (low branch) and the vehicle linearised
+/// about it.
+struct LevelPoint {
+  double speed{0.0};  ///< U [m/s]
+  TrimResult trim;
+  LinearModel vehicle;
+};
+/// A LevelPoint for each speed with a level trim, in order; each speed without one is left out
+/// and adds "no level trim at U m/s: reason" to `refused` (the loop reports and `swan tune` share it).
+std::vector<LevelPoint> LevelPoints(const PlantModel& m, const std::vector<double>& speeds,
+                                    std::vector<std::string>& refused);
+
 struct Mode {
   std::complex<double> eigenvalue;  ///< [1/s]
   std::string name;                 ///< surge, heave/pitch, sway/yaw, roll, propeller
