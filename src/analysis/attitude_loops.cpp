@@ -276,6 +276,24 @@ std::vector<double> StepResponse(const LinearModel& loop, AttitudeAxis axis, dou
   return y;
 }
 
+StateSpace DiscreteReferenceModel(const AttitudeReferenceParams& p, double dt) {
+  if (!p.enabled()) throw std::invalid_argument("DiscreteReferenceModel: the reference model is off (omega_n = 0)");
+  const double w2 = p.omega_n * p.omega_n;
+  StateSpace d = DiscretiseZoh(MakeTransferFunction({w2}, {1.0, 2.0 * p.zeta * p.omega_n, w2}), dt);
+  const Eigen::MatrixXd c = d.C;
+  d.C = c * d.A;
+  d.D = c * d.B;
+  d.state_names = {"reference_1", "reference_2"};
+  d.input_names = {"set_point"};
+  d.output_names = {"shaped_set_point"};
+  return d;
+}
+
+std::vector<double> ShapedStepResponse(const LinearModel& loop, AttitudeAxis axis, const AttitudeReferenceParams& p,
+                                       double amplitude, int samples) {
+  return StepResponse(Series(DiscreteReferenceModel(p, loop.dt), loop), axis, amplitude, samples);
+}
+
 std::function<Complex(double)> OpenLoopResponse(const LinearModel& plant, AttitudeAxis axis,
                                                 const AttitudeBlockParams& g, const LoopTiming& t) {
   const AxisNames n = NamesOf(axis);

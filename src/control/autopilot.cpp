@@ -18,6 +18,8 @@ Autopilot::Autopilot(const AttitudeParams& attitude, const SpeedParams& speed, c
       attitude_(attitude),
       speed_(speed, vehicle),
       hysteresis_(guidance.turn_hysteresis),
+      heading_shaper_(attitude.reference, true),
+      pitch_shaper_(attitude.reference, false),
       dock_supervisor_(mission.dock, guidance, vehicle) {}
 
 double Autopilot::PitchLimit(double speed) const {
@@ -64,6 +66,8 @@ PlanReport Autopilot::Start(const SensorData& s) {
   attitude_.Reset();
   speed_.Reset();
   hysteresis_.Reset();
+  heading_shaper_.Reset();
+  pitch_shaper_.Reset();
   leg_ = 0;
   path_s_ = 0.0;
   guide_s_ = 0.0;
@@ -226,16 +230,18 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   out.pitch_limited = pitch_ref != out.pitch_ref;
   out.pitch_ref = pitch_ref;
 
-  const double e_heading = hysteresis_.Apply(WrapPi(out.heading_ref - s.heading));
-  const double e_pitch = pitch_ref - s.pitch;
+  double e_heading = hysteresis_.Apply(WrapPi(out.heading_ref - s.heading));
+  double e_pitch = pitch_ref - s.pitch;
   const bool manoeuvring = out.phase == AutopilotPhase::kTransit || out.phase == AutopilotPhase::kContour;
   out.target_behind = manoeuvring && std::abs(e_heading) > kPi / 2;
   // The D terms take the heading and pitch rates from the body rates (AttitudeParams::derivative).
   AttitudeRates rates = HeadingPitchRates(s.w_b, s.pitch, s.roll);
   rates.heading_ref = out.heading_ref;
   rates.pitch_ref = pitch_ref;
+  const bool holding = out.phase == AutopilotPhase::kHolding && hold_.active;
+  if (heading_shaper_.enabled()) ShapeSetPoints(s, out.target_behind, holding, dt, rates, e_heading, e_pitch);
   SpeedOutput sp;
-  if (out.phase == AutopilotPhase::kHolding && hold_.active) {
+  if (holding) {
     // Holding station (math.md §6.6): the supervisor gives the thrust and the axis directly.
     sp = speed_.Fixed(hold_.thrust);
     out.deflection_ref = DeflectionFromAxisBody(hold_.axis);
@@ -256,6 +262,25 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   out.dock_retries = dock_supervisor_.retries();
   out.state = state_;
   return out;
+}
+
+void Autopilot::ShapeSetPoints(const SensorData& s, bool bypass_heading, bool bypass_both, double dt,
+                               AttitudeRates& rates, double& e_heading, double& e_pitch) {
+  // The models start on the measured attitude, so the first manoeuvre is shaped too.
+  if (!heading_shaper_.initialised()) heading_shaper_.Follow(s.heading, rates.heading_rate);
+  if (!pitch_shaper_.initialised()) pitch_shaper_.Follow(s.pitch, rates.pitch_rate);
+  if (bypass_heading || bypass_both) {
+    heading_shaper_.Follow(s.heading, rates.heading_rate);
+  } else {
+    rates.heading_ref = heading_shaper_.Step(rates.heading_ref, dt);
+    e_heading = WrapPi(rates.heading_ref - s.heading);
+  }
+  if (bypass_both) {
+    pitch_shaper_.Follow(s.pitch, rates.pitch_rate);
+  } else {
+    rates.pitch_ref = pitch_shaper_.Step(rates.pitch_ref, dt);
+    e_pitch = rates.pitch_ref - s.pitch;
+  }
 }
 
 PlanReport CheckMission(const AttitudeParams& attitude, const SpeedParams& speed, const GuidanceParams& guidance,

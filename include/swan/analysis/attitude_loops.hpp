@@ -68,6 +68,16 @@ std::vector<std::complex<double>> Poles(const LinearModel& model);
 std::vector<double> StepResponse(const LinearModel& discrete_loop, AttitudeAxis axis, double amplitude, int samples,
                                  bool derivative_kick = true);
 
+/// The set-point reference model of AttitudeParams::reference as the controller samples it at dt
+/// (ReferenceModel): the continuous ω_n²/(s² + 2ζω_n s + ω_n²) under a zero-order hold, with the
+/// output taken after the step that the newest input acts over (y_k = C(Φ x_k + Γ u_k)), so it
+/// has a direct feed-through and no sample of delay. Requires p.enabled().
+StateSpace DiscreteReferenceModel(const AttitudeReferenceParams& p, double dt);
+/// StepResponse of the loop behind the reference model: the response of the angle to a set-point
+/// step that the reference model shapes (docs/linearization.md §6.1).
+std::vector<double> ShapedStepResponse(const LinearModel& discrete_loop, AttitudeAxis axis,
+                                       const AttitudeReferenceParams& p, double amplitude, int samples);
+
 /// Open-loop frequency response L(jω) = C(jω) S(jω) e^{−jωτ} G(jω), with the sign of the
 /// deflection folded in so that the loop closes as 1 + L (negative feedback).
 std::function<std::complex<double>(double)> OpenLoopResponse(const LinearModel& plant, AttitudeAxis axis,

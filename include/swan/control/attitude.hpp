@@ -15,6 +15,7 @@
 #include "swan/common/angles.hpp"
 #include "swan/common/params.hpp"
 #include "swan/common/ranges.hpp"
+#include "swan/control/reference_model.hpp"
 #include "swan/wrist/wrist.hpp"
 
 namespace swan {
@@ -76,6 +77,7 @@ struct AttitudeParams {
   double schedule_thrust{25.0};   ///< T_s: outputs are scaled by T_s/|T*| (gain scheduling) [N]; 0 = off
   double schedule_max{4.0};       ///< largest gain-scheduling factor
   AttitudeDerivative derivative{AttitudeDerivative::kRates};  ///< source of the D term
+  AttitudeReferenceParams reference{};                        ///< set-point shaping before both blocks (off by default)
 
   /// The paper's gains (T1 = 0.02, T2 = 0.06, K_y = 10) in both blocks. Unstable in this model;
   /// kept for reproducing the paper's set-up and for comparison.
@@ -93,6 +95,7 @@ struct AttitudeParams {
   void Visit(V& v) {
     v.Group("heading", heading);
     v.Group("pitch", pitch);
+    v.Group("reference", reference);
     v.Field("schedule_thrust", schedule_thrust,
             {.unit = "N",
              .bounds = ranges::Force(true),

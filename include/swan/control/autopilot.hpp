@@ -125,6 +125,11 @@ class Autopilot {
   void UpdateWaypoints(const SensorData& s, AutopilotOutput& out);
   void UpdatePath(const SensorData& s, AutopilotOutput& out);
   void UpdateSlip(const SensorData& s, double dt, bool climbing);
+  /// The reference models between the set-points and the blocks (AttitudeParams::reference):
+  /// replace the errors and the rates' set-points by the shaped ones; a model follows the
+  /// measured attitude while its block is bypassed (heading: target-behind turn; both: holding).
+  void ShapeSetPoints(const SensorData& s, bool bypass_heading, bool bypass_both, double dt, AttitudeRates& rates,
+                      double& e_heading, double& e_pitch);
 
   AttitudeParams attitude_p_;
   SpeedParams speed_p_;
@@ -134,6 +139,8 @@ class Autopilot {
   AttitudeController attitude_;
   SpeedController speed_;
   TurnHysteresis hysteresis_;
+  ReferenceModel heading_shaper_;
+  ReferenceModel pitch_shaper_;
   DockingSupervisor dock_supervisor_;
   HoldForce hold_{};  ///< the supervisor's direct thrust-vector request while holding
 

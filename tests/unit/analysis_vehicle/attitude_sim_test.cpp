@@ -17,6 +17,7 @@
 #include "swan/analysis/servo_loop.hpp"
 #include "swan/analysis/trim.hpp"
 #include "swan/common/angles.hpp"
+#include "swan/control/reference_model.hpp"
 #include "swan/io/scenario_io.hpp"
 #include "swan/sim/scenario.hpp"
 #include "swan/sim/simulation.hpp"
@@ -185,9 +186,13 @@ struct StepAgreement {
 constexpr std::array<std::size_t, 3> kWindows{200, 500, 800};  // 2, 5, 8 s at 100 Hz
 
 StepAgreement CompareStep(double step_deg, ServoModel servo, bool delay, const std::string& tvc = "",
-                          const std::string& top = "") {
-  const ScenarioModel with = HeadingScenario("{}", 30, 0.0, step_deg, tvc, top);
-  const Trace tr = RunModel(with), base = RunModel(HeadingScenario("{}", 30, 0.0, 0.0, tvc, top));
+                          const std::string& top = "", const AttitudeReferenceParams& shape = {}) {
+  // The reference model is written under controller.attitude, after the heading block's gains.
+  const std::string gains = shape.enabled() ? "{}\n    reference: {omega_n: " + std::to_string(shape.omega_n) +
+                                                  ", zeta: " + std::to_string(shape.zeta) + "}"
+                                            : "{}";
+  const ScenarioModel with = HeadingScenario(gains, 30, 0.0, step_deg, tvc, top);
+  const Trace tr = RunModel(with), base = RunModel(HeadingScenario(gains, 30, 0.0, 0.0, tvc, top));
   std::size_t k0 = 0;
   while (k0 + 1 < tr.t.size() && std::abs(tr.heading_ref[k0] - base.heading_ref[k0]) < DegToRad(0.5 * step_deg)) ++k0;
   StepAgreement out;
@@ -197,9 +202,9 @@ StepAgreement CompareStep(double step_deg, ServoModel servo, bool delay, const s
   timing.one_sample_delay = delay;
   if (servo == ServoModel::kLinearisedLoop) timing.servo_loop = ScenarioServoClosedLoop(with);
   const LinearModel lin = test::LevelLinearModel(with.plant, 1.0);
-  const std::vector<double> y =
-      StepResponse(DiscreteAttitudeLoop(lin, AttitudeAxis::kHeading, AttitudeParams{}.heading, timing),
-                   AttitudeAxis::kHeading, out.step, 802);
+  const LinearModel loop = DiscreteAttitudeLoop(lin, AttitudeAxis::kHeading, AttitudeParams{}.heading, timing);
+  const std::vector<double> y = shape.enabled() ? ShapedStepResponse(loop, AttitudeAxis::kHeading, shape, out.step, 802)
+                                                : StepResponse(loop, AttitudeAxis::kHeading, out.step, 802);
   // Row k0, the first with the new set-point, holds the state one vehicle period after the step
   // (the demand computed at the step acted over the period before the row): sample 1 of y.
   for (std::size_t i = 0; i < 800 && k0 + i < tr.t.size(); ++i) {
@@ -257,6 +262,60 @@ TEST(AttitudeSim, LinearLoopWithTheServoLoopMatchesTheSimulatedHeadingStep) {
   EXPECT_LT(lifted.worst[2], 0.02);
   EXPECT_GT(lag.worst[2], 0.02);  // the lag is the wrong model
   EXPECT_GT(sat.worst[2], 0.2);   // and 0.05° is outside the linear range at 24 V
+}
+
+// The 1° heading step of issue #20 with the set-point shaped by the reference model
+// (controller.attitude.reference, docs/linearization.md §6.1). Unshaped, the step saturates the
+// block, the drives' 24 V and the joint rate (above); shaped, the demands stay small and smooth and
+// the sampled loop behind DiscreteReferenceModel follows the simulation. The map over ω_n and the
+// step size is printed for the docs; the assertions: 1° within 2 % over 8 s at ω_n = 1, 4 and 6 rad/s,
+// while the shaped set-point alone (the loop left out) and the unshaped step are far off.
+TEST(AttitudeSim, ShapedOneDegreeStepMatchesTheLinearLoop) {
+  for (double w : {1.0, 4.0, 6.0, 8.0, 12.0})
+    for (double step : {1.0, 5.0}) {
+      AttitudeReferenceParams p;
+      p.omega_n = w;
+      const StepAgreement a = CompareStep(step, ServoModel::kLinearisedLoop, false, "", "", p);
+      const StepAgreement lag = CompareStep(step, ServoModel::kFirstOrderLag, false, "", "", p);
+      std::printf(
+          "shaped heading step %.0f deg, omega_n %.0f rad/s: servo loop %.2f / %.2f / %.2f %%, 30 ms lag %.2f %% "
+          "(2 / 5 / 8 s)\n",
+          step, w, 100 * a.worst[0], 100 * a.worst[1], 100 * a.worst[2], 100 * lag.worst[2]);
+      if (step == 1.0 && w <= 6.0) EXPECT_LT(a.worst[2], 0.02) << "omega_n " << w;
+    }
+  const StepAgreement raw = CompareStep(1.0, ServoModel::kLinearisedLoop, false);
+  std::printf("unshaped 1 deg step: %.2f %%\n", 100 * raw.worst[2]);
+  EXPECT_GT(raw.worst[2], 0.2);
+}
+
+// The shaped set-point alone is not the heading: the comparison above checks the loop's dynamics,
+// not only the filter's. And DiscreteReferenceModel (transfer function under a ZOH, lti.hpp) agrees
+// with the controller's ReferenceModel (its own matrix exponential) sample by sample.
+TEST(AttitudeSim, ReferenceModelAloneIsNotTheHeadingStep) {
+  AttitudeReferenceParams p;
+  p.omega_n = 4.0;
+  const StateSpace f = DiscreteReferenceModel(p, 0.01);
+  ReferenceModel m(p, true);
+  m.Follow(0.0, 0.0);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(f.states());
+  const double step = DegToRad(1.0);
+  std::vector<double> shaped;
+  for (int k = 0; k < 802; ++k) {
+    const double y = (f.C * x)(0) + f.D(0, 0) * step;
+    x = f.A * x + f.B.col(0) * step;
+    EXPECT_NEAR(y, m.Step(step, 0.01), 1e-12);
+    shaped.push_back(y);
+  }
+  const LinearModel lin = test::LevelLinearModel(test::DefaultPlant(), 1.0);
+  LoopTiming timing;
+  timing.one_sample_delay = false;
+  const std::vector<double> y =
+      ShapedStepResponse(DiscreteAttitudeLoop(lin, AttitudeAxis::kHeading, AttitudeParams{}.heading, timing),
+                         AttitudeAxis::kHeading, p, step, 802);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < 800; ++i) worst = std::max(worst, std::abs(y[i + 1] - shaped[i]) / step);
+  std::printf("heading behind the loop against the shaped set-point alone: %.2f %% of the step\n", 100 * worst);
+  EXPECT_GT(worst, 0.05);
 }
 
 }  // namespace

@@ -176,6 +176,24 @@ TEST(Missions, ClimbingTurningPathIsFollowedWithinTheBound) {
   EXPECT_GT(MetricValue(r, "final_x_m"), 118.0);
 }
 
+// The set-point reference model (controller.attitude.reference, docs/guidance.md §2.5) at the
+// documented ω_n = 6 rad/s: the paper's missions still meet the paper's bounds, and on the Fig. 11
+// path the thrust axis follows its demand far more closely (the unshaped demand carries the D
+// term's reaction to every set-point change).
+TEST(Missions, ShapedSetPointsKeepThePaperBoundsAndSmoothTheThrustAxis) {
+  const std::vector<std::string> shaped = {"controller.attitude.reference.omega_n=6"};
+  ExpectDocked("fig8_dock_free", false, shaped);
+  ExpectDocked("fig8_dock_plus90", true, shaped);
+  ExpectDocked("fig8_dock_minus90", true, shaped);
+  ExpectDocked("dock_behind", true, shaped);
+  const RunResult raw = RunScenario(LoadAndBuildScenario(PaperScenario("fig11_path"), {}), nullptr);
+  const RunResult r = RunScenario(LoadAndBuildScenario(PaperScenario("fig11_path"), shaped), nullptr);
+  EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  EXPECT_LE(MetricValue(r, "cross_track_max_m"), kPathDeviationBound);
+  EXPECT_GT(MetricValue(r, "final_x_m"), 118.0);
+  EXPECT_LT(MetricValue(r, "axis_error_rms_deg"), 0.3 * MetricValue(raw, "axis_error_rms_deg"));
+}
+
 // Open loop at a constant δd: in steady straight flight the thrust balances the surge drag
 // (T cos δd = d2x u²) and its moment about G balances the restoring moment
 // (|PG| T sin|δd| = m g Y_c sin ψ). math.md §7 states this as the speed u = v_x,min(ψ0) needed
