@@ -49,6 +49,7 @@ struct DockParams {
   bool allow_staging{true};                 ///< plan via a staging point when the start is too close
   double hold{120.0};                       ///< station keeping at P0 before the docking counts as done [s]
   double hold_bandwidth{0.2};               ///< natural frequency of the station-keeping position loop [rad/s]
+  double arrival_speed_share{0.6};          ///< arrival needs the estimated speed below this share of speed_tolerance
 
   template <class V>
   void Visit(V& v) {
@@ -146,6 +147,14 @@ struct DockParams {
              .source = "math.md §6.6",
              .range_source = "positive; above 2 rad/s the loop would be faster than the 10 Hz-sampled navigation and "
                              "the propeller's reversal allow"});
+    v.Field("arrival_speed_share", arrival_speed_share,
+            {.unit = "",
+             .bounds = {0.0, 1.0, true, false},
+             .doc = "the arrival at P0 (start of the hold) needs the estimated speed below this share of "
+                    "speed_tolerance, a margin for the navigation estimate's speed error (1: the tolerance itself)",
+             .source = "docs/guidance.md §12.2",
+             .range_source = "positive, or the vehicle could never arrive; above 1 the arrival would admit speeds the "
+                             "success criterion refuses"});
     v.Field("allow_staging", allow_staging,
             {.doc = "when no plan exists from the start (too close to P0), fly to a staging point on the approach axis "
                     "first; false: the plan fails with a status",

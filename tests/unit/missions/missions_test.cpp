@@ -176,6 +176,23 @@ TEST(Missions, ClimbingTurningPathIsFollowedWithinTheBound) {
   EXPECT_GT(MetricValue(r, "final_x_m"), 118.0);
 }
 
+// The arrival margin (mission.dock.arrival_speed_share, docs/guidance.md §12.2): the hold starts
+// only once the speed is below the share of speed_tolerance, so that an estimate that is a little
+// off still arrives within the tolerance. With ideal sensors the estimate is the truth: the
+// arrival speed is below 0.6 x 0.05 m/s with the default and above it with the full tolerance.
+TEST(Missions, ArrivalWaitsForTheSpeedMargin) {
+  const auto arrival = [](const std::string& share) {
+    const ScenarioModel m =
+        LoadAndBuildScenario(PaperScenario("fig8_dock_plus90"), {"mission.dock.arrival_speed_share=" + share});
+    const RunResult r = RunScenario(m, nullptr);
+    EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
+    return MetricValue(r, "dock_arrival_speed_mps");
+  };
+  const double margin = arrival("0.6"), full = arrival("1");
+  EXPECT_LE(margin, 0.6 * kDockSpeedBound);
+  EXPECT_GT(full, 0.6 * kDockSpeedBound);
+}
+
 // The set-point reference model (controller.attitude.reference, docs/guidance.md §2.5) at the
 // documented ω_n = 6 rad/s: the paper's missions still meet the paper's bounds, and on the Fig. 11
 // path the thrust axis follows its demand far more closely (the unshaped demand carries the D

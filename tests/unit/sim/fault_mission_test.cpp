@@ -152,8 +152,11 @@ TEST(FaultMission, TheWeakTestPausesWhileTheShaftAcceleratesHard) {
   // reads as weak for 99 ms of the 100 ms persistence when the inertial share is not bounded. With
   // the default bound (weak_max_inertial_share = 1) the same run stays far from a false alarm.
   // The friction learning and the memory over pauses (which came later) are off, so that the
-  // bound's own effect is what is measured.
-  const std::vector<std::string> row = {"sensors.profile=mems_nav", "sensors.seed=1151067737",
+  // bound's own effect is what is measured. The arrival test of the time is kept (the full speed
+  // tolerance), so that the run replays the row's hard deceleration.
+  const std::vector<std::string> row = {"sensors.profile=mems_nav",
+                                        "sensors.seed=1151067737",
+                                        "mission.dock.arrival_speed_share=1",
                                         "environment.current=[0.0528830652256454, 0, 0.0528830652256454]",
                                         "controller.fault_detection.friction_learn_time=0",
                                         "controller.fault_detection.weak_max_pause=0"};
