@@ -1,6 +1,6 @@
-// `swan margins SCENARIO --out DIR [--set key=value ...]`: stability margins of the scenario's
-// loops at its parameters, written to DIR/margins.json (docs/analysis.md). On bad input: exit 2,
-// every violation on stderr, nothing written.
+// `swan margins SCENARIO --out DIR [--speeds ...] [--wrist lag|servo-loop] [--set key=value ...]`: stability margins of
+// the scenario's loops at its parameters, written to DIR/margins.json (docs/analysis.md). On bad input: exit 2, every
+// violation on stderr, nothing written.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +24,7 @@ struct MarginsOptions {
   std::string out_dir{"out"};
   std::vector<std::string> overrides;
   std::vector<double> speeds{0.3, 1.0, 2.0};  // attitude loops: level trims at these speeds [m/s]
+  std::string wrist{"lag"};                   // attitude loops' wrist: lag | servo-loop
 };
 
 /// DIR/margins.json, written atomically (the directory appears whole or not at all).
@@ -62,6 +63,11 @@ void AddMarginsCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--speeds", opts->speeds, "speeds through the water of the attitude loops' level trims [m/s]")
       ->capture_default_str()
       ->check(CLI::Range(analysis_options::kSpeed.lo, analysis_options::kSpeed.hi));
+  cmd->add_option("--wrist", opts->wrist,
+                  "the wrist in the heading and pitch loops: lag (a 30 ms first-order lag) or servo-loop (the drive "
+                  "servo's linearised closed loop)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"lag", "servo-loop"}));
   cmd->callback([opts, &exit_code]() {
     ScenarioModel model;
     if (!LoadAndBuild(opts->scenario, opts->overrides, model)) {
@@ -69,7 +75,8 @@ void AddMarginsCommand(CLI::App& app, int& exit_code) {
       return;
     }
     try {
-      const LoopReports all = AllLoopReports(model, opts->speeds);
+      const LoopReports all = AllLoopReports(
+          model, opts->speeds, opts->wrist == "servo-loop" ? ServoModel::kLinearisedLoop : ServoModel::kFirstOrderLag);
       for (const std::string& why : all.refused) std::cerr << "swan: attitude loops: " << why << "\n";
       const std::vector<LoopReport>& reports = all.loops;
       WriteMarginsJson(reports, opts->out_dir);

@@ -108,13 +108,16 @@ py::dict Linearize(const Scenario& s, double speed, double climb_deg, const std:
   return d;
 }
 
-py::dict Margins(const Scenario& s, const std::vector<double>& speeds) {
+py::dict Margins(const Scenario& s, const std::vector<double>& speeds, const std::string& wrist) {
   CheckSpeeds("--speeds", speeds);
+  if (wrist != "lag" && wrist != "servo-loop")
+    throw std::invalid_argument("--wrist: " + wrist + " not in {lag,servo-loop}");  // CLI11's text
   LoopReports all;
   std::string text;
   {
     py::gil_scoped_release release;
-    all = AllLoopReports(*s.model, speeds);
+    all = AllLoopReports(*s.model, speeds,
+                         wrist == "servo-loop" ? ServoModel::kLinearisedLoop : ServoModel::kFirstOrderLag);
     text = MarginsJsonText(all.loops);
   }
   py::dict d;
@@ -186,6 +189,7 @@ void BindAnalysis(py::module_& mod) {
           "text), vehicle and loops {heading, pitch} as "
           "state-space dicts (A, B, C, D, dt, names). ValueError for a bad option or no trim. GIL released.");
   mod.def("margins", &Margins, py::arg("scenario"), py::arg("speeds") = std::vector<double>{0.3, 1.0, 2.0},
+          py::arg("wrist") = std::string("lag"),
           "`swan margins`: dict json (margins.json text), loops {name: state-space dict}, refused "
           "(speeds without a level trim). ValueError for a bad speed. GIL released.");
   mod.def(

@@ -138,7 +138,7 @@ def scenario_key_reference() -> str: ...
 def linearize(scenario: Scenario, speed: float, climb_deg: float = ..., branch: str = ...,
               name: str = ...) -> Dict[str, Any]:
     """Keys: json (linearization.json text), vehicle (state-space dict), loops {heading, pitch}."""
-def margins(scenario: Scenario, speeds: Sequence[float] = ...) -> Dict[str, Any]:
+def margins(scenario: Scenario, speeds: Sequence[float] = ..., wrist: str = ...) -> Dict[str, Any]:
     """Keys: json (margins.json text), loops {name: state-space dict}, refused [str]."""
 def tune(scenario: Scenario, speeds: Sequence[float] = ..., pm: float = ..., gm: float = ..., dm: float = ...,
          wc: float = ..., ki_min: float = ..., nominal: float = ...) -> Dict[str, Any]:

@@ -181,11 +181,13 @@ def linearize_hover(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any
 
 
 def margins(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = None, *,
-            speeds: Optional[Sequence[float]] = None, **kwargs: Any) -> MarginsResult:
-    """The margins of every loop, as ``swan margins [--speeds ...]`` computes them (servo loops,
-    then heading and pitch at each of ``speeds``, default 0.3, 1, 2 m/s)."""
+            speeds: Optional[Sequence[float]] = None, wrist: str = "lag", **kwargs: Any) -> MarginsResult:
+    """The margins of every loop, as ``swan margins [--speeds ...] [--wrist ...]`` computes them
+    (servo loops, then heading and pitch at each of ``speeds``, default 0.3, 1, 2 m/s, then speed
+    and roll); ``wrist`` is ``"lag"`` or ``"servo-loop"``, the wrist model of the heading and
+    pitch loops."""
     sc = load_scenario(scenario, overrides, **kwargs)
-    raw = _swan.margins(sc, _speeds(speeds))
+    raw = _swan.margins(sc, _speeds(speeds), str(wrist))
     data = json.loads(raw["json"])
     for why in raw["refused"]:
         warnings.warn(f"attitude loops: {why}", RuntimeWarning, stacklevel=2)

@@ -7,10 +7,10 @@
 
 namespace swan {
 
-LoopReports AllLoopReports(const ScenarioModel& model, const std::vector<double>& speeds) {
+LoopReports AllLoopReports(const ScenarioModel& model, const std::vector<double>& speeds, ServoModel wrist) {
   LoopReports out;
   out.loops = ServoLoopReports(model);
-  AttitudeReports attitude = AttitudeLoopReports(model, speeds);
+  AttitudeReports attitude = AttitudeLoopReports(model, speeds, wrist);
   out.loops.insert(out.loops.end(), attitude.loops.begin(), attitude.loops.end());
   out.refused = std::move(attitude.refused);
   // The same trims as the attitude loops: a speed they refused is not listed twice.

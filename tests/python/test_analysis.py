@@ -134,6 +134,22 @@ def test_scipy_margins_agree_with_the_cpp_margins(margins_default, name):
         assert gm == pytest.approx(m["gain_margin_db"], abs=0.1)
 
 
+def test_servo_loop_wrist_is_the_cli_json_and_agrees_with_scipy(run_cli, tmp_path):
+    """`--wrist servo-loop`: the heading and pitch loops with the drive servo's closed loop; the
+    same JSON from Python, and the margins of the exported loops recomputed by scipy."""
+    cli, _ = cli_json(run_cli, tmp_path, "margins", "margins.json", "--speeds", "1", "--wrist", "servo-loop")
+    py = swan.margins(SCENARIO, speeds=[1.0], wrist="servo-loop")
+    assert py.data == cli
+    lag = swan.margins(SCENARIO, speeds=[1.0])
+    for name in ("heading_U1_delay1", "pitch_U1_delay1"):
+        loop, m = py[name], py[name].margins
+        assert "servo's linearised closed loop" in m["construction"]
+        assert loop.A.shape[0] > lag[name].A.shape[0]
+        pm, wc, _ = scipy_margins(loop)
+        assert pm == pytest.approx(m["phase_margin_deg"], abs=0.5)
+        assert wc == pytest.approx(m["crossover_rad_s"], rel=1e-3)
+
+
 def test_plot_analysis_draws_bode_and_nyquist(margins_default, tmp_path):
     from swan import plot_analysis
     loops = [(n, margins_default[n]) for n in ("heading_U1_delay1", "pitch_U1_delay1")]
@@ -158,6 +174,7 @@ BAD = [
     ("tune", None, {"pm": 95.0}, ["--pm", "95"], "95"),
     ("tune", None, {"wc_keep": 5.0}, ["--wc-keep", "5"], "--wc-keep"),
     ("tune", None, {"schedule": "fast"}, ["--schedule", "fast"], "fast"),
+    ("margins", None, {"wrist": "stiff"}, ["--wrist", "stiff"], "--wrist"),
 ]
 
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "swan/analysis/attitude_loops.hpp"
 #include "swan/analysis/loop_report.hpp"
 #include "swan/sim/scenario.hpp"
 
@@ -16,7 +17,8 @@ struct LoopReports {
 };
 
 /// Each loop family appends its reports (one call each); `speeds` [m/s] are those of the
-/// attitude loops' level trims.
-LoopReports AllLoopReports(const ScenarioModel& model, const std::vector<double>& speeds);
+/// attitude loops' level trims; `wrist` the attitude loops' wrist model (AttitudeLoopReports).
+LoopReports AllLoopReports(const ScenarioModel& model, const std::vector<double>& speeds,
+                           ServoModel wrist = ServoModel::kFirstOrderLag);
 
 }  // namespace swan

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "swan/analysis/attitude_loops.hpp"
 #include "swan/analysis/loop_report.hpp"
 #include "swan/control/attitude.hpp"
 #include "swan/sim/scenario.hpp"
@@ -25,6 +26,9 @@ struct AttitudeReports {
 };
 
 /// heading_U<speed> and pitch_U<speed> (and *_delay1) for each speed [m/s] through the water.
-AttitudeReports AttitudeLoopReports(const ScenarioModel& model, const std::vector<double>& speeds);
+/// `wrist`: the wrist between δ* and δ as the kAttitudeServoLag lag (default) or as the drive
+/// servo's linearised closed loop of the scenario (ScenarioServoClosedLoop, docs/analysis.md §8.2).
+AttitudeReports AttitudeLoopReports(const ScenarioModel& model, const std::vector<double>& speeds,
+                                    ServoModel wrist = ServoModel::kFirstOrderLag);
 
 }  // namespace swan

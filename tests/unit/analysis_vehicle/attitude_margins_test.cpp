@@ -169,3 +169,37 @@ TEST(AttitudeMargins, TheScheduleFactorIsTheControllers) {
 
 }  // namespace
 }  // namespace swan
+
+namespace swan {
+namespace {
+
+// `swan margins --wrist servo-loop` (docs/analysis.md §8.2): every attitude loop of the report is
+// built with the drive servo's closed loop, its gain and delay margins are where the loop closed
+// with the gain raised or the delay lengthened loses stability, and the wrist model changes the
+// margins against the 30 ms lag's.
+TEST(AttitudeMargins, TheServoLoopWristOfTheReportHoldsItsMarginsWhenClosed) {
+  const ScenarioModel model = ScenarioModel::Build(DefaultParams());
+  const AttitudeReports lag = AttitudeLoopReports(model, {1.0, 2.0});
+  const AttitudeReports servo = AttitudeLoopReports(model, {1.0, 2.0}, ServoModel::kLinearisedLoop);
+  ASSERT_EQ(servo.loops.size(), lag.loops.size());
+  for (std::size_t i = 0; i < servo.loops.size(); ++i) {
+    const LoopReport& r = servo.loops[i];
+    SCOPED_TRACE(r.name);
+    EXPECT_EQ(r.name, lag.loops[i].name);
+    EXPECT_NE(r.construction.find("servo's linearised closed loop"), std::string::npos) << r.construction;
+    // More states than the lag's single one: the servo loop's states are in the loop.
+    EXPECT_GT(r.loop.states(), lag.loops[i].loop.states() + 2);
+    const LoopMargins& m = r.margins;
+    ASSERT_TRUE(m.closed_loop_stable);
+    EXPECT_GT(std::abs(m.phase_margin_deg - lag.loops[i].margins.phase_margin_deg), 0.5);
+    const double k = std::pow(10.0, m.gain_margin_db / 20.0);
+    EXPECT_TRUE(ClosedLoopStable(Series(r.loop, MakeGain(0.99 * k, r.loop.dt))));
+    EXPECT_FALSE(ClosedLoopStable(Series(r.loop, MakeGain(1.01 * k, r.loop.dt))));
+    const int n = static_cast<int>(std::floor(m.delay_margin_samples));
+    EXPECT_TRUE(ClosedLoopStable(Series(r.loop, MakeDelay(n, r.loop.dt))));
+    EXPECT_FALSE(ClosedLoopStable(Series(r.loop, MakeDelay(n + 1, r.loop.dt))));
+  }
+}
+
+}  // namespace
+}  // namespace swan
