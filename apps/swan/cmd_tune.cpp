@@ -1,7 +1,9 @@
 // `swan tune SCENARIO --out DIR [--speeds ...] [--pm 45] [--gm 6] [--dm 2] [--wc 0.8] [--wc-keep 0.9] [--ki-min 1]
-// [--schedule fit|keep] [--set key=value ...]`: attitude gains designed against margin targets (docs/analysis.md
-// §9), written to DIR/tuned_gains.yaml and DIR/tune.json. Bad input: exit 2, nothing written. Targets not met: both
-// files are still written, the reasons go to stderr, exit 1.
+// [--schedule fit|keep] [--servo [--servo-pm 45] [--servo-gm 6] [--servo-dm 2] [--servo-wc-keep 0.9]]
+// [--set key=value ...]`: attitude gains (and with --servo the drive servo's k_y, t_d) designed against margin targets
+// (docs/analysis.md §9), written to DIR/tuned_gains.yaml and DIR/tune.json. Bad input: exit 2, nothing written. Targets
+// not met: both files are still written, the reasons go to stderr, exit 1.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +14,7 @@
 #include "commands.hpp"
 #include "swan/analysis/attitude_tune.hpp"
 #include "swan/analysis/option_ranges.hpp"
+#include "swan/analysis/servo_tune.hpp"
 #include "swan/io/output.hpp"
 #include "swan/io/run_output.hpp"
 #include "swan/sim/scenario.hpp"
@@ -26,13 +29,34 @@ struct TuneOptions {
   std::vector<double> speeds{0.3, 1.0, 2.0};
   TuneTargets targets;
   std::string schedule{"fit"};  ///< --schedule: fit | keep (TuneTargets::fit_schedule)
+  bool servo{false};            ///< --servo: the drive servo's gains too
+  ServoTuneTargets servo_targets;
 };
 
-void WriteTuneOutputs(const AttitudeTuneResult& r, const std::filesystem::path& dir) {
+void WriteTuneOutputs(const AttitudeTuneResult& r, const ServoTuneResult* servo, const std::filesystem::path& dir) {
   OutputDir out(dir);
-  WriteTextFile(out.PathOf("tuned_gains.yaml"), TunedGainsYaml(r.tuned));
-  WriteTextFile(out.PathOf("tune.json"), TuneJsonText(r));
+  std::string yaml = TunedGainsYaml(r.tuned), json = TuneJsonText(r);
+  if (servo != nullptr) {
+    yaml += TunedServoYaml(servo->tuned);
+    json = AddServoToTuneJson(json, *servo);
+  }
+  WriteTextFile(out.PathOf("tuned_gains.yaml"), yaml);
+  WriteTextFile(out.PathOf("tune.json"), json);
   out.Commit();
+}
+
+/// 0 when every servo target holds, 1 (with the reasons on stderr) when one does not.
+int ReportServo(const ServoTuneResult& r) {
+  std::printf("servo: k_y %.6g -> %.6g V/rad, t_d %.6g -> %.6g s, t_i %.6g s%s\n", r.before.k_y, r.tuned.k_y,
+              r.before.t_d, r.tuned.t_d, r.tuned.t_i, r.kept ? " (the scenario's: every target met)" : "");
+  for (const ServoDriveMargins& d : r.drives) {
+    std::printf("  %-19s PM %6.2f -> %6.2f deg  GM %6.2f -> %6.2f dB  DM %6.2f -> %6.2f samples  wc %6.1f -> %6.1f\n",
+                d.name.c_str(), d.before.phase_margin_deg, d.after.phase_margin_deg, d.before.gain_margin_db,
+                d.after.gain_margin_db, d.before.delay_margin_samples, d.after.delay_margin_samples,
+                d.before.crossover_rad_s, d.after.crossover_rad_s);
+  }
+  for (const std::string& why : r.unmet) std::cerr << "swan: servo target not met: " << why << "\n";
+  return r.met() ? 0 : 1;
 }
 
 void PrintAxis(const AxisTuneResult& a) {
@@ -88,6 +112,24 @@ void AddTargetOptions(CLI::App* cmd, TuneOptions& o) {
       ->check(CLI::Range(analysis_options::kSpeed.lo, analysis_options::kSpeed.hi));
 }
 
+void AddServoOptions(CLI::App* cmd, TuneOptions& o) {
+  cmd->add_flag("--servo", o.servo, "also design the drive servo's k_y and t_d (controller.servo)");
+  ServoTuneTargets& t = o.servo_targets;
+  cmd->add_option("--servo-pm", t.pm_min_deg, "servo phase margin target [deg] (with --servo)")
+      ->capture_default_str()
+      ->check(CLI::Range(analysis_options::kPhaseMarginDeg.lo, analysis_options::kPhaseMarginDeg.hi));
+  cmd->add_option("--servo-gm", t.gm_min_db, "servo gain margin target [dB] (with --servo)")
+      ->capture_default_str()
+      ->check(CLI::Range(analysis_options::kGainMarginDb.lo, analysis_options::kGainMarginDb.hi));
+  cmd->add_option("--servo-dm", t.dm_min_samples, "servo delay margin target [servo samples] (with --servo)")
+      ->capture_default_str()
+      ->check(CLI::Range(analysis_options::kDelayMarginSamples.lo, analysis_options::kDelayMarginSamples.hi));
+  cmd->add_option("--servo-wc-keep", t.crossover_keep,
+                  "servo bandwidth floor: the crossover at least this fraction of the scenario's (0: off)")
+      ->capture_default_str()
+      ->check(CLI::Range(analysis_options::kCrossoverKeep.lo, analysis_options::kCrossoverKeep.hi));
+}
+
 }  // namespace
 
 void AddTuneCommand(CLI::App& app, int& exit_code) {
@@ -103,6 +145,7 @@ void AddTuneCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(analysis_options::kSpeed.lo, analysis_options::kSpeed.hi));
   AddTargetOptions(cmd, *opts);
+  AddServoOptions(cmd, *opts);
   cmd->callback([opts, &exit_code]() {
     bool nominal_listed = false;
     for (const double s : opts->speeds) nominal_listed = nominal_listed || s == opts->targets.nominal_speed;
@@ -124,8 +167,11 @@ void AddTuneCommand(CLI::App& app, int& exit_code) {
         exit_code = 2;
         return;
       }
-      WriteTuneOutputs(r, opts->out_dir);
+      ServoTuneResult servo;
+      if (opts->servo) servo = TuneServo(model, opts->servo_targets);
+      WriteTuneOutputs(r, opts->servo ? &servo : nullptr, opts->out_dir);
       exit_code = Report(r, opts->out_dir);
+      if (opts->servo) exit_code = std::max(exit_code, ReportServo(servo));
     } catch (const IoError& e) {
       std::cerr << "swan: " << e.what() << "\n";
       exit_code = 2;

@@ -20,6 +20,7 @@
 #include "swan/analysis/attitude_tune.hpp"
 #include "swan/analysis/linearization_report.hpp"
 #include "swan/analysis/option_ranges.hpp"
+#include "swan/analysis/servo_tune.hpp"
 #include "swan/common/format.hpp"
 
 namespace swan::python {
@@ -140,9 +141,22 @@ void CheckTargets(const TuneTargets& t, const std::vector<double>& speeds) {
   if (!listed) throw std::invalid_argument("--nominal " + FormatShortest(t.nominal_speed) + " is not one of --speeds");
 }
 
-py::dict Tune(const Scenario& s, const std::vector<double>& speeds, const TuneTargets& targets) {
+void CheckServoTargets(const ServoTuneTargets& t) {
+  CheckRange("--servo-pm", t.pm_min_deg, analysis_options::kPhaseMarginDeg.lo, analysis_options::kPhaseMarginDeg.hi);
+  CheckRange("--servo-gm", t.gm_min_db, analysis_options::kGainMarginDb.lo, analysis_options::kGainMarginDb.hi);
+  CheckRange("--servo-dm", t.dm_min_samples, analysis_options::kDelayMarginSamples.lo,
+             analysis_options::kDelayMarginSamples.hi);
+  CheckRange("--servo-wc-keep", t.crossover_keep, analysis_options::kCrossoverKeep.lo,
+             analysis_options::kCrossoverKeep.hi);
+}
+
+/// `servo`: the drive servo's targets with --servo, empty without.
+py::dict Tune(const Scenario& s, const std::vector<double>& speeds, const TuneTargets& targets,
+              const std::optional<ServoTuneTargets>& servo) {
   CheckTargets(targets, speeds);
+  if (servo) CheckServoTargets(*servo);
   AttitudeTuneResult r;
+  ServoTuneResult servo_result;
   std::vector<LoopReport> tuned_loops;
   std::string json, yaml, tuned_margins;
   {
@@ -151,6 +165,11 @@ py::dict Tune(const Scenario& s, const std::vector<double>& speeds, const TuneTa
     if (r.refused.empty()) {
       json = TuneJsonText(r);
       yaml = TunedGainsYaml(r.tuned);
+      if (servo) {
+        servo_result = TuneServo(*s.model, *servo);
+        json = AddServoToTuneJson(json, servo_result);
+        yaml += TunedServoYaml(servo_result.tuned);
+      }
       // The loops with the tuned gains, as `swan margins` builds them for the tuned scenario.
       ScenarioModel tuned = *s.model;
       tuned.params.controller.attitude = r.tuned;
@@ -166,8 +185,12 @@ py::dict Tune(const Scenario& s, const std::vector<double>& speeds, const TuneTa
   py::dict d;
   d["json"] = json;
   d["tuned_gains_yaml"] = yaml;
-  d["overrides"] = TunedGainsOverrides(r.tuned);
-  d["met"] = r.met();
+  std::vector<std::string> overrides = TunedGainsOverrides(r.tuned);
+  if (servo) {
+    for (const std::string& o : TunedServoOverrides(servo_result.tuned)) overrides.push_back(o);
+  }
+  d["overrides"] = overrides;
+  d["met"] = r.met() && (!servo || servo_result.met());
   d["loops"] = LoopsDict(tuned_loops);
   d["margins_json"] = tuned_margins;
   return d;
@@ -191,7 +214,8 @@ void BindAnalysis(py::module_& mod) {
   mod.def(
       "tune",
       [](const Scenario& s, const std::vector<double>& speeds, double pm, double gm, double dm, double wc,
-         double ki_min, double nominal, double wc_keep, const std::string& schedule) {
+         double ki_min, double nominal, double wc_keep, const std::string& schedule, bool servo, double servo_pm,
+         double servo_gm, double servo_dm, double servo_wc_keep) {
         if (schedule != "fit" && schedule != "keep")
           throw std::invalid_argument("--schedule: " + schedule + " not in {fit,keep}");  // CLI11's text
         TuneTargets t;
@@ -203,14 +227,23 @@ void BindAnalysis(py::module_& mod) {
         t.nominal_speed = nominal;
         t.crossover_keep = wc_keep;
         t.fit_schedule = schedule == "fit";
-        return Tune(s, speeds, t);
+        std::optional<ServoTuneTargets> st;
+        if (servo)
+          st = ServoTuneTargets{.pm_min_deg = servo_pm,
+                                .gm_min_db = servo_gm,
+                                .dm_min_samples = servo_dm,
+                                .crossover_keep = servo_wc_keep};
+        return Tune(s, speeds, t, st);
       },
       py::arg("scenario"), py::arg("speeds") = std::vector<double>{0.3, 1.0, 2.0},
       py::arg("pm") = TuneTargets{}.pm_min_deg, py::arg("gm") = TuneTargets{}.gm_min_db,
       py::arg("dm") = TuneTargets{}.dm_min_samples, py::arg("wc") = TuneTargets{}.crossover_min,
       py::arg("ki_min") = TuneTargets{}.integral_min_ratio, py::arg("nominal") = TuneTargets{}.nominal_speed,
       py::arg("wc_keep") = TuneTargets{}.crossover_keep, py::arg("schedule") = std::string("fit"),
-      "`swan tune`: dict json (tune.json text), tuned_gains_yaml, overrides, met, loops (the tuned "
+      py::arg("servo") = false, py::arg("servo_pm") = ServoTuneTargets{}.pm_min_deg,
+      py::arg("servo_gm") = ServoTuneTargets{}.gm_min_db, py::arg("servo_dm") = ServoTuneTargets{}.dm_min_samples,
+      py::arg("servo_wc_keep") = ServoTuneTargets{}.crossover_keep,
+      "`swan tune [--servo]`: dict json (tune.json text), tuned_gains_yaml, overrides, met, loops (the tuned "
       "attitude loops, state-space dicts) and margins_json (their margins.json text). ValueError for a bad option or a "
       "speed without a trim. GIL released.");
 }

@@ -141,6 +141,8 @@ def linearize(scenario: Scenario, speed: float, climb_deg: float = ..., branch: 
 def margins(scenario: Scenario, speeds: Sequence[float] = ...) -> Dict[str, Any]:
     """Keys: json (margins.json text), loops {name: state-space dict}, refused [str]."""
 def tune(scenario: Scenario, speeds: Sequence[float] = ..., pm: float = ..., gm: float = ..., dm: float = ...,
-         wc: float = ..., ki_min: float = ..., nominal: float = ...) -> Dict[str, Any]:
+         wc: float = ..., ki_min: float = ..., nominal: float = ..., wc_keep: float = ..., schedule: str = ...,
+         servo: bool = ..., servo_pm: float = ..., servo_gm: float = ..., servo_dm: float = ...,
+         servo_wc_keep: float = ...) -> Dict[str, Any]:
     """Keys: json (tune.json text), tuned_gains_yaml, overrides [str], met, loops {name: state-space dict},
     margins_json (margins.json text of the tuned loops)."""

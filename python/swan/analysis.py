@@ -196,14 +196,19 @@ def margins(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = Non
 def tune(scenario: ScenarioLike, overrides: Optional[Mapping[str, Any]] = None, *,
          speeds: Optional[Sequence[float]] = None, pm: float = 45.0, gm: float = 6.0, dm: float = 2.0,
          wc: float = 0.8, ki_min: float = 1.0, nominal: float = 1.0, wc_keep: float = 0.9,
-         schedule: str = "fit", **kwargs: Any) -> TuneResult:
+         schedule: str = "fit", servo: bool = False, servo_pm: float = 45.0, servo_gm: float = 6.0,
+         servo_dm: float = 2.0, servo_wc_keep: float = 0.9, **kwargs: Any) -> TuneResult:
     """Attitude gains designed against margin targets, as ``swan tune`` designs them (the keyword
     arguments are its options ``--pm``, ``--gm``, ``--dm``, ``--wc``, ``--ki-min``, ``--nominal``,
-    ``--wc-keep``, ``--schedule``: ``"fit"`` or ``"keep"``).
-    Unmet targets do not raise: ``met`` is False and ``data["heading"]["unmet"]`` says why."""
+    ``--wc-keep``, ``--schedule``: ``"fit"`` or ``"keep"``; ``servo=True`` is ``--servo``, the drive
+    servo's k_y and t_d designed too, with ``servo_pm``, ``servo_gm``, ``servo_dm``, ``servo_wc_keep``
+    its ``--servo-pm`` ... targets; ``data["servo"]`` then holds its section of tune.json).
+    Unmet targets do not raise: ``met`` is False and ``data["heading"]["unmet"]`` (or
+    ``data["servo"]["unmet"]``) says why."""
     sc = load_scenario(scenario, overrides, **kwargs)
     raw = _swan.tune(sc, _speeds(speeds), float(pm), float(gm), float(dm), float(wc), float(ki_min), float(nominal),
-                      float(wc_keep), str(schedule))
+                      float(wc_keep), str(schedule), bool(servo), float(servo_pm), float(servo_gm), float(servo_dm),
+                      float(servo_wc_keep))
     entries = {e["name"]: e for e in json.loads(raw["margins_json"])["loops"]}
     return TuneResult(data=json.loads(raw["json"]), tuned_gains_yaml=str(raw["tuned_gains_yaml"]),
                       overrides=list(raw["overrides"]), met=bool(raw["met"]), loops=_loops(raw["loops"], entries))

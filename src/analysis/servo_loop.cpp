@@ -165,22 +165,24 @@ StateSpace ServoClosedLoop(const StateSpace& motor, const ServoParams& p, const 
   return s;
 }
 
-StateSpace ScenarioServoClosedLoop(const ScenarioModel& model) {
+StateSpace ScenarioSampledMotor(const ScenarioModel& model) {
   const PlantNumerics& numerics = model.params.simulation.numerics;
   const double period = numerics.dt * static_cast<double>(model.servo_every);
   const int steps = static_cast<int>(model.servo_every) * std::max(1, numerics.motor_substeps);
+  return LineariseDriveStep(model.plant, steps, period);
+}
+
+StateSpace ScenarioServoClosedLoop(const ScenarioModel& model) {
   const TvcParams& tvc = model.params.controller.tvc;
-  return ServoClosedLoop(LineariseDriveStep(model.plant, steps, period), tvc.servo, tvc.model, tvc.allocation);
+  return ServoClosedLoop(ScenarioSampledMotor(model), tvc.servo, tvc.model, tvc.allocation);
 }
 
 std::vector<LoopReport> ServoLoopReports(const ScenarioModel& model) {
-  const PlantNumerics& numerics = model.params.simulation.numerics;
-  const double period = numerics.dt * static_cast<double>(model.servo_every);
-  const int steps = static_cast<int>(model.servo_every) * std::max(1, numerics.motor_substeps);
   const ServoParams& servo = model.params.controller.tvc.servo;
   // The three drives share one parameter set (DriveParams), so their loops are the same; each is
   // reported under its own name so that a per-drive change shows.
-  const StateSpace motor = LineariseDriveStep(model.plant, steps, period);
+  const StateSpace motor = ScenarioSampledMotor(model);
+  const double period = motor.dt;
   std::vector<LoopReport> reports;
   for (int k = 1; k <= 3; ++k) {
     for (const int delay : {0, 1}) {

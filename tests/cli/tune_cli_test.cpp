@@ -89,3 +89,62 @@ TEST(TuneCli, BadInputExitsTwoWithTheKeyAndWritesNothing) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(TuneCli, ServoWritesTheServoFragmentAndItsMarginsPerDrive) {
+  const fs::path out = FreshDir("servo");
+  const auto r = Tune("--out " + out.string() + " --speeds 1 --servo");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string yaml = ReadFile(out / "tuned_gains.yaml");
+  EXPECT_NE(yaml.find("  attitude:\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("  servo: {k_y: "), std::string::npos) << yaml;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "tune.json"));
+  EXPECT_TRUE(j["met"].get<bool>());
+  const nlohmann::json& s = j["servo"];
+  EXPECT_TRUE(s["met"].get<bool>());
+  EXPECT_FALSE(s["gains_kept"].get<bool>());
+  EXPECT_EQ(s["gains_before"]["k_y"].get<double>(), 400.0);
+  ASSERT_EQ(s["drives"].size(), 3u);
+  for (const nlohmann::json& d : s["drives"]) {
+    EXPECT_LT(d["before"]["phase_margin_deg"].get<double>(), 45.0);
+    EXPECT_GE(d["after"]["phase_margin_deg"].get<double>(), 45.0);
+    EXPECT_GE(d["after"]["gain_margin_db"].get<double>(), 6.0);
+    EXPECT_GE(d["after"]["delay_margin_samples"].get<double>(), 2.0);
+  }
+  EXPECT_EQ(j["overrides"].size(), 12u);  // the attitude's nine and the servo's k_y, t_d, t_i
+  // The fragment, with the servo, is a scenario the loader accepts, and its servo rows meet the targets.
+  const fs::path margins = FreshDir("margins_of_servo_fragment");
+  const auto m = RunSwan("margins " + (out / "tuned_gains.yaml").string() + " --out " + margins.string());
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  const nlohmann::json mj = nlohmann::json::parse(ReadFile(margins / "margins.json"));
+  int rows = 0;
+  for (const nlohmann::json& l : mj["loops"]) {
+    if (l["name"].get<std::string>().find("_servo_delay1") == std::string::npos) continue;
+    ++rows;
+    EXPECT_GE(l["phase_margin_deg"].get<double>(), 45.0) << l["name"];
+  }
+  EXPECT_EQ(rows, 3);
+  swan::testing::RemoveUnlessKept(out);
+  swan::testing::RemoveUnlessKept(margins);
+}
+
+TEST(TuneCli, ServoBadInputExitsTwoNamingTheOptionAndWritesNothing) {
+  const fs::path out = FreshDir("servo_bad");
+  for (const char* bad : {"--servo-pm 95", "--servo-gm -1", "--servo-dm 2000", "--servo-wc-keep 5"}) {
+    const auto r = Tune("--out " + out.string() + " --servo " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+  const auto unmet = Tune("--out " + out.string() + " --speeds 1 --servo --servo-pm 89 --servo-gm 40");
+  EXPECT_EQ(unmet.exit_code, 1) << unmet.err;
+  EXPECT_NE(unmet.err.find("servo target not met: drive1_servo_delay1"), std::string::npos) << unmet.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "tune.json"));
+  EXPECT_FALSE(j["met"].get<bool>());
+  EXPECT_FALSE(j["servo"]["met"].get<bool>());
+  swan::testing::RemoveUnlessKept(out);
+}
+
+}  // namespace

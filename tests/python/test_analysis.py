@@ -85,6 +85,31 @@ def test_tune_is_the_cli_json(run_cli, tmp_path, tuned):
             assert loop.margins["phase_margin_deg"] == pytest.approx(s["after"]["phase_margin_deg"], abs=1e-6)
 
 
+def test_tune_servo_is_the_cli_json_and_its_margins_hold_on_the_closed_loop(run_cli, tmp_path):
+    """swan.tune(servo=True) gives `swan tune --servo`'s files; the servo loops of the tuned
+    scenario, exported by swan.margins, closed with numpy: stable at 0.99 of the gain margin,
+    unstable at 1.01 (docs/analysis.md §9.2)."""
+    cli, p = cli_json(run_cli, tmp_path, "tune", "tune.json", "--speeds", "1", "--servo")
+    py = swan.tune(SCENARIO, speeds=[1.0], servo=True)
+    assert py.data == cli and p.returncode == 0 and py.met
+    with open(tmp_path / "tune" / "tuned_gains.yaml") as f:
+        assert py.tuned_gains_yaml == f.read()
+    servo = py.data["servo"]
+    assert servo["met"] and not servo["gains_kept"]
+    sets = {o.split("=")[0]: float(o.split("=")[1]) for o in py.overrides if o.startswith("controller.servo.")}
+    assert sets["controller.servo.k_y"] == pytest.approx(servo["gains"]["k_y"], rel=1e-12)
+    tuned = swan.margins(SCENARIO, sets, speeds=[1.0])
+    for d in servo["drives"]:
+        loop = tuned[d["name"]]
+        assert loop.margins["phase_margin_deg"] == pytest.approx(d["after"]["phase_margin_deg"], rel=1e-9)
+        assert d["after"]["phase_margin_deg"] >= 45.0 > d["before"]["phase_margin_deg"]
+        k = 10.0 ** (d["after"]["gain_margin_db"] / 20.0)
+        for factor, stable in ((0.99, True), (1.01, False)):
+            g = factor * k
+            a_cl = loop.A - g * loop.B @ loop.C / (1.0 + g * loop.D[0, 0])
+            assert (np.max(np.abs(np.linalg.eigvals(a_cl))) < 1.0) == stable, (d["name"], factor)
+
+
 def test_tune_releases_the_gil(tuned):
     # The check is made by the fixture, around the one tuning the module does.
     assert tuned.data["heading"]["gains"] and tuned.loops
@@ -158,6 +183,9 @@ BAD = [
     ("tune", None, {"pm": 95.0}, ["--pm", "95"], "95"),
     ("tune", None, {"wc_keep": 5.0}, ["--wc-keep", "5"], "--wc-keep"),
     ("tune", None, {"schedule": "fast"}, ["--schedule", "fast"], "fast"),
+    ("tune", None, {"servo": True, "servo_pm": 95.0}, ["--servo", "--servo-pm", "95"], "--servo-pm"),
+    ("tune", None, {"servo": True, "servo_dm": -1.0}, ["--servo", "--servo-dm=-1"], "--servo-dm"),
+    ("tune", None, {"servo": True, "servo_wc_keep": 5.0}, ["--servo", "--servo-wc-keep", "5"], "--servo-wc-keep"),
 ]
 
 

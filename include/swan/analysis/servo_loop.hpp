@@ -58,6 +58,10 @@ StateSpace ServoLoop(const StateSpace& sampled_motor, const ServoParams& p, int 
 StateSpace ServoClosedLoop(const StateSpace& sampled_motor, const ServoParams& p, const ControllerModelParams& m,
                            const AllocationParams& allocation);
 
+/// A scenario's drive (the three share one parameter set) over one servo period: LineariseDriveStep
+/// at the servo period with the plant's motor sub-steps.
+StateSpace ScenarioSampledMotor(const ScenarioModel& model);
+
 /// ServoClosedLoop of a scenario's drives at its servo period (P from the plant's drive step).
 StateSpace ScenarioServoClosedLoop(const ScenarioModel& model);
 
