@@ -80,28 +80,44 @@ TEST(ServoTune, TheScenariosServoMissesThePhaseTargetAndTheTunedOneMeetsEveryTar
   EXPECT_EQ(r.tuned.t_i, r.before.t_i);
 }
 
+/// The tuned scenario's servo loops with the one-sample delay, as `swan margins` reports them.
+std::vector<LoopReport> TunedDelayedLoops() {
+  ScenarioModel m = ScenarioModel::Build(LoadPreset("fig11_path"));
+  m.params.controller.tvc.servo = Tuned().tuned;
+  std::vector<LoopReport> out;
+  for (const LoopReport& l : ServoLoopReports(m)) {
+    if (l.delay_samples == 1) out.push_back(l);
+  }
+  return out;
+}
+
 TEST(ServoTune, TheGainMarginIsWhereTheClosedLoopsPolesLeaveTheUnitCircle) {
-  const ServoTuneResult& r = Tuned();
-  const StateSpace motor = ScenarioSampledMotor(ScenarioModel::Build(LoadPreset("fig11_path")));
-  const StateSpace loop = ServoLoop(motor, r.tuned, 1);
-  const LoopMargins m = ComputeMargins(loop);
-  ASSERT_TRUE(std::isfinite(m.gain_margin_db));
-  const double k = std::pow(10.0, m.gain_margin_db / 20.0);
-  EXPECT_LT(LargestPole(loop), 1.0);
-  EXPECT_LT(LargestPole(Scaled(loop, 0.99 * k)), 1.0);
-  EXPECT_GT(LargestPole(Scaled(loop, 1.01 * k)), 1.0);
+  const std::vector<LoopReport> loops = TunedDelayedLoops();
+  ASSERT_EQ(loops.size(), 3u);
+  for (const LoopReport& l : loops) {
+    ASSERT_TRUE(std::isfinite(l.margins.gain_margin_db)) << l.name;
+    const double k = std::pow(10.0, l.margins.gain_margin_db / 20.0);
+    EXPECT_LT(LargestPole(l.loop), 1.0) << l.name;
+    EXPECT_LT(LargestPole(Scaled(l.loop, 0.99 * k)), 1.0) << l.name;
+    EXPECT_GT(LargestPole(Scaled(l.loop, 1.01 * k)), 1.0) << l.name;
+  }
 }
 
 TEST(ServoTune, TheDelayMarginIsWhereOneMoreSampleOfDelayMakesTheClosedLoopUnstable) {
+  const std::vector<LoopReport> loops = TunedDelayedLoops();
+  ASSERT_EQ(loops.size(), 3u);
+  for (const LoopReport& l : loops) {
+    ASSERT_TRUE(std::isfinite(l.margins.delay_margin_samples)) << l.name;
+    const int extra = static_cast<int>(std::floor(l.margins.delay_margin_samples));
+    ASSERT_GE(extra, 2) << l.name;
+    EXPECT_LT(LargestPole(Series(MakeDelay(extra, l.loop.dt), l.loop)), 1.0) << l.name;
+    EXPECT_GT(LargestPole(Series(MakeDelay(extra + 1, l.loop.dt), l.loop)), 1.0) << l.name;
+    std::printf("%s: DM %.3f samples, stable with %d more samples of delay, unstable with %d\n", l.name.c_str(),
+                l.margins.delay_margin_samples, extra, extra + 1);
+  }
+  // The scenario's gains: the same check holds there.
   const ServoTuneResult& r = Tuned();
   const StateSpace motor = ScenarioSampledMotor(ScenarioModel::Build(LoadPreset("fig11_path")));
-  const LoopMargins m = ComputeMargins(ServoLoop(motor, r.tuned, 1));
-  ASSERT_TRUE(std::isfinite(m.delay_margin_samples));
-  const int extra = static_cast<int>(std::floor(m.delay_margin_samples));
-  ASSERT_GE(extra, 2);
-  EXPECT_LT(LargestPole(ServoLoop(motor, r.tuned, 1 + extra)), 1.0);
-  EXPECT_GT(LargestPole(ServoLoop(motor, r.tuned, 2 + extra)), 1.0);
-  // The scenario's gains for comparison: the same check holds there too.
   const LoopMargins m0 = ComputeMargins(ServoLoop(motor, r.before, 1));
   const int extra0 = static_cast<int>(std::floor(m0.delay_margin_samples));
   EXPECT_LT(LargestPole(ServoLoop(motor, r.before, 1 + extra0)), 1.0);
