@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "swan/analysis/all_loops.hpp"
+#include "swan/analysis/attitude_margins.hpp"
 #include "swan/analysis/option_ranges.hpp"
 #include "swan/io/output.hpp"
 #include "swan/io/run_output.hpp"
@@ -24,7 +25,7 @@ struct MarginsOptions {
   std::string out_dir{"out"};
   std::vector<std::string> overrides;
   std::vector<double> speeds{0.3, 1.0, 2.0};  // attitude loops: level trims at these speeds [m/s]
-  std::string wrist{"lag"};                   // attitude loops' wrist: lag | servo-loop
+  std::string wrist{kWristLag};               // attitude loops' wrist: kWristLag | kWristServoLoop
 };
 
 /// DIR/margins.json, written atomically (the directory appears whole or not at all).
@@ -67,7 +68,7 @@ void AddMarginsCommand(CLI::App& app, int& exit_code) {
                   "the wrist in the heading and pitch loops: lag (a 30 ms first-order lag) or servo-loop (the drive "
                   "servo's linearised closed loop)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"lag", "servo-loop"}));
+      ->check(CLI::IsMember({kWristLag, kWristServoLoop}));
   cmd->callback([opts, &exit_code]() {
     ScenarioModel model;
     if (!LoadAndBuild(opts->scenario, opts->overrides, model)) {
@@ -75,8 +76,7 @@ void AddMarginsCommand(CLI::App& app, int& exit_code) {
       return;
     }
     try {
-      const LoopReports all = AllLoopReports(
-          model, opts->speeds, opts->wrist == "servo-loop" ? ServoModel::kLinearisedLoop : ServoModel::kFirstOrderLag);
+      const LoopReports all = AllLoopReports(model, opts->speeds, WristModelFromName(opts->wrist));
       for (const std::string& why : all.refused) std::cerr << "swan: attitude loops: " << why << "\n";
       const std::vector<LoopReport>& reports = all.loops;
       WriteMarginsJson(reports, opts->out_dir);

@@ -111,14 +111,13 @@ py::dict Linearize(const Scenario& s, double speed, double climb_deg, const std:
 
 py::dict Margins(const Scenario& s, const std::vector<double>& speeds, const std::string& wrist) {
   CheckSpeeds("--speeds", speeds);
-  if (wrist != "lag" && wrist != "servo-loop")
-    throw std::invalid_argument("--wrist: " + wrist + " not in {lag,servo-loop}");  // CLI11's text
+  if (wrist != kWristLag && wrist != kWristServoLoop)  // CLI11's text
+    throw std::invalid_argument("--wrist: " + wrist + " not in {" + kWristLag + "," + kWristServoLoop + "}");
   LoopReports all;
   std::string text;
   {
     py::gil_scoped_release release;
-    all = AllLoopReports(*s.model, speeds,
-                         wrist == "servo-loop" ? ServoModel::kLinearisedLoop : ServoModel::kFirstOrderLag);
+    all = AllLoopReports(*s.model, speeds, WristModelFromName(wrist));
     text = MarginsJsonText(all.loops);
   }
   py::dict d;
@@ -212,7 +211,7 @@ void BindAnalysis(py::module_& mod) {
           "text), vehicle and loops {heading, pitch} as "
           "state-space dicts (A, B, C, D, dt, names). ValueError for a bad option or no trim. GIL released.");
   mod.def("margins", &Margins, py::arg("scenario"), py::arg("speeds") = std::vector<double>{0.3, 1.0, 2.0},
-          py::arg("wrist") = std::string("lag"),
+          py::arg("wrist") = std::string(kWristLag),
           "`swan margins`: dict json (margins.json text), loops {name: state-space dict}, refused "
           "(speeds without a level trim). ValueError for a bad speed. GIL released.");
   mod.def(

@@ -266,18 +266,16 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
 
 void Autopilot::ShapeSetPoints(const SensorData& s, bool bypass_heading, bool bypass_both, double dt,
                                AttitudeRates& rates, double& e_heading, double& e_pitch) {
-  // The models start on the measured attitude, so the first manoeuvre is shaped too.
-  if (!heading_shaper_.initialised()) heading_shaper_.Follow(s.heading, rates.heading_rate);
-  if (!pitch_shaper_.initialised()) pitch_shaper_.Follow(s.pitch, rates.pitch_rate);
-  if (bypass_heading || bypass_both) {
-    heading_shaper_.Follow(s.heading, rates.heading_rate);
-  } else {
+  // A model sits on the measured attitude while its block is bypassed, and starts there, so the
+  // first manoeuvre is shaped too.
+  const bool heading_bypassed = bypass_heading || bypass_both;
+  if (heading_bypassed || !heading_shaper_.initialised()) heading_shaper_.Follow(s.heading, rates.heading_rate);
+  if (bypass_both || !pitch_shaper_.initialised()) pitch_shaper_.Follow(s.pitch, rates.pitch_rate);
+  if (!heading_bypassed) {
     rates.heading_ref = heading_shaper_.Step(rates.heading_ref, dt);
     e_heading = WrapPi(rates.heading_ref - s.heading);
   }
-  if (bypass_both) {
-    pitch_shaper_.Follow(s.pitch, rates.pitch_rate);
-  } else {
+  if (!bypass_both) {
     rates.pitch_ref = pitch_shaper_.Step(rates.pitch_ref, dt);
     e_pitch = rates.pitch_ref - s.pitch;
   }

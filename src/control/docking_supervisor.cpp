@@ -167,7 +167,7 @@ void DockingSupervisor::Hold(const SensorData& s, const DockingPlan& plan, doubl
 bool DockingSupervisor::Docked(const SensorData& s, const DockingPlan& plan) const {
   const DockParams& d = d_;
   if ((s.p_0G - d.target).norm() > d.position_tolerance) return false;
-  if (s.v_b.norm() > d.arrival_speed_share * d.speed_tolerance) return false;
+  if (s.v_b.norm() > d.arrival_speed()) return false;
   if (plan.constrained && std::abs(WrapPi(s.heading - plan.final_heading)) > d.heading_tolerance) return false;
   return true;
 }
@@ -324,7 +324,7 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
     if (d.hold <= 0.0) state_ = MissionState::kComplete;
     tick.reset_speed_integral = true;  // drop the braking integral so it does not push the vehicle off P0
     Hold(s, t.plan, 0.0, tr.course, out, tick);
-  } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.arrival_speed_share * d.speed_tolerance) {
+  } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.arrival_speed()) {
     // Stopped at P0 but outside the heading or cross-track tolerance: there is no
     // authority at rest, so back off to P1 and approach again, a bounded number of times.
     if (++retries_ > kMaxDockRetries) {

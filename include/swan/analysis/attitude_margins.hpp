@@ -25,6 +25,14 @@ struct AttitudeReports {
   std::vector<std::string> refused;  ///< one line per speed without a level trim, with the reason
 };
 
+/// The names of the wrist models of `swan margins --wrist` (and swan.margins(wrist=)).
+inline constexpr const char* kWristLag = "lag";
+inline constexpr const char* kWristServoLoop = "servo-loop";
+/// The wrist model named `name` (kWristServoLoop, else the lag); the caller checks the name.
+inline ServoModel WristModelFromName(const std::string& name) {
+  return name == kWristServoLoop ? ServoModel::kLinearisedLoop : ServoModel::kFirstOrderLag;
+}
+
 /// heading_U<speed> and pitch_U<speed> (and *_delay1) for each speed [m/s] through the water.
 /// `wrist`: the wrist between δ* and δ as the kAttitudeServoLag lag (default) or as the drive
 /// servo's linearised closed loop of the scenario (ScenarioServoClosedLoop, docs/analysis.md §8.2).

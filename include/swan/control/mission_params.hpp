@@ -51,6 +51,9 @@ struct DockParams {
   double hold_bandwidth{0.2};               ///< natural frequency of the station-keeping position loop [rad/s]
   double arrival_speed_share{0.6};          ///< arrival needs the estimated speed below this share of speed_tolerance
 
+  /// The estimated speed below which the vehicle counts as arrived at P0 [m/s].
+  double arrival_speed() const { return arrival_speed_share * speed_tolerance; }
+
   template <class V>
   void Visit(V& v) {
     v.Field("target", target,

@@ -9,6 +9,8 @@
 /// current sample, so the filter adds no sample of delay.
 #include <Eigen/Core>
 
+#include "swan/common/params.hpp"
+
 namespace swan {
 
 /// YAML `controller.attitude.reference`. ω_n = 0 turns the model off (set-points pass as given).
