@@ -238,7 +238,7 @@ AutopilotOutput Autopilot::Update(const SensorData& s, double dt) {
   AttitudeRates rates = HeadingPitchRates(s.w_b, s.pitch, s.roll);
   rates.heading_ref = out.heading_ref;
   rates.pitch_ref = pitch_ref;
-  const bool holding = out.phase == AutopilotPhase::kHolding && hold_.active;
+  const bool holding = hold_.active;  // holding station, or homing onto P0 (math.md §6.6, §6.7)
   if (heading_shaper_.enabled()) ShapeSetPoints(s, out.target_behind, holding, dt, rates, e_heading, e_pitch);
   SpeedOutput sp;
   if (holding) {

@@ -13,7 +13,6 @@ namespace swan {
 namespace {
 
 constexpr double kHoldGain = 0.5;           // [1/s] speed set-point per metre of along-track error when holding
-constexpr int kMaxDockRetries = 3;          // back-off-and-retry attempts before the docking is declared failed
 constexpr double kBackOffSpeedRatio = 0.5;  // reverse speed while backing off, times cruise speed
 // Cross-axis drift monitor while stopping at P0 (docs/guidance.md §5, "Current"): the drift over
 // ground is low-pass filtered with this time constant, and a drift above the speed tolerance that
@@ -21,22 +20,6 @@ constexpr double kBackOffSpeedRatio = 0.5;  // reverse speed while backing off, 
 constexpr double kDriftFilterTime = 3.0;  // [s]
 constexpr double kDriftWindow = 12.0;     // [s]
 constexpr double kDriftRange = 3.0;       // the monitor runs within this many braking-leg lengths of P0
-// Station keeping (math.md §6.6).
-constexpr double kHoldHeadingBandwidthRatio = 1.5;  // heading loop bandwidth / position loop bandwidth
-constexpr double kHoldTiltShare = 0.8;              // share of delta_d_max the hold may tilt the axis
-constexpr double kHoldGraceTime = 2.0;              // [s] outside the tolerances this long: re-approach
-constexpr double kHoldFlipForce = 0.3;              // [N] pull against the latched thrust sign that turns it over
-constexpr double kFreeOffsetMax = 0.26;             // [rad] heading offset budget of a free-heading hold (15°)
-constexpr double kHoldOffsetShare = 0.5;            // share of the heading tolerance the hold steers sideways with
-constexpr double kPaceDeadForce = 0.005;            // [N] sideways force below which the hold does not pace
-constexpr double kPaceMin = 0.1;                    // [N] smallest pacing thrust
-constexpr double kPaceMax = 0.4;                    // [N] largest pacing thrust
-constexpr double kPaceAlign = 0.01;                 // [rad] heading within this of the stroke's offset: push
-constexpr double kPaceAlignRate = 0.005;            // [rad/s] ... and turning slower than this
-constexpr double kPaceBand = 0.05;                  // [m] hysteresis of the pacing relay on the axial error
-constexpr double kPaceTurnTime = 1.5;       // [s] the switching curve allows this long for the turn to the next offset
-constexpr double kHoldPropSignSpeed = 0.3;  // [rev/s] below this the propeller's sign is taken as the latched one
-
 }  // namespace
 
 DockingSupervisor::DockingSupervisor(const DockParams& dock, const GuidanceParams& guidance,
@@ -55,113 +38,15 @@ void DockingSupervisor::Start(double start_y, double transit_speed) {
   drift_ = 0.0;
   stop_time_ = 0.0;
   holding_ = false;
+  homing_ = false;
+  homing_time_ = 0.0;
+  vector_reverse_ = false;
   hold_time_ = 0.0;
   outside_time_ = 0.0;
   hold_heading_ = 0.0;
   hold_sign_ = 1.0;
   hold_offset_ = 0.0;
   failure_[0] = '\0';
-}
-
-bool DockingSupervisor::InsideHoldTolerance(const SensorData& s) const {
-  if ((s.p_0G - d_.target).norm() > d_.position_tolerance) return false;
-  if (s.v_b.norm() > d_.speed_tolerance) return false;
-  if (d_.constrained && std::abs(WrapPi(s.heading - hold_heading_)) > d_.heading_tolerance) return false;
-  return true;
-}
-
-// Station keeping at P0 (math.md §6.6). At rest the speed and attitude loops have no authority,
-// so the thrust vector is asked for directly, in the roll-free frame {f} (x along the hull's
-// heading-and-pitch axis, y up, z starboard):
-//  * vertical: a critically damped PD on the height error, plus the drag of the relative flow;
-//  * heading: a PD whose lateral thrust component turns the hull about G (M_y = |PG|·F_z);
-//  * along the axis: a PD, plus the drag of the relative flow;
-//  * sideways: nothing acts across the hull but the thrust, and at rest a lateral thrust
-//    component only trades sideways momentum for yaw (m'·Δv_z = (I'/|PG|)·Δr), so the sideways
-//    error is corrected by turning the hull by a small offset Δφ (within the heading budget) and
-//    pushing along it, T·sin Δφ = −f_z. While a sideways force is wanted the axial channel
-//    paces: a relay with hysteresis on the axial error left after braking alternates the
-//    thrust between ±F_p, F_p = |f_z|/sin(budget) within [kPaceMin, kPaceMax], and the offset
-//    follows the propeller's present sign, so both halves push the same way sideways.
-HoldForce DockingSupervisor::StationKeeping(const SensorData& s, double budget) {
-  const Mat3 r_free = RotationFromEuler({s.heading, s.pitch, 0.0});
-  const Vec3 e = r_free.transpose() * (d_.target - s.p_0G);
-  const Vec3 v = r_free.transpose() * GroundVelocityWorld(s);
-  const Vec3 w = v - r_free.transpose() * s.current_0;  // velocity through the water
-  const double om = d_.hold_bandwidth;
-  const double drag_x = vehicle_.d2x * w.x() * std::abs(w.x());
-  const double fy =
-      vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
-  const double f_side =
-      vehicle_.lateral_mass * (om * om * e.z() - 2.0 * om * v.z()) + vehicle_.d2y * w.z() * std::abs(w.z());
-
-  // Axial channel: the PD, or pacing while a sideways force is wanted. Pacing turns the hull to
-  // the offset of the coming stroke first and pushes only once it is there, so that the stroke's
-  // thrust pushes sideways the right way from its start.
-  const double heading_rate = HeadingPitchRates(s.w_b, s.pitch, s.roll).heading_rate;
-  double fx = vehicle_.surge_mass * (om * om * e.x() - 2.0 * om * v.x()) + drag_x;
-  const bool pacing = std::abs(f_side) > kPaceDeadForce;
-  hold_offset_ = 0.0;
-  if (pacing) {
-    const double pace = std::clamp(std::abs(f_side) / std::sin(budget), kPaceMin, kPaceMax);
-    // Bang-bang with the time-optimal switching curve: the axial error left once the present
-    // axial speed is braked at the pacing acceleration, with a hysteresis band.
-    const double accel = pace / vehicle_.surge_mass;
-    const double predicted = e.x() - v.x() * kPaceTurnTime - v.x() * std::abs(v.x()) / (2.0 * accel);
-    if (predicted * hold_sign_ < -kPaceBand) hold_sign_ = -hold_sign_;
-    // A hull turned by Δφ (counter-clockwise) pushes a thrust T to port: f_z = −T sin Δφ.
-    hold_offset_ = -std::asin(std::clamp(f_side / (hold_sign_ * pace), -std::sin(budget), std::sin(budget)));
-    const bool aligned = std::abs(WrapPi(hold_heading_ + hold_offset_ - s.heading)) < kPaceAlign &&
-                         std::abs(heading_rate) < kPaceAlignRate;
-    fx = (aligned ? hold_sign_ * pace : 0.0) + drag_x;
-  } else if (fx * hold_sign_ < -kHoldFlipForce) {
-    // The latched sign turns over only on a clear pull the other way: the propeller takes
-    // seconds to reverse at these speeds.
-    hold_sign_ = -hold_sign_;
-  }
-
-  const double om_h = kHoldHeadingBandwidthRatio * om;
-  const double e_h = WrapPi(hold_heading_ + hold_offset_ - s.heading);
-  const double fz = vehicle_.yaw_inertia * (om_h * om_h * e_h - 2.0 * om_h * heading_rate) / vehicle_.thrust_arm;
-
-  // Keep the axis inside the tilt the hold may use: a forward (or reverse) component of at least
-  // |F_yz|/tan δ in the latched direction; a pull against it below the flip force is dropped.
-  const double fx_min = std::hypot(fy, fz) / std::tan(kHoldTiltShare * vehicle_.delta_d_max);
-  const double along = std::max(hold_sign_ * fx, fx_min);  // ≥ 0, in the latched direction
-  HoldForce h;
-  h.active = true;
-  const Vec3 force(hold_sign_ * along, fy, fz);
-  const double norm = force.norm();
-  h.thrust = hold_sign_ * norm;
-  // The axis is chosen for the sign the propeller has now, so that while it reverses the
-  // vertical and lateral components still push the right way: T_now·axis ∥ (·, fy, fz).
-  const double sign_now = std::abs(s.prop_speed) > kHoldPropSignSpeed ? (s.prop_speed > 0.0 ? 1.0 : -1.0) : hold_sign_;
-  h.axis = norm > 0.0 ? Vec3(Vec3(along, sign_now * fy, sign_now * fz) / norm) : Vec3(Vec3::UnitX());
-  return h;
-}
-
-void DockingSupervisor::Hold(const SensorData& s, const DockingPlan& plan, double dt, double course,
-                             AutopilotOutput& out, DockingTick& tick) {
-  const double budget = d_.constrained ? kHoldOffsetShare * d_.heading_tolerance : kFreeOffsetMax;
-  tick.hold = StationKeeping(s, budget);
-  tick.climbing = false;
-  out.phase = AutopilotPhase::kHolding;
-  out.heading_ref = WrapPi(hold_heading_ + hold_offset_);
-  out.pitch_ref = 0.0;
-  out.speed_ref = 0.0;
-  hold_time_ += dt;
-  outside_time_ = InsideHoldTolerance(s) ? 0.0 : outside_time_ + dt;
-  if (state_ == MissionState::kRunning && hold_time_ >= d_.hold) state_ = MissionState::kComplete;
-  if (state_ == MissionState::kRunning && outside_time_ >= kHoldGraceTime) {
-    // Pushed out of the tolerances while holding: back off to P1 and approach again.
-    holding_ = false;
-    if (++retries_ > kMaxDockRetries) {
-      state_ = MissionState::kFailed;
-      WriteStoppedOutsideReason(s, plan, course, (s.p_0G - d_.target).norm());
-    } else {
-      backing_off_ = true;
-    }
-  }
 }
 
 bool DockingSupervisor::Docked(const SensorData& s, const DockingPlan& plan) const {
@@ -276,6 +161,8 @@ void DockingSupervisor::FlyBraking(const LegTick& t, AutopilotOutput& out, Docki
     out.speed_ref = -kBackOffSpeedRatio * d_.cruise_speed;
     out.phase = AutopilotPhase::kBraking;
     if (s_rem >= tr.length) backing_off_ = false;
+  } else if (homing_) {
+    Home(t.s, t.plan, t.dt, tr.course, out, tick);
   } else {
     Stop(t, tr, lookahead, out, tick);
   }
@@ -314,16 +201,18 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
     stop_time_ = 0.0;
   }
   if (Docked(s, t.plan)) {
-    // Arrived: hold station from here on (math.md §6.6).
-    holding_ = true;
-    hold_time_ = 0.0;
-    outside_time_ = 0.0;
-    hold_heading_ = d.constrained ? t.plan.final_heading : s.heading;
+    Arrive(s, t.plan, tr.course, out, tick);  // hold station from here on (math.md §6.6)
+  } else if (!d.constrained && std::abs(s_rem) <= stop_zone) {
+    // A free final heading lets the hull turn where the force is wanted: home onto P0 from here
+    // (math.md §6.7) instead of stopping on the axis.
+    homing_ = true;
+    homing_time_ = 0.0;
+    hold_heading_ = s.heading;
+    hold_sign_ = s.prop_speed < 0.0 ? -1.0 : 1.0;
+    vector_reverse_ = false;
     drift_ = 0.0;
     stop_time_ = 0.0;
-    if (d.hold <= 0.0) state_ = MissionState::kComplete;
-    tick.reset_speed_integral = true;  // drop the braking integral so it does not push the vehicle off P0
-    Hold(s, t.plan, 0.0, tr.course, out, tick);
+    Home(s, t.plan, t.dt, tr.course, out, tick);
   } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.arrival_speed()) {
     // Stopped at P0 but outside the heading or cross-track tolerance: there is no
     // authority at rest, so back off to P1 and approach again, a bounded number of times.

@@ -75,10 +75,20 @@ class DockingSupervisor {
   bool Docked(const SensorData& s, const DockingPlan& plan) const;
   bool InsideHoldTolerance(const SensorData& s) const;
   HoldForce StationKeeping(const SensorData& s, double budget);
+  HoldForce VectoredKeeping(const SensorData& s);
+  HoldForce HoldThrust(const SensorData& s, double fx, double fy, double fz) const;
+  void LatchThrustSign(double fx);
+  void Arrive(const SensorData& s, const DockingPlan& plan, double course, AutopilotOutput& out, DockingTick& tick);
+  /// Free final heading, near P0 but not yet arrived: the vectored station keeping brings the
+  /// vehicle onto P0 from where it is (math.md §6.7).
+  void Home(const SensorData& s, const DockingPlan& plan, double dt, double course, AutopilotOutput& out,
+            DockingTick& tick);
   void Hold(const SensorData& s, const DockingPlan& plan, double dt, double course, AutopilotOutput& out,
             DockingTick& tick);
   void WriteDriftReason(const SensorData& s, const DockingPlan& plan, double course);
   void WriteStoppedOutsideReason(const SensorData& s, const DockingPlan& plan, double course, double position_error);
+
+  static constexpr int kMaxDockRetries = 3;  ///< re-approaches before the docking is declared failed
 
   DockParams d_;
   GuidanceParams g_;
@@ -94,12 +104,15 @@ class DockingSupervisor {
   bool backing_off_{false};
   double drift_{0.0};
   double stop_time_{0.0};
-  bool holding_{false};       ///< arrived: station keeping at P0
-  double hold_time_{0.0};     ///< time held since the last arrival [s]
-  double outside_time_{0.0};  ///< time spent outside the tolerances while holding [s]
-  double hold_heading_{0.0};  ///< heading held at P0 [rad]
-  double hold_sign_{1.0};     ///< latched sign of the station-keeping thrust
-  double hold_offset_{0.0};   ///< heading offset steering sideways while holding [rad]
+  bool holding_{false};         ///< arrived: station keeping at P0
+  bool homing_{false};          ///< free final heading: closing on P0 with the vectored hold
+  double homing_time_{0.0};     ///< time spent homing [s]
+  bool vector_reverse_{false};  ///< free final heading: the tail is turned to the wanted force
+  double hold_time_{0.0};       ///< time held since the last arrival [s]
+  double outside_time_{0.0};    ///< time spent outside the tolerances while holding [s]
+  double hold_heading_{0.0};    ///< heading held at P0 [rad]
+  double hold_sign_{1.0};       ///< latched sign of the station-keeping thrust
+  double hold_offset_{0.0};     ///< heading offset steering sideways while holding [rad]
   char failure_[640]{};
 };
 

@@ -81,8 +81,9 @@ TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) { ExpectDo
 // speed and the heading error stay inside the paper's bounds, the hold lasted its 120 s, and the
 // metric (the worst over the hold at the servo rate) is no better than what the rows show.
 // Before station keeping existed, the vehicle drifted 0.96–1.12 m off P0 within 120 s.
-void ExpectHeld(const char* scenario, bool heading_constrained) {
-  const ScenarioModel model = LoadAndBuildScenario(PaperScenario(scenario), {});
+void ExpectHeld(const char* scenario, bool heading_constrained, double position_bound = kDockPositionBound,
+                const std::vector<std::string>& overrides = {}) {
+  const ScenarioModel model = LoadAndBuildScenario(PaperScenario(scenario), overrides);
   CollectingRows sink;
   const RunResult r = RunScenario(model, &sink);
   ASSERT_EQ(r.status, RunStatus::kCompleted) << scenario << ": " << r.message;
@@ -109,7 +110,7 @@ void ExpectHeld(const char* scenario, bool heading_constrained) {
     }
   }
   EXPECT_GT(rows, static_cast<int>(10 * d.hold * 0.9)) << "the hold must be in the telemetry";
-  EXPECT_LE(worst_position, kDockPositionBound) << scenario;
+  EXPECT_LE(worst_position, position_bound) << scenario;
   EXPECT_LE(worst_speed, kDockSpeedBound) << scenario;
   EXPECT_LE(worst_heading, kDockHeadingBound) << scenario;
   EXPECT_GE(MetricValue(r, "dock_position_error_m"), worst_position - 1e-9) << scenario;
@@ -122,6 +123,17 @@ TEST(Missions, EveryPaperDockingKeepsStationAtTheObjectForTheWholeHold) {
   ExpectHeld("fig8_dock_plus90", true);
   ExpectHeld("fig8_dock_minus90", true);
   ExpectHeld("dock_behind", true);
+}
+
+// With a free final heading the hold turns the hull to the force it wants (math.md §6.7), so that
+// the thrust has the sideways authority a fixed heading lacks at rest. It keeps the tighter
+// 0.25 m for the whole hold (0.17 m measured; 0.42 m with the fixed-heading hold it replaced), and
+// it docks on the paper's own geometry (no extra approach), which stopped with sideways drift and
+// failed with the fixed-heading hold.
+TEST(Missions, TheFreeHeadingHoldTurnsTheHullToHoldTheTighterBound) { ExpectHeld("fig8_dock_free", false, 0.25); }
+
+TEST(Missions, TheFreeHeadingDockingHoldsOnThePaperGeometry) {
+  ExpectHeld("fig8_dock_free", false, kDockPositionBound, {"mission.dock.approach_length=0"});
 }
 
 // A steady current as an `environment.current` override: `along` m/s along the docking axis

@@ -355,9 +355,10 @@ std::string FailureOf(const char* preset, const std::vector<std::string>& overri
 
 TEST(DockingFailureText, WithoutACurrentTheDriftIsNotBlamedOnOne) {
   // The paper's geometry without the long approach (approach_length 0) stops with sideways motion
-  // left from the approach, in still water: it fails either by drifting at the stop or after its
-  // re-approaches, and neither message may blame a current.
-  for (const char* preset : {"fig8_dock_free", "fig8_dock_plus90"}) {
+  // left from the approach, in still water: with a preset final heading it fails either by
+  // drifting at the stop or after its re-approaches, and neither message may blame a current.
+  // (With a free final heading it now docks: Missions.TheFreeHeadingDockingHoldsOnThePaperGeometry.)
+  for (const char* preset : {"fig8_dock_plus90", "fig8_dock_minus90"}) {
     const std::string m = FailureOf(preset, {"mission.dock.approach_length=0"});
     EXPECT_NE(m.find("no water current"), std::string::npos) << m;
     EXPECT_EQ(m.find("the estimated water current across the axis is"), std::string::npos) << m;

@@ -1,0 +1,242 @@
+// The docking supervisor at P0: arrival, station keeping and, for a free final heading, homing
+// (math.md §6.6, §6.7; docs/guidance.md §12). The legs before it are in docking_supervisor.cpp.
+#include <algorithm>
+#include <cmath>
+
+#include "swan/common/rotation.hpp"
+#include "swan/control/attitude.hpp"
+#include "swan/control/autopilot.hpp"
+#include "swan/control/docking_supervisor.hpp"
+
+namespace swan {
+
+namespace {
+
+// Station keeping (math.md §6.6).
+constexpr double kHoldHeadingBandwidthRatio = 1.5;  // heading loop bandwidth / position loop bandwidth
+constexpr double kHoldTiltShare = 0.8;              // share of delta_d_max the hold may tilt the axis
+constexpr double kHoldGraceTime = 2.0;              // [s] outside the tolerances this long: re-approach
+constexpr double kHoldFlipForce = 0.3;              // [N] pull against the latched thrust sign that turns it over
+constexpr double kHoldOffsetShare = 0.5;            // share of the heading tolerance the hold steers sideways with
+constexpr double kPaceDeadForce = 0.005;            // [N] sideways force below which the hold does not pace
+constexpr double kPaceMin = 0.1;                    // [N] smallest pacing thrust
+constexpr double kPaceMax = 0.4;                    // [N] largest pacing thrust
+constexpr double kPaceAlign = 0.01;                 // [rad] heading within this of the stroke's offset: push
+constexpr double kPaceAlignRate = 0.005;            // [rad/s] ... and turning slower than this
+constexpr double kPaceBand = 0.05;                  // [m] hysteresis of the pacing relay on the axial error
+constexpr double kPaceTurnTime = 1.5;       // [s] the switching curve allows this long for the turn to the next offset
+constexpr double kHoldPropSignSpeed = 0.3;  // [rev/s] below this the propeller's sign is taken as the latched one
+// Free final heading: the hull is turned along the horizontal force wanted (math.md §6.7).
+constexpr double kVectorBandwidthShare = 0.4;  // horizontal position loop, times hold_bandwidth: slower than the turn
+constexpr double kVectorDeadForce =
+    0.08;  // [N] below this aiming force (0.15 m of error in still water) the heading stays
+constexpr double kVectorBrakeShare = 1.0;  // the turn's rate set-point brakes at this share of 2·(largest acceleration)
+constexpr double kVectorTurnPush = 0.3;    // [N] axial push the turn may add beyond the one wanted
+constexpr double kVectorEndHysteresis =
+    0.35;  // [rad] past 90° by this much the other end of the hull is turned to the force
+constexpr double kHomingTimeout = 90.0;  // [s] homing without arriving this long: back off and re-approach
+
+}  // namespace
+
+bool DockingSupervisor::InsideHoldTolerance(const SensorData& s) const {
+  if ((s.p_0G - d_.target).norm() > d_.position_tolerance) return false;
+  if (s.v_b.norm() > d_.speed_tolerance) return false;
+  if (d_.constrained && std::abs(WrapPi(s.heading - hold_heading_)) > d_.heading_tolerance) return false;
+  return true;
+}
+
+// The thrust vector from the force wanted in the roll-free frame {f}: the axis is kept inside the
+// tilt the hold may use (a forward, or reverse, component of at least |F_yz|/tan δ in the latched
+// direction; a pull against it below the flip force is dropped), and chosen for the sign the
+// propeller has now, so that while it reverses the vertical and lateral components still push the
+// right way: T_now·axis ∥ (·, fy, fz).
+HoldForce DockingSupervisor::HoldThrust(const SensorData& s, double fx, double fy, double fz) const {
+  const double fx_min = std::hypot(fy, fz) / std::tan(kHoldTiltShare * vehicle_.delta_d_max);
+  const double along = std::max(hold_sign_ * fx, fx_min);  // ≥ 0, in the latched direction
+  HoldForce h;
+  h.active = true;
+  const Vec3 force(hold_sign_ * along, fy, fz);
+  const double norm = force.norm();
+  h.thrust = hold_sign_ * norm;
+  const double sign_now = std::abs(s.prop_speed) > kHoldPropSignSpeed ? (s.prop_speed > 0.0 ? 1.0 : -1.0) : hold_sign_;
+  h.axis = norm > 0.0 ? Vec3(Vec3(along, sign_now * fy, sign_now * fz) / norm) : Vec3(Vec3::UnitX());
+  return h;
+}
+
+void DockingSupervisor::LatchThrustSign(double fx) {
+  // The latched sign turns over only on a clear pull the other way: the propeller takes seconds to
+  // reverse at these speeds.
+  if (fx * hold_sign_ < -kHoldFlipForce) hold_sign_ = -hold_sign_;
+}
+
+// Station keeping at P0 with a preset heading (math.md §6.6). At rest the speed and attitude loops
+// have no authority, so the thrust vector is asked for directly, in the roll-free frame {f}:
+//  * vertical: a critically damped PD on the height error, plus the drag of the relative flow;
+//  * heading: a PD whose lateral thrust component turns the hull about G (M_y = |PG|·F_z);
+//  * along the axis: a PD, plus the drag of the relative flow;
+//  * sideways: nothing acts across the hull but the thrust, and at rest a lateral thrust
+//    component only trades sideways momentum for yaw (m'·Δv_z = (I'/|PG|)·Δr), so the sideways
+//    error is corrected by turning the hull by a small offset Δφ (within the heading budget) and
+//    pushing along it, T·sin Δφ = −f_z. While a sideways force is wanted the axial channel
+//    paces: a relay with hysteresis on the axial error left after braking alternates the
+//    thrust between ±F_p, F_p = |f_z|/sin(budget) within [kPaceMin, kPaceMax], and the offset
+//    follows the propeller's present sign, so both halves push the same way sideways.
+HoldForce DockingSupervisor::StationKeeping(const SensorData& s, double budget) {
+  const Mat3 r_free = RotationFromEuler({s.heading, s.pitch, 0.0});
+  const Vec3 e = r_free.transpose() * (d_.target - s.p_0G);
+  const Vec3 v = r_free.transpose() * GroundVelocityWorld(s);
+  const Vec3 w = v - r_free.transpose() * s.current_0;  // velocity through the water
+  const double om = d_.hold_bandwidth;
+  const double drag_x = vehicle_.d2x * w.x() * std::abs(w.x());
+  const double fy =
+      vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
+  const double f_side =
+      vehicle_.lateral_mass * (om * om * e.z() - 2.0 * om * v.z()) + vehicle_.d2y * w.z() * std::abs(w.z());
+
+  // Axial channel: the PD, or pacing while a sideways force is wanted. Pacing turns the hull to
+  // the offset of the coming stroke first and pushes only once it is there, so that the stroke's
+  // thrust pushes sideways the right way from its start.
+  const double heading_rate = HeadingPitchRates(s.w_b, s.pitch, s.roll).heading_rate;
+  double fx = vehicle_.surge_mass * (om * om * e.x() - 2.0 * om * v.x()) + drag_x;
+  const bool pacing = std::abs(f_side) > kPaceDeadForce;
+  hold_offset_ = 0.0;
+  if (pacing) {
+    const double pace = std::clamp(std::abs(f_side) / std::sin(budget), kPaceMin, kPaceMax);
+    // Bang-bang with the time-optimal switching curve: the axial error left once the present
+    // axial speed is braked at the pacing acceleration, with a hysteresis band.
+    const double accel = pace / vehicle_.surge_mass;
+    const double predicted = e.x() - v.x() * kPaceTurnTime - v.x() * std::abs(v.x()) / (2.0 * accel);
+    if (predicted * hold_sign_ < -kPaceBand) hold_sign_ = -hold_sign_;
+    // A hull turned by Δφ (counter-clockwise) pushes a thrust T to port: f_z = −T sin Δφ.
+    hold_offset_ = -std::asin(std::clamp(f_side / (hold_sign_ * pace), -std::sin(budget), std::sin(budget)));
+    const bool aligned = std::abs(WrapPi(hold_heading_ + hold_offset_ - s.heading)) < kPaceAlign &&
+                         std::abs(heading_rate) < kPaceAlignRate;
+    fx = (aligned ? hold_sign_ * pace : 0.0) + drag_x;
+  } else {
+    LatchThrustSign(fx);
+  }
+
+  const double om_h = kHoldHeadingBandwidthRatio * om;
+  const double e_h = WrapPi(hold_heading_ + hold_offset_ - s.heading);
+  const double fz = vehicle_.yaw_inertia * (om_h * om_h * e_h - 2.0 * om_h * heading_rate) / vehicle_.thrust_arm;
+  return HoldThrust(s, fx, fy, fz);
+}
+
+// Station keeping with a free final heading (math.md §6.7): the horizontal force wanted is a PD on
+// the position over ground plus the drag of the flow through the water, in world axes; the hull is
+// turned along it (the heading set-point follows its direction whenever it exceeds a dead band),
+// and the thrust pushes with its component along the hull. In a current the drag term dominates,
+// so the vehicle ends heading into the current (weathervaning); a sideways error tilts the wanted
+// force and with it the heading, so that the thrust gets the sideways component at rest that a
+// fixed heading cannot have.
+HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s) {
+  const double om = d_.hold_bandwidth;
+  const Vec3 e0 = d_.target - s.p_0G;
+  const Vec3 v0 = GroundVelocityWorld(s);
+  const Vec3 w0 = v0 - s.current_0;
+  const Vec3 w_h(w0.x(), 0.0, w0.z());
+  const double om_p = kVectorBandwidthShare * om;
+  // The hull is aimed by the position error and the flow alone; the damping acts through the
+  // thrust along the hull only, so that the heading does not chase the velocity's small swings.
+  const Vec3 f_aim = vehicle_.surge_mass * om_p * om_p * Vec3(e0.x(), 0.0, e0.z()) + vehicle_.d2x * w_h.norm() * w_h;
+  const Vec3 f_h = f_aim - 2.0 * om_p * vehicle_.surge_mass * Vec3(v0.x(), 0.0, v0.z());
+  if (f_aim.norm() > kVectorDeadForce) {
+    // Turn the nearer end of the hull to the force, the nose or the tail with reverse thrust, so
+    // that no turn is longer than about 90°.
+    const double direction = std::atan2(-f_aim.z(), f_aim.x());
+    const double off = std::abs(WrapPi(direction - s.heading));
+    if (!vector_reverse_ && off > 0.5 * kPi + kVectorEndHysteresis) vector_reverse_ = true;
+    if (vector_reverse_ && off < 0.5 * kPi - kVectorEndHysteresis) vector_reverse_ = false;
+    hold_heading_ = vector_reverse_ ? WrapPi(direction + kPi) : direction;
+  }
+  hold_offset_ = 0.0;
+
+  const Mat3 r_free = RotationFromEuler({s.heading, s.pitch, 0.0});
+  const Vec3 e = r_free.transpose() * e0;
+  const Vec3 v = r_free.transpose() * v0;
+  const Vec3 w = r_free.transpose() * w0;
+  const double fy =
+      vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
+  const double fx = (r_free.transpose() * f_h).x();
+  LatchThrustSign(fx);
+  // The heading: a rate loop on a rate set-point that can still be braked at the turn's largest
+  // angular acceleration, so that a saturated turn keeps its damping and does not overshoot. The
+  // lateral component that turns the hull needs an axial one (the tilt limit of HoldThrust); the
+  // turn may add at most kVectorTurnPush of axial push to the one the PD wants.
+  const double heading_rate = HeadingPitchRates(s.w_b, s.pitch, s.roll).heading_rate;
+  const double om_h = kHoldHeadingBandwidthRatio * om;
+  const double e_h = WrapPi(hold_heading_ - s.heading);
+  const double turn_max = std::tan(kHoldTiltShare * vehicle_.delta_d_max) * (std::abs(fx) + kVectorTurnPush);
+  const double accel_max = vehicle_.thrust_arm * turn_max / vehicle_.yaw_inertia;
+  const double rate_ref = std::copysign(
+      std::min(0.5 * om_h * std::abs(e_h), std::sqrt(kVectorBrakeShare * accel_max * std::abs(e_h))), e_h);
+  const double fz =
+      std::clamp(vehicle_.yaw_inertia * om_h * (rate_ref - heading_rate) / vehicle_.thrust_arm, -turn_max, turn_max);
+  return HoldThrust(s, fx, fy, fz);
+}
+
+void DockingSupervisor::Arrive(const SensorData& s, const DockingPlan& plan, double course, AutopilotOutput& out,
+                               DockingTick& tick) {
+  holding_ = true;
+  homing_ = false;
+  hold_time_ = 0.0;
+  outside_time_ = 0.0;
+  hold_heading_ = d_.constrained ? plan.final_heading : s.heading;
+  drift_ = 0.0;
+  stop_time_ = 0.0;
+  if (d_.hold <= 0.0) state_ = MissionState::kComplete;
+  tick.reset_speed_integral = true;  // drop the braking integral so it does not push the vehicle off P0
+  Hold(s, plan, 0.0, course, out, tick);
+}
+
+void DockingSupervisor::Hold(const SensorData& s, const DockingPlan& plan, double dt, double course,
+                             AutopilotOutput& out, DockingTick& tick) {
+  tick.hold = d_.constrained ? StationKeeping(s, kHoldOffsetShare * d_.heading_tolerance) : VectoredKeeping(s);
+  tick.climbing = false;
+  out.phase = AutopilotPhase::kHolding;
+  out.heading_ref = WrapPi(hold_heading_ + hold_offset_);
+  out.pitch_ref = 0.0;
+  out.speed_ref = 0.0;
+  hold_time_ += dt;
+  outside_time_ = InsideHoldTolerance(s) ? 0.0 : outside_time_ + dt;
+  if (state_ == MissionState::kRunning && hold_time_ >= d_.hold) state_ = MissionState::kComplete;
+  if (state_ == MissionState::kRunning && outside_time_ >= kHoldGraceTime) {
+    // Pushed out of the tolerances while holding: with a preset heading back off to P1 and approach
+    // again; with a free one home onto P0 from where the vehicle is.
+    holding_ = false;
+    if (++retries_ > kMaxDockRetries) {
+      state_ = MissionState::kFailed;
+      WriteStoppedOutsideReason(s, plan, course, (s.p_0G - d_.target).norm());
+    } else if (d_.constrained) {
+      backing_off_ = true;
+    } else {
+      homing_ = true;
+      homing_time_ = 0.0;
+    }
+  }
+}
+
+void DockingSupervisor::Home(const SensorData& s, const DockingPlan& plan, double dt, double course,
+                             AutopilotOutput& out, DockingTick& tick) {
+  if (Docked(s, plan)) {
+    Arrive(s, plan, course, out, tick);
+    return;
+  }
+  tick.hold = VectoredKeeping(s);
+  tick.climbing = false;
+  out.phase = AutopilotPhase::kBraking;
+  out.heading_ref = hold_heading_;
+  out.pitch_ref = 0.0;
+  out.speed_ref = 0.0;
+  homing_time_ += dt;
+  if (homing_time_ < kHomingTimeout) return;
+  homing_ = false;
+  if (++retries_ > kMaxDockRetries) {
+    state_ = MissionState::kFailed;
+    WriteStoppedOutsideReason(s, plan, course, (s.p_0G - d_.target).norm());
+  } else {
+    backing_off_ = true;
+  }
+}
+
+}  // namespace swan
