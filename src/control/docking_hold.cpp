@@ -30,8 +30,7 @@ constexpr double kHoldPropSignSpeed = 0.3;  // [rev/s] below this the propeller'
 constexpr double kVectorBandwidthShare = 0.4;  // horizontal position loop, times hold_bandwidth: slower than the turn
 constexpr double kVectorDeadForce =
     0.08;  // [N] below this aiming force (0.15 m of error in still water) the heading stays
-constexpr double kVectorBrakeShare = 1.0;  // the turn's rate set-point brakes at this share of 2·(largest acceleration)
-constexpr double kVectorTurnPush = 0.3;    // [N] axial push the turn may add beyond the one wanted
+constexpr double kVectorTurnPush = 0.3;  // [N] axial push the turn may add beyond the one wanted
 constexpr double kVectorEndHysteresis =
     0.35;  // [rad] past 90° by this much the other end of the hull is turned to the force
 constexpr double kHomingTimeout = 90.0;  // [s] homing without arriving this long: back off and re-approach
@@ -63,6 +62,18 @@ HoldForce DockingSupervisor::HoldThrust(const SensorData& s, double fx, double f
   return h;
 }
 
+double DockingSupervisor::VerticalHoldForce(const Vec3& e, const Vec3& v, const Vec3& w) const {
+  const double om = d_.hold_bandwidth;
+  return vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
+}
+
+bool DockingSupervisor::Retry(const SensorData& s, const DockingPlan& plan, double course) {
+  if (++retries_ <= kMaxDockRetries) return true;
+  state_ = MissionState::kFailed;
+  WriteStoppedOutsideReason(s, plan, course, (s.p_0G - d_.target).norm());
+  return false;
+}
+
 void DockingSupervisor::LatchThrustSign(double fx) {
   // The latched sign turns over only on a clear pull the other way: the propeller takes seconds to
   // reverse at these speeds.
@@ -88,8 +99,7 @@ HoldForce DockingSupervisor::StationKeeping(const SensorData& s, double budget) 
   const Vec3 w = v - r_free.transpose() * s.current_0;  // velocity through the water
   const double om = d_.hold_bandwidth;
   const double drag_x = vehicle_.d2x * w.x() * std::abs(w.x());
-  const double fy =
-      vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
+  const double fy = VerticalHoldForce(e, v, w);
   const double f_side =
       vehicle_.lateral_mass * (om * om * e.z() - 2.0 * om * v.z()) + vehicle_.d2y * w.z() * std::abs(w.z());
 
@@ -154,13 +164,11 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s) {
   const Mat3 r_free = RotationFromEuler({s.heading, s.pitch, 0.0});
   const Vec3 e = r_free.transpose() * e0;
   const Vec3 v = r_free.transpose() * v0;
-  const Vec3 w = r_free.transpose() * w0;
-  const double fy =
-      vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
+  const double fy = VerticalHoldForce(e, v, r_free.transpose() * w0);
   const double fx = (r_free.transpose() * f_h).x();
   LatchThrustSign(fx);
-  // The heading: a rate loop on a rate set-point that can still be braked at the turn's largest
-  // angular acceleration, so that a saturated turn keeps its damping and does not overshoot. The
+  // The heading: a rate loop on a rate set-point that can still be braked at half the turn's
+  // largest angular acceleration, so that a saturated turn keeps its damping and does not overshoot. The
   // lateral component that turns the hull needs an axial one (the tilt limit of HoldThrust); the
   // turn may add at most kVectorTurnPush of axial push to the one the PD wants.
   const double heading_rate = HeadingPitchRates(s.w_b, s.pitch, s.roll).heading_rate;
@@ -168,8 +176,8 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s) {
   const double e_h = WrapPi(hold_heading_ - s.heading);
   const double turn_max = std::tan(kHoldTiltShare * vehicle_.delta_d_max) * (std::abs(fx) + kVectorTurnPush);
   const double accel_max = vehicle_.thrust_arm * turn_max / vehicle_.yaw_inertia;
-  const double rate_ref = std::copysign(
-      std::min(0.5 * om_h * std::abs(e_h), std::sqrt(kVectorBrakeShare * accel_max * std::abs(e_h))), e_h);
+  const double rate_ref =
+      std::copysign(std::min(0.5 * om_h * std::abs(e_h), std::sqrt(accel_max * std::abs(e_h))), e_h);
   const double fz =
       std::clamp(vehicle_.yaw_inertia * om_h * (rate_ref - heading_rate) / vehicle_.thrust_arm, -turn_max, turn_max);
   return HoldThrust(s, fx, fy, fz);
@@ -204,13 +212,9 @@ void DockingSupervisor::Hold(const SensorData& s, const DockingPlan& plan, doubl
     // Pushed out of the tolerances while holding: with a preset heading back off to P1 and approach
     // again; with a free one home onto P0 from where the vehicle is.
     holding_ = false;
-    if (++retries_ > kMaxDockRetries) {
-      state_ = MissionState::kFailed;
-      WriteStoppedOutsideReason(s, plan, course, (s.p_0G - d_.target).norm());
-    } else if (d_.constrained) {
-      backing_off_ = true;
-    } else {
-      homing_ = true;
+    if (Retry(s, plan, course)) {
+      backing_off_ = d_.constrained;
+      homing_ = !d_.constrained;
       homing_time_ = 0.0;
     }
   }
@@ -231,12 +235,7 @@ void DockingSupervisor::Home(const SensorData& s, const DockingPlan& plan, doubl
   homing_time_ += dt;
   if (homing_time_ < kHomingTimeout) return;
   homing_ = false;
-  if (++retries_ > kMaxDockRetries) {
-    state_ = MissionState::kFailed;
-    WriteStoppedOutsideReason(s, plan, course, (s.p_0G - d_.target).norm());
-  } else {
-    backing_off_ = true;
-  }
+  backing_off_ = Retry(s, plan, course);
 }
 
 }  // namespace swan

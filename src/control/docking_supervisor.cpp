@@ -216,10 +216,7 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
   } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.arrival_speed()) {
     // Stopped at P0 but outside the heading or cross-track tolerance: there is no
     // authority at rest, so back off to P1 and approach again, a bounded number of times.
-    if (++retries_ > kMaxDockRetries) {
-      state_ = MissionState::kFailed;
-      WriteStoppedOutsideReason(s, t.plan, tr.course, (s.p_0G - d.target).norm());
-    } else {
+    if (Retry(s, t.plan, tr.course)) {
       backing_off_ = true;
       drift_ = 0.0;
       stop_time_ = 0.0;

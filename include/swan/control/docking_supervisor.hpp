@@ -78,6 +78,11 @@ class DockingSupervisor {
   HoldForce VectoredKeeping(const SensorData& s);
   HoldForce HoldThrust(const SensorData& s, double fx, double fy, double fz) const;
   void LatchThrustSign(double fx);
+  /// The vertical channel of both holds: a PD on the height error plus the drag of the flow, in {f}.
+  double VerticalHoldForce(const Vec3& e, const Vec3& v, const Vec3& w) const;
+  /// Counts one more retry; past kMaxDockRetries the mission fails with the stopped-outside reason
+  /// and false is returned.
+  bool Retry(const SensorData& s, const DockingPlan& plan, double course);
   void Arrive(const SensorData& s, const DockingPlan& plan, double course, AutopilotOutput& out, DockingTick& tick);
   /// Free final heading, near P0 but not yet arrived: the vectored station keeping brings the
   /// vehicle onto P0 from where it is (math.md §6.7).
