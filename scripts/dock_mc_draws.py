@@ -12,6 +12,8 @@ one row per vector); the other draws (phi0, free/preset, sensor seeds) stay in t
   currents (dock_mc_free_current): c = s * (cos b, 0, -sin b), b uniform on [0, 360) deg
                                (the bearing the water flows towards, counter-clockwise from X0
                                seen from above, as headings are), s uniform on [0, 0.2] m/s.
+  cross    (dock_mc_cross_current): the same draw with its own seed, for the preset-heading
+                               feasibility study.
 """
 import sys
 import numpy as np
@@ -31,6 +33,8 @@ def currents(n=200, seed=15002):
 
 if __name__ == "__main__":
     which = sys.argv[1]
-    arr = targets() if which == "targets" else currents()
+    if which not in ("targets", "currents", "cross"):
+        sys.exit("usage: dock_mc_draws.py targets|currents|cross")
+    arr = targets() if which == "targets" else currents(seed=15003) if which == "cross" else currents()
     for v in arr:
         print("    - [" + ", ".join(f"{x:g}" for x in v) + "]")

@@ -17,14 +17,15 @@ constexpr double kBackOffSpeedRatio = 0.5;  // reverse speed while backing off, 
 // Cross-axis drift monitor while stopping at P0 (docs/guidance.md §5, "Current"): the drift over
 // ground is low-pass filtered with this time constant, and a drift above the speed tolerance that
 // lasts kDriftWindow without docking means a current across the axis that cannot be held.
-constexpr double kDriftFilterTime = 3.0;  // [s]
-constexpr double kDriftWindow = 12.0;     // [s]
-constexpr double kDriftRange = 3.0;       // the monitor runs within this many braking-leg lengths of P0
+constexpr double kDriftFilterTime = 3.0;    // [s]
+constexpr double kDriftWindow = 12.0;       // [s]
+constexpr double kDriftRange = 3.0;         // the monitor runs within this many braking-leg lengths of P0
+constexpr double kPredictHeightBand = 1.0;  // [m] the preset-hold prediction waits for the target's height within this
 }  // namespace
 
 DockingSupervisor::DockingSupervisor(const DockParams& dock, const GuidanceParams& guidance,
                                      const VehicleModelParams& vehicle)
-    : d_(dock), g_(guidance), vehicle_(vehicle) {}
+    : d_(dock), preset_(dock.constrained), g_(guidance), vehicle_(vehicle) {}
 
 void DockingSupervisor::Start(double start_y, double transit_speed) {
   state_ = MissionState::kRunning;
@@ -46,14 +47,17 @@ void DockingSupervisor::Start(double start_y, double transit_speed) {
   hold_heading_ = 0.0;
   hold_sign_ = 1.0;
   hold_offset_ = 0.0;
+  d_.constrained = preset_;
+  prediction_ = {};
   failure_[0] = '\0';
+  note_[0] = '\0';
 }
 
 bool DockingSupervisor::Docked(const SensorData& s, const DockingPlan& plan) const {
   const DockParams& d = d_;
   if ((s.p_0G - d.target).norm() > d.position_tolerance) return false;
   if (s.v_b.norm() > d.arrival_speed()) return false;
-  if (plan.constrained && std::abs(WrapPi(s.heading - plan.final_heading)) > d.heading_tolerance) return false;
+  if (d.constrained && std::abs(WrapPi(s.heading - plan.final_heading)) > d.heading_tolerance) return false;
   return true;
 }
 
@@ -74,6 +78,13 @@ DockingTick DockingSupervisor::Update(const SensorData& s, double dt, const Dock
   const bool last = leg_ + 1 == static_cast<int>(plan.legs.size());
   bool advance = false;
   out.speed_ref = d_.cruise_speed;
+  // Preset heading: whether φ0 can be held in the estimated current is decided once, on the
+  // braking leg while the vehicle still moves (the current is observable) and at the target's
+  // height (on a climb the filter reads part of the heave as current) (math.md §6.8).
+  const bool level = std::abs(y_d - s.p_0G.y()) <= kPredictHeightBand;
+  const bool moving = s.v_b.norm() >= d_.creep_speed && !holding_ && !backing_off_ && !homing_;
+  const bool on_axis = t.leg.kind == LegKind::kBraking && level && moving;
+  if (on_axis && d_.constrained && !prediction_.evaluated && !CheckPresetHold(s, plan)) return tick;
   switch (t.leg.kind) {
     case LegKind::kTransit: advance = FlyTransit(t, out, tick); break;
     case LegKind::kLine: advance = FlyLine(t, out, tick); break;
@@ -229,28 +240,48 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
 
 // ---- failure reasons, from the navigation estimate -------------------------------------------
 
-namespace {
-
-/// The estimated current's component across a docking axis of course χ (left positive) and its
-/// 1-sigma, and whether the estimate says there is a current there at all.
-struct CrossCurrent {
-  double across{0.0};  // [m/s]
-  double sigma{0.0};   // [m/s]
-  bool present{false};
-};
-
-CrossCurrent EstimatedCrossCurrent(const SensorData& s, double course) {
-  const Vec2 c(s.current_0.x(), -s.current_0.z());  // world (X0, −Z0): the docking plane
-  const Vec2 n = LeftNormal(course);
-  CrossCurrent out;
-  out.across = c.dot(n);
-  out.sigma = std::hypot(s.sigma_current.x() * n.x(), s.sigma_current.z() * n.y());
-  // A current counts when it is clearly above its own uncertainty and above 5 mm/s.
-  out.present = std::abs(out.across) > std::max(0.005, 2.0 * out.sigma);
-  return out;
+bool DockingSupervisor::CheckPresetHold(const SensorData& s, const DockingPlan& plan) {
+  prediction_ = PredictPresetHold(s, plan.final_heading, d_, vehicle_);
+  const PresetHoldPrediction& p = prediction_;
+  if (p.feasible) return true;
+  if (d_.final_heading_policy == FinalHeadingPolicy::kAttempt) {
+    std::snprintf(note_, sizeof note_,
+                  "final_heading_policy attempt: the estimated water current across the final heading %.1f deg was "
+                  "%.3f +- %.3f m/s on the braking leg, more than the %.3f m/s the vehicle holds at rest at a preset "
+                  "heading; the docking went on with the heading",
+                  RadToDeg(plan.final_heading), p.across, p.sigma, p.limit);
+    return true;
+  }
+  const bool release =
+      d_.final_heading_policy == FinalHeadingPolicy::kIntoCurrent && p.change <= d_.final_heading_change_max;
+  if (release) {
+    d_.constrained = false;  // from here on a free-heading docking, whose hold turns into the current
+    std::snprintf(note_, sizeof note_,
+                  "final_heading_policy into_current: the estimated water current across the final heading %.1f deg "
+                  "was %.3f +- %.3f m/s on the braking leg, more than the %.3f m/s the vehicle holds at rest at a "
+                  "preset heading, so the final heading was given up for the current's (%.1f deg, %.1f deg from it)",
+                  RadToDeg(plan.final_heading), p.across, p.sigma, p.limit, RadToDeg(p.into_heading),
+                  RadToDeg(p.change));
+    return true;
+  }
+  state_ = MissionState::kFailed;
+  const int n = std::snprintf(
+      failure_, sizeof failure_,
+      "docking refused on the braking leg: the estimated water current across the final heading %.1f deg is %.3f "
+      "+- %.3f m/s, more than the %.3f m/s the vehicle holds at rest at a preset heading (the only lateral force "
+      "at rest, the deflected thrust, also turns the hull); heading into the current would be %.1f deg, %.1f deg "
+      "from it",
+      RadToDeg(plan.final_heading), p.across, p.sigma, p.limit, RadToDeg(p.into_heading), RadToDeg(p.change));
+  if (n < 0 || n >= static_cast<int>(sizeof failure_)) return false;
+  if (d_.final_heading_policy == FinalHeadingPolicy::kIntoCurrent) {
+    std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n),
+                  ", beyond final_heading_change_max %.1f deg", RadToDeg(d_.final_heading_change_max));
+  } else {
+    std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n),
+                  " (final_heading_policy: into_current would accept it)");
+  }
+  return false;
 }
-
-}  // namespace
 
 void DockingSupervisor::WriteDriftReason(const SensorData& s, const DockingPlan& plan, double course) {
   const DockParams& d = d_;

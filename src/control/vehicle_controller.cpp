@@ -70,6 +70,12 @@ void VehicleController::TickVehicle(const SensorData& s) {
   telemetry_.cross_track = last_.cross_track;
   telemetry_.leg = last_.leg;
   telemetry_.holding = last_.phase == AutopilotPhase::kHolding;
+  const DockingSupervisor& dock = autopilot_.dock_supervisor();
+  const PresetHoldPrediction& pred = dock.prediction();
+  telemetry_.dock_hold_prediction = pred.evaluated ? (pred.feasible ? 1 : 0) : -1;
+  telemetry_.dock_cross_current = pred.across;
+  telemetry_.dock_cross_limit = pred.limit;
+  telemetry_.dock_heading_released = dock.heading_released();
   tvc_.FillTelemetry(telemetry_);
 }
 

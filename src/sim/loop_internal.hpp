@@ -32,7 +32,7 @@ class MetricsAccumulator {
     double heading{0.0};   // |φ − φ0| (constrained docking only) [deg]
   };
   DockSample DockErrors(const PlantState& s, const SensorData& meas) const;
-  void UpdateDock(double t, const PlantState& s, const SensorData& meas, bool holding);
+  void UpdateDock(double t, const PlantState& s, const SensorData& meas, const ControlTelemetry& c);
   void FinishDock(const PlantState& s, const SensorData& meas, double t_end, RunResult& r) const;
 
   bool was_holding_{false};
@@ -41,6 +41,7 @@ class MetricsAccumulator {
   int arrivals_{0};
   DockSample arrival_{};
   DockSample hold_worst_{};
+  ControlTelemetry dock_last_{};  // the controller's latest docking prediction and release (math.md §6.8)
 
   const ScenarioParams* p_;  // a pointer, so a reset can assign a fresh accumulator
   double steady_start_;

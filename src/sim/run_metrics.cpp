@@ -26,7 +26,7 @@ void MetricsAccumulator::Update(double t, double dt, const PlantState& s, const 
   if (t >= steady_start_) roll_steady_.Add(roll_deg);
   if (t >= mp.roll_peak_start && t <= mp.roll_peak_end) roll_peak_.Add(roll_deg);
   if (t >= mp.cross_track_start) cross_track_.Add(c.cross_track);
-  if (p_->mission.type == MissionType::kDock) UpdateDock(t, s, meas, c.holding);
+  if (p_->mission.type == MissionType::kDock) UpdateDock(t, s, meas, c);
   path_length_ += (s.q_0b * s.v_b).norm() * dt;
   thrust_.Add(out.thrust);
   if (c.fault_class == 1 || c.fault_class == 2) roll_degraded_.Add(roll_deg);
@@ -86,16 +86,26 @@ void MetricsAccumulator::FinishDock(const PlantState& s, const SensorData& meas,
   add("dock_arrival_heading_error_deg", held ? arrival_.heading : last.heading, "deg");
   add("dock_hold_time_s", held ? hold_end_ - arrival_time_ : 0.0, "s");
   add("dock_arrivals", arrivals_, "");
+  add("dock_hold_prediction", dock_last_.dock_hold_prediction, "");
+  add("dock_cross_current_mps", dock_last_.dock_cross_current, "m/s");
+  add("dock_cross_limit_mps", dock_last_.dock_cross_limit, "m/s");
+  add("dock_heading_released", dock_last_.dock_heading_released ? 1.0 : 0.0, "");
 }
 
 MetricsAccumulator::DockSample MetricsAccumulator::DockErrors(const PlantState& s, const SensorData& meas) const {
   const DockParams& d = p_->mission.dock;
+  // A final heading given up to the current (final_heading_policy into_current) is free from then on.
+  const bool constrained = d.constrained && !dock_last_.dock_heading_released;
   return {(s.p_0G - d.target).norm(), s.v_b.norm(),
-          d.constrained ? std::abs(RadToDeg(WrapPi(meas.heading - d.final_heading))) : 0.0};
+          constrained ? std::abs(RadToDeg(WrapPi(meas.heading - d.final_heading))) : 0.0};
 }
 
-void MetricsAccumulator::UpdateDock(double t, const PlantState& s, const SensorData& meas, bool holding) {
-  if (!holding) {
+void MetricsAccumulator::UpdateDock(double t, const PlantState& s, const SensorData& meas, const ControlTelemetry& c) {
+  dock_last_.dock_hold_prediction = c.dock_hold_prediction;
+  dock_last_.dock_cross_current = c.dock_cross_current;
+  dock_last_.dock_cross_limit = c.dock_cross_limit;
+  dock_last_.dock_heading_released = c.dock_heading_released;
+  if (!c.holding) {
     was_holding_ = false;
     return;
   }

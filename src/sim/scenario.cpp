@@ -60,6 +60,14 @@ ScenarioModel ScenarioModel::Build(const ScenarioParams& p, const std::string& f
     violations.push_back({"metrics.roll_peak_end", FormatNumber(p.metrics.roll_peak_end),
                           ">= metrics.roll_peak_start (" + FormatNumber(p.metrics.roll_peak_start) + " s)"});
   }
+  const DockParams& dock = p.mission.dock;
+  if (p.mission.type == MissionType::kDock && !dock.constrained &&
+      dock.final_heading_policy != FinalHeadingPolicy::kExact) {
+    violations.push_back({"mission.dock.final_heading_policy",
+                          dock.final_heading_policy == FinalHeadingPolicy::kIntoCurrent ? "into_current" : "attempt",
+                          "applies to a preset final heading only (mission.dock.constrained: true); a free-heading "
+                          "docking already ends heading into the current"});
+  }
   if (p.mission.type != MissionType::kOpenLoop) {
     // Planning-time check of the mission from the actual start point (infeasible docking plans,
     // climbs steeper than the speed allows).

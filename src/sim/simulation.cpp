@@ -351,6 +351,11 @@ struct Simulation::Impl {
     // The last state is always in the telemetry, unless it is not finite.
     if (!recorded_last && k > 0 && !Record(out_r.sim_time)) out_r.status = RunStatus::kDiverged;
     metrics.Finish(s, meas, out_r.sim_time, out_r);
+    const char* note = ctrl->mission_note();  // a change the controller made to the mission
+    if (note != nullptr && note[0] != '\0') {
+      if (!out_r.message.empty()) out_r.message += "; ";
+      out_r.message += note;
+    }
     sim_internal::FillFaultSummary(m.params.drives, ctrl, metrics.roll_degraded_max_abs(), out_r);
     sim_internal::DropNonFiniteMetrics(out_r);
     sim_internal::CheckCriteria(m.params.criteria, out_r);

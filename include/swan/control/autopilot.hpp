@@ -87,6 +87,8 @@ class Autopilot {
   /// Filtered velocity over ground across the docking axis while stopping at P0 [m/s]
   /// (positive to the left of the axis; docs/guidance.md §5, "Current").
   double dock_drift() const { return dock_supervisor_.drift(); }
+  /// The docking supervisor: the preset-hold prediction, the final heading released, its note.
+  const DockingSupervisor& dock_supervisor() const { return dock_supervisor_; }
   /// Largest |ψ*| holdable at speed v with the guidance margin [rad] (math.md §7).
   double PitchLimit(double speed) const;
   /// Surge speed needed for a steady climb or dive at flight-path angle γ with the guidance

@@ -28,9 +28,13 @@ struct ControlTelemetry {
   double cross_track{0.0};              ///< guidance cross-track error [m] (signed)
   int leg{0};                           ///< index of the mission leg/segment being flown
   bool holding{false};                  ///< docking: arrived, keeping station at P0
-  int fault_drive{0};                   ///< drive found faulty, 1..3 (0 = none)
-  int fault_class{0};                   ///< DriveFaultClass of that drive (0 none, 1 stuck, 2 runaway, 3 weak)
-  double fault_time{0.0};               ///< when it was found [s] (0 while none)
+  int dock_hold_prediction{-1};       ///< docking, preset heading: 1 φ0 holdable, 0 not, −1 not made (math.md §6.8)
+  double dock_cross_current{0.0};     ///< the estimated current across φ0 when it was made [m/s]
+  double dock_cross_limit{0.0};       ///< the largest cross current the preset hold carries [m/s]
+  bool dock_heading_released{false};  ///< into_current applied: φ0 given up, the heading is free
+  int fault_drive{0};                 ///< drive found faulty, 1..3 (0 = none)
+  int fault_class{0};                 ///< DriveFaultClass of that drive (0 none, 1 stuck, 2 runaway, 3 weak)
+  double fault_time{0.0};             ///< when it was found [s] (0 while none)
 };
 
 class Controller {
@@ -46,6 +50,9 @@ class Controller {
   virtual MissionState mission_state() const { return MissionState::kRunning; }
   /// One sentence on why the mission failed ("" when not known).
   virtual const char* failure_reason() const { return ""; }
+  /// One sentence on a change the controller made to the mission it was given, for example a
+  /// final heading given up to the current ("" when none).
+  virtual const char* mission_note() const { return ""; }
 };
 
 }  // namespace swan

@@ -8,6 +8,7 @@
 #include "swan/common/rotation.hpp"
 #include "swan/control/controller.hpp"
 #include "swan/control/docking.hpp"
+#include "swan/control/docking_feasibility.hpp"
 #include "swan/control/guidance.hpp"
 #include "swan/control/min_speed.hpp"
 #include "swan/control/mission_params.hpp"
@@ -52,6 +53,13 @@ class DockingSupervisor {
   /// Filtered velocity over ground across the docking axis while stopping [m/s].
   double drift() const { return drift_; }
   const char* failure_reason() const { return failure_; }
+  /// Preset heading: the verdict on holding φ0 in the estimated current, made on entering the
+  /// docking axis (math.md §6.8); not evaluated before, nor for a free final heading.
+  const PresetHoldPrediction& prediction() const { return prediction_; }
+  /// `final_heading_policy: into_current` applied: the docking goes on with a free final heading.
+  bool heading_released() const { return preset_ && !d_.constrained; }
+  /// One sentence on a change made to the mission (the final heading given up), "" if none.
+  const char* note() const { return note_; }
 
  private:
   /// What the tracking of the current leg needs of one tick.
@@ -90,12 +98,16 @@ class DockingSupervisor {
             DockingTick& tick);
   void Hold(const SensorData& s, const DockingPlan& plan, double dt, double course, AutopilotOutput& out,
             DockingTick& tick);
+  /// Preset heading, on reaching the docking axis: predicts whether φ0 can be held in the estimated current
+  /// and applies final_heading_policy; false when the docking is refused.
+  bool CheckPresetHold(const SensorData& s, const DockingPlan& plan);
   void WriteDriftReason(const SensorData& s, const DockingPlan& plan, double course);
   void WriteStoppedOutsideReason(const SensorData& s, const DockingPlan& plan, double course, double position_error);
 
   static constexpr int kMaxDockRetries = 3;  ///< re-approaches before the docking is declared failed
 
-  DockParams d_;
+  DockParams d_;       ///< d_.constrained is cleared when into_current gives the final heading up
+  bool preset_{true};  ///< the mission's own `constrained`
   GuidanceParams g_;
   VehicleModelParams vehicle_;
 
@@ -118,7 +130,9 @@ class DockingSupervisor {
   double hold_heading_{0.0};    ///< heading held at P0 [rad]
   double hold_sign_{1.0};       ///< latched sign of the station-keeping thrust
   double hold_offset_{0.0};     ///< heading offset steering sideways while holding [rad]
+  PresetHoldPrediction prediction_{};
   char failure_[640]{};
+  char note_[320]{};
 };
 
 }  // namespace swan

@@ -28,6 +28,14 @@ enum class TurnRequest { kAuto, kLeft, kRight };
 inline constexpr std::array<EnumName<TurnRequest>, 3> kTurnRequestNames{
     {{TurnRequest::kAuto, "auto"}, {TurnRequest::kLeft, "left"}, {TurnRequest::kRight, "right"}}};
 
+/// What a preset-heading docking does when the estimated current makes the final heading
+/// impossible to hold at P0 (math.md §6.8).
+enum class FinalHeadingPolicy { kExact, kIntoCurrent, kAttempt };
+inline constexpr std::array<EnumName<FinalHeadingPolicy>, 3> kFinalHeadingPolicyNames{
+    {{FinalHeadingPolicy::kExact, "exact"},
+     {FinalHeadingPolicy::kIntoCurrent, "into_current"},
+     {FinalHeadingPolicy::kAttempt, "attempt"}}};
+
 /// Docking at a target with (optionally) a prescribed final heading (paper §6.1, math.md §6.2–6.4).
 struct DockParams {
   Vec3 target{50.0, 20.0, -50.0};  ///< P0 in {0} [m] (paper's example object O)
@@ -50,6 +58,8 @@ struct DockParams {
   double hold{120.0};                       ///< station keeping at P0 before the docking counts as done [s]
   double hold_bandwidth{0.2};               ///< natural frequency of the station-keeping position loop [rad/s]
   double arrival_speed_share{0.6};          ///< arrival needs the estimated speed below this share of speed_tolerance
+  FinalHeadingPolicy final_heading_policy{FinalHeadingPolicy::kExact};
+  double final_heading_change_max{kPi};  ///< into_current: the largest change from φ0 accepted [rad]
 
   /// The estimated speed below which the vehicle counts as arrived at P0 [m/s].
   double arrival_speed() const { return arrival_speed_share * speed_tolerance; }
@@ -158,6 +168,21 @@ struct DockParams {
              .source = "docs/guidance.md §12.2",
              .range_source = "positive, or the vehicle could never arrive; above 1 the arrival would admit speeds the "
                              "success criterion refuses"});
+    v.Enum("final_heading_policy", final_heading_policy,
+           std::span<const EnumName<FinalHeadingPolicy>>(kFinalHeadingPolicyNames),
+           {.doc = "preset heading only: when, on the braking leg at the target's height, the estimated current is "
+                   "clearly more across final_heading than the vehicle can hold at rest, exact refuses the docking "
+                   "there with the reason, into_current "
+                   "gives up the heading and docks with the nose into the current (free-heading hold), attempt "
+                   "reports the prediction and flies on with the heading",
+            .source = "math.md §6.8"});
+    v.Angle("final_heading_change_max_deg", final_heading_change_max,
+            {.unit = "deg",
+             .bounds = {0, 180, true, false},
+             .doc = "into_current only: the largest change from final_heading accepted; a current that needs more is "
+                    "refused as with exact (180: any heading the current imposes)",
+             .source = "math.md §6.8",
+             .range_source = "a heading change is at most half a turn; positive, or into_current would never apply"});
     v.Field("allow_staging", allow_staging,
             {.doc = "when no plan exists from the start (too close to P0), fly to a staging point on the approach axis "
                     "first; false: the plan fails with a status",

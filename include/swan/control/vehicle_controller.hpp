@@ -29,6 +29,7 @@ class VehicleController final : public Controller {
     if (degraded_failure_[0] != '\0') return degraded_failure_;
     return autopilot_.failure_reason();
   }
+  const char* mission_note() const override { return autopilot_.dock_supervisor().note(); }
 
   const Autopilot& autopilot() const { return autopilot_; }
   const ThrustVectorControl& tvc() const { return tvc_; }

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "mission_support.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/common/types.hpp"
 #include "swan/control/min_speed.hpp"
@@ -22,23 +23,15 @@
 namespace swan {
 namespace {
 
-std::string PaperScenario(const char* name) {
-  return std::string(SWAN_SOURCE_DIR) + "/scenarios/paper/" + name + ".yaml";
-}
+using mission_test::DockCurrent;
+using mission_test::MetricValue;
+using mission_test::PaperScenario;
 
 class CollectingRows final : public TelemetrySink {
  public:
   void Write(const TelemetryRow& row) override { rows.push_back(row); }
   std::vector<TelemetryRow> rows;
 };
-
-double MetricValue(const RunResult& r, std::string_view name) {
-  for (const Metric& m : r.metrics) {
-    if (m.name == name) return m.value;
-  }
-  ADD_FAILURE() << "metric " << name << " missing";
-  return std::nan("");
-}
 
 // The bounds are the paper's claims, written here independently of the scenario's criteria.
 constexpr double kDockPositionBound = 0.5;   // [m]
@@ -137,16 +130,6 @@ TEST(Missions, TheFreeHeadingDockingHoldsOnThePaperGeometry) {
 }
 
 // A steady current as an `environment.current` override: `along` m/s along the docking axis
-// h(phi0) (negative: against the vehicle, i.e. a head current) plus `across` m/s along its left
-// normal, converted from the plane (xi, zeta) = (X0, -Z0) to world (X0, Y0, Z0).
-std::string DockCurrent(const char* scenario, double along, double across) {
-  const ScenarioModel base = LoadAndBuildScenario(PaperScenario(scenario), {});
-  const double phi0 = base.params.mission.dock.final_heading;
-  const double xi = along * std::cos(phi0) - across * std::sin(phi0);
-  const double zeta = along * std::sin(phi0) + across * std::cos(phi0);
-  return "environment.current=[" + std::to_string(xi) + ",0," + std::to_string(-zeta) + "]";
-}
-
 // A current along the docking axis, against the vehicle, is held at P0 with the final heading:
 // the relative flow is along the hull, so the speed loop's thrust alone balances it.
 TEST(Missions, DockingUnderAHeadCurrentAlongTheAxisStopsAtTheObjectAligned) {
@@ -158,13 +141,16 @@ TEST(Missions, DockingUnderAHeadCurrentAlongTheAxisStopsAtTheObjectAligned) {
 
 // A current across the docking axis cannot be held at rest with the final heading (at rest the
 // deflected thrust gives no lateral force without a yaw moment, and the plant has no other yaw
-// moment then). The controller must say so: a failed mission that names the drift, measured
-// from the velocity over ground, before the time runs out, rather than wandering until finished.
+// moment then). Flown on regardless (final_heading_policy attempt: the prediction of math.md §6.8
+// would refuse it on the braking leg), the controller must still say so: a failed mission that
+// names the drift, measured from the velocity over ground, before the time runs out, rather than
+// wandering until finished.
 TEST(Missions, DockingUnderACurrentAcrossTheAxisFailsNamingTheDrift) {
   for (const double c : {0.1, 0.2}) {
     SCOPED_TRACE("cross current " + std::to_string(c) + " m/s");
     const ScenarioModel model =
-        LoadAndBuildScenario(PaperScenario("fig8_dock_plus90"), {DockCurrent("fig8_dock_plus90", 0.0, -c)});
+        LoadAndBuildScenario(PaperScenario("fig8_dock_plus90"),
+                             {DockCurrent("fig8_dock_plus90", 0.0, -c), "mission.dock.final_heading_policy=attempt"});
     const RunResult r = RunScenario(model, nullptr);
     EXPECT_EQ(r.status, RunStatus::kMissionFailed) << r.message;
     EXPECT_LT(r.sim_time, model.params.simulation.scheduler.duration);

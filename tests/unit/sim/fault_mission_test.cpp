@@ -153,8 +153,10 @@ TEST(FaultMission, TheWeakTestPausesWhileTheShaftAcceleratesHard) {
   // the default bound (weak_max_inertial_share = 1) the same run stays far from a false alarm.
   // The friction learning and the memory over pauses (which came later) are off, so that the
   // bound's own effect is what is measured. The arrival test of the time is kept (the full speed
-  // tolerance), so that the run replays the row's hard deceleration.
+  // tolerance), so that the run replays the row's hard deceleration, and the docking flies on
+  // although the current is beyond what the preset hold carries (final_heading_policy attempt).
   const std::vector<std::string> row = {"sensors.profile=mems_nav",
+                                        "mission.dock.final_heading_policy=attempt",
                                         "sensors.seed=1151067737",
                                         "mission.dock.arrival_speed_share=1",
                                         "environment.current=[0.0528830652256454, 0, 0.0528830652256454]",
@@ -367,9 +369,12 @@ TEST(DockingFailureText, WithoutACurrentTheDriftIsNotBlamedOnOne) {
 }
 
 TEST(DockingFailureText, ACrossCurrentIsNamedWithItsEstimateAndThePresetHeading) {
+  // Flown on past the prediction (final_heading_policy attempt; by default it is refused on the
+  // braking leg, DockingInACurrent.*), the stop at P0 fails naming the current.
   for (const char* profile : {"ideal", "mems_nav"}) {
     const std::string m =
-        FailureOf("fig8_dock_plus90", {"environment.current=[0.1, 0, 0]", std::string("sensors.profile=") + profile});
+        FailureOf("fig8_dock_plus90", {"environment.current=[0.1, 0, 0]", std::string("sensors.profile=") + profile,
+                                       "mission.dock.final_heading_policy=attempt"});
     EXPECT_NE(m.find("the estimated water current across the axis is"), std::string::npos) << m;
     EXPECT_NE(m.find("not with the final heading 90.0 deg"), std::string::npos) << m;
     EXPECT_EQ(m.find("no water current"), std::string::npos) << m;

@@ -1,0 +1,49 @@
+// The preset-heading hold's feasibility in a current (math.md §6.8).
+#include "swan/control/docking_feasibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "swan/common/angles.hpp"
+#include "swan/control/guidance.hpp"
+
+namespace swan {
+
+namespace {
+constexpr double kCurrentFloor = 0.005;  // [m/s] a cross current below this is not named
+constexpr double kCurrentSigmas = 2.0;   // ... nor one within this many of its own 1-sigmas
+}  // namespace
+
+CrossCurrent EstimatedCrossCurrent(const SensorData& s, double course) {
+  const Vec2 c = ToPlane(s.current_0);  // world (X0, −Z0): the docking plane
+  const Vec2 n = LeftNormal(course);
+  CrossCurrent out;
+  out.across = c.dot(n);
+  out.sigma = std::hypot(s.sigma_current.x() * n.x(), s.sigma_current.z() * n.y());
+  out.present = std::abs(out.across) > std::max(kCurrentFloor, kCurrentSigmas * out.sigma);
+  return out;
+}
+
+double PresetHoldCrossLimit(const DockParams& d, const VehicleModelParams& vehicle) {
+  const double side = kPaceMax * std::sin(kHoldOffsetShare * d.heading_tolerance);
+  return std::sqrt(side / vehicle.d2y);
+}
+
+PresetHoldPrediction PredictPresetHold(const SensorData& s, double final_heading, const DockParams& d,
+                                       const VehicleModelParams& vehicle) {
+  const CrossCurrent cc = EstimatedCrossCurrent(s, final_heading);
+  PresetHoldPrediction p;
+  p.evaluated = true;
+  p.across = cc.across;
+  p.sigma = cc.sigma;
+  p.limit = PresetHoldCrossLimit(d, vehicle);
+  // Refused only when the estimate is confident the cross component is beyond the limit: the
+  // navigation filter's cross-current error in still water reaches about twice its 1-sigma.
+  p.feasible = std::abs(cc.across) - kCurrentSigmas * cc.sigma <= p.limit;
+  const Vec2 c = ToPlane(s.current_0);
+  p.into_heading = c.norm() > 0.0 ? Bearing(-c) : final_heading;  // the nose against the flow
+  p.change = std::abs(WrapPi(p.into_heading - final_heading));
+  return p;
+}
+
+}  // namespace swan
