@@ -175,6 +175,15 @@ void Autopilot::UpdateSlip(const SensorData& s, double dt, bool climbing) {
   if (guidance_p_.slip_compensation && s.v_b.x() > guidance_p_.slip_min_speed &&
       horizontal > guidance_p_.slip_min_speed) {
     beta = WrapPi(s.heading - std::atan2(-v_0.z(), v_0.x()));
+    // On the braking leg of a docking predicted holdable (math.md §6.8; a free heading makes no
+    // prediction and always counts as holdable) the sideslip is let go: the
+    // hull turns onto the course over ground, so that the braking impulse is along the velocity
+    // and leaves no sway at the stop (a crabbed hull braked along itself keeps the velocity across
+    // it; docs/guidance.md §12.4). Flown on in a current predicted too strong, it keeps crabbing.
+    const bool braking = mission_.type == MissionType::kDock && !dock_.legs.empty() &&
+                         dock_.legs[static_cast<std::size_t>(leg_)].kind == LegKind::kBraking;
+    const PresetHoldPrediction& held = dock_supervisor_.prediction();
+    if (braking && (held.evaluated || !mission_.dock.constrained) && held.feasible) beta = 0.0;
     // Level legs fly the α = 0 equilibrium (thrust axis along the hull); the nose-up branch of a
     // climb is left once the climb ends (docs/guidance.md §4.1).
     if (climbing) alpha = s.pitch - std::atan2(v_0.y(), horizontal);

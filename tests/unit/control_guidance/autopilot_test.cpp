@@ -160,7 +160,11 @@ TEST(AutopilotToy, DocksFromAStartBehindAndCloseToTheTargetViaTheStagingPoint) {
 // current added. The autopilot must stop on the axis, see the drift over ground and fail with
 // that reason, its drift estimate matching the current's cross-axis component.
 TEST(AutopilotToy, ACurrentAcrossTheDockingAxisEndsTheDockingWithTheMeasuredDrift) {
-  const MissionParams m = Dock(DockMethod::kBrokenLine, 90.0);
+  // The current is given to the autopilot as its estimate, and the docking is flown on although
+  // it is predicted too strong to hold (final_heading_policy attempt; by default it would be
+  // refused on the braking leg, math.md §6.8), so that the stop's drift monitor is what ends it.
+  MissionParams m = Dock(DockMethod::kBrokenLine, 90.0);
+  m.dock.final_heading_policy = FinalHeadingPolicy::kAttempt;
   const double c = 0.1;  // [m/s], along +X0, i.e. to the right of phi0 = 90 deg
   const Vec3 current(c, 0.0, 0.0);
   Autopilot ap(AttitudeParams{}, SpeedParams{}, ToyGuidance(), m, VehicleModelParams{});
@@ -170,6 +174,7 @@ TEST(AutopilotToy, ACurrentAcrossTheDockingAxisEndsTheDockingWithTheMeasuredDrif
     const Vec3 dir(std::cos(v.heading) * std::cos(v.pitch), std::sin(v.pitch),
                    -std::sin(v.heading) * std::cos(v.pitch));
     s.v_b = RotationFromEuler({v.heading, v.pitch, 0.0}).transpose() * (v.u * dir + current);
+    s.current_0 = current;
     return s;
   };
   ASSERT_EQ(ap.Start(sense(0.0)).status, PlanStatus::kOk);

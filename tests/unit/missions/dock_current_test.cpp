@@ -62,30 +62,23 @@ TEST(DockingInACurrent, IntoCurrentGivesTheHeadingUpAndSaysSo) {
   EXPECT_EQ(MetricValue(narrow, "dock_heading_released"), 0.0);
 }
 
-// The limit against the plant, flown on regardless (attempt), on the three preset dockings: a
-// current of 1.5 times the limit across the axis, to either side, is not held. Half the limit is
-// held on one side only: the hull arrives with a few mm/s of sway left from the approach, to the
-// side of its last turn, which uses up part of the same sideways authority (docs/guidance.md
-// §12.3), so a current pushing the same way is not held.
+// The limit against the plant, flown on regardless (attempt), on the three preset dockings: half
+// the limit across the axis is held to either side, twice the limit to neither. (The plant holds
+// somewhat more than the limit on one side, 0.011-0.014 m/s, docs/guidance.md §12.3: the
+// prediction is on the safe side.)
 TEST(DockingInACurrent, ThePredictedLimitSeparatesTheCurrentsThatAreHeldFromThoseThatAreNot) {
   for (const char* scenario : {"fig8_dock_plus90", "fig8_dock_minus90", "dock_behind"}) {
     const double limit = Limit(scenario);
-    int held_below = 0;
-    for (const double across : {-0.5 * limit, 0.5 * limit, -1.5 * limit, 1.5 * limit}) {
+    for (const double across : {-0.5 * limit, 0.5 * limit, -2.0 * limit, 2.0 * limit}) {
       SCOPED_TRACE(std::string(scenario) + ", across " + std::to_string(across) + " m/s");
       const RunResult r =
           RunDock(scenario, {DockCurrent(scenario, 0.0, across), "mission.dock.final_heading_policy=attempt"});
       const bool predicted = MetricValue(r, "dock_hold_prediction") == 1.0;
       const bool held = r.status == RunStatus::kCompleted && MetricValue(r, "dock_position_error_m") <= 0.5;
       EXPECT_EQ(predicted, std::abs(across) <= limit) << r.message;
-      if (predicted) {
-        held_below += held ? 1 : 0;
-      } else {
-        EXPECT_FALSE(held) << r.message;
-        EXPECT_NE(r.message.find("final_heading_policy attempt"), std::string::npos) << r.message;
-      }
+      EXPECT_EQ(held, predicted) << r.message;
+      if (!predicted) EXPECT_NE(r.message.find("final_heading_policy attempt"), std::string::npos) << r.message;
     }
-    EXPECT_EQ(held_below, 1) << scenario;
   }
 }
 

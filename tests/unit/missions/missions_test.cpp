@@ -75,7 +75,7 @@ TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) { ExpectDo
 // metric (the worst over the hold at the servo rate) is no better than what the rows show.
 // Before station keeping existed, the vehicle drifted 0.96–1.12 m off P0 within 120 s.
 void ExpectHeld(const char* scenario, bool heading_constrained, double position_bound = kDockPositionBound,
-                const std::vector<std::string>& overrides = {}) {
+                const std::vector<std::string>& overrides = {}, double heading_bound = kDockHeadingBound) {
   const ScenarioModel model = LoadAndBuildScenario(PaperScenario(scenario), overrides);
   CollectingRows sink;
   const RunResult r = RunScenario(model, &sink);
@@ -105,7 +105,7 @@ void ExpectHeld(const char* scenario, bool heading_constrained, double position_
   EXPECT_GT(rows, static_cast<int>(10 * d.hold * 0.9)) << "the hold must be in the telemetry";
   EXPECT_LE(worst_position, position_bound) << scenario;
   EXPECT_LE(worst_speed, kDockSpeedBound) << scenario;
-  EXPECT_LE(worst_heading, kDockHeadingBound) << scenario;
+  EXPECT_LE(worst_heading, heading_bound) << scenario;
   EXPECT_GE(MetricValue(r, "dock_position_error_m"), worst_position - 1e-9) << scenario;
   EXPECT_GE(MetricValue(r, "dock_final_speed_mps"), worst_speed - 1e-9) << scenario;
   EXPECT_GE(MetricValue(r, "dock_heading_error_deg"), worst_heading - 1e-9) << scenario;
@@ -129,7 +129,23 @@ TEST(Missions, TheFreeHeadingDockingHoldsOnThePaperGeometry) {
   ExpectHeld("fig8_dock_free", false, kDockPositionBound, {"mission.dock.approach_length=0"});
 }
 
-// A steady current as an `environment.current` override: `along` m/s along the docking axis
+// Braked along the course over ground (docs/guidance.md §12.4), a preset-heading docking stops
+// without the sway that a crabbed hull used to keep, and holds the tighter 0.25 m and 2°
+// for the whole 120 s (0.22 m, 1.6° measured; 0.38–0.48 m before).
+TEST(Missions, EveryPresetDockingHoldsTheTighterBound) {
+  for (const char* scenario : {"fig8_dock_plus90", "fig8_dock_minus90", "dock_behind"}) {
+    ExpectHeld(scenario, true, 0.25, {}, 2.0);
+  }
+}
+
+// On navigation-grade sensors (mems_nav) the three preset dockings hold the paper's bounds for the
+// whole hold too (before the braking change only fig8_dock_minus90 did).
+TEST(Missions, OnNavigationGradeSensorsThePresetDockingsHoldThePaperBounds) {
+  for (const char* scenario : {"fig8_dock_plus90", "fig8_dock_minus90", "dock_behind"}) {
+    ExpectHeld(scenario, true, kDockPositionBound, {"sensors.profile=mems_nav"});
+  }
+}
+
 // A current along the docking axis, against the vehicle, is held at P0 with the final heading:
 // the relative flow is along the hull, so the speed loop's thrust alone balances it.
 TEST(Missions, DockingUnderAHeadCurrentAlongTheAxisStopsAtTheObjectAligned) {

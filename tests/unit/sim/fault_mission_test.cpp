@@ -248,14 +248,16 @@ TEST(FaultMission, APropellerReversalInTheDegradedModeKeepsTheRollWithinItsBound
 }
 
 TEST(FaultMission, AMissionThatFailsOnTwoDrivesEndsWithTheDegradedStatusAndBothReasons) {
-  // Drive 3 stuck at 60 s of fig8_dock_plus90: the docking on two drives does not settle within
-  // the 120 s hold (docs/faults.md); the run says it failed in the degraded mode, and why.
-  const ScenarioParams p =
-      LoadPreset("fig8_dock_plus90", {"drives.fault_motor=3", "drives.fault_time=60", "drives.fault_kind=stuck"});
+  // Drive 1 stuck at 60 s of dock_behind on navigation-grade sensors: the docking on two drives
+  // does not settle within the 120 s hold; the run says it failed in the degraded mode, and why.
+  // (With ideal sensors every shipped preset docking now completes on two drives, whichever drive
+  // is held at 60 or 90 s: docs/faults.md.)
+  const ScenarioParams p = LoadPreset("dock_behind", {"drives.fault_motor=1", "drives.fault_time=60",
+                                                      "drives.fault_kind=stuck", "sensors.profile=mems_nav"});
   const RunResult r = RunScenario(ScenarioModel::Build(p), nullptr);
   ASSERT_EQ(r.status, RunStatus::kDegradedFailed) << r.message;
   EXPECT_EQ(ToString(r.status), "degraded_failed");
-  EXPECT_NE(r.message.find("drive 3 stuck at t = 60.04"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("drive 1 stuck at t = 60.04"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("two drives"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("docking:"), std::string::npos) << "the mission's own reason: " << r.message;
   EXPECT_FALSE(RunSucceeded(r));
