@@ -77,7 +77,9 @@ TEST(DockingInACurrent, ThePredictedLimitSeparatesTheCurrentsThatAreHeldFromThos
       const bool held = r.status == RunStatus::kCompleted && MetricValue(r, "dock_position_error_m") <= 0.5;
       EXPECT_EQ(predicted, std::abs(across) <= limit) << r.message;
       EXPECT_EQ(held, predicted) << r.message;
-      if (!predicted) EXPECT_NE(r.message.find("final_heading_policy attempt"), std::string::npos) << r.message;
+      if (!predicted) {
+        EXPECT_NE(r.message.find("final_heading_policy attempt"), std::string::npos) << r.message;
+      }
     }
   }
 }
