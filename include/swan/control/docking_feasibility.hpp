@@ -3,9 +3,8 @@
 /// docs/guidance.md §12.3). At rest the only lateral force is the deflected thrust, which also
 /// turns the hull, so the preset hold of math.md §6.6 carries a current across the final heading
 /// only up to what its pacing strokes push sideways. The prediction compares the navigation
-/// estimate's cross component with that limit; the supervisor makes it once, on entering the
-/// docking axis (the final approach, or the braking leg without one), while the vehicle still moves and the current is
-/// observable.
+/// estimate's cross component with that limit; the supervisor makes it once, on the braking leg
+/// at the target's height while the vehicle still moves and the current is observable.
 #include "swan/common/signals.hpp"
 #include "swan/control/min_speed.hpp"
 #include "swan/control/mission_params.hpp"
@@ -32,9 +31,9 @@ CrossCurrent EstimatedCrossCurrent(const SensorData& s, double course);
 /// offset, sqrt(kPaceMax·sin β / d2y).
 double PresetHoldCrossLimit(const DockParams& d, const VehicleModelParams& vehicle);
 
-/// The verdict on one docking, made on reaching the docking axis from the navigation estimate.
+/// The verdict on one docking, made on the braking leg from the navigation estimate.
 struct PresetHoldPrediction {
-  bool evaluated{false};     ///< made (preset heading, docking axis reached)
+  bool evaluated{false};     ///< made (preset heading, braking leg reached at the target's height)
   bool feasible{true};       ///< not clearly beyond the limit: |across| − 2σ ≤ limit
   double across{0.0};        ///< estimated current across φ0 [m/s] (left positive)
   double sigma{0.0};         ///< its 1-sigma [m/s]

@@ -53,8 +53,8 @@ class DockingSupervisor {
   /// Filtered velocity over ground across the docking axis while stopping [m/s].
   double drift() const { return drift_; }
   const char* failure_reason() const { return failure_; }
-  /// Preset heading: the verdict on holding φ0 in the estimated current, made on entering the
-  /// docking axis (math.md §6.8); not evaluated before, nor for a free final heading.
+  /// Preset heading: the verdict on holding φ0 in the estimated current, made on the braking
+  /// leg at the target's height (math.md §6.8); not evaluated before, nor for a free final heading.
   const PresetHoldPrediction& prediction() const { return prediction_; }
   /// `final_heading_policy: into_current` applied: the docking goes on with a free final heading.
   bool heading_released() const { return preset_ && !d_.constrained; }
@@ -98,7 +98,7 @@ class DockingSupervisor {
             DockingTick& tick);
   void Hold(const SensorData& s, const DockingPlan& plan, double dt, double course, AutopilotOutput& out,
             DockingTick& tick);
-  /// Preset heading, on reaching the docking axis: predicts whether φ0 can be held in the estimated current
+  /// Preset heading, on the braking leg: predicts whether φ0 can be held in the estimated current
   /// and applies final_heading_policy; false when the docking is refused.
   bool CheckPresetHold(const SensorData& s, const DockingPlan& plan);
   void WriteDriftReason(const SensorData& s, const DockingPlan& plan, double course);
