@@ -205,6 +205,7 @@ const char* LegKindName(LegKind k) {
     case LegKind::kLine: return "line";
     case LegKind::kArc: return "arc";
     case LegKind::kBraking: return "braking";
+    case LegKind::kSpiral: return "spiral";
   }
   return "?";
 }
@@ -213,7 +214,7 @@ const char* LegKindName(LegKind k) {
 py::dict PlanDock(const Scenario& s, const std::optional<std::array<double, 3>>& start) {
   const ScenarioParams& p = s.model->params;
   const Vec3 a = start ? Vec3((*start)[0], (*start)[1], (*start)[2]) : p.initial.p_0G;
-  const DockingPlan plan = PlanDocking(p.mission.dock, a);
+  const DockingPlan plan = PlanMissionDocking(p.mission.dock, a, p.initial.heading, p.controller.guidance.level_length);
   py::dict d;
   d["status"] = std::string(PlanStatusName(plan.status));
   d["method"] = plan.method == DockMethod::kCircle ? "circle" : "broken_line";
@@ -224,6 +225,7 @@ py::dict PlanDock(const Scenario& s, const std::optional<std::array<double, 3>>&
   d["target"] = Tuple3(plan.target);
   d["final_heading"] = plan.final_heading;
   d["staging_point"] = Tuple2(plan.staging_point);
+  d["spiral"] = plan.spiral;
   d["length"] = plan.length;
   py::list legs;
   for (const Leg& l : plan.legs) {
@@ -236,6 +238,7 @@ py::dict PlanDock(const Scenario& s, const std::optional<std::array<double, 3>>&
     x["turn"] = l.turn;
     x["sweep"] = l.sweep;
     x["length"] = l.length;
+    x["climb"] = l.climb;
     legs.append(x);
   }
   d["legs"] = legs;

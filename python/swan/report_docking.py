@@ -32,10 +32,11 @@ def _sample_leg(leg: Dict[str, Any], n: int = 60) -> np.ndarray:
     """Points (ξ, ζ) along one planned leg."""
     a = np.array(leg["from"], dtype=float)
     b = np.array(leg["to"], dtype=float)
-    if leg["kind"] == "arc" and leg["radius"] > 0:
+    if leg["kind"] in ("arc", "spiral") and leg["radius"] > 0:
+        # A spiral is drawn in the plane as its circle, over its nominal sweep.
         c = np.array(leg["centre"], dtype=float)
         a0 = math.atan2(a[1] - c[1], a[0] - c[0])
-        s = np.linspace(0.0, float(leg["sweep"]), n)
+        s = np.linspace(0.0, float(leg["sweep"]), max(n, int(n * float(leg["sweep"]) / math.pi)))
         ang = a0 + float(leg["turn"]) * s
         return np.column_stack([c[0] + leg["radius"] * np.cos(ang), c[1] + leg["radius"] * np.sin(ang)])
     return np.vstack([a, b])

@@ -10,6 +10,9 @@ mission:
     constrained: false
     final_heading_deg: 0
     method: broken_line
+    # The paper flies mode 1 on the straight line of sight; its first leg climbs 20 m at 31 deg,
+    # just steeper than the default spiral_climb_deg (30), so the spiral is kept off here.
+    spiral_climb_deg: 35
 # The docking completes after keeping station at P0 for mission.dock.hold (120 s by default);
 # the dock_* criteria are the worst values over that hold.
 simulation: {duration: 400, record_rate: 10}

@@ -77,6 +77,7 @@ PlanReport Autopilot::Start(const SensorData& s) {
   transit_speed_ = mission_.dock.cruise_speed;
   sideslip_ = 0.0;
   angle_of_attack_ = 0.0;
+  start_heading_ = s.heading;
   report_ = Plan(s.p_0G);
   dock_supervisor_.Start(start_y_, transit_speed_);
   state_ = report_.status == PlanStatus::kOk ? MissionState::kRunning : MissionState::kFailed;

@@ -56,7 +56,7 @@ PlanReport Autopilot::Plan(const Vec3& start) {
 PlanReport Autopilot::PlanDock(const Vec3& start, double v_top) {
   const DockParams& d = mission_.dock;
   if (d.cruise_speed > v_top) return TooFast(d.cruise_speed, "mission.dock.cruise_speed", v_top);
-  dock_ = PlanDocking(d, start);
+  dock_ = PlanMissionDocking(d, start, start_heading_, guidance_p_.level_length);
   if (dock_.status != PlanStatus::kOk) {
     PlanReport r{dock_.status, "mission.dock: ", "mission.dock.target"};
     switch (dock_.status) {
@@ -75,6 +75,19 @@ PlanReport Autopilot::PlanDock(const Vec3& start, double v_top) {
       case PlanStatus::kStartAtTarget: r.message += "the start point coincides with the target; nothing to fly"; break;
       default: r.message += PlanStatusName(dock_.status);
     }
+    return r;
+  }
+  if (dock_.spiral) {
+    // The height is changed on the spiral, at its slope and the speed that slope needs.
+    const double v_spiral = ClimbSpeed(d.spiral_climb);
+    transit_speed_ = std::max(d.cruise_speed, v_spiral);
+    if (v_spiral <= v_top) return Ok();
+    PlanReport r{PlanStatus::kPitchBeyondLimit, "", "mission.dock.spiral_climb_deg"};
+    r.message = Printf(
+        "mission.dock: the height change of %.1f m is flown on a spiral at spiral_climb_deg = %.1f deg, which needs "
+        "%.2f m/s, more than the top speed %.2f m/s; lower spiral_climb_deg (at most %.1f deg at the top speed)",
+        d.target.y() - start.y(), RadToDeg(d.spiral_climb), v_spiral, v_top,
+        RadToDeg(MaxClimbAngle(vehicle_, v_top, guidance_p_.min_speed_margin * vehicle_.delta_d_max)));
     return r;
   }
   // The first leg carries the height change. Its speed set-point is raised to what a steady

@@ -278,4 +278,93 @@ DockingPlan PlanDocking(const DockParams& p, const Vec3& start) {
   return plan;
 }
 
+double FirstLegClimb(const DockingPlan& plan, double start_y, double level_length) {
+  if (plan.legs.empty()) return 0.0;
+  const double length = plan.legs.front().length;
+  const double climb_length = std::max(length - std::min(level_length, 0.5 * length), 1e-9);
+  return std::atan2(std::abs(plan.target.y() - start_y), climb_length);
+}
+
+namespace {
+
+// The exit angle of a spiral (centre c, radius r, turn) whose tangent there points at q: the
+// tangent from q touches the circle acos(r/d) before the bearing of q, d = |q − c| (a point
+// inside, or on, the circle gets the angle whose tangent points straight at it).
+double SpiralExitAngle(const Vec2& c, double r, int turn, const Vec2& q) {
+  const double d = (q - c).norm();
+  const double off = d > r ? std::acos(r / d) : kPi / 2;
+  return Bearing(q - c) - turn * off;
+}
+
+}  // namespace
+
+DockingPlan PlanMissionDocking(const DockParams& p, const Vec3& start, double start_heading, double level_length) {
+  DockingPlan direct = PlanDocking(p, start);
+  const double dy = p.target.y() - start.y();
+  if (direct.status != PlanStatus::kOk || FirstLegClimb(direct, start.y(), level_length) <= p.spiral_climb) {
+    return direct;
+  }
+  // The circle through A tangent to the start heading, turning towards the target.
+  const Vec2 a = ToPlane(start);
+  const Vec2 h = HeadingDir(start_heading);
+  const Vec2 to_target = ToPlane(p.target) - a;
+  const int turn = h.x() * to_target.y() - h.y() * to_target.x() >= 0.0 ? +1 : -1;
+  const double r = p.spiral_radius;
+  const Vec2 c = a + turn * r * Vec2(-h.y(), h.x());
+  // The exit E and the plan from it depend on each other (the plan's first way point Q moves with
+  // its start, in steps where the broken line's vertex count changes). E is the point of the
+  // circle whose tangent points most nearly at the Q of its own plan: a scan every 5° of the
+  // circle, then fixed-point steps E <- tangent point towards Q from the best one, keeping the best.
+  const double y_d = p.target.y();
+  auto misalignment = [&](double angle, DockingPlan& out) {
+    const Vec2 e = c + r * HeadingDir(angle);
+    out = PlanDocking(p, FromPlane(e, y_d));
+    if (out.status != PlanStatus::kOk) return kPi;
+    const Vec2 to_q = out.legs.front().to - e;
+    if (to_q.norm() < 1e-9) return 0.0;
+    return std::abs(WrapPi(Bearing(to_q) - (angle + turn * kPi / 2)));
+  };
+  DockingPlan plan, trial;
+  double best_angle = 0.0;
+  double best = 2.0 * kPi;
+  for (int i = 0; i < 72; ++i) {
+    const double angle = i * kTwoPi / 72.0;
+    if (const double m = misalignment(angle, trial); m < best) {
+      best = m;
+      best_angle = angle;
+    }
+  }
+  double angle = best_angle;
+  for (int k = 0; k < 8 && best > 1e-9; ++k) {
+    misalignment(angle, trial);
+    if (trial.status != PlanStatus::kOk) break;
+    angle = SpiralExitAngle(c, r, turn, trial.legs.front().to);
+    if (const double m = misalignment(angle, trial); m < best) {
+      best = m;
+      best_angle = angle;
+    }
+  }
+  misalignment(best_angle, plan);
+  if (plan.status != PlanStatus::kOk) return plan;
+  const Vec2 e = c + r * HeadingDir(best_angle);
+  Leg spiral;
+  spiral.kind = LegKind::kSpiral;
+  spiral.from = a;
+  spiral.to = e;
+  spiral.centre = c;
+  spiral.radius = r;
+  spiral.turn = turn;
+  spiral.climb = p.spiral_climb;
+  // The arc from A to E, and as many whole turns before it as the height change needs.
+  const double arc = std::fmod(turn * (Bearing(e - c) - Bearing(a - c)) + 2.0 * kTwoPi, kTwoPi);
+  const double climb_arc = std::abs(dy) / std::tan(p.spiral_climb) / r;
+  spiral.sweep = arc + kTwoPi * std::max(0.0, std::ceil((climb_arc - arc) / kTwoPi));
+  spiral.length = r * spiral.sweep;
+  plan.legs.insert(plan.legs.begin(), spiral);
+  plan.start = start;
+  plan.spiral = true;
+  plan.length += spiral.length;
+  return plan;
+}
+
 }  // namespace swan

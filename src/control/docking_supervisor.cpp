@@ -21,6 +21,8 @@ constexpr double kDriftFilterTime = 3.0;    // [s]
 constexpr double kDriftWindow = 12.0;       // [s]
 constexpr double kDriftRange = 3.0;         // the monitor runs within this many braking-leg lengths of P0
 constexpr double kPredictHeightBand = 1.0;  // [m] the preset-hold prediction waits for the target's height within this
+constexpr double kSpiralHeightBand = 0.5;   // [m] the spiral has reached the target's height within this
+constexpr double kSpiralExitWindow = 0.5;   // [rad] the exit angle counts as passed this far after it
 }  // namespace
 
 DockingSupervisor::DockingSupervisor(const DockParams& dock, const GuidanceParams& guidance,
@@ -49,13 +51,14 @@ void DockingSupervisor::Start(double start_y, double transit_speed) {
   hold_offset_ = 0.0;
   d_.constrained = preset_;
   prediction_ = {};
+  spiral_level_ = false;
   failure_[0] = '\0';
   note_[0] = '\0';
 }
 
 bool DockingSupervisor::Docked(const SensorData& s, const DockingPlan& plan) const {
   const DockParams& d = d_;
-  if ((s.p_0G - d.target).norm() > d.position_tolerance) return false;
+  if ((s.p_0G - d.target).norm() > d.arrival_position()) return false;
   if (s.v_b.norm() > d.arrival_speed()) return false;
   if (d.constrained && std::abs(WrapPi(s.heading - plan.final_heading)) > d.heading_tolerance) return false;
   return true;
@@ -90,6 +93,7 @@ DockingTick DockingSupervisor::Update(const SensorData& s, double dt, const Dock
     case LegKind::kLine: advance = FlyLine(t, out, tick); break;
     case LegKind::kArc: advance = FlyArc(t, out); break;
     case LegKind::kBraking: FlyBraking(t, out, tick); break;
+    case LegKind::kSpiral: advance = FlySpiral(t, out, tick); break;
   }
   if (advance && !last) {
     ++leg_;
@@ -121,6 +125,29 @@ bool DockingSupervisor::FlyTransit(const LegTick& t, AutopilotOutput& out, Docki
   out.cross_track = tr.cross_track;
   out.phase = AutopilotPhase::kTransit;
   return (t.leg.to - t.q).norm() <= g_.acceptance || tr.along >= tr.length - g_.acceptance;
+}
+
+// The height-change spiral (docs/guidance.md §5.1): the circle is tracked as an arc while the
+// vertical LOS to the target's height, γ* = atan(e_y/Δ_v), is flown with its slope capped at the
+// spiral's angle, at the speed that climb needs. At the height the vehicle slows to the cruise
+// speed, holds the height and leaves the circle where its tangent points along the next leg.
+bool DockingSupervisor::FlySpiral(const LegTick& t, AutopilotOutput& out, DockingTick& tick) {
+  const ArcTrack at = TrackArc(t.q, t.leg.centre, t.leg.radius, t.leg.turn, g_.lookahead);
+  out.heading_ref = at.heading_ref;
+  out.cross_track = at.cross_track;
+  out.phase = AutopilotPhase::kTransit;
+  const double e_y = t.y_d - t.s.p_0G.y();
+  if (std::abs(e_y) <= kSpiralHeightBand) spiral_level_ = true;
+  if (!spiral_level_) {
+    out.pitch_ref = std::clamp(std::atan2(e_y, g_.depth_lookahead), -t.leg.climb, t.leg.climb);
+    out.speed_ref = transit_speed_;
+    tick.climbing = true;
+    return false;
+  }
+  out.pitch_ref = t.depth_pitch;
+  out.speed_ref = d_.cruise_speed;
+  const double past = t.leg.turn * WrapPi(at.angle - Bearing(t.leg.to - t.leg.centre));
+  return past >= 0.0 && past < kSpiralExitWindow;
 }
 
 bool DockingSupervisor::FlyLine(const LegTick& t, AutopilotOutput& out, DockingTick& tick) const {

@@ -107,6 +107,8 @@ const std::map<std::string, std::string> kExpected = {
     {"dock_policy_free_heading", ":6:27: mission.dock.final_heading_policy = into_current: applies to a preset final"},
     {"dock_policy_unknown",
      ":5:27: mission.dock.final_heading_policy = sideways: one of: exact, into_current, attempt"},
+    {"dock_spiral_climb_steep", ":5:23: mission.dock.spiral_climb_deg = 75: in [1, 60] deg"},
+    {"dock_spiral_radius_zero", ":5:20: mission.dock.spiral_radius = 0: in (0, 1e+05] m"},
     {"dock_unreachable_climb", "mission.path"},
     {"dt_negative", "simulation.dt = -0.001"},
     {"dt_zero", ":2:7: simulation.dt = 0"},

@@ -455,3 +455,27 @@ def test_the_thrust_axis_turns_with_heading_pitch_and_deflection():
     dd = tel["delta_d"]    # δd tilts the axis in the vertical plane of the hull
     np.testing.assert_allclose(report.thrust_axis_world(up, np.arange(n)),
                                np.column_stack([np.cos(dd), np.sin(dd), zero]), atol=1e-12)
+
+
+def test_a_steep_targets_plan_starts_with_the_spiral_and_is_drawn_as_its_circle():
+    """A target 47 m below (a 70 deg first leg) is planned with the height-change spiral first
+    (docs/guidance.md §5.1); the report draws that leg on its circle, from the start."""
+    from conftest import SOURCE_DIR
+    from swan import _swan
+    from swan.report_docking import _sample_leg
+    sc = _swan.load_scenario_file(os.path.join(SOURCE_DIR, "scenarios", "paper", "fig8_dock_plus90.yaml"),
+                                  ["mission.dock.target=[8.75,-47.31,32.49]"])
+    plan = _swan.plan_docking(sc)
+    assert plan["status"] == "ok" and plan["spiral"]
+    leg = plan["legs"][0]
+    assert leg["kind"] == "spiral" and leg["radius"] == pytest.approx(10.0)
+    pts = _sample_leg(leg)
+    centre = np.array(leg["centre"])
+    assert np.allclose(np.hypot(*(pts - centre).T), leg["radius"])
+    assert np.allclose(pts[0], leg["from"])
+    assert np.allclose(pts[-1], leg["to"], atol=1e-6)
+    assert plan["legs"][1]["from"] == pytest.approx(leg["to"])
+    # The paper's own mission has none.
+    plain = _swan.plan_docking(_swan.load_scenario_file(
+        os.path.join(SOURCE_DIR, "scenarios", "paper", "fig8_dock_plus90.yaml"), []))
+    assert not plain["spiral"] and all(l["kind"] != "spiral" for l in plain["legs"])

@@ -157,6 +157,7 @@ class Autopilot {
   int leg_{0};
   double path_s_{0.0};
   double start_y_{0.0};          ///< height of the start point [m]
+  double start_heading_{0.0};    ///< heading at the start (the height-change spiral is tangent to it) [rad]
   double transit_speed_{0.0};    ///< speed set-point of the first docking leg [m/s]
   double sideslip_{0.0};         ///< filtered β [rad]
   double angle_of_attack_{0.0};  ///< filtered α [rad]

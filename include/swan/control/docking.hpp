@@ -64,6 +64,7 @@ enum class LegKind {
   kLine,     ///< segment following from → to in the target's plane
   kArc,      ///< contour on the circle (centre, radius, turn) from `from` over `sweep`
   kBraking,  ///< segment following P1 → P0 with the braking speed profile
+  kSpiral,   ///< height change on the circle (centre, radius, turn) at slope `climb`, left at `to`
 };
 
 struct Leg {
@@ -76,6 +77,7 @@ struct Leg {
   double sweep{0.0};
   double length{0.0};    ///< horizontal length [m]
   bool approach{false};  ///< the straight final approach on the docking axis before the braking leg
+  double climb{0.0};     ///< kSpiral: the flight-path angle of the height change, unsigned [rad]
 };
 
 /// A docking plan, exposed for plotting and telemetry.
@@ -89,6 +91,7 @@ struct DockingPlan {
   Vec3 target{Vec3::Zero()};  ///< P0 [m]
   double final_heading{0.0};  ///< φ0 actually used (unconstrained: bearing A → P0) [rad]
   Vec2 staging_point{Vec2::Zero()};
+  bool spiral{false};        ///< the height change is flown first, on the spiral that is legs[0]
   BrokenLine broken_line{};  ///< broken-line method (from the start or the staging point)
   CircleApproach circle{};   ///< circle method
   std::vector<Leg> legs;     ///< what is flown, in order; the last leg is kBraking
@@ -102,6 +105,15 @@ struct DockingPlan {
 /// close (if allowed).
 DockingPlan PlanDocking(const DockParams& p, const Vec3& start);
 
+/// Slope of the first leg's height change: the height from `start` to P0 over the leg's length
+/// less the level end min(level_length, half the leg) (docs/guidance.md §4.1) [rad].
+double FirstLegClimb(const DockingPlan& plan, double start_y, double level_length);
+/// The plan a mission flies (docs/guidance.md §5.1): PlanDocking from `start`, unless its first
+/// leg would climb or dive steeper than p.spiral_climb. Then the height is changed first on a
+/// spiral of p.spiral_radius through the start, tangent to `start_heading` and turning towards
+/// the target, and the docking is planned from the spiral's exit E at the target's height; E is
+/// where the circle's tangent points at that plan's first way point.
+DockingPlan PlanMissionDocking(const DockParams& p, const Vec3& start, double start_heading, double level_length);
 /// Circumradius of the broken-line polygon, R_L / (2 sin(|φ_Δ|/2)) [m].
 double PolygonRadius(double segment_length, double turn_angle);
 

@@ -77,6 +77,7 @@ class DockingSupervisor {
   bool FlyTransit(const LegTick& t, AutopilotOutput& out, DockingTick& tick) const;
   bool FlyLine(const LegTick& t, AutopilotOutput& out, DockingTick& tick) const;
   bool FlyArc(const LegTick& t, AutopilotOutput& out);
+  bool FlySpiral(const LegTick& t, AutopilotOutput& out, DockingTick& tick);
   void FlyBraking(const LegTick& t, AutopilotOutput& out, DockingTick& tick);
   /// Braking onto P0 (neither holding nor backing off): arrival, retry or failure.
   void Stop(const LegTick& t, const SegmentTrack& tr, double lookahead, AutopilotOutput& out, DockingTick& tick);
@@ -131,6 +132,7 @@ class DockingSupervisor {
   double hold_sign_{1.0};       ///< latched sign of the station-keeping thrust
   double hold_offset_{0.0};     ///< heading offset steering sideways while holding [rad]
   PresetHoldPrediction prediction_{};
+  bool spiral_level_{false};  ///< the spiral has reached the target's height
   char failure_[640]{};
   char note_[320]{};
 };

@@ -58,11 +58,20 @@ struct DockParams {
   double hold{120.0};                       ///< station keeping at P0 before the docking counts as done [s]
   double hold_bandwidth{0.2};               ///< natural frequency of the station-keeping position loop [rad/s]
   double arrival_speed_share{0.6};          ///< arrival needs the estimated speed below this share of speed_tolerance
+  double arrival_position_share{0.6};       ///< free final heading: arrival within this share of position_tolerance
   FinalHeadingPolicy final_heading_policy{FinalHeadingPolicy::kExact};
   double final_heading_change_max{kPi};  ///< into_current: the largest change from φ0 accepted [rad]
+  double spiral_climb{DegToRad(30.0)};  ///< steepest first leg; a steeper height change is a spiral at this slope [rad]
+  double spiral_radius{10.0};           ///< radius of the height-change spiral [m]
 
   /// The estimated speed below which the vehicle counts as arrived at P0 [m/s].
   double arrival_speed() const { return arrival_speed_share * speed_tolerance; }
+  /// The distance from P0 within which the vehicle counts as arrived [m]: with a free final
+  /// heading a share of the tolerance (the vectored hold homes onto P0 from anywhere near it), with
+  /// a preset one the tolerance itself (at rest it has no authority across the axis, docs/guidance.md §12.5).
+  double arrival_position() const {
+    return constrained ? position_tolerance : arrival_position_share * position_tolerance;
+  }
 
   template <class V>
   void Visit(V& v) {
@@ -168,6 +177,16 @@ struct DockParams {
              .source = "docs/guidance.md §12.2",
              .range_source = "positive, or the vehicle could never arrive; above 1 the arrival would admit speeds the "
                              "success criterion refuses"});
+    v.Field(
+        "arrival_position_share", arrival_position_share,
+        {.unit = "",
+         .bounds = {0.0, 1.0, true, false},
+         .doc = "free final heading only: the arrival at P0 (start of the hold) needs the vehicle within this share "
+                "of position_tolerance; until then it homes onto P0, so that the hold does not begin at the edge "
+                "of the tolerance (1: the tolerance itself)",
+         .source = "docs/guidance.md §12.5",
+         .range_source = "positive, or the vehicle could never arrive; above 1 the arrival would admit positions the "
+                         "success criterion refuses"});
     v.Enum("final_heading_policy", final_heading_policy,
            std::span<const EnumName<FinalHeadingPolicy>>(kFinalHeadingPolicyNames),
            {.doc = "preset heading only: when, on the braking leg at the target's height, the estimated current is "
@@ -183,6 +202,20 @@ struct DockParams {
                     "refused as with exact (180: any heading the current imposes)",
              .source = "math.md §6.8",
              .range_source = "a heading change is at most half a turn; positive, or into_current would never apply"});
+    v.Angle("spiral_climb_deg", spiral_climb,
+            {.unit = "deg",
+             .bounds = {1, 60},
+             .doc = "steepest flight-path angle the first leg (the one that carries the height change) is planned "
+                    "with; a steeper height change is flown first, on a spiral at this angle next to the start, and "
+                    "the docking is planned from where the spiral ends at the target's height",
+             .source = "docs/guidance.md §5.1",
+             .range_source = "at least 1°, or every height change would spiral; at most 60°, beyond which the "
+                             "steady climb needs more than the top speed of this vehicle class"});
+    v.Field("spiral_radius", spiral_radius,
+            {.unit = "m",
+             .bounds = ranges::Length(false),
+             .doc = "radius of the height-change spiral (at least the turn radius at the spiral's speed)",
+             .source = "docs/guidance.md §5.1"});
     v.Field("allow_staging", allow_staging,
             {.doc = "when no plan exists from the start (too close to P0), fly to a staging point on the approach axis "
                     "first; false: the plan fails with a status",

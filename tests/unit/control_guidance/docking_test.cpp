@@ -1,6 +1,7 @@
 // Docking planner: the tables of math.md §6.2/§6.3 and geometric invariants over random cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -289,6 +290,97 @@ TEST(PlanDocking, FinalApproachIsThePapersPlanToAShiftedTargetStretchedAlongTheA
       EXPECT_GT(d.dot(h), 0.0);
       ExpectConsistent(with, p, start);
     }
+  }
+}
+
+// The height-change spiral (docs/guidance.md §5.1): steep targets get a spiral through the start
+// whose exit tangent points at the first way point of the plan made from the exit, at the target's
+// height; that rest of the plan is PlanDocking's own from there. Checked over targets above and
+// below, both methods, preset and free headings, and start headings all round.
+TEST(PlanMissionDocking, ASteepTargetSpiralsFirstAndLeavesTangentTowardsThePlanFromTheExit) {
+  std::mt19937 rng(1501);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  int spirals = 0;
+  double worst_turn = 0.0;
+  int tangent_exits = 0;
+  for (int k = 0; k < 60; ++k) {
+    DockParams p;
+    const double bearing = angle(rng);
+    const double horizontal = 10.0 + 30.0 * std::abs(std::sin(angle(rng)));
+    const double height = (k % 2 == 0 ? 1.0 : -1.0) * (25.0 + 30.0 * std::abs(std::cos(angle(rng))));
+    p.target = Vec3(horizontal * std::cos(bearing), height, -horizontal * std::sin(bearing));
+    p.final_heading = angle(rng);
+    p.constrained = k % 3 != 0;
+    p.method = k % 4 == 1 ? DockMethod::kCircle : DockMethod::kBrokenLine;
+    const double heading0 = angle(rng);
+    const Vec3 start = Vec3::Zero();
+    const DockingPlan direct = PlanDocking(p, start);
+    ASSERT_EQ(direct.status, PlanStatus::kOk);
+    const bool steep = FirstLegClimb(direct, 0.0, 10.0) > p.spiral_climb;
+    const DockingPlan plan = PlanMissionDocking(p, start, heading0, 10.0);
+    ASSERT_EQ(plan.status, PlanStatus::kOk);
+    ASSERT_EQ(plan.spiral, steep) << k;
+    if (!steep) {
+      EXPECT_EQ(plan.legs.size(), direct.legs.size());
+      continue;
+    }
+    ++spirals;
+    const Leg& sp = plan.legs.front();
+    ASSERT_EQ(sp.kind, LegKind::kSpiral);
+    // Through the start, tangent to the start heading, on the side of the target.
+    const Vec2 a = ToPlane(start);
+    EXPECT_NEAR((a - sp.centre).norm(), p.spiral_radius, 1e-9);
+    EXPECT_NEAR((sp.centre - a).dot(HeadingDir(heading0)), 0.0, 1e-9);
+    const Vec2 to_target = ToPlane(p.target) - a;
+    const Vec2 h0 = HeadingDir(heading0);
+    EXPECT_GE(sp.turn * (h0.x() * to_target.y() - h0.y() * to_target.x()), 0.0);
+    // The exit: on the circle, the plan from it at the target's height, leaving along the tangent.
+    EXPECT_NEAR((sp.to - sp.centre).norm(), p.spiral_radius, 1e-9);
+    const DockingPlan rest = PlanDocking(p, FromPlane(sp.to, p.target.y()));
+    ASSERT_EQ(rest.legs.size() + 1, plan.legs.size());
+    for (std::size_t i = 0; i < rest.legs.size(); ++i) {
+      EXPECT_NEAR((plan.legs[i + 1].to - rest.legs[i].to).norm(), 0.0, 1e-9) << k << " leg " << i;
+    }
+    // The exit makes the turn onto the next leg as small as any point of the circle does
+    // (brute force every degree; the planner scans every 5° and refines): the turn at the exit
+    // is the angle between the circle's tangent and the way to the plan's first way point.
+    const auto turn_at = [&](const Vec2& e, const Vec2& q) {
+      const Vec2 radial = (e - sp.centre) / p.spiral_radius;
+      const Vec2 tangent = sp.turn * Vec2(-radial.y(), radial.x());
+      return std::acos(std::clamp(tangent.dot((q - e).normalized()), -1.0, 1.0));
+    };
+    const double chosen = turn_at(sp.to, plan.legs[1].to);
+    double best = kPi;
+    for (int i = 0; i < 360; ++i) {
+      const Vec2 e = sp.centre + p.spiral_radius * HeadingDir(DegToRad(i));
+      const DockingPlan from_e = PlanDocking(p, FromPlane(e, p.target.y()));
+      if (from_e.status == PlanStatus::kOk) best = std::min(best, turn_at(e, from_e.legs.front().to));
+    }
+    EXPECT_LE(chosen, best + DegToRad(5.0)) << k;
+    worst_turn = std::max(worst_turn, chosen);
+    if (chosen < DegToRad(2.0)) ++tangent_exits;
+    // The sweep holds the height change at the spiral's slope.
+    EXPECT_GE(sp.sweep * p.spiral_radius * std::tan(p.spiral_climb), std::abs(height) - 1e-9) << k;
+    EXPECT_LT(sp.sweep, kTwoPi + std::abs(height) / std::tan(p.spiral_climb) / p.spiral_radius) << k;
+  }
+  EXPECT_GT(spirals, 20);
+  // Most exits are tangent; where the broken line's vertex count changes with the start, or the
+  // first way point lies inside the circle, no point is, and the vehicle turns onto the first leg
+  // by less than a right angle.
+  EXPECT_GE(tangent_exits, 3 * spirals / 4) << tangent_exits << " of " << spirals;
+  EXPECT_LT(worst_turn, kPi / 2);
+}
+
+// The paper's example mission climbs 20 m over its first leg at 14-31 deg: no spiral, the plan is
+// PlanDocking's.
+TEST(PlanMissionDocking, ThePapersExampleIsFlownWithoutASpiral) {
+  for (const double phi0 : {kPi / 2, -kPi / 2}) {
+    DockParams p;
+    p.final_heading = phi0;
+    const DockingPlan plan = PlanMissionDocking(p, Vec3::Zero(), 0.0, 10.0);
+    const DockingPlan direct = PlanDocking(p, Vec3::Zero());
+    EXPECT_FALSE(plan.spiral);
+    EXPECT_NEAR(plan.length, direct.length, 1e-12);
   }
 }
 

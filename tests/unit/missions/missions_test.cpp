@@ -13,6 +13,7 @@
 #include "mission_support.hpp"
 #include "swan/common/angles.hpp"
 #include "swan/common/types.hpp"
+#include "swan/control/docking.hpp"
 #include "swan/control/min_speed.hpp"
 #include "swan/control/path.hpp"
 #include "swan/io/scenario_io.hpp"
@@ -109,6 +110,42 @@ void ExpectHeld(const char* scenario, bool heading_constrained, double position_
   EXPECT_GE(MetricValue(r, "dock_position_error_m"), worst_position - 1e-9) << scenario;
   EXPECT_GE(MetricValue(r, "dock_final_speed_mps"), worst_speed - 1e-9) << scenario;
   EXPECT_GE(MetricValue(r, "dock_heading_error_deg"), worst_heading - 1e-9) << scenario;
+}
+
+// Steep targets (docs/guidance.md §5.1): a height change steeper than spiral_climb_deg over the
+// first leg is flown first on a spiral, and the docking is planned from its exit. Before the
+// spiral, targets like these (first legs of 60-70 deg) stopped over P0 with 10-60 m of height
+// left (1 of 29 preset rows of study (a) docked). The preset ones, below and above, now hold the
+// paper's bounds for the whole hold; the free one reaches P0's height and completes its hold.
+TEST(Missions, SteepTargetsAreReachedOnTheSpiralAndHeld) {
+  struct Case {
+    const char* target;
+    const char* heading;
+    bool constrained;
+  };
+  const Case cases[] = {
+      {"[8.75,-47.31,32.49]", "8.4", true}, {"[19.84,19.76,9.37]", "-80.6", true}, {"[14.58,-67.1,2.14]", "0", false}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.target);
+    const std::vector<std::string> overrides = {
+        std::string("mission.dock.target=") + c.target, std::string("mission.dock.final_heading_deg=") + c.heading,
+        std::string("mission.dock.constrained=") + (c.constrained ? "true" : "false"), "simulation.duration=700"};
+    const ScenarioModel model = LoadAndBuildScenario(PaperScenario("fig8_dock_plus90"), overrides);
+    const ScenarioParams& p = model.params;
+    ASSERT_TRUE(
+        PlanMissionDocking(p.mission.dock, p.initial.p_0G, p.initial.heading, p.controller.guidance.level_length)
+            .spiral);
+    if (c.constrained) {
+      ExpectHeld("fig8_dock_plus90", c.constrained, kDockPositionBound, overrides);
+    } else {
+      // The free-heading hold completes, but its hull turns (math.md §6.7) take it briefly past
+      // 0.5 m (0.52 m measured), within the 2 s the hold allows outside: the free hold's own
+      // weakness (docs/guidance.md §12.1), not the spiral's.
+      const RunResult r = RunScenario(model, nullptr);
+      EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
+      EXPECT_LE(MetricValue(r, "dock_arrival_position_error_m"), p.mission.dock.arrival_position() + 1e-9);
+    }
+  }
 }
 
 TEST(Missions, EveryPaperDockingKeepsStationAtTheObjectForTheWholeHold) {
