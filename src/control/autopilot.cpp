@@ -55,7 +55,7 @@ double Autopilot::TurnRadius(double speed) const {
 }
 
 double Autopilot::ClimbLength(double leg_length) const {
-  return leg_length - std::min(guidance_p_.level_length, 0.5 * leg_length);
+  return swan::ClimbLength(leg_length, guidance_p_.level_length);
 }
 
 double Autopilot::ClimbSpeed(double flight_path_angle) const {

@@ -94,8 +94,7 @@ PlanReport Autopilot::PlanDock(const Vec3& start, double v_top) {
   // climb (or dive) at the leg's flight-path angle needs (paper §6.2, docs/guidance.md §6).
   const Leg& first = dock_.legs.front();
   const double climb_length = std::max(ClimbLength(first.length), 1e-9);
-  const double climb = std::atan2(std::abs(d.target.y() - start.y()), climb_length);
-  transit_speed_ = std::max(d.cruise_speed, ClimbSpeed(climb));
+  transit_speed_ = std::max(d.cruise_speed, ClimbSpeed(FirstLegClimb(dock_, start.y(), guidance_p_.level_length)));
   const Vec2 climb_end = first.from + (first.to - first.from) * (climb_length / std::max(first.length, 1e-9));
   PlanReport r = CheckPitch(start, FromPlane(climb_end, d.target.y()), v_top,
                             "mission.dock: the first leg (to the target's depth)");

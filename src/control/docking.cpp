@@ -278,10 +278,13 @@ DockingPlan PlanDocking(const DockParams& p, const Vec3& start) {
   return plan;
 }
 
+double ClimbLength(double leg_length, double level_length) {
+  return leg_length - std::min(level_length, 0.5 * leg_length);
+}
+
 double FirstLegClimb(const DockingPlan& plan, double start_y, double level_length) {
   if (plan.legs.empty()) return 0.0;
-  const double length = plan.legs.front().length;
-  const double climb_length = std::max(length - std::min(level_length, 0.5 * length), 1e-9);
+  const double climb_length = std::max(ClimbLength(plan.legs.front().length, level_length), 1e-9);
   return std::atan2(std::abs(plan.target.y() - start_y), climb_length);
 }
 
@@ -324,27 +327,21 @@ DockingPlan PlanMissionDocking(const DockParams& p, const Vec3& start, double st
     if (to_q.norm() < 1e-9) return 0.0;
     return std::abs(WrapPi(Bearing(to_q) - (angle + turn * kPi / 2)));
   };
-  DockingPlan plan, trial;
+  DockingPlan plan, trial;  // plan: the best so far; trial: the last one tried
   double best_angle = 0.0;
   double best = 2.0 * kPi;
-  for (int i = 0; i < 72; ++i) {
-    const double angle = i * kTwoPi / 72.0;
+  const auto consider = [&](double angle) {
     if (const double m = misalignment(angle, trial); m < best) {
       best = m;
       best_angle = angle;
+      plan = trial;
     }
+  };
+  for (int i = 0; i < 72; ++i) consider(i * kTwoPi / 72.0);
+  trial = plan;
+  for (int k = 0; k < 8 && best > 1e-9 && trial.status == PlanStatus::kOk; ++k) {
+    consider(SpiralExitAngle(c, r, turn, trial.legs.front().to));
   }
-  double angle = best_angle;
-  for (int k = 0; k < 8 && best > 1e-9; ++k) {
-    misalignment(angle, trial);
-    if (trial.status != PlanStatus::kOk) break;
-    angle = SpiralExitAngle(c, r, turn, trial.legs.front().to);
-    if (const double m = misalignment(angle, trial); m < best) {
-      best = m;
-      best_angle = angle;
-    }
-  }
-  misalignment(best_angle, plan);
   if (plan.status != PlanStatus::kOk) return plan;
   const Vec2 e = c + r * HeadingDir(best_angle);
   Leg spiral;

@@ -105,6 +105,9 @@ struct DockingPlan {
 /// close (if allowed).
 DockingPlan PlanDocking(const DockParams& p, const Vec3& start);
 
+/// The part of the first leg over which its height change is flown: all of it but the level end
+/// min(level_length, half the leg) (docs/guidance.md §4.1) [m].
+double ClimbLength(double leg_length, double level_length);
 /// Slope of the first leg's height change: the height from `start` to P0 over the leg's length
 /// less the level end min(level_length, half the leg) (docs/guidance.md §4.1) [rad].
 double FirstLegClimb(const DockingPlan& plan, double start_y, double level_length);
