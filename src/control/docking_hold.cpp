@@ -31,7 +31,8 @@ constexpr double kVectorDeadForce =
 constexpr double kVectorTurnPush = 0.3;  // [N] axial push the turn may add beyond the one wanted
 constexpr double kVectorEndHysteresis =
     0.35;  // [rad] past 90° by this much the other end of the hull is turned to the force
-constexpr double kHomingTimeout = 90.0;  // [s] homing without arriving this long: back off and re-approach
+constexpr double kHomingTimeout = 90.0;     // [s] homing without arriving this long: back off and re-approach
+constexpr double kAimRateFilterTime = 1.0;  // [s] low-pass on the aim's turn rate fed to the heading loop while homing
 
 }  // namespace
 
@@ -136,8 +137,11 @@ HoldForce DockingSupervisor::StationKeeping(const SensorData& s, double budget) 
 // and the thrust pushes with its component along the hull. In a current the drag term dominates,
 // so the vehicle ends heading into the current (weathervaning); a sideways error tilts the wanted
 // force and with it the heading, so that the thrust gets the sideways component at rest that a
-// fixed heading cannot have.
-HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s) {
+// fixed heading cannot have. While homing (`homing`), the aim turns steadily as the vehicle closes
+// on P0 from the side, and its turn rate is fed forward to the heading loop, which otherwise lags
+// a turning aim and pushes along the lagging hull round P0 (docs/guidance.md §12.6); at P0 the aim
+// swings as the vehicle passes it, and the hold does without.
+HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s, double dt, bool homing) {
   const double om = d_.hold_bandwidth;
   const Vec3 e0 = d_.target - s.p_0G;
   const Vec3 v0 = GroundVelocityWorld(s);
@@ -156,6 +160,12 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s) {
     if (!vector_reverse_ && off > 0.5 * kPi + kVectorEndHysteresis) vector_reverse_ = true;
     if (vector_reverse_ && off < 0.5 * kPi - kVectorEndHysteresis) vector_reverse_ = false;
     hold_heading_ = vector_reverse_ ? WrapPi(direction + kPi) : direction;
+    if (aim_valid_ && dt > 0.0)
+      aim_rate_ += (1.0 - std::exp(-dt / kAimRateFilterTime)) * (WrapPi(direction - aim_prev_) / dt - aim_rate_);
+    aim_prev_ = direction;
+    aim_valid_ = true;
+  } else {
+    aim_valid_ = false;  // no aim: the heading stays, and the rate is not fed
   }
   hold_offset_ = 0.0;
 
@@ -175,7 +185,8 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s) {
   const double turn_max = std::tan(kHoldTiltShare * vehicle_.delta_d_max) * (std::abs(fx) + kVectorTurnPush);
   const double accel_max = vehicle_.thrust_arm * turn_max / vehicle_.yaw_inertia;
   const double rate_ref =
-      std::copysign(std::min(0.5 * om_h * std::abs(e_h), std::sqrt(accel_max * std::abs(e_h))), e_h);
+      std::copysign(std::min(0.5 * om_h * std::abs(e_h), std::sqrt(accel_max * std::abs(e_h))), e_h) +
+      (homing && aim_valid_ ? aim_rate_ : 0.0);
   const double fz =
       std::clamp(vehicle_.yaw_inertia * om_h * (rate_ref - heading_rate) / vehicle_.thrust_arm, -turn_max, turn_max);
   return HoldThrust(s, fx, fy, fz);
@@ -197,7 +208,8 @@ void DockingSupervisor::Arrive(const SensorData& s, const DockingPlan& plan, dou
 
 void DockingSupervisor::Hold(const SensorData& s, const DockingPlan& plan, double dt, double course,
                              AutopilotOutput& out, DockingTick& tick) {
-  tick.hold = d_.constrained ? StationKeeping(s, kHoldOffsetShare * d_.heading_tolerance) : VectoredKeeping(s);
+  tick.hold =
+      d_.constrained ? StationKeeping(s, kHoldOffsetShare * d_.heading_tolerance) : VectoredKeeping(s, dt, false);
   tick.climbing = false;
   out.phase = AutopilotPhase::kHolding;
   out.heading_ref = WrapPi(hold_heading_ + hold_offset_);
@@ -224,7 +236,7 @@ void DockingSupervisor::Home(const SensorData& s, const DockingPlan& plan, doubl
     Arrive(s, plan, course, out, tick);
     return;
   }
-  tick.hold = VectoredKeeping(s);
+  tick.hold = VectoredKeeping(s, dt, true);
   tick.climbing = false;
   out.phase = AutopilotPhase::kBraking;
   out.heading_ref = hold_heading_;

@@ -44,6 +44,9 @@ void DockingSupervisor::Start(double start_y, double transit_speed) {
   homing_ = false;
   homing_time_ = 0.0;
   vector_reverse_ = false;
+  aim_valid_ = false;
+  aim_prev_ = 0.0;
+  aim_rate_ = 0.0;
   hold_time_ = 0.0;
   outside_time_ = 0.0;
   hold_heading_ = 0.0;
@@ -248,6 +251,7 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
     hold_heading_ = s.heading;
     hold_sign_ = s.prop_speed < 0.0 ? -1.0 : 1.0;
     vector_reverse_ = false;
+    aim_valid_ = false;
     drift_ = 0.0;
     stop_time_ = 0.0;
     Home(s, t.plan, t.dt, tr.course, out, tick);

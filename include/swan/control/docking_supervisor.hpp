@@ -84,7 +84,8 @@ class DockingSupervisor {
   bool Docked(const SensorData& s, const DockingPlan& plan) const;
   bool InsideHoldTolerance(const SensorData& s) const;
   HoldForce StationKeeping(const SensorData& s, double budget);
-  HoldForce VectoredKeeping(const SensorData& s);
+  /// The free-heading hold (math.md §6.7); `homing`: the aim's turn rate is fed to the heading loop.
+  HoldForce VectoredKeeping(const SensorData& s, double dt, bool homing);
   HoldForce HoldThrust(const SensorData& s, double fx, double fy, double fz) const;
   void LatchThrustSign(double fx);
   /// The vertical channel of both holds: a PD on the height error plus the drag of the flow, in {f}.
@@ -126,6 +127,9 @@ class DockingSupervisor {
   bool homing_{false};          ///< free final heading: closing on P0 with the vectored hold
   double homing_time_{0.0};     ///< time spent homing [s]
   bool vector_reverse_{false};  ///< free final heading: the tail is turned to the wanted force
+  bool aim_valid_{false};       ///< the vectored hold had an aim on the previous tick
+  double aim_prev_{0.0};        ///< direction of that aim [rad]
+  double aim_rate_{0.0};        ///< low-passed turn rate of the aim [rad/s]
   double hold_time_{0.0};       ///< time held since the last arrival [s]
   double outside_time_{0.0};    ///< time spent outside the tolerances while holding [s]
   double hold_heading_{0.0};    ///< heading held at P0 [rad]
