@@ -162,10 +162,21 @@ void NavigationFilter::UpdateAhrs(const AhrsSample& s) {
 
 // ---- translational filter ---------------------------------------------------------------------
 
+double NavigationFilter::AccelNoiseDensitySquared(double ground_speed) const {
+  const double rest = params_.model_accel_noise_at_rest;
+  if (rest <= 0.0) return q_accel_;
+  // At rest over ground the model (thrust against drag, no turn) is close to the vehicle, so the
+  // water velocity may follow it more and each DVL ping less (docs/navigation.md §7).
+  const double share = std::min(1.0, ground_speed * ground_speed / (params_.rest_speed * params_.rest_speed));
+  const double density = rest + (params_.model_accel_noise - rest) * share;
+  return density * density;
+}
+
 void NavigationFilter::PredictTranslation(NavVec9& x, NavMat9& P, const Mat3& R, const Vec3& w, const Vec3& force,
                                           double dt) const {
   // ṗ = R v_w + c;  (m + a) ∘ v̇_w = F − d ∘ v_w ∘ |v_w| − w × ((m + a) ∘ v_w);  ċ = 0.
   const Vec3 v = x.segment<3>(3), c = x.segment<3>(6);
+  const double q_accel = AccelNoiseDensitySquared((R * v + c).norm());
   const Vec3 Mv = mass_total_.cwiseProduct(v);
   const Vec3 absv = v.cwiseAbs();
   const Vec3 acc = mass_inv_.cwiseProduct(force - model_.drag.cwiseProduct(v).cwiseProduct(absv) - w.cross(Mv));
@@ -191,7 +202,7 @@ void NavigationFilter::PredictTranslation(NavVec9& x, NavMat9& P, const Mat3& R,
   const Mat3 Ppp = Symmetric(Xpp + Xpv * Rdt.transpose() + dt * Xpc);
   const Mat3 Ppv = Xpv * Fvv.transpose();
   Mat3 Pvv = Symmetric(Fvv * D * Fvv.transpose());
-  Pvv.diagonal().array() += q_accel_ * dt;
+  Pvv.diagonal().array() += q_accel * dt;
   const Mat3 Pvc = Fvv * E;
   P.block<3, 3>(0, 0) = Ppp;
   P.block<3, 3>(0, 3) = Ppv;

@@ -14,8 +14,11 @@ namespace swan {
 /// the simulator from the same figures that corrupt the data); these are the model-mismatch
 /// densities, the gate, the health rules and the initial uncertainty.
 struct NavParams {
-  double model_accel_noise{0.02};      ///< white acceleration density on each water-velocity axis [m/s²/√Hz]
-  double current_walk{0.002};          ///< random walk of each current component [m/s/√s]
+  double model_accel_noise{0.02};  ///< white acceleration density on each water-velocity axis [m/s²/√Hz]
+  double model_accel_noise_at_rest{
+      0.0};                    ///< the density at rest over ground, 0 = model_accel_noise at every speed [m/s²/√Hz]
+  double rest_speed{0.2};      ///< speed over ground from which model_accel_noise applies in full [m/s]
+  double current_walk{0.002};  ///< random walk of each current component [m/s/√s]
   double gyro_bias_walk_deg_s{0.0};    ///< extra gyro-bias random walk, added in quadrature to the spec's [deg/s/√s]
   double gate_probability{0.999};      ///< chi-square probability of the innovation gate
   int max_rejections{5};               ///< consecutive rejections after which an aid is forced in
@@ -41,6 +44,21 @@ struct NavParams {
          .range_source =
              "the filter's process noise must be positive for its covariance to stay positive definite; 10 m/s² per "
              "square-root Hz is an unmodelled acceleration of 1 g within a 1 Hz band, far beyond this vehicle"});
+    v.Field("model_accel_noise_at_rest", model_accel_noise_at_rest,
+            {.unit = "m/s^2/sqrt(Hz)",
+             .bounds = {0.0, 10.0},
+             .doc = "the same density at rest over ground, blended into model_accel_noise as the estimated speed "
+                    "over ground rises to rest_speed (weight (speed/rest_speed)^2); 0 keeps model_accel_noise at "
+                    "every speed",
+             .source = "docs/navigation.md",
+             .range_source = "as model_accel_noise; 0 is the switch that turns the blend off"});
+    v.Field("rest_speed", rest_speed,
+            {.unit = "m/s",
+             .bounds = {0.0, 10.0, true, false},
+             .doc = "estimated speed over ground from which model_accel_noise applies in full (used only with "
+                    "model_accel_noise_at_rest > 0)",
+             .source = "docs/navigation.md",
+             .range_source = "positive, to divide by; 10 m/s is beyond any AUV"});
     v.Field("current_walk", current_walk,
             {.unit = "m/s/sqrt(s)",
              .bounds = {0.0, 1.0, true, false},

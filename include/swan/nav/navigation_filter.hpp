@@ -137,6 +137,8 @@ class NavigationFilter {
   NavVehicleModel model_;
   Vec3 mass_total_, mass_inv_;
   double q_accel_, q_current_, q_bias_, gyro_var_;
+  /// Squared process-noise density of the water velocity at this estimated speed over ground.
+  double AccelNoiseDensitySquared(double ground_speed) const;
   Vec3 r_ahrs_;
   double gate1_, gate3_;
 

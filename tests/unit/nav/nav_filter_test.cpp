@@ -268,5 +268,59 @@ TEST(NavigationFilter, EstimatesTheWaterCurrent) {
   EXPECT_LT(worst_in_sigma, 4.5);
 }
 
+// model_accel_noise_at_rest blends the water velocity's process noise with the estimated speed
+// over ground: one prediction of a filter with the blend must give the covariance of a filter
+// without it whose single density is the blend's value at that speed (docs/navigation.md §8).
+NavMat9 CovarianceAfterOnePrediction(const NavParams& par, const Vec3& v_water, const Vec3& current) {
+  NavigationFilter nav(par);
+  NavigationState g;
+  g.v_water_b = v_water;
+  g.current_0 = current;
+  g.sigma_p = Vec3::Constant(0.1);
+  g.sigma_v = Vec3::Constant(0.02);
+  g.sigma_current = Vec3::Constant(0.05);
+  g.sigma_attitude = Vec3::Constant(DegToRad(0.5));
+  nav.Reset(g, 0.0);
+  NavSamples s;
+  s.t = 0.1;
+  s.ahrs = {true, 0.1, 0.0, 0.0, 0.0, Vec3::Zero()};
+  nav.Update(s, {});
+  return nav.translational_covariance();
+}
+
+TEST(NavigationFilter, AccelNoiseAtRestBlendsWithTheSpeedOverGround) {
+  NavParams blend;
+  blend.model_accel_noise = 0.02;
+  blend.model_accel_noise_at_rest = 0.005;
+  blend.rest_speed = 0.2;
+  const auto plain = [](double density) {
+    NavParams p;
+    p.model_accel_noise = density;
+    return p;
+  };
+  struct Case {
+    Vec3 v_water, current;
+    double density;  // the blend's value: 0.005 + 0.015 min(1, (speed/0.2)²)
+  };
+  const Case cases[] = {
+      {Vec3::Zero(), Vec3::Zero(), 0.005},                 // at rest
+      {Vec3(0.1, 0.0, 0.0), Vec3::Zero(), 0.00875},        // half the rest speed: a quarter of the way
+      {Vec3(0.3, 0.0, 0.0), Vec3::Zero(), 0.02},           // beyond the rest speed
+      {Vec3(0.2, 0.0, 0.0), Vec3(-0.2, 0.0, 0.0), 0.005},  // holding against a current: at rest over ground
+      {Vec3::Zero(), Vec3(0.0, 0.0, 0.3), 0.02},           // carried by a current
+  };
+  for (const Case& c : cases) {
+    const NavMat9 got = CovarianceAfterOnePrediction(blend, c.v_water, c.current);
+    const NavMat9 want = CovarianceAfterOnePrediction(plain(c.density), c.v_water, c.current);
+    EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-15) << "density " << c.density;
+  }
+  // Off (0, the default): the blend is not applied at any speed.
+  NavParams off = plain(0.02);
+  EXPECT_EQ(off.model_accel_noise_at_rest, 0.0);
+  const NavMat9 rest_off = CovarianceAfterOnePrediction(off, Vec3::Zero(), Vec3::Zero());
+  const NavMat9 rest_blend = CovarianceAfterOnePrediction(blend, Vec3::Zero(), Vec3::Zero());
+  EXPECT_GT(rest_off(3, 3) - rest_blend(3, 3), 0.5 * (0.02 * 0.02 - 0.005 * 0.005) * 0.1);
+}
+
 }  // namespace
 }  // namespace swan

@@ -42,6 +42,22 @@ TEST(NavParams, NegativeAndNonFiniteValuesAreReportedWithTheirKey) {
   EXPECT_THROW(NavigationFilter{p}, ConfigError);
 }
 
+TEST(NavParams, TheRestBlendKeysAreBounded) {
+  NavParams p;
+  p.model_accel_noise_at_rest = -0.001;
+  p.rest_speed = 0.0;  // divided by: must be positive
+  std::vector<Violation> out;
+  CheckNavParams(p, out);
+  EXPECT_EQ(out.size(), 2u);
+  EXPECT_TRUE(Has(out, "navigation.model_accel_noise_at_rest"));
+  EXPECT_TRUE(Has(out, "navigation.rest_speed"));
+  p.model_accel_noise_at_rest = 0.0;  // 0 is the off switch, allowed
+  p.rest_speed = 0.2;
+  out.clear();
+  CheckNavParams(p, out);
+  EXPECT_TRUE(out.empty());
+}
+
 TEST(NavParams, BadSpecOrModelIsRefused) {
   NavSensorSpec s;
   s.dvl_sigma = 0.0;
