@@ -106,6 +106,8 @@ class NavigationFilter {
   void UpdateAhrs(const AhrsSample& a);
   void CacheAttitude();
   void PredictTranslation(NavVec9& x, NavMat9& P, const Mat3& R, const Vec3& w, const Vec3& force, double dt) const;
+  /// Squared process-noise density of the water velocity at this estimated speed over ground.
+  double AccelNoiseDensitySquared(double ground_speed) const;
   // Measurement updates: return true when accepted; `force` fuses whatever the gate says (after
   // inflating the covariance so the sample is consistent); `gate` false skips the gate (replay).
   enum class Gate { kTest, kForce, kNone };
@@ -137,8 +139,6 @@ class NavigationFilter {
   NavVehicleModel model_;
   Vec3 mass_total_, mass_inv_;
   double q_accel_, q_current_, q_bias_, gyro_var_;
-  /// Squared process-noise density of the water velocity at this estimated speed over ground.
-  double AccelNoiseDensitySquared(double ground_speed) const;
   Vec3 r_ahrs_;
   double gate1_, gate3_;
 

@@ -314,10 +314,10 @@ TEST(NavigationFilter, AccelNoiseAtRestBlendsWithTheSpeedOverGround) {
     const NavMat9 want = CovarianceAfterOnePrediction(plain(c.density), c.v_water, c.current);
     EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-15) << "density " << c.density;
   }
-  // Off (0, the default): the blend is not applied at any speed.
-  NavParams off = plain(0.02);
-  EXPECT_EQ(off.model_accel_noise_at_rest, 0.0);
-  const NavMat9 rest_off = CovarianceAfterOnePrediction(off, Vec3::Zero(), Vec3::Zero());
+  // The blend is off by default, and at rest it does change the covariance (so the comparisons
+  // above are not between two equal filters).
+  EXPECT_EQ(NavParams{}.model_accel_noise_at_rest, 0.0);
+  const NavMat9 rest_off = CovarianceAfterOnePrediction(plain(0.02), Vec3::Zero(), Vec3::Zero());
   const NavMat9 rest_blend = CovarianceAfterOnePrediction(blend, Vec3::Zero(), Vec3::Zero());
   EXPECT_GT(rest_off(3, 3) - rest_blend(3, 3), 0.5 * (0.02 * 0.02 - 0.005 * 0.005) * 0.1);
 }
