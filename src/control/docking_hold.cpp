@@ -7,6 +7,7 @@
 #include "swan/control/attitude.hpp"
 #include "swan/control/autopilot.hpp"
 #include "swan/control/docking_supervisor.hpp"
+#include "swan/control/hold_aim.hpp"
 
 namespace swan {
 
@@ -32,6 +33,8 @@ constexpr double kVectorTurnPush = 0.3;  // [N] axial push the turn may add beyo
 constexpr double kVectorEndHysteresis =
     0.35;  // [rad] past 90° by this much the other end of the hull is turned to the force
 constexpr double kHomingTimeout = 90.0;     // [s] homing without arriving this long: back off and re-approach
+constexpr double kDragAimCurrent = 0.03;    // [m/s] estimated current from which the aim uses the hull's drag model
+constexpr double kDragAimSoftening = 0.04;  // [m/s] flow across the hull below which that aim's law is linear
 constexpr double kAimRateFilterTime = 1.0;  // [s] low-pass on the aim's turn rate fed to the heading loop while homing
 
 }  // namespace
@@ -155,7 +158,14 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s, double dt, boo
   if (f_aim.norm() > kVectorDeadForce) {
     // Turn the nearer end of the hull to the force, the nose or the tail with reverse thrust, so
     // that no turn is longer than about 90°.
-    const double direction = std::atan2(-f_aim.z(), f_aim.x());
+    double direction = std::atan2(-f_aim.z(), f_aim.x());
+    if (s.current_0.norm() >= kDragAimCurrent) {
+      // In a current, the heading at which thrust and the hull's drag model give the PD force,
+      // its damping included (math.md §6.7).
+      const Vec3 f_pd =
+          vehicle_.surge_mass * om_p * (om_p * Vec3(e0.x(), 0.0, e0.z()) - 2.0 * Vec3(v0.x(), 0.0, v0.z()));
+      direction = HullDragAim(f_pd, w_h, vehicle_.d2x, vehicle_.d2y, kDragAimSoftening, direction);
+    }
     const double off = std::abs(WrapPi(direction - s.heading));
     if (!vector_reverse_ && off > 0.5 * kPi + kVectorEndHysteresis) vector_reverse_ = true;
     if (vector_reverse_ && off < 0.5 * kPi - kVectorEndHysteresis) vector_reverse_ = false;

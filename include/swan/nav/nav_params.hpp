@@ -14,10 +14,10 @@ namespace swan {
 /// the simulator from the same figures that corrupt the data); these are the model-mismatch
 /// densities, the gate, the health rules and the initial uncertainty.
 struct NavParams {
-  double model_accel_noise{0.02};         ///< white acceleration density on each water-velocity axis [m/s²/√Hz]
-  double model_accel_noise_at_rest{0.0};  ///< the same at rest over ground; 0 = off [m/s²/√Hz]
-  double rest_speed{0.2};                 ///< speed over ground from which model_accel_noise applies in full [m/s]
-  double current_walk{0.002};             ///< random walk of each current component [m/s/√s]
+  double model_accel_noise{0.02};           ///< white acceleration density on each water-velocity axis [m/s²/√Hz]
+  double model_accel_noise_at_rest{0.002};  ///< the same at rest over ground; 0 = off [m/s²/√Hz]
+  double rest_speed{0.4};                   ///< speed over ground from which model_accel_noise applies in full [m/s]
+  double current_walk{0.002};               ///< random walk of each current component [m/s/√s]
   double gyro_bias_walk_deg_s{0.0};    ///< extra gyro-bias random walk, added in quadrature to the spec's [deg/s/√s]
   double gate_probability{0.999};      ///< chi-square probability of the innovation gate
   int max_rejections{5};               ///< consecutive rejections after which an aid is forced in

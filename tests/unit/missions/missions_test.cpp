@@ -75,9 +75,15 @@ TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) { ExpectDo
 // speed and the heading error stay inside the paper's bounds, the hold lasted its 120 s, and the
 // metric (the worst over the hold at the servo rate) is no better than what the rows show.
 // Before station keeping existed, the vehicle drifted 0.96–1.12 m off P0 within 120 s.
+std::string StudyScenario(const char* name) {
+  return std::string(SWAN_SOURCE_DIR) + "/scenarios/studies/" + name + ".yaml";
+}
+
+// `scenario` names a shipped paper scenario, or is a path to a scenario file.
 void ExpectHeld(const char* scenario, bool heading_constrained, double position_bound = kDockPositionBound,
                 const std::vector<std::string>& overrides = {}, double heading_bound = kDockHeadingBound) {
-  const ScenarioModel model = LoadAndBuildScenario(PaperScenario(scenario), overrides);
+  const std::string file = std::string(scenario).find('/') != std::string::npos ? scenario : PaperScenario(scenario);
+  const ScenarioModel model = LoadAndBuildScenario(file, overrides);
   CollectingRows sink;
   const RunResult r = RunScenario(model, &sink);
   ASSERT_EQ(r.status, RunStatus::kCompleted) << scenario << ": " << r.message;
@@ -168,6 +174,20 @@ TEST(Missions, FreeHomingFollowsTheTurningAimAndArrives) {
     ExpectHeld("fig8_dock_plus90", false, kDockPositionBound,
                {std::string("mission.dock.target=") + c.target, "mission.dock.constrained=false",
                 "sensors.profile=mems_nav", std::string("sensors.seed=") + c.seed, "simulation.duration=700"});
+  }
+}
+
+// The free hold in a current (docs/guidance.md §12.8): the hull aimed with its own drag model, so
+// that turned against the current it is pushed sideways by the flow across it like a kite. Three
+// currents of 0.13-0.16 m/s from study (b) (scenarios/studies/dock_mc_free_current.sweep.yaml,
+// rows 0, 103 and 120), on true states so that only the hold's law is tested: with the isotropic
+// aim it replaced each of them left the hold and failed (0.46 m, 5.9 m and 0.52 m).
+TEST(Missions, TheFreeHoldInACurrentHoldsWithTheHullsDragModel) {
+  for (const char* current : {"[-0.0579,0,-0.1108]", "[0.0617,0,0.1437]", "[-0.0986,0,0.0844]"}) {
+    SCOPED_TRACE(current);
+    ExpectHeld(StudyScenario("dock_mc_base").c_str(), false, kDockPositionBound,
+               {"mission.dock.constrained=false", "criteria.dock_heading_error_deg=0", "sensors.profile=ideal",
+                std::string("environment.current=") + current});
   }
 }
 
@@ -361,10 +381,6 @@ TEST(Missions, MinimumSpeedFormulaMatchesTheSteadyStateSimulation) {
 }
 
 // ---- the vertical channel on straight legs and path corners (docs/guidance.md §4.2, §8.1) ----
-
-std::string StudyScenario(const char* name) {
-  return std::string(SWAN_SOURCE_DIR) + "/scenarios/studies/" + name + ".yaml";
-}
 
 /// Averages of the steady state and the largest true distance from a path, from the plant state
 /// (not from what the controller believes).

@@ -296,6 +296,7 @@ TEST(NavigationFilter, AccelNoiseAtRestBlendsWithTheSpeedOverGround) {
   const auto plain = [](double density) {
     NavParams p;
     p.model_accel_noise = density;
+    p.model_accel_noise_at_rest = 0.0;  // one density at every speed
     return p;
   };
   struct Case {
@@ -314,9 +315,9 @@ TEST(NavigationFilter, AccelNoiseAtRestBlendsWithTheSpeedOverGround) {
     const NavMat9 want = CovarianceAfterOnePrediction(plain(c.density), c.v_water, c.current);
     EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-15) << "density " << c.density;
   }
-  // The blend is off by default, and at rest it does change the covariance (so the comparisons
-  // above are not between two equal filters).
-  EXPECT_EQ(NavParams{}.model_accel_noise_at_rest, 0.0);
+  // The blend is on by default (docs/navigation.md §8), and at rest it does change the covariance
+  // (so the comparisons above are not between two equal filters).
+  EXPECT_GT(NavParams{}.model_accel_noise_at_rest, 0.0);
   const NavMat9 rest_off = CovarianceAfterOnePrediction(plain(0.02), Vec3::Zero(), Vec3::Zero());
   const NavMat9 rest_blend = CovarianceAfterOnePrediction(blend, Vec3::Zero(), Vec3::Zero());
   EXPECT_GT(rest_off(3, 3) - rest_blend(3, 3), 0.5 * (0.02 * 0.02 - 0.005 * 0.005) * 0.1);

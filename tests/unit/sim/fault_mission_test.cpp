@@ -155,13 +155,13 @@ TEST(FaultMission, TheWeakTestPausesWhileTheShaftAcceleratesHard) {
   // bound's own effect is what is measured. The arrival test of the time is kept (the full speed
   // tolerance), so that the run replays the row's hard deceleration, and the docking flies on
   // although the current is beyond what the preset hold carries (final_heading_policy attempt).
-  const std::vector<std::string> row = {"sensors.profile=mems_nav",
-                                        "mission.dock.final_heading_policy=attempt",
-                                        "sensors.seed=1151067737",
-                                        "mission.dock.arrival_speed_share=1",
-                                        "environment.current=[0.0528830652256454, 0, 0.0528830652256454]",
-                                        "controller.fault_detection.friction_learn_time=0",
-                                        "controller.fault_detection.weak_max_pause=0"};
+  const std::vector<std::string> row = {
+      "sensors.profile=mems_nav", "mission.dock.final_heading_policy=attempt", "sensors.seed=1151067737",
+      "mission.dock.arrival_speed_share=1", "environment.current=[0.0528830652256454, 0, 0.0528830652256454]",
+      "controller.fault_detection.friction_learn_time=0", "controller.fault_detection.weak_max_pause=0",
+      // the filter tuning of the row's time (the at-rest density
+      // came later and changes the trajectory)
+      "navigation.model_accel_noise_at_rest=0"};
   std::vector<std::string> unbounded = row;
   unbounded.push_back("controller.fault_detection.weak_max_inertial_share=100");
   const RunResult with_bound = RunScenario(ScenarioModel::Build(LoadPreset("fig8_dock_plus90", row)), nullptr);
@@ -250,10 +250,12 @@ TEST(FaultMission, APropellerReversalInTheDegradedModeKeepsTheRollWithinItsBound
 TEST(FaultMission, AMissionThatFailsOnTwoDrivesEndsWithTheDegradedStatusAndBothReasons) {
   // Drive 1 stuck at 60 s of dock_behind on navigation-grade sensors: the docking on two drives
   // does not settle within the 120 s hold; the run says it failed in the degraded mode, and why.
-  // (With ideal sensors every shipped preset docking now completes on two drives, whichever drive
-  // is held at 60 or 90 s: docs/faults.md.)
-  const ScenarioParams p = LoadPreset("dock_behind", {"drives.fault_motor=1", "drives.fault_time=60",
-                                                      "drives.fault_kind=stuck", "sensors.profile=mems_nav"});
+  // (Every shipped preset docking now completes on two drives, whichever drive is held at 60 or
+  // 90 s, with ideal sensors and, at the navigation defaults, with mems_nav: docs/faults.md. The
+  // run keeps the filter tuning under which this one fails, the at-rest density off.)
+  const ScenarioParams p =
+      LoadPreset("dock_behind", {"drives.fault_motor=1", "drives.fault_time=60", "drives.fault_kind=stuck",
+                                 "sensors.profile=mems_nav", "navigation.model_accel_noise_at_rest=0"});
   const RunResult r = RunScenario(ScenarioModel::Build(p), nullptr);
   ASSERT_EQ(r.status, RunStatus::kDegradedFailed) << r.message;
   EXPECT_EQ(ToString(r.status), "degraded_failed");
