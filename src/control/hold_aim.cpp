@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "swan/common/angles.hpp"
+#include "swan/control/guidance.hpp"
 
 namespace swan {
 
@@ -12,31 +13,19 @@ namespace {
 constexpr int kScanSteps = 36;       // samples of the ±90° window searched for a sign change
 constexpr int kBisectionSteps = 30;  // halvings of a bracketing 5° step: below 1e-9 rad
 
-Vec3 HullAxis(double heading) { return {std::cos(heading), 0.0, -std::sin(heading)}; }
-Vec3 HullNormal(double heading) { return {std::sin(heading), 0.0, std::cos(heading)}; }
-
 }  // namespace
 
-Vec3 HullDragWorld(double heading, const Vec3& w, double d2x, double d2y) {
-  const Vec3 u = HullAxis(heading);
-  const Vec3 n = HullNormal(heading);
-  const double wu = w.x() * u.x() + w.z() * u.z();
-  const double wn = w.x() * n.x() + w.z() * n.z();
-  return -d2x * wu * std::abs(wu) * u - d2y * wn * std::abs(wn) * n;
-}
-
 double HullAxialThrust(double heading, const Vec3& f, const Vec3& w, double d2x) {
-  const Vec3 u = HullAxis(heading);
-  const double wu = w.x() * u.x() + w.z() * u.z();
-  return f.x() * u.x() + f.z() * u.z() + d2x * wu * std::abs(wu);
+  const double wu = ToPlane(w).dot(HeadingDir(heading));
+  return ToPlane(f).dot(HeadingDir(heading)) + d2x * wu * std::abs(wu);
 }
 
 double HullDragAim(const Vec3& f, const Vec3& w, double d2x, double d2y, double softening, double guess) {
   // The force across the hull must come from the cross-flow drag alone: thrust acts along u.
   const auto residual = [&](double heading) {
-    const Vec3 n = HullNormal(heading);
-    const double wn = w.x() * n.x() + w.z() * n.z();
-    return f.x() * n.x() + f.z() * n.z() + d2y * wn * std::sqrt(wn * wn + softening * softening);
+    const Vec2 n = LeftNormal(heading);
+    const double wn = ToPlane(w).dot(n);
+    return ToPlane(f).dot(n) + d2y * wn * std::sqrt(wn * wn + softening * softening);
   };
   double best = guess;
   double best_offset = kPi;  // only roots strictly inside the window count

@@ -9,12 +9,8 @@
 
 namespace swan {
 
-/// The hull's quadratic drag in the horizontal plane of world axes: axial −d2x (w·u)|w·u| u and
-/// cross −d2y (w·n)|w·n| n, for a hull of heading ψ (u = (cos ψ, 0, −sin ψ), n ⊥ u) moving
-/// through the water with w (world axes, the Y0 component ignored).
-Vec3 HullDragWorld(double heading, const Vec3& w, double d2x, double d2y);
-
-/// The thrust along the hull of heading ψ that, with the hull's drag, gives f's axial part:
+/// The thrust along the hull of heading ψ (axis u) that, with the hull's axial drag for the flow
+/// through the water w (world axes, the Y0 component ignored), gives f's axial part:
 /// T = f·u + d2x (w·u)|w·u|.
 double HullAxialThrust(double heading, const Vec3& f, const Vec3& w, double d2x);
 
@@ -23,7 +19,7 @@ double HullAxialThrust(double heading, const Vec3& f, const Vec3& w, double d2x)
 /// turned by π when the thrust T of HullAxialThrust would be negative there (the heading is that
 /// of the thrust's push; the caller chooses which end of the hull points along it). The softening
 /// w_s > 0 makes the law linear near β = 0 (the exact law, w_s = 0, has β ∝ √f⊥ there, an infinite
-/// gain for small forces). Returns `guess` when no root lies within ±90° of it.
+/// gain for small forces). With no root within ±90°, `guess` is taken as the root (and turned the same way).
 double HullDragAim(const Vec3& f, const Vec3& w, double d2x, double d2y, double softening, double guess);
 
 }  // namespace swan

@@ -68,6 +68,10 @@ TEST(Missions, DockingWithFinalHeadingMinus90StopsAtTheObjectAligned) { ExpectDo
 
 TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) { ExpectDocked("dock_behind", true); }
 
+std::string StudyScenario(const char* name) {
+  return std::string(SWAN_SOURCE_DIR) + "/scenarios/studies/" + name + ".yaml";
+}
+
 // Station keeping (docs/guidance.md §12, math.md §6.6): after arriving, the docking is complete
 // only once the vehicle has kept within the tolerances for the whole `mission.dock.hold`. The
 // check here reads the telemetry (10 Hz, from the plant state), independently of the metric
@@ -75,10 +79,6 @@ TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) { ExpectDo
 // speed and the heading error stay inside the paper's bounds, the hold lasted its 120 s, and the
 // metric (the worst over the hold at the servo rate) is no better than what the rows show.
 // Before station keeping existed, the vehicle drifted 0.96–1.12 m off P0 within 120 s.
-std::string StudyScenario(const char* name) {
-  return std::string(SWAN_SOURCE_DIR) + "/scenarios/studies/" + name + ".yaml";
-}
-
 // `scenario` names a shipped paper scenario, or is a path to a scenario file.
 void ExpectHeld(const char* scenario, bool heading_constrained, double position_bound = kDockPositionBound,
                 const std::vector<std::string>& overrides = {}, double heading_bound = kDockHeadingBound) {
