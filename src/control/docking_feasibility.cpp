@@ -30,16 +30,14 @@ double PresetHoldCrossLimit(const DockParams& d, const VehicleModelParams& vehic
 }
 
 PresetHoldPrediction PredictPresetHold(const SensorData& s, double final_heading, const DockParams& d,
-                                       const VehicleModelParams& vehicle) {
+                                       const VehicleModelParams& vehicle, double sigmas) {
   const CrossCurrent cc = EstimatedCrossCurrent(s, final_heading);
   PresetHoldPrediction p;
   p.evaluated = true;
   p.across = cc.across;
   p.sigma = cc.sigma;
   p.limit = PresetHoldCrossLimit(d, vehicle);
-  // Refused only when the estimate is confident the cross component is beyond the limit: the
-  // navigation filter's cross-current error in still water reaches about twice its 1-sigma.
-  p.feasible = std::abs(cc.across) - kCurrentSigmas * cc.sigma <= p.limit;
+  p.feasible = std::abs(cc.across) - sigmas * cc.sigma <= p.limit;
   const Vec2 c = ToPlane(s.current_0);
   p.into_heading = c.norm() > 0.0 ? Bearing(-c) : final_heading;  // the nose against the flow
   p.change = std::abs(WrapPi(p.into_heading - final_heading));

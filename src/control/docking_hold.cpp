@@ -25,6 +25,12 @@ constexpr double kPaceAlignRate = 0.005;            // [rad/s] ... and turning s
 constexpr double kPaceBand = 0.05;                  // [m] hysteresis of the pacing relay on the axial error
 constexpr double kPaceTurnTime = 1.5;       // [s] the switching curve allows this long for the turn to the next offset
 constexpr double kHoldPropSignSpeed = 0.3;  // [rev/s] below this the propeller's sign is taken as the latched one
+// In a current the hold thrusts steadily against it, so the axial push that the tilt limit adds to
+// every vertical force (HoldThrust) keeps one sign and moves the vehicle upstream; the vertical loop
+// is then run this much slower, which takes its share of the filter's heave-velocity noise down
+// with it, from an estimated current of kHoldVerticalSlowCurrent (docs/guidance.md §12.9).
+constexpr double kHoldVerticalCurrentShare = 0.5;
+constexpr double kHoldVerticalSlowCurrent = 0.01;  // [m/s]
 // Free final heading: the hull is turned along the horizontal force wanted (math.md §6.7).
 constexpr double kVectorBandwidthShare = 0.4;  // horizontal position loop, times hold_bandwidth: slower than the turn
 constexpr double kVectorDeadForce =
@@ -36,6 +42,10 @@ constexpr double kHomingTimeout = 90.0;     // [s] homing without arriving this 
 constexpr double kDragAimCurrent = 0.03;    // [m/s] estimated current from which the aim uses the hull's drag model
 constexpr double kDragAimSoftening = 0.04;  // [m/s] flow across the hull below which that aim's law is linear
 constexpr double kAimRateFilterTime = 1.0;  // [s] low-pass on the aim's turn rate fed to the heading loop while homing
+// [m] largest horizontal (and vertical) error the free hold's PD acts on: homing from farther off
+// closes at about kVectorBandwidthShare·hold_bandwidth·2.5/2 = 0.1 m/s with a force of a few
+// newtons instead of one that grows with the distance (docs/guidance.md §12.9).
+constexpr double kHomingErrorMax = 2.5;
 
 }  // namespace
 
@@ -64,8 +74,9 @@ HoldForce DockingSupervisor::HoldThrust(const SensorData& s, double fx, double f
   return h;
 }
 
-double DockingSupervisor::VerticalHoldForce(const Vec3& e, const Vec3& v, const Vec3& w) const {
-  const double om = d_.hold_bandwidth;
+double DockingSupervisor::VerticalHoldForce(const SensorData& s, const Vec3& e, const Vec3& v, const Vec3& w) const {
+  const double om =
+      (s.current_0.norm() >= kHoldVerticalSlowCurrent ? kHoldVerticalCurrentShare : 1.0) * d_.hold_bandwidth;
   return vehicle_.lateral_mass * (om * om * e.y() - 2.0 * om * v.y()) + vehicle_.d2y * w.y() * std::abs(w.y());
 }
 
@@ -101,7 +112,7 @@ HoldForce DockingSupervisor::StationKeeping(const SensorData& s, double budget) 
   const Vec3 w = v - r_free.transpose() * s.current_0;  // velocity through the water
   const double om = d_.hold_bandwidth;
   const double drag_x = vehicle_.d2x * w.x() * std::abs(w.x());
-  const double fy = VerticalHoldForce(e, v, w);
+  const double fy = VerticalHoldForce(s, e, v, w);
   const double f_side =
       vehicle_.lateral_mass * (om * om * e.z() - 2.0 * om * v.z()) + vehicle_.d2y * w.z() * std::abs(w.z());
 
@@ -146,7 +157,13 @@ HoldForce DockingSupervisor::StationKeeping(const SensorData& s, double budget) 
 // swings as the vehicle passes it, and the hold does without.
 HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s, double dt, bool homing) {
   const double om = d_.hold_bandwidth;
-  const Vec3 e0 = d_.target - s.p_0G;
+  Vec3 e0 = d_.target - s.p_0G;
+  const double e_horizontal = std::hypot(e0.x(), e0.z());
+  if (e_horizontal > kHomingErrorMax) {
+    e0.x() *= kHomingErrorMax / e_horizontal;
+    e0.z() *= kHomingErrorMax / e_horizontal;
+  }
+  e0.y() = std::clamp(e0.y(), -kHomingErrorMax, kHomingErrorMax);
   const Vec3 v0 = GroundVelocityWorld(s);
   const Vec3 w0 = v0 - s.current_0;
   const Vec3 w_h(w0.x(), 0.0, w0.z());
@@ -182,7 +199,7 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s, double dt, boo
   const Mat3 r_free = RotationFromEuler({s.heading, s.pitch, 0.0});
   const Vec3 e = r_free.transpose() * e0;
   const Vec3 v = r_free.transpose() * v0;
-  const double fy = VerticalHoldForce(e, v, r_free.transpose() * w0);
+  const double fy = VerticalHoldForce(s, e, v, r_free.transpose() * w0);
   const double fx = (r_free.transpose() * f_h).x();
   LatchThrustSign(fx);
   // The heading: a rate loop on a rate set-point that can still be braked at half the turn's
@@ -232,6 +249,9 @@ void DockingSupervisor::Hold(const SensorData& s, const DockingPlan& plan, doubl
     // Pushed out of the tolerances while holding: with a preset heading back off to P1 and approach
     // again; with a free one home onto P0 from where the vehicle is.
     holding_ = false;
+    // A preset heading pushed out: the current estimated at rest may show now that φ0 cannot be
+    // held; the policy then refuses the docking or gives the heading up (math.md §6.8).
+    if (d_.constrained && !CheckPresetHold(s, plan, true)) return;
     if (Retry(s, plan, course)) {
       backing_off_ = d_.constrained;
       homing_ = !d_.constrained;

@@ -90,7 +90,7 @@ DockingTick DockingSupervisor::Update(const SensorData& s, double dt, const Dock
   const bool level = std::abs(y_d - s.p_0G.y()) <= kPredictHeightBand;
   const bool moving = s.v_b.norm() >= d_.creep_speed && !holding_ && !backing_off_ && !homing_;
   const bool on_axis = t.leg.kind == LegKind::kBraking && level && moving;
-  if (on_axis && d_.constrained && !prediction_.evaluated && !CheckPresetHold(s, plan)) return tick;
+  if (on_axis && d_.constrained && !prediction_.evaluated && !CheckPresetHold(s, plan, false)) return tick;
   switch (t.leg.kind) {
     case LegKind::kTransit: advance = FlyTransit(t, out, tick); break;
     case LegKind::kLine: advance = FlyLine(t, out, tick); break;
@@ -257,7 +257,11 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
     Home(s, t.plan, t.dt, tr.course, out, tick);
   } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.arrival_speed()) {
     // Stopped at P0 but outside the heading or cross-track tolerance: there is no
-    // authority at rest, so back off to P1 and approach again, a bounded number of times.
+    // authority at rest, so back off to P1 and approach again, a bounded number of times. With a
+    // preset heading the current estimated at rest may show first that φ0 cannot be held; the
+    // policy then refuses the docking or gives the heading up, and the next tick homes.
+    if (!CheckPresetHold(s, t.plan, true)) return;  // refused
+    if (!d_.constrained) return;                    // released: homing from the next tick
     if (Retry(s, t.plan, tr.course)) {
       backing_off_ = true;
       drift_ = 0.0;
@@ -271,16 +275,26 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
 
 // ---- failure reasons, from the navigation estimate -------------------------------------------
 
-bool DockingSupervisor::CheckPresetHold(const SensorData& s, const DockingPlan& plan) {
-  prediction_ = PredictPresetHold(s, plan.final_heading, d_, vehicle_);
-  const PresetHoldPrediction& p = prediction_;
+bool DockingSupervisor::CheckPresetHold(const SensorData& s, const DockingPlan& plan, bool after_hold) {
+  // After a hold that was pushed out, the best estimate decides: the hold has just shown that the
+  // point is not held, so the benefit of the doubt given on the braking leg is spent (math.md §6.8).
+  PresetHoldPrediction p = PredictPresetHold(s, plan.final_heading, d_, vehicle_, after_hold ? 0.0 : kPredictionSigmas);
+  // ... but a refusal needs the current to be there: a cross component within kPredictionSigmas
+  // of its own 1-sigma is not taken for one. Giving the heading up (into_current) needs no more
+  // than the best estimate; the free hold that takes over holds in still water as well.
+  const bool may_release = d_.final_heading_policy == FinalHeadingPolicy::kIntoCurrent;
+  if (after_hold && !may_release && std::abs(p.across) <= kPredictionSigmas * p.sigma) p.feasible = true;
+  if (after_hold && p.feasible) return true;  // the braking leg's verdict stands
+  prediction_ = p;
+  prediction_.after_hold = after_hold;
+  const char* when = after_hold ? "at rest at P0" : "on the braking leg";
   if (p.feasible) return true;
   if (d_.final_heading_policy == FinalHeadingPolicy::kAttempt) {
     std::snprintf(note_, sizeof note_,
                   "final_heading_policy attempt: the estimated water current across the final heading %.1f deg was "
-                  "%.3f +- %.3f m/s on the braking leg, more than the %.3f m/s the vehicle holds at rest at a preset "
+                  "%.3f +- %.3f m/s %s, more than the %.3f m/s the vehicle holds at rest at a preset "
                   "heading; the docking went on with the heading",
-                  RadToDeg(plan.final_heading), p.across, p.sigma, p.limit);
+                  RadToDeg(plan.final_heading), p.across, p.sigma, when, p.limit);
     return true;
   }
   const bool release =
@@ -289,20 +303,20 @@ bool DockingSupervisor::CheckPresetHold(const SensorData& s, const DockingPlan& 
     d_.constrained = false;  // from here on a free-heading docking, whose hold turns into the current
     std::snprintf(note_, sizeof note_,
                   "final_heading_policy into_current: the estimated water current across the final heading %.1f deg "
-                  "was %.3f +- %.3f m/s on the braking leg, more than the %.3f m/s the vehicle holds at rest at a "
+                  "was %.3f +- %.3f m/s %s, more than the %.3f m/s the vehicle holds at rest at a "
                   "preset heading, so the final heading was given up for the current's (%.1f deg, %.1f deg from it)",
-                  RadToDeg(plan.final_heading), p.across, p.sigma, p.limit, RadToDeg(p.into_heading),
+                  RadToDeg(plan.final_heading), p.across, p.sigma, when, p.limit, RadToDeg(p.into_heading),
                   RadToDeg(p.change));
     return true;
   }
   state_ = MissionState::kFailed;
   const int n = std::snprintf(
       failure_, sizeof failure_,
-      "docking refused on the braking leg: the estimated water current across the final heading %.1f deg is %.3f "
+      "docking refused %s: the estimated water current across the final heading %.1f deg is %.3f "
       "+- %.3f m/s, more than the %.3f m/s the vehicle holds at rest at a preset heading (the only lateral force "
       "at rest, the deflected thrust, also turns the hull); heading into the current would be %.1f deg, %.1f deg "
       "from it",
-      RadToDeg(plan.final_heading), p.across, p.sigma, p.limit, RadToDeg(p.into_heading), RadToDeg(p.change));
+      when, RadToDeg(plan.final_heading), p.across, p.sigma, p.limit, RadToDeg(p.into_heading), RadToDeg(p.change));
   if (n < 0 || n >= static_cast<int>(sizeof failure_)) return false;
   if (d_.final_heading_policy == FinalHeadingPolicy::kIntoCurrent) {
     std::snprintf(failure_ + n, sizeof failure_ - static_cast<std::size_t>(n),

@@ -34,14 +34,19 @@ double PresetHoldCrossLimit(const DockParams& d, const VehicleModelParams& vehic
 /// The verdict on one docking, made on the braking leg from the navigation estimate.
 struct PresetHoldPrediction {
   bool evaluated{false};     ///< made (preset heading, braking leg reached at the target's height)
-  bool feasible{true};       ///< not clearly beyond the limit: |across| − 2σ ≤ limit
+  bool feasible{true};       ///< not clearly beyond the limit: |across| − kσ ≤ limit
+  bool after_hold{false};    ///< made again after a hold at P0 was pushed out (k = 0), not on the braking leg
   double across{0.0};        ///< estimated current across φ0 [m/s] (left positive)
   double sigma{0.0};         ///< its 1-sigma [m/s]
   double limit{0.0};         ///< PresetHoldCrossLimit [m/s]
   double into_heading{0.0};  ///< the heading with the nose into the estimated current [rad]
   double change{0.0};        ///< |into_heading − φ0| [rad]
 };
+/// On the braking leg the estimate gets the benefit of the doubt: refused only beyond
+/// kPredictionSigmas of its own 1-sigma, since the filter's cross-current error in still water
+/// reaches about twice its 1-sigma.
+inline constexpr double kPredictionSigmas = 2.0;
 PresetHoldPrediction PredictPresetHold(const SensorData& s, double final_heading, const DockParams& d,
-                                       const VehicleModelParams& vehicle);
+                                       const VehicleModelParams& vehicle, double sigmas = kPredictionSigmas);
 
 }  // namespace swan

@@ -88,8 +88,9 @@ class DockingSupervisor {
   HoldForce VectoredKeeping(const SensorData& s, double dt, bool homing);
   HoldForce HoldThrust(const SensorData& s, double fx, double fy, double fz) const;
   void LatchThrustSign(double fx);
-  /// The vertical channel of both holds: a PD on the height error plus the drag of the flow, in {f}.
-  double VerticalHoldForce(const Vec3& e, const Vec3& v, const Vec3& w) const;
+  /// The vertical channel of both holds: a PD on the height error plus the drag of the flow, in {f};
+  /// its bandwidth is halved while a current is estimated (math.md §6.6).
+  double VerticalHoldForce(const SensorData& s, const Vec3& e, const Vec3& v, const Vec3& w) const;
   /// Counts one more retry; past kMaxDockRetries the mission fails with the stopped-outside reason
   /// and false is returned.
   bool Retry(const SensorData& s, const DockingPlan& plan, double course);
@@ -100,9 +101,10 @@ class DockingSupervisor {
             DockingTick& tick);
   void Hold(const SensorData& s, const DockingPlan& plan, double dt, double course, AutopilotOutput& out,
             DockingTick& tick);
-  /// Preset heading, on the braking leg: predicts whether φ0 can be held in the estimated current
-  /// and applies final_heading_policy; false when the docking is refused.
-  bool CheckPresetHold(const SensorData& s, const DockingPlan& plan);
+  /// Preset heading, on the braking leg (and again `after_hold` was pushed out, on the best
+  /// estimate): predicts whether φ0 can be held in the estimated current and applies
+  /// final_heading_policy; false when the docking is refused.
+  bool CheckPresetHold(const SensorData& s, const DockingPlan& plan, bool after_hold);
   void WriteDriftReason(const SensorData& s, const DockingPlan& plan, double course);
   void WriteStoppedOutsideReason(const SensorData& s, const DockingPlan& plan, double course, double position_error);
 

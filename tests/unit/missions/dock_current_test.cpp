@@ -62,6 +62,33 @@ TEST(DockingInACurrent, IntoCurrentGivesTheHeadingUpAndSaysSo) {
   EXPECT_EQ(MetricValue(narrow, "dock_heading_released"), 0.0);
 }
 
+// The verdict made again at rest (docs/guidance.md §12.10): two rows of the cross-current study
+// (scenarios/studies/dock_mc_cross_current.sweep.yaml) on navigation-grade sensors whose
+// braking-leg estimate gave the benefit of the doubt. Stopped outside the tolerances, the current
+// estimated at rest is beyond the limit: with exact the docking is refused there, naming it (row 3,
+// 0.026 m/s across against 0.009 m/s), with into_current the heading is given up and the free hold
+// docks (row 0). Before, both retried until "4 approaches stopped at P0 outside the tolerances".
+TEST(DockingInACurrent, AtRestAtP0TheEstimateDecidesAgain) {
+  const std::string base = mission_test::StudyScenario("dock_mc_base");
+  const RunResult exact =
+      RunScenario(LoadAndBuildScenario(base, {"initial.heading_deg=55.700586", "environment.current=[-0.0263,0,-0.056]",
+                                              "sensors.seed=737835833", "mission.dock.final_heading_policy=exact"}),
+                  nullptr);
+  EXPECT_EQ(exact.status, RunStatus::kMissionFailed) << exact.message;
+  EXPECT_NE(exact.message.find("docking refused at rest at P0"), std::string::npos) << exact.message;
+  EXPECT_EQ(MetricValue(exact, "dock_hold_prediction"), 0.0);
+  EXPECT_GE(MetricValue(exact, "dock_cross_current_mps"), 0.0092);
+
+  const RunResult release = RunScenario(
+      LoadAndBuildScenario(base, {"initial.heading_deg=-35.970623", "environment.current=[-0.0152,0,-0.0922]",
+                                  "sensors.seed=921806865", "mission.dock.final_heading_policy=into_current"}),
+      nullptr);
+  EXPECT_EQ(release.status, RunStatus::kCompleted) << release.message;
+  EXPECT_EQ(MetricValue(release, "dock_heading_released"), 1.0);
+  EXPECT_NE(release.message.find("at rest at P0"), std::string::npos) << release.message;
+  EXPECT_LE(MetricValue(release, "dock_position_error_m"), 0.5);
+}
+
 // The limit against the plant, flown on regardless (attempt), on the three preset dockings: half
 // the limit across the axis is held to either side, twice the limit to neither. (The plant holds
 // somewhat more than the limit on one side, 0.011-0.014 m/s, docs/guidance.md §12.3: the

@@ -17,6 +17,10 @@ inline std::string PaperScenario(const char* name) {
   return std::string(SWAN_SOURCE_DIR) + "/scenarios/paper/" + name + ".yaml";
 }
 
+inline std::string StudyScenario(const char* name) {
+  return std::string(SWAN_SOURCE_DIR) + "/scenarios/studies/" + name + ".yaml";
+}
+
 inline double MetricValue(const RunResult& r, std::string_view name) {
   for (const Metric& m : r.metrics) {
     if (m.name == name) return m.value;

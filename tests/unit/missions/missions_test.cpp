@@ -27,6 +27,7 @@ namespace {
 using mission_test::DockCurrent;
 using mission_test::MetricValue;
 using mission_test::PaperScenario;
+using mission_test::StudyScenario;
 
 class CollectingRows final : public TelemetrySink {
  public:
@@ -67,10 +68,6 @@ TEST(Missions, DockingWithFinalHeadingPlus90StopsAtTheObjectAligned) { ExpectDoc
 TEST(Missions, DockingWithFinalHeadingMinus90StopsAtTheObjectAligned) { ExpectDocked("fig8_dock_minus90", true); }
 
 TEST(Missions, DockingToATargetBehindTheStartStopsAtTheObjectAligned) { ExpectDocked("dock_behind", true); }
-
-std::string StudyScenario(const char* name) {
-  return std::string(SWAN_SOURCE_DIR) + "/scenarios/studies/" + name + ".yaml";
-}
 
 // Station keeping (docs/guidance.md §12, math.md §6.6): after arriving, the docking is complete
 // only once the vehicle has kept within the tolerances for the whole `mission.dock.hold`. The
@@ -189,6 +186,32 @@ TEST(Missions, TheFreeHoldInACurrentHoldsWithTheHullsDragModel) {
                {"mission.dock.constrained=false", "criteria.dock_heading_error_deg=0", "sensors.profile=ideal",
                 std::string("environment.current=") + current});
   }
+}
+
+// The free hold in a current on navigation-grade sensors (docs/guidance.md §12.9): rows of study
+// (b), scenarios/studies/dock_mc_free_current.sweep.yaml, each with its own sensor seed.
+void ExpectFreeCurrentRowHeld(const char* current, const char* seed) {
+  SCOPED_TRACE(current);
+  ExpectHeld(StudyScenario("dock_mc_base").c_str(), false, kDockPositionBound,
+             {"mission.dock.constrained=false", "criteria.dock_heading_error_deg=0",
+              std::string("environment.current=") + current, std::string("sensors.seed=") + seed});
+}
+
+// Homing from afar: rows 166 and 196 (0.18-0.2 m/s) reach the stop zone 7 m off P0, and the PD
+// whose force grew with the distance pushed with up to 100 N, pitched the hull to 75 deg and ended
+// 88 and 33 m away; with the error capped at 2.5 m they home at about 0.1 m/s and hold.
+TEST(Missions, TheFreeHoldHomesFromAfarInAStrongCurrent) {
+  ExpectFreeCurrentRowHeld("[-0.1593,0,-0.1129]", "1732526334");
+  ExpectFreeCurrentRowHeld("[-0.1532,0,-0.0945]", "2005354098");
+}
+
+// The vertical loop at half the bandwidth in a current: rows 18, 25 and 105 (0.1 m/s) sat upstream
+// of P0 at full bandwidth, pushed there by the axial push the tilt limit adds to each noisy
+// vertical force, and left the 0.5 m after 20-100 s of hold (0.52-0.54 m).
+TEST(Missions, InACurrentTheSlowerVerticalLoopKeepsTheFreeHoldOnP0) {
+  ExpectFreeCurrentRowHeld("[-0.0597,0,-0.077]", "501125059");
+  ExpectFreeCurrentRowHeld("[0.0734,0,-0.0706]", "1737989384");
+  ExpectFreeCurrentRowHeld("[0.0713,0,0.0697]", "1039016954");
 }
 
 TEST(Missions, EveryPaperDockingKeepsStationAtTheObjectForTheWholeHold) {
