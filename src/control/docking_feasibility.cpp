@@ -10,8 +10,7 @@
 namespace swan {
 
 namespace {
-constexpr double kCurrentFloor = 0.005;  // [m/s] a cross current below this is not named
-constexpr double kCurrentSigmas = 2.0;   // ... nor one within this many of its own 1-sigmas
+constexpr double kCurrentFloor = 0.005;  // [m/s] a cross current below this (or within kPredictionSigmas) is not named
 }  // namespace
 
 CrossCurrent EstimatedCrossCurrent(const SensorData& s, double course) {
@@ -20,7 +19,7 @@ CrossCurrent EstimatedCrossCurrent(const SensorData& s, double course) {
   CrossCurrent out;
   out.across = c.dot(n);
   out.sigma = std::hypot(s.sigma_current.x() * n.x(), s.sigma_current.z() * n.y());
-  out.present = std::abs(out.across) > std::max(kCurrentFloor, kCurrentSigmas * out.sigma);
+  out.present = std::abs(out.across) > std::max(kCurrentFloor, kPredictionSigmas * out.sigma);
   return out;
 }
 

@@ -279,14 +279,13 @@ bool DockingSupervisor::CheckPresetHold(const SensorData& s, const DockingPlan& 
   // After a hold that was pushed out, the best estimate decides: the hold has just shown that the
   // point is not held, so the benefit of the doubt given on the braking leg is spent (math.md §6.8).
   PresetHoldPrediction p = PredictPresetHold(s, plan.final_heading, d_, vehicle_, after_hold ? 0.0 : kPredictionSigmas);
-  // ... but a refusal needs the current to be there: a cross component within kPredictionSigmas
-  // of its own 1-sigma is not taken for one. Giving the heading up (into_current) needs no more
-  // than the best estimate; the free hold that takes over holds in still water as well.
+  // ... but a refusal needs the current to be there (EstimatedCrossCurrent's `present`). Giving the
+  // heading up (into_current) needs no more than the best estimate; the free hold that takes over
+  // holds in still water as well.
   const bool may_release = d_.final_heading_policy == FinalHeadingPolicy::kIntoCurrent;
-  if (after_hold && !may_release && std::abs(p.across) <= kPredictionSigmas * p.sigma) p.feasible = true;
+  if (after_hold && !may_release && !EstimatedCrossCurrent(s, plan.final_heading).present) p.feasible = true;
   if (after_hold && p.feasible) return true;  // the braking leg's verdict stands
   prediction_ = p;
-  prediction_.after_hold = after_hold;
   const char* when = after_hold ? "at rest at P0" : "on the braking leg";
   if (p.feasible) return true;
   if (d_.final_heading_policy == FinalHeadingPolicy::kAttempt) {

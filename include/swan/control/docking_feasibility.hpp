@@ -35,7 +35,6 @@ double PresetHoldCrossLimit(const DockParams& d, const VehicleModelParams& vehic
 struct PresetHoldPrediction {
   bool evaluated{false};     ///< made (preset heading, braking leg reached at the target's height)
   bool feasible{true};       ///< not clearly beyond the limit: |across| − kσ ≤ limit
-  bool after_hold{false};    ///< made again after a hold at P0 was pushed out (k = 0), not on the braking leg
   double across{0.0};        ///< estimated current across φ0 [m/s] (left positive)
   double sigma{0.0};         ///< its 1-sigma [m/s]
   double limit{0.0};         ///< PresetHoldCrossLimit [m/s]
