@@ -164,14 +164,22 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s, double dt, boo
     e0.z() *= kHomingErrorMax / e_horizontal;
   }
   e0.y() = std::clamp(e0.y(), -kHomingErrorMax, kHomingErrorMax);
-  const Vec3 v0 = GroundVelocityWorld(s);
-  const Vec3 w0 = v0 - s.current_0;
+  const Vec3 v_g = GroundVelocityWorld(s);
+  const Vec3 w0 = v_g - s.current_0;
   const Vec3 w_h(w0.x(), 0.0, w0.z());
+  // The PD acts on the centre of percussion C, which a turn at rest does not move (math.md §6.7):
+  // its error is the one G will have once the hull has turned to the held heading, and its
+  // velocity leaves out the sway that the turn itself gives G.
+  const double pivot = vehicle_.yaw_inertia / (vehicle_.lateral_mass * vehicle_.thrust_arm);
+  const double heading_rate = HeadingPitchRates(s.w_b, s.pitch, s.roll).heading_rate;
+  const Vec3 e_c =
+      Vec3(e0.x(), 0.0, e0.z()) + pivot * FromPlane(HeadingDir(hold_heading_) - HeadingDir(s.heading), 0.0);
+  const Vec3 v_c = Vec3(v_g.x(), 0.0, v_g.z()) + pivot * heading_rate * FromPlane(LeftNormal(s.heading), 0.0);
   const double om_p = kVectorBandwidthShare * om;
   // The hull is aimed by the position error and the flow alone; the damping acts through the
   // thrust along the hull only, so that the heading does not chase the velocity's small swings.
-  const Vec3 f_aim = vehicle_.surge_mass * om_p * om_p * Vec3(e0.x(), 0.0, e0.z()) + vehicle_.d2x * w_h.norm() * w_h;
-  const Vec3 f_h = f_aim - 2.0 * om_p * vehicle_.surge_mass * Vec3(v0.x(), 0.0, v0.z());
+  const Vec3 f_aim = vehicle_.surge_mass * om_p * om_p * e_c + vehicle_.d2x * w_h.norm() * w_h;
+  const Vec3 f_h = f_aim - 2.0 * om_p * vehicle_.surge_mass * v_c;
   if (f_aim.norm() > kVectorDeadForce) {
     // Turn the nearer end of the hull to the force, the nose or the tail with reverse thrust, so
     // that no turn is longer than about 90°.
@@ -179,8 +187,7 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s, double dt, boo
     if (s.current_0.norm() >= kDragAimCurrent) {
       // In a current, the heading at which thrust and the hull's drag model give the PD force,
       // its damping included (math.md §6.7).
-      const Vec3 f_pd =
-          vehicle_.surge_mass * om_p * (om_p * Vec3(e0.x(), 0.0, e0.z()) - 2.0 * Vec3(v0.x(), 0.0, v0.z()));
+      const Vec3 f_pd = vehicle_.surge_mass * om_p * (om_p * e_c - 2.0 * v_c);
       direction = HullDragAim(f_pd, w_h, vehicle_.d2x, vehicle_.d2y, kDragAimSoftening, direction);
     }
     const double off = std::abs(WrapPi(direction - s.heading));
@@ -198,7 +205,7 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s, double dt, boo
 
   const Mat3 r_free = RotationFromEuler({s.heading, s.pitch, 0.0});
   const Vec3 e = r_free.transpose() * e0;
-  const Vec3 v = r_free.transpose() * v0;
+  const Vec3 v = r_free.transpose() * v_g;
   const double fy = VerticalHoldForce(s, e, v, r_free.transpose() * w0);
   const double fx = (r_free.transpose() * f_h).x();
   LatchThrustSign(fx);
@@ -206,7 +213,6 @@ HoldForce DockingSupervisor::VectoredKeeping(const SensorData& s, double dt, boo
   // largest angular acceleration, so that a saturated turn keeps its damping and does not overshoot. The
   // lateral component that turns the hull needs an axial one (the tilt limit of HoldThrust); the
   // turn may add at most kVectorTurnPush of axial push to the one the PD wants.
-  const double heading_rate = HeadingPitchRates(s.w_b, s.pitch, s.roll).heading_rate;
   const double om_h = kHoldHeadingBandwidthRatio * om;
   const double e_h = WrapPi(hold_heading_ - s.heading);
   const double turn_max = std::tan(kHoldTiltShare * vehicle_.delta_d_max) * (std::abs(fx) + kVectorTurnPush);

@@ -23,6 +23,9 @@ constexpr double kDriftRange = 3.0;         // the monitor runs within this many
 constexpr double kPredictHeightBand = 1.0;  // [m] the preset-hold prediction waits for the target's height within this
 constexpr double kSpiralHeightBand = 0.5;   // [m] the spiral has reached the target's height within this
 constexpr double kSpiralExitWindow = 0.5;   // [rad] the exit angle counts as passed this far after it
+// At rest after a failed hold, exact also refuses a cross current beyond the limit by this many
+// sigmas of the estimate, even when it is not 2 sigmas from zero (math.md §6.8).
+constexpr double kRestRefusalSigmas = 1.0;
 }  // namespace
 
 DockingSupervisor::DockingSupervisor(const DockParams& dock, const GuidanceParams& guidance,
@@ -279,11 +282,13 @@ bool DockingSupervisor::CheckPresetHold(const SensorData& s, const DockingPlan& 
   // After a hold that was pushed out, the best estimate decides: the hold has just shown that the
   // point is not held, so the benefit of the doubt given on the braking leg is spent (math.md §6.8).
   PresetHoldPrediction p = PredictPresetHold(s, plan.final_heading, d_, vehicle_, after_hold ? 0.0 : kPredictionSigmas);
-  // ... but a refusal needs the current to be there (EstimatedCrossCurrent's `present`). Giving the
-  // heading up (into_current) needs no more than the best estimate; the free hold that takes over
-  // holds in still water as well.
+  // ... but a refusal needs the current to be there (EstimatedCrossCurrent's `present`) or beyond
+  // the limit by kRestRefusalSigmas. Giving the heading up (into_current) needs no more than the
+  // best estimate; the free hold that takes over holds in still water as well.
   const bool may_release = d_.final_heading_policy == FinalHeadingPolicy::kIntoCurrent;
-  if (after_hold && !may_release && !EstimatedCrossCurrent(s, plan.final_heading).present) p.feasible = true;
+  const bool beyond_limit = std::abs(p.across) - kRestRefusalSigmas * p.sigma > p.limit;
+  if (after_hold && !may_release && !EstimatedCrossCurrent(s, plan.final_heading).present && !beyond_limit)
+    p.feasible = true;
   if (after_hold && p.feasible) return true;  // the braking leg's verdict stands
   prediction_ = p;
   const char* when = after_hold ? "at rest at P0" : "on the braking leg";

@@ -89,6 +89,32 @@ TEST(DockingInACurrent, AtRestAtP0TheEstimateDecidesAgain) {
   EXPECT_LE(MetricValue(release, "dock_position_error_m"), 0.5);
 }
 
+// The heading given up in a strong cross current (docs/guidance.md §12.11): rows 86 and 135 of the
+// cross-current study (0.12 m/s, into_current released on the braking leg). With the free hold's
+// PD on G they homed four times and stopped 0.3-0.5 m from P0, where each turn of the hull moved G
+// off again; with the PD on the centre of percussion they arrive and hold.
+TEST(DockingInACurrent, GivenUpInAStrongCrossCurrentTheFreeHoldArrivesAndHolds) {
+  const std::string base = mission_test::StudyScenario("dock_mc_base");
+  struct Row {
+    const char* heading;
+    const char* current;
+    const char* seed;
+  };
+  for (const Row& row :
+       {Row{"-147.036292", "[-0.0959,0,0.073]", "1906625950"}, Row{"-35.651701", "[-0.1093,0,0.0541]", "605931914"}}) {
+    SCOPED_TRACE(row.current);
+    const RunResult r = RunScenario(
+        LoadAndBuildScenario(
+            base, {std::string("initial.heading_deg=") + row.heading, std::string("environment.current=") + row.current,
+                   std::string("sensors.seed=") + row.seed, "mission.dock.final_heading_policy=into_current"}),
+        nullptr);
+    EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
+    EXPECT_EQ(MetricValue(r, "dock_heading_released"), 1.0);
+    EXPECT_LE(MetricValue(r, "dock_position_error_m"), 0.5);
+    EXPECT_LE(MetricValue(r, "dock_final_speed_mps"), 0.05);
+  }
+}
+
 // The limit against the plant, flown on regardless (attempt), on the three preset dockings: half
 // the limit across the axis is held to either side, twice the limit to neither. (The plant holds
 // somewhat more than the limit on one side, 0.011-0.014 m/s, docs/guidance.md §12.3: the

@@ -223,10 +223,17 @@ TEST(Missions, EveryPaperDockingKeepsStationAtTheObjectForTheWholeHold) {
 
 // With a free final heading the hold turns the hull to the force it wants (math.md §6.7), so that
 // the thrust has the sideways authority a fixed heading lacks at rest. It keeps the tighter
-// 0.25 m for the whole hold (0.17 m measured; 0.42 m with the fixed-heading hold it replaced), and
-// it docks on the paper's own geometry (no extra approach), which stopped with sideways drift and
-// failed with the fixed-heading hold.
+// 0.25 m for the whole hold (0.21 m measured, 0.17 m with its PD on G; 0.42 m with the
+// fixed-heading hold it replaced), and it docks on the paper's own geometry (no extra approach),
+// which stopped with sideways drift and failed with the fixed-heading hold.
 TEST(Missions, TheFreeHeadingHoldTurnsTheHullToHoldTheTighterBound) { ExpectHeld("fig8_dock_free", false, 0.25); }
+
+// On navigation-grade sensors too, since the free hold's PD acts on the centre of percussion
+// (docs/guidance.md §12.11): 0.20 m measured. With the PD on G the vehicle was still homing when
+// the 400 s ran out, turning to and fro round P0 at up to 0.37 m.
+TEST(Missions, OnNavigationGradeSensorsTheFreeHoldKeepsTheTighterBound) {
+  ExpectHeld("fig8_dock_free", false, 0.25, {"sensors.profile=mems_nav"});
+}
 
 TEST(Missions, TheFreeHeadingDockingHoldsOnThePaperGeometry) {
   ExpectHeld("fig8_dock_free", false, kDockPositionBound, {"mission.dock.approach_length=0"});
@@ -401,6 +408,35 @@ TEST(Missions, MinimumSpeedFormulaMatchesTheSteadyStateSimulation) {
     EXPECT_NEAR(s->pitch(), expected_pitch, DegToRad(0.3));
     EXPECT_NEAR(vehicle.d2x * s->u() * s->u(), s->thrust() * std::cos(dd), 0.02 * s->thrust());
   }
+}
+
+// The free hold's turn at rest (math.md §6.7): the lateral thrust component at P that turns the
+// hull also pushes G sideways, and from rest the hull pivots about the centre of percussion
+// d = I'/(m'·|PG|) ahead of G, where the sway w and the yaw rate q cancel (w = d·q). The hold
+// predicts with this d, taken from the controller's model, how far a turn moves G.
+class SwayPerYawRate final : public TelemetrySink {
+ public:
+  void Write(const TelemetryRow& row) override {
+    const double t = row[static_cast<int>(Col::kT)];
+    if (t < 0.3 || t > 1.0) return;
+    ++n_;
+    ratio_ += row[static_cast<int>(Col::kW)] / row[static_cast<int>(Col::kQ)];
+  }
+  double ratio() const { return ratio_ / n_; }
+
+ private:
+  double n_{0.0}, ratio_{0.0};
+};
+
+TEST(Missions, AtRestATurnPivotsTheHullAboutTheCentreOfPercussion) {
+  const VehicleModelParams vehicle;  // the controller's estimates; their defaults are the plant's
+  const double d = vehicle.yaw_inertia / (vehicle.lateral_mass * vehicle.thrust_arm);
+  const std::string yaml = ConstantOpenLoopYaml("pivot_check", 1.0, "0", "20", 2);
+  const ScenarioModel model = LoadAndBuildScenarioText(yaml, "pivot_check", {});
+  SwayPerYawRate sway;
+  const RunResult r = RunScenario(model, &sway);
+  EXPECT_EQ(r.status, RunStatus::kTimeUp) << r.message;
+  EXPECT_NEAR(sway.ratio(), d, 0.03 * d);
 }
 
 // ---- the vertical channel on straight legs and path corners (docs/guidance.md §4.2, §8.1) ----
