@@ -286,8 +286,8 @@ bool DockingSupervisor::CheckPresetHold(const SensorData& s, const DockingPlan& 
   // the limit by kRestRefusalSigmas. Giving the heading up (into_current) needs no more than the
   // best estimate; the free hold that takes over holds in still water as well.
   const bool may_release = d_.final_heading_policy == FinalHeadingPolicy::kIntoCurrent;
-  const bool beyond_limit = std::abs(p.across) - kRestRefusalSigmas * p.sigma > p.limit;
-  if (after_hold && !may_release && !EstimatedCrossCurrent(s, plan.final_heading).present && !beyond_limit)
+  if (after_hold && !may_release && !EstimatedCrossCurrent(s, plan.final_heading).present &&
+      std::abs(p.across) - kRestRefusalSigmas * p.sigma <= p.limit)
     p.feasible = true;
   if (after_hold && p.feasible) return true;  // the braking leg's verdict stands
   prediction_ = p;

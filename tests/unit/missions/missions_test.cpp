@@ -229,8 +229,8 @@ TEST(Missions, EveryPaperDockingKeepsStationAtTheObjectForTheWholeHold) {
 TEST(Missions, TheFreeHeadingHoldTurnsTheHullToHoldTheTighterBound) { ExpectHeld("fig8_dock_free", false, 0.25); }
 
 // On navigation-grade sensors too, since the free hold's PD acts on the centre of percussion
-// (docs/guidance.md §12.11): 0.20 m measured. With the PD on G the vehicle was still homing when
-// the 400 s ran out, turning to and fro round P0 at up to 0.37 m.
+// (docs/guidance.md §12.11): 0.20 m measured. With the PD on G it left its first hold and the
+// 400 s ran out 49 s into the second, at up to 0.37 m.
 TEST(Missions, OnNavigationGradeSensorsTheFreeHoldKeepsTheTighterBound) {
   ExpectHeld("fig8_dock_free", false, 0.25, {"sensors.profile=mems_nav"});
 }
