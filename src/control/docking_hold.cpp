@@ -39,6 +39,7 @@ constexpr double kVectorTurnPush = 0.3;  // [N] axial push the turn may add beyo
 constexpr double kVectorEndHysteresis =
     0.35;  // [rad] past 90° by this much the other end of the hull is turned to the force
 constexpr double kHomingTimeout = 90.0;     // [s] homing without arriving this long: back off and re-approach
+constexpr double kAlignTimeout = 60.0;      // [s] aligning to φ0 at rest without arriving this long: re-approach
 constexpr double kDragAimCurrent = 0.03;    // [m/s] estimated current from which the aim uses the hull's drag model
 constexpr double kDragAimSoftening = 0.04;  // [m/s] flow across the hull below which that aim's law is linear
 constexpr double kAimRateFilterTime = 1.0;  // [s] low-pass on the aim's turn rate fed to the heading loop while homing
@@ -264,6 +265,31 @@ void DockingSupervisor::Hold(const SensorData& s, const DockingPlan& plan, doubl
       homing_time_ = 0.0;
     }
   }
+}
+
+void DockingSupervisor::Align(const SensorData& s, const DockingPlan& plan, double dt, double course,
+                              AutopilotOutput& out, DockingTick& tick) {
+  if (Docked(s, plan)) {
+    aligning_ = false;
+    Arrive(s, plan, course, out, tick);
+    return;
+  }
+  hold_heading_ = plan.final_heading;
+  tick.hold = StationKeeping(s, kHoldOffsetShare * d_.heading_tolerance);
+  tick.climbing = false;
+  out.phase = AutopilotPhase::kBraking;  // not yet docked: the hold window has not begun
+  out.heading_ref = WrapPi(hold_heading_ + hold_offset_);
+  out.pitch_ref = 0.0;
+  out.speed_ref = 0.0;
+  align_time_ += dt;
+  const bool inside = (s.p_0G - d_.target).norm() <= d_.position_tolerance && s.v_b.norm() <= d_.speed_tolerance;
+  outside_time_ = inside ? 0.0 : outside_time_ + dt;
+  if (outside_time_ < kHoldGraceTime && align_time_ < kAlignTimeout) return;
+  // Pushed out of the tolerances, or not at φ0 in time: as a hold that was pushed out.
+  aligning_ = false;
+  if (!CheckPresetHold(s, plan, true)) return;
+  if (!d_.constrained) return;  // released: homing from the next tick
+  backing_off_ = Retry(s, plan, course);
 }
 
 void DockingSupervisor::Home(const SensorData& s, const DockingPlan& plan, double dt, double course,

@@ -14,11 +14,14 @@ namespace {
 
 constexpr double kHoldGain = 0.5;           // [1/s] speed set-point per metre of along-track error when holding
 constexpr double kBackOffSpeedRatio = 0.5;  // reverse speed while backing off, times cruise speed
-// Cross-axis drift monitor while stopping at P0 (docs/guidance.md §5, "Current"): the drift over
-// ground is low-pass filtered with this time constant, and a drift above the speed tolerance that
-// lasts kDriftWindow without docking means a current across the axis that cannot be held.
+// Cross-axis drift monitor while stopping at P0 (docs/guidance.md §5, "Current", §12.12): the
+// drift over ground is low-pass filtered with this time constant, and a drift above the speed
+// tolerance that lasts kDriftWindow without docking means a current across the axis that cannot
+// be held; with no current estimated, a drift that lasts kSwayWindow is the vehicle's own sway
+// left from the approach, and ends the stop with a re-approach.
 constexpr double kDriftFilterTime = 3.0;    // [s]
 constexpr double kDriftWindow = 12.0;       // [s]
+constexpr double kSwayWindow = 3.0;         // [s]
 constexpr double kDriftRange = 3.0;         // the monitor runs within this many braking-leg lengths of P0
 constexpr double kPredictHeightBand = 1.0;  // [m] the preset-hold prediction waits for the target's height within this
 constexpr double kSpiralHeightBand = 0.5;   // [m] the spiral has reached the target's height within this
@@ -46,6 +49,8 @@ void DockingSupervisor::Start(double start_y, double transit_speed) {
   holding_ = false;
   homing_ = false;
   homing_time_ = 0.0;
+  aligning_ = false;
+  align_time_ = 0.0;
   vector_reverse_ = false;
   aim_valid_ = false;
   aim_prev_ = 0.0;
@@ -66,7 +71,7 @@ bool DockingSupervisor::Docked(const SensorData& s, const DockingPlan& plan) con
   const DockParams& d = d_;
   if ((s.p_0G - d.target).norm() > d.arrival_position()) return false;
   if (s.v_b.norm() > d.arrival_speed()) return false;
-  if (d.constrained && std::abs(WrapPi(s.heading - plan.final_heading)) > d.heading_tolerance) return false;
+  if (d.constrained && std::abs(WrapPi(s.heading - plan.final_heading)) > d.arrival_heading()) return false;
   return true;
 }
 
@@ -91,7 +96,7 @@ DockingTick DockingSupervisor::Update(const SensorData& s, double dt, const Dock
   // braking leg while the vehicle still moves (the current is observable) and at the target's
   // height (on a climb the filter reads part of the heave as current) (math.md §6.8).
   const bool level = std::abs(y_d - s.p_0G.y()) <= kPredictHeightBand;
-  const bool moving = s.v_b.norm() >= d_.creep_speed && !holding_ && !backing_off_ && !homing_;
+  const bool moving = s.v_b.norm() >= d_.creep_speed && !holding_ && !backing_off_ && !homing_ && !aligning_;
   const bool on_axis = t.leg.kind == LegKind::kBraking && level && moving;
   if (on_axis && d_.constrained && !prediction_.evaluated && !CheckPresetHold(s, plan, false)) return tick;
   switch (t.leg.kind) {
@@ -200,13 +205,16 @@ void DockingSupervisor::FlyBraking(const LegTick& t, AutopilotOutput& out, Docki
   if (holding_) {
     Hold(t.s, t.plan, t.dt, tr.course, out, tick);
   } else if (backing_off_) {
-    // Reverse along the axis back to P1; moving backwards the cross-track law flips sign.
+    // Reverse along the axis to reapproach_length behind P0 (P1 if that is farther); moving
+    // backwards the cross-track law flips sign.
     out.heading_ref = WrapPi(tr.course + std::atan(tr.cross_track / lookahead));
     out.speed_ref = -kBackOffSpeedRatio * d_.cruise_speed;
     out.phase = AutopilotPhase::kBraking;
-    if (s_rem >= tr.length) backing_off_ = false;
+    if (s_rem >= std::max(tr.length, d_.reapproach_length)) backing_off_ = false;
   } else if (homing_) {
     Home(t.s, t.plan, t.dt, tr.course, out, tick);
+  } else if (aligning_) {
+    Align(t.s, t.plan, t.dt, tr.course, out, tick);
   } else {
     Stop(t, tr, lookahead, out, tick);
   }
@@ -217,7 +225,9 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
   const SensorData& s = t.s;
   const DockParams& d = d_;
   const double s_rem = tr.length - tr.along;
-  const double v_brake = d.approach_length > 0.0 ? d.approach_speed : d.cruise_speed;
+  // The paper's geometry brakes from the cruise speed; an approach leg, and every re-approach, from
+  // the approach speed.
+  const double v_brake = d.approach_length > 0.0 || retries_ > 0 ? d.approach_speed : d.cruise_speed;
   // math.md §6.4: v_ref = v0 sqrt(s_rem/R_b) down to the creep speed, then a gentle hold.
   const double stop_zone = 0.5 * d.position_tolerance;
   const double creep_hold =
@@ -259,21 +269,52 @@ void DockingSupervisor::Stop(const LegTick& t, const SegmentTrack& tr, double lo
     stop_time_ = 0.0;
     Home(s, t.plan, t.dt, tr.course, out, tick);
   } else if (std::abs(s_rem) <= stop_zone && s.v_b.norm() <= d.arrival_speed()) {
-    // Stopped at P0 but outside the heading or cross-track tolerance: there is no
-    // authority at rest, so back off to P1 and approach again, a bounded number of times. With a
-    // preset heading the current estimated at rest may show first that φ0 cannot be held; the
-    // policy then refuses the docking or gives the heading up, and the next tick homes.
-    if (!CheckPresetHold(s, t.plan, true)) return;  // refused
-    if (!d_.constrained) return;                    // released: homing from the next tick
-    if (Retry(s, t.plan, tr.course)) {
-      backing_off_ = true;
-      drift_ = 0.0;
-      stop_time_ = 0.0;
-    }
-  } else if (stop_time_ >= kDriftWindow && std::abs(drift_) > d.speed_tolerance) {
-    state_ = MissionState::kFailed;
-    WriteDriftReason(s, t.plan, tr.course);
+    Stopped(t, tr, out, tick);
+  } else if (const bool own_sway = !EstimatedCrossCurrent(s, tr.course).present;
+             std::abs(drift_) > d.speed_tolerance && stop_time_ >= (own_sway ? kSwayWindow : kDriftWindow)) {
+    Drifted(t, tr, own_sway);
   }
+}
+
+void DockingSupervisor::Stopped(const LegTick& t, const SegmentTrack& tr, AutopilotOutput& out, DockingTick& tick) {
+  const SensorData& s = t.s;
+  drift_ = 0.0;
+  stop_time_ = 0.0;
+  if ((s.p_0G - d_.target).norm() <= d_.arrival_position()) {
+    // Within the position tolerance, the heading off φ0: the preset hold turns the hull at rest
+    // first (docs/guidance.md §12.12).
+    aligning_ = true;
+    align_time_ = 0.0;
+    outside_time_ = 0.0;
+    tick.reset_speed_integral = true;
+    Align(s, t.plan, t.dt, tr.course, out, tick);
+    return;
+  }
+  // Outside the position tolerance: there is no authority across the axis at rest, so back off
+  // and approach again, a bounded number of times. The current estimated at rest may show first
+  // that φ0 cannot be held; the policy then refuses the docking or gives the heading up, and the
+  // next tick homes.
+  if (!CheckPresetHold(s, t.plan, true)) return;  // refused
+  if (!d_.constrained) return;                    // released: homing from the next tick
+  backing_off_ = Retry(s, t.plan, tr.course);
+}
+
+void DockingSupervisor::Drifted(const LegTick& t, const SegmentTrack& tr, bool own_sway) {
+  // Drifting across the axis while stopping: a current that φ0 cannot hold is refused or given up
+  // (policy), and flown on with it (attempt) the docking fails naming it; the vehicle's own sway
+  // left from the approach gets a re-approach, whose straight run-in at the approach speed leaves
+  // none (docs/guidance.md §12.12).
+  if (!CheckPresetHold(t.s, t.plan, true)) return;  // refused
+  if (!d_.constrained) return;                      // released: homing from the next tick
+  if (own_sway && retries_ < kMaxDockRetries) {
+    ++retries_;
+    backing_off_ = true;
+    drift_ = 0.0;
+    stop_time_ = 0.0;
+    return;
+  }
+  state_ = MissionState::kFailed;
+  WriteDriftReason(t.s, t.plan, tr.course);
 }
 
 // ---- failure reasons, from the navigation estimate -------------------------------------------

@@ -81,6 +81,10 @@ class DockingSupervisor {
   void FlyBraking(const LegTick& t, AutopilotOutput& out, DockingTick& tick);
   /// Braking onto P0 (neither holding nor backing off): arrival, retry or failure.
   void Stop(const LegTick& t, const SegmentTrack& tr, double lookahead, AutopilotOutput& out, DockingTick& tick);
+  /// Stopped at P0 without arriving: aligning at rest, or a re-approach (or the policy's verdict).
+  void Stopped(const LegTick& t, const SegmentTrack& tr, AutopilotOutput& out, DockingTick& tick);
+  /// Drifting across the axis while stopping; `own_sway`: no current is estimated across it.
+  void Drifted(const LegTick& t, const SegmentTrack& tr, bool own_sway);
   bool Docked(const SensorData& s, const DockingPlan& plan) const;
   bool InsideHoldTolerance(const SensorData& s) const;
   HoldForce StationKeeping(const SensorData& s, double budget);
@@ -99,6 +103,10 @@ class DockingSupervisor {
   /// vehicle onto P0 from where it is (math.md §6.7).
   void Home(const SensorData& s, const DockingPlan& plan, double dt, double course, AutopilotOutput& out,
             DockingTick& tick);
+  /// Preset heading, stopped at P0 within the position tolerance but outside the arrival heading:
+  /// the preset station keeping turns the hull to φ0 at rest; the hold begins once it is there.
+  void Align(const SensorData& s, const DockingPlan& plan, double dt, double course, AutopilotOutput& out,
+             DockingTick& tick);
   void Hold(const SensorData& s, const DockingPlan& plan, double dt, double course, AutopilotOutput& out,
             DockingTick& tick);
   /// Preset heading, on the braking leg (and again `after_hold` was pushed out, on the best
@@ -127,6 +135,8 @@ class DockingSupervisor {
   double stop_time_{0.0};
   bool holding_{false};         ///< arrived: station keeping at P0
   bool homing_{false};          ///< free final heading: closing on P0 with the vectored hold
+  bool aligning_{false};        ///< preset heading, stopped at P0: turning to φ0 at rest before the hold
+  double align_time_{0.0};      ///< time spent aligning [s]
   double homing_time_{0.0};     ///< time spent homing [s]
   bool vector_reverse_{false};  ///< free final heading: the tail is turned to the wanted force
   bool aim_valid_{false};       ///< the vectored hold had an aim on the previous tick

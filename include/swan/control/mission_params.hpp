@@ -59,6 +59,8 @@ struct DockParams {
   double hold_bandwidth{0.2};               ///< natural frequency of the station-keeping position loop [rad/s]
   double arrival_speed_share{0.6};          ///< arrival needs the estimated speed below this share of speed_tolerance
   double arrival_position_share{0.6};       ///< free final heading: arrival within this share of position_tolerance
+  double arrival_heading_share{0.5};        ///< preset heading: arrival within this share of heading_tolerance
+  double reapproach_length{25.0};           ///< a re-approach backs off to this distance behind P0 (at least R_b) [m]
   FinalHeadingPolicy final_heading_policy{FinalHeadingPolicy::kExact};
   double final_heading_change_max{kPi};  ///< into_current: the largest change from φ0 accepted [rad]
   double spiral_climb{DegToRad(30.0)};  ///< steepest first leg; a steeper height change is a spiral at this slope [rad]
@@ -72,6 +74,9 @@ struct DockParams {
   double arrival_position() const {
     return constrained ? position_tolerance : arrival_position_share * position_tolerance;
   }
+  /// Preset heading: the heading error within which the vehicle counts as arrived [rad]; stopped at
+  /// P0 outside it, the preset hold first turns the hull at rest (docs/guidance.md §12.12).
+  double arrival_heading() const { return arrival_heading_share * heading_tolerance; }
 
   template <class V>
   void Visit(V& v) {
@@ -187,6 +192,23 @@ struct DockParams {
          .source = "docs/guidance.md §12.5",
          .range_source = "positive, or the vehicle could never arrive; above 1 the arrival would admit positions the "
                          "success criterion refuses"});
+    v.Field(
+        "arrival_heading_share", arrival_heading_share,
+        {.unit = "",
+         .bounds = {0.0, 1.0, true, false},
+         .doc = "preset heading only: the arrival at P0 (start of the hold) needs the heading within this share "
+                "of heading_tolerance; stopped at P0 within position_tolerance but outside it, the vehicle first "
+                "turns at rest with the station-keeping thrust, before the hold begins (1: the tolerance itself)",
+         .source = "docs/guidance.md §12.12",
+         .range_source = "positive, or the vehicle could never arrive; above 1 the arrival would admit headings the "
+                         "success criterion refuses"});
+    v.Field("reapproach_length", reapproach_length,
+            {.unit = "m",
+             .bounds = ranges::Length(true),
+             .doc = "a re-approach (after a stop, a drift or a hold outside the tolerances) reverses along the docking "
+                    "axis to this distance behind P0, or to P1 if that is farther, and comes in again at "
+                    "approach_speed; the straight run-in lines the vehicle up again",
+             .source = "docs/guidance.md §12.12"});
     v.Enum("final_heading_policy", final_heading_policy,
            std::span<const EnumName<FinalHeadingPolicy>>(kFinalHeadingPolicyNames),
            {.doc = "preset heading only: when, on the braking leg at the target's height, the estimated current is "

@@ -241,18 +241,32 @@ TEST(Missions, TheFreeHeadingDockingHoldsOnThePaperGeometry) {
 
 // Braked along the course over ground (docs/guidance.md §12.4), a preset-heading docking stops
 // without the sway that a crabbed hull used to keep, and holds the tighter 0.25 m and 2°
-// for the whole 120 s (0.22 m, 1.6° measured; 0.38–0.48 m before).
+// for the whole 120 s (0.19-0.22 m, 1.46° measured; 0.38–0.48 m before).
 TEST(Missions, EveryPresetDockingHoldsTheTighterBound) {
   for (const char* scenario : {"fig8_dock_plus90", "fig8_dock_minus90", "dock_behind"}) {
     ExpectHeld(scenario, true, 0.25, {}, 2.0);
   }
 }
 
-// On navigation-grade sensors (mems_nav) the three preset dockings hold the paper's bounds for the
-// whole hold too (before the braking change only fig8_dock_minus90 did).
-TEST(Missions, OnNavigationGradeSensorsThePresetDockingsHoldThePaperBounds) {
+// On navigation-grade sensors (mems_nav) the three preset dockings hold the tighter bound too
+// (0.19-0.23 m, 1.37-1.58° measured). fig8_dock_plus90 used to arrive at 2.04° and reach 2.07°:
+// the arrival now needs half the heading tolerance, and a vehicle stopped with more first turns
+// at rest (docs/guidance.md §12.12), so the hold begins within 1.5° of the estimated heading.
+TEST(Missions, OnNavigationGradeSensorsThePresetDockingsHoldTheTighterBound) {
   for (const char* scenario : {"fig8_dock_plus90", "fig8_dock_minus90", "dock_behind"}) {
-    ExpectHeld(scenario, true, kDockPositionBound, {"sensors.profile=mems_nav"});
+    ExpectHeld(scenario, true, 0.25, {"sensors.profile=mems_nav"}, 2.0);
+  }
+}
+
+// The paper's own geometry (approach_length 0: the broken line's last 2.5 m segment is the braking
+// leg) with a preset heading: the vehicle reaches P0 straight out of the last turn with 0.07 m/s of
+// sway and 20-30° off φ0, drifts off, and re-approaches along a 25 m straight run-in
+// (reapproach_length) at the approach speed, which docks and holds the tighter bound (0.21-0.23 m,
+// 1.47° measured). Re-approaching from P1 only (2.5 m, as before) all three fail
+// (DockingFailureText.WithoutACurrentTheDriftIsNotBlamedOnOne).
+TEST(Missions, OnThePaperGeometryEveryPresetDockingHoldsTheTighterBound) {
+  for (const char* scenario : {"fig8_dock_plus90", "fig8_dock_minus90", "dock_behind"}) {
+    ExpectHeld(scenario, true, 0.25, {"mission.dock.approach_length=0"}, 2.0);
   }
 }
 
@@ -304,10 +318,13 @@ TEST(Missions, ClimbingTurningPathIsFollowedWithinTheBound) {
 // only once the speed is below the share of speed_tolerance, so that an estimate that is a little
 // off still arrives within the tolerance. With ideal sensors the estimate is the truth: the
 // arrival speed is below 0.6 x 0.05 m/s with the default and above it with the full tolerance.
+// The heading margin is set to the full tolerance, so that the arrival comes at the end of the
+// braking (not after a turn at rest, docs/guidance.md §12.12) and the speed test is what decides.
 TEST(Missions, ArrivalWaitsForTheSpeedMargin) {
   const auto arrival = [](const std::string& share) {
     const ScenarioModel m =
-        LoadAndBuildScenario(PaperScenario("fig8_dock_plus90"), {"mission.dock.arrival_speed_share=" + share});
+        LoadAndBuildScenario(PaperScenario("fig8_dock_plus90"),
+                             {"mission.dock.arrival_speed_share=" + share, "mission.dock.arrival_heading_share=1"});
     const RunResult r = RunScenario(m, nullptr);
     EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
     return MetricValue(r, "dock_arrival_speed_mps");

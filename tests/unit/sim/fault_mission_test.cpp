@@ -147,21 +147,24 @@ TEST(FaultMission, AWeakDriveIsFoundWhileTheVehicleHoldsStation) {
 }
 
 TEST(FaultMission, TheWeakTestPausesWhileTheShaftAcceleratesHard) {
-  // A fault-free docking on mems_nav sensors in a weak cross current (row 188 of
-  // scenarios/studies/fault_false_alarm.sweep.yaml): a healthy joint decelerating from 5.6 rad/s
-  // reads as weak for 99 ms of the 100 ms persistence when the inertial share is not bounded. With
-  // the default bound (weak_max_inertial_share = 1) the same run stays far from a false alarm.
-  // The friction learning and the memory over pauses (which came later) are off, so that the
-  // bound's own effect is what is measured. The arrival test of the time is kept (the full speed
-  // tolerance), so that the run replays the row's hard deceleration, and the docking flies on
-  // although the current is beyond what the preset hold carries (final_heading_policy attempt).
-  const std::vector<std::string> row = {
-      "sensors.profile=mems_nav", "mission.dock.final_heading_policy=attempt", "sensors.seed=1151067737",
-      "mission.dock.arrival_speed_share=1", "environment.current=[0.0528830652256454, 0, 0.0528830652256454]",
-      "controller.fault_detection.friction_learn_time=0", "controller.fault_detection.weak_max_pause=0",
-      // the filter tuning of the row's time (the at-rest density
-      // came later and changes the trajectory)
-      "navigation.model_accel_noise_at_rest=0"};
+  // A fault-free docking on mems_nav sensors in a weak cross current (0.091 m/s): a row of the
+  // fault_false_alarm study's draws (scenarios/studies/) run with the settings below (the friction
+  // learning and the memory over pauses, which came later, off, so that the bound's own effect is
+  // what is measured; the full speed tolerance as the arrival test; the docking flown on although
+  // the current is beyond what the preset hold carries, final_heading_policy attempt; the filter
+  // without its at-rest density). A healthy joint decelerating hard reads as weak for 89 ms of the
+  // 100 ms persistence when the inertial share is not bounded; with the default bound
+  // (weak_max_inertial_share = 1) the same run stays far from a false alarm. (The row first used
+  // here, 188, no longer replays its deceleration since the preset docking changed,
+  // docs/guidance.md §12.12.)
+  const std::vector<std::string> row = {"sensors.profile=mems_nav",
+                                        "mission.dock.final_heading_policy=attempt",
+                                        "sensors.seed=1775450359",
+                                        "mission.dock.arrival_speed_share=1",
+                                        "environment.current=[0.0640952336534709, 0, 0.0640952336534709]",
+                                        "controller.fault_detection.friction_learn_time=0",
+                                        "controller.fault_detection.weak_max_pause=0",
+                                        "navigation.model_accel_noise_at_rest=0"};
   std::vector<std::string> unbounded = row;
   unbounded.push_back("controller.fault_detection.weak_max_inertial_share=100");
   const RunResult with_bound = RunScenario(ScenarioModel::Build(LoadPreset("fig8_dock_plus90", row)), nullptr);
@@ -252,10 +255,14 @@ TEST(FaultMission, AMissionThatFailsOnTwoDrivesEndsWithTheDegradedStatusAndBothR
   // does not settle within the 120 s hold; the run says it failed in the degraded mode, and why.
   // (Every shipped preset docking now completes on two drives, whichever drive is held at 60 or
   // 90 s, with ideal sensors and, at the navigation defaults, with mems_nav: docs/faults.md. The
-  // run keeps the filter tuning under which this one fails, the at-rest density off.)
+  // run keeps the filter tuning under which this one fails, the at-rest density off, and the
+  // docking of that time: the arrival at the full heading tolerance and the re-approach from P1;
+  // with today's aligning at rest and 25 m re-approach it is still re-approaching when the 400 s
+  // run out, `finished`.)
   const ScenarioParams p =
       LoadPreset("dock_behind", {"drives.fault_motor=1", "drives.fault_time=60", "drives.fault_kind=stuck",
-                                 "sensors.profile=mems_nav", "navigation.model_accel_noise_at_rest=0"});
+                                 "sensors.profile=mems_nav", "navigation.model_accel_noise_at_rest=0",
+                                 "mission.dock.arrival_heading_share=1", "mission.dock.reapproach_length=0"});
   const RunResult r = RunScenario(ScenarioModel::Build(p), nullptr);
   ASSERT_EQ(r.status, RunStatus::kDegradedFailed) << r.message;
   EXPECT_EQ(ToString(r.status), "degraded_failed");
@@ -361,11 +368,12 @@ std::string FailureOf(const char* preset, const std::vector<std::string>& overri
 
 TEST(DockingFailureText, WithoutACurrentTheDriftIsNotBlamedOnOne) {
   // The paper's geometry without the long approach (approach_length 0) stops with sideways motion
-  // left from the approach, in still water: with a preset final heading it fails either by
-  // drifting at the stop or after its re-approaches, and neither message may blame a current.
-  // (With a free final heading it now docks: Missions.TheFreeHeadingDockingHoldsOnThePaperGeometry.)
+  // left from the approach, in still water. Re-approaching from P1 only (reapproach_length 0, the
+  // 2.5 m braking leg) a preset final heading fails after its re-approaches, and the message may
+  // not blame a current. (With the default 25 m re-approach it docks:
+  // Missions.OnThePaperGeometryEveryPresetDockingHoldsTheTighterBound.)
   for (const char* preset : {"fig8_dock_plus90", "fig8_dock_minus90"}) {
-    const std::string m = FailureOf(preset, {"mission.dock.approach_length=0"});
+    const std::string m = FailureOf(preset, {"mission.dock.approach_length=0", "mission.dock.reapproach_length=0"});
     EXPECT_NE(m.find("no water current"), std::string::npos) << m;
     EXPECT_EQ(m.find("the estimated water current across the axis is"), std::string::npos) << m;
     EXPECT_EQ(m.find("final heading"), std::string::npos) << m;
