@@ -253,8 +253,9 @@ void DockingSupervisor::Hold(const SensorData& s, const DockingPlan& plan, doubl
   outside_time_ = InsideHoldTolerance(s) ? 0.0 : outside_time_ + dt;
   if (state_ == MissionState::kRunning && hold_time_ >= d_.hold) state_ = MissionState::kComplete;
   if (state_ == MissionState::kRunning && outside_time_ >= kHoldGraceTime) {
-    // Pushed out of the tolerances while holding: with a preset heading back off to P1 and approach
-    // again; with a free one home onto P0 from where the vehicle is.
+    // Pushed out of the tolerances while holding: with a preset heading back off along the axis
+    // (to reapproach_length behind P0) and approach again; with a free one home onto P0 from where
+    // the vehicle is.
     holding_ = false;
     // A preset heading pushed out: the current estimated at rest may show now that φ0 cannot be
     // held; the policy then refuses the docking or gives the heading up (math.md §6.8).
@@ -285,11 +286,9 @@ void DockingSupervisor::Align(const SensorData& s, const DockingPlan& plan, doub
   const bool inside = (s.p_0G - d_.target).norm() <= d_.position_tolerance && s.v_b.norm() <= d_.speed_tolerance;
   outside_time_ = inside ? 0.0 : outside_time_ + dt;
   if (outside_time_ < kHoldGraceTime && align_time_ < kAlignTimeout) return;
-  // Pushed out of the tolerances, or not at φ0 in time: as a hold that was pushed out.
+  // Pushed out of the tolerances, or not at φ0 in time: as a stop outside them.
   aligning_ = false;
-  if (!CheckPresetHold(s, plan, true)) return;
-  if (!d_.constrained) return;  // released: homing from the next tick
-  backing_off_ = Retry(s, plan, course);
+  BackOffAtRest(s, plan, course);
 }
 
 void DockingSupervisor::Home(const SensorData& s, const DockingPlan& plan, double dt, double course,

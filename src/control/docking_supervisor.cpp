@@ -291,12 +291,16 @@ void DockingSupervisor::Stopped(const LegTick& t, const SegmentTrack& tr, Autopi
     return;
   }
   // Outside the position tolerance: there is no authority across the axis at rest, so back off
-  // and approach again, a bounded number of times. The current estimated at rest may show first
-  // that φ0 cannot be held; the policy then refuses the docking or gives the heading up, and the
-  // next tick homes.
-  if (!CheckPresetHold(s, t.plan, true)) return;  // refused
-  if (!d_.constrained) return;                    // released: homing from the next tick
-  backing_off_ = Retry(s, t.plan, tr.course);
+  // and approach again, a bounded number of times.
+  BackOffAtRest(s, t.plan, tr.course);
+}
+
+void DockingSupervisor::BackOffAtRest(const SensorData& s, const DockingPlan& plan, double course) {
+  // The current estimated at rest may show first that φ0 cannot be held; the policy then refuses
+  // the docking or gives the heading up, and the next tick homes.
+  if (!CheckPresetHold(s, plan, true)) return;  // refused
+  if (!d_.constrained) return;                  // released: homing from the next tick
+  backing_off_ = Retry(s, plan, course);
 }
 
 void DockingSupervisor::Drifted(const LegTick& t, const SegmentTrack& tr, bool own_sway) {

@@ -83,6 +83,9 @@ class DockingSupervisor {
   void Stop(const LegTick& t, const SegmentTrack& tr, double lookahead, AutopilotOutput& out, DockingTick& tick);
   /// Stopped at P0 without arriving: aligning at rest, or a re-approach (or the policy's verdict).
   void Stopped(const LegTick& t, const SegmentTrack& tr, AutopilotOutput& out, DockingTick& tick);
+  /// Preset heading, at rest at P0 without docking: the policy's verdict on the current estimated
+  /// there (refusal or release), else a back-off and a new approach (a retry).
+  void BackOffAtRest(const SensorData& s, const DockingPlan& plan, double course);
   /// Drifting across the axis while stopping; `own_sway`: no current is estimated across it.
   void Drifted(const LegTick& t, const SegmentTrack& tr, bool own_sway);
   bool Docked(const SensorData& s, const DockingPlan& plan) const;
